@@ -1,0 +1,31 @@
+cmake_minimum_required(VERSION 3.22)
+project(uav_formation VERSION 0.1.0
+        DESCRIPTION "Distributed UAV formation reconfiguration with a primal-dual interior-point solver over Fast DDS"
+        LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(FORMATION_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(FORMATION_BUILD_BENCHMARKS "Build the benchmarks (need Ipopt)" ON)
+option(FORMATION_WERROR "Treat warnings in our code as errors" OFF)
+option(FORMATION_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/common/cmake)
+include(FormationCompilerOptions)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(SuiteSparseLDL REQUIRED)
+
+add_subdirectory(common)
+
+if(FORMATION_BUILD_TESTS OR FORMATION_BUILD_BENCHMARKS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Installs, with apt-get only, the Debian 12 packages this project builds and
+# runs with. Idempotent: when everything is present it prints nothing and
+# exits 0. Nothing is downloaded from anywhere but Debian's archive.
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config
+  libeigen3-dev          # linear algebra
+  libsuitesparse-dev     # LDL + AMD (KKT factorization), CHOLMOD
+  libfastrtps-dev libfastcdr-dev fastddsgen   # Fast DDS and its IDL generator
+  libyaml-cpp-dev        # scenario files
+  libgtest-dev libgmock-dev   # unit tests
+  libbenchmark-dev       # benchmarks
+  coinor-libipopt-dev    # the peer solver the benchmark compares against
+  libcli11-dev           # command lines
+  libfmt-dev libspdlog-dev    # logs
+  nlohmann-json3-dev     # results.json
+  iproute2 nftables      # network-namespace fault-injection tests
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+
+echo "install-deps: installing ${missing[*]}"
+sudo_cmd=()
+if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
+export DEBIAN_FRONTEND=noninteractive
+"${sudo_cmd[@]}" apt-get update -qq
+"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+echo "install-deps: done"

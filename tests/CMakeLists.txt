@@ -1,0 +1,31 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Test problems defined once, shared by the tests and the benchmark.
+add_library(formation_test_problems STATIC
+  problems/hs_problems.cpp
+  problems/mpc_problem.cpp)
+target_include_directories(formation_test_problems PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(formation_test_problems
+  PUBLIC formation::solver
+  PRIVATE formation::compiler_options)
+
+if(FORMATION_BUILD_TESTS)
+  add_executable(solver_tests
+    solver/derivative_checker_test.cpp
+    solver/hock_schittkowski_test.cpp
+    solver/ldl_factorization_test.cpp
+    solver/solver_behaviour_test.cpp
+    solver/mpc_problem_test.cpp)
+  target_include_directories(solver_tests PRIVATE ${PROJECT_SOURCE_DIR}/common/solver/src)
+  target_link_libraries(solver_tests PRIVATE
+    formation_test_problems formation::solver SuiteSparse::LDL
+    GTest::gtest_main formation::compiler_options)
+  # The solver's private LdlFactorization is tested directly.
+  target_sources(solver_tests PRIVATE ${PROJECT_SOURCE_DIR}/common/solver/src/ldl_factorization.cpp)
+  gtest_discover_tests(solver_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
+endif()
+
+if(FORMATION_BUILD_BENCHMARKS)
+  add_subdirectory(benchmark)
+endif()
