@@ -7,6 +7,7 @@
 
 #include <functional>
 #include <memory>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,9 @@ struct TestProblem {
   double known_optimum;  // published f*
   std::function<std::unique_ptr<solver::NlpProblem>()> make;
 };
+
+// For readable GoogleTest parameter names.
+inline void PrintTo(const TestProblem& p, std::ostream* os) { *os << p.name; }
 
 const std::vector<TestProblem>& hock_schittkowski_problems();
 const TestProblem* find_test_problem(const std::string& name);

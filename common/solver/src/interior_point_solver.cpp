@@ -72,6 +72,7 @@ class SolveRun {
   bool evaluate_trial(const Eigen::VectorXd& x);
   void accept(const Direction& d, double alpha_p, double alpha_s, double alpha_d);
   bool infeasibility_stationary() const;
+  double constraint_violation() const;  // max(‖h‖∞, ‖max(g, 0)‖∞)
   void fill_result(SolverResult& result) const;
 
   const SolverSettings& st_;
@@ -91,9 +92,12 @@ class SolveRun {
   double mu_ = 0.1, tau_ = 0.99, penalty_ = 0.0, delta_w_ = 0.0, last_delta_w_ = 0.0;
   bool mehrotra_ = false;
   bool feasible_mode_ = false;  // see SolverSettings::stay_feasible
+  bool initialized_ = false;    // the iterate and its function values exist
   bool force_mu_decrease_ = false;
   int iterations_ = 0, factorizations_ = 0, inertia_corrections_ = 0;
   int acceptable_streak_ = 0, infeasible_streak_ = 0, line_search_failures_ = 0;
+  double streak_violation_ = 0.0;
+  double last_alpha_p_ = 0.0, last_alpha_d_ = 0.0, last_alpha_max_ = 0.0;
   SolverTimings timings_;
 };
 
@@ -195,6 +199,7 @@ bool SolveRun::initialize(const PrimalDualPoint* warm, std::string* error) {
     it_.s = -g_;
   }
   compute_dual_residual();
+  initialized_ = true;
   return true;
 }
 
@@ -304,7 +309,8 @@ bool SolveRun::compute_step(std::string* error) {
   for (int k = 0; k < nl_; ++k) primal_diag_[li[k]] += it_.zl[k] / sl_[k];
   for (int k = 0; k < nu_; ++k) primal_diag_[ui[k]] += it_.zu[k] / su_[k];
   ineq_diag_ = (-it_.s.array() / it_.lambda.array()).matrix();
-  kkt_.assemble(data_, primal_diag_, ineq_diag_, st_.dual_regularization);
+  kkt_.assemble(data_, primal_diag_, ineq_diag_, st_.primal_regularization_static,
+                st_.dual_regularization);
   KktSystem::FactorOutcome outcome;
   {
     ScopedTimer timer(timings_.factorization_s);
@@ -379,6 +385,7 @@ SolveRun::LineSearchOutcome SolveRun::line_search_l1() {
   const double alpha_d = std::min({fraction_to_boundary(it_.lambda, d.dlambda, tau_),
                                    fraction_to_boundary(it_.zl, d.dzl, tau_),
                                    fraction_to_boundary(it_.zu, d.dzu, tau_)});
+  last_alpha_max_ = alpha_max;
 
   // Tiny step: the direction is below round-off relative to x. Take it
   // without a merit test and let μ decrease (Ipopt does the same).
@@ -546,6 +553,8 @@ bool SolveRun::try_fallback_step() {
 // ---------------------------------------------------------------- Step 6 --
 
 void SolveRun::accept(const Direction& d, double alpha_p, double alpha_s, double alpha_d) {
+  last_alpha_p_ = alpha_p;
+  last_alpha_d_ = alpha_d;
   it_.x += alpha_p * d.dx;
   it_.w += alpha_p * d.dw;
   it_.s += alpha_s * d.ds;
@@ -577,6 +586,12 @@ void SolveRun::accept(const Direction& d, double alpha_p, double alpha_s, double
   safeguard(it_.zu, su_);
 }
 
+double SolveRun::constraint_violation() const {
+  double v = me_ ? h_.lpNorm<Eigen::Infinity>() : 0.0;
+  if (mi_) v = std::max(v, g_.maxCoeff());
+  return std::max(v, 0.0);
+}
+
 bool SolveRun::infeasibility_stationary() const {
   // A point where the constraints are violated but the violation cannot be
   // reduced to first order: ∇(½‖[h; g₊]‖²) = J_hᵀh + J_gᵀg₊ ≈ 0, projected
@@ -592,11 +607,15 @@ bool SolveRun::infeasibility_stationary() const {
   const auto& ui = data_.upper_index();
   for (int k = 0; k < nl_; ++k) {
     const int i = li[k];
-    if (sl_[k] <= 1e-6 * (1.0 + std::abs(data_.lower()[i])) && grad[i] > 0.0) grad[i] = 0.0;
+    // A bound counts as active when its multiplier exceeds its slack (a
+    // scale-free active-set guess) or it is within round-off of the bound.
+    const bool active = it_.zl[k] > sl_[k] || sl_[k] <= 1e-6 * (1.0 + std::abs(data_.lower()[i]));
+    if (active && grad[i] > 0.0) grad[i] = 0.0;
   }
   for (int k = 0; k < nu_; ++k) {
     const int i = ui[k];
-    if (su_[k] <= 1e-6 * (1.0 + std::abs(data_.upper()[i])) && grad[i] < 0.0) grad[i] = 0.0;
+    const bool active = it_.zu[k] > su_[k] || su_[k] <= 1e-6 * (1.0 + std::abs(data_.upper()[i]));
+    if (active && grad[i] < 0.0) grad[i] = 0.0;
   }
   double jac_scale = 1.0;
   if (data_.jac_eq_values().size())
@@ -641,10 +660,20 @@ SolverResult SolveRun::run(const PrimalDualPoint* warm_start, bool reused_symbol
       return finish(SolverStatus::kAcceptable, "converged to the acceptable tolerance");
     if (it_.x.lpNorm<Eigen::Infinity>() > st_.diverging_iterate_norm || f_ < -1e20)
       return finish(SolverStatus::kDiverging, "iterates diverge: the problem may be unbounded");
-    infeasible_streak_ = infeasibility_stationary() ? infeasible_streak_ + 1 : 0;
-    if (infeasible_streak_ >= kInfeasibleStreak)
-      return finish(SolverStatus::kLocallyInfeasible,
-                    "converged to a point of minimal constraint violation");
+    // Locally infeasible: stationary for the constraint violation over
+    // several iterations, and the violation no longer decreasing.
+    const double violation = constraint_violation();
+    if (infeasibility_stationary()) {
+      if (infeasible_streak_++ == 0) streak_violation_ = violation;
+    } else {
+      infeasible_streak_ = 0;
+    }
+    if (infeasible_streak_ >= kInfeasibleStreak) {
+      if (violation >= 0.99 * streak_violation_)
+        return finish(SolverStatus::kLocallyInfeasible,
+                      "converged to a point of minimal constraint violation");
+      infeasible_streak_ = 0;
+    }
     if (iterations_ >= st_.max_iterations)
       return finish(SolverStatus::kMaxIterations,
                     "reached max_iterations = " + std::to_string(st_.max_iterations));
@@ -654,10 +683,12 @@ SolverResult SolveRun::run(const PrimalDualPoint* warm_start, bool reused_symbol
 
     if (st_.print_level > 0) {
       std::fprintf(stderr,
-                   "it %4d  f %+.8e  err %.2e  inf_pr %.2e  inf_du %.2e  mu %.1e  nu %.1e  dw %.1e\n",
+                   "it %4d  f %+.8e  err %.2e  inf_pr %.2e  inf_du %.2e  mu %.1e  nu %.1e  dw %.1e  "
+                   "a_p %.1e (max %.1e)  a_d %.1e%s\n",
                    iterations_, f_, error0, std::max(h_.size() ? h_.lpNorm<Eigen::Infinity>() : 0.0,
                                                      g_.size() ? (g_ + it_.s).lpNorm<Eigen::Infinity>() : 0.0),
-                   rd_.lpNorm<Eigen::Infinity>(), mu_, penalty_, delta_w_);
+                   rd_.lpNorm<Eigen::Infinity>(), mu_, penalty_, delta_w_, last_alpha_p_,
+                   last_alpha_max_, last_alpha_d_, feasible_mode_ ? "  feasible" : "");
     }
     // Step 2: barrier parameter.
     if (!mehrotra_) update_barrier_monotone();
@@ -705,6 +736,7 @@ SolverResult SolveRun::run(const PrimalDualPoint* warm_start, bool reused_symbol
 }
 
 void SolveRun::fill_result(SolverResult& r) const {
+  if (!initialized_) return;  // failed before an iterate existed: no solution to report
   const auto& li = data_.lower_index();
   const auto& ui = data_.upper_index();
   r.solution.x = it_.x;

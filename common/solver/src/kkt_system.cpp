@@ -93,7 +93,8 @@ bool KktSystem::matches(const ProblemData& data) const {
 }
 
 void KktSystem::assemble(const ProblemData& data, const Eigen::VectorXd& primal_diagonal,
-                         const Eigen::VectorXd& ineq_diagonal, double dual_regularization) {
+                         const Eigen::VectorXd& ineq_diagonal, double primal_regularization,
+                         double dual_regularization) {
   std::fill(base_values_.begin(), base_values_.end(), 0.0);
   const Eigen::VectorXd& hv = data.hess_values();
   for (size_t k = 0; k < hess_lo_.size(); ++k) {
@@ -110,14 +111,20 @@ void KktSystem::assemble(const ProblemData& data, const Eigen::VectorXd& primal_
     base_values_[jac_ineq_lo_[k]] += iv[static_cast<Eigen::Index>(k)];
     base_values_[jac_ineq_up_[k]] += iv[static_cast<Eigen::Index>(k)];
   }
-  for (int i = 0; i < n_; ++i) base_values_[diag_[i]] += primal_diagonal[i];
+  for (int i = 0; i < n_; ++i) {
+    // ε_w stays in the step, like δ_w: a tiny proximal term. Refining it
+    // away would chase a singular matrix when the primal block is (nearly)
+    // zero, as on unbounded or linear problems.
+    base_values_[diag_[i]] += primal_diagonal[i] + primal_regularization;
+    removed_regularization_[i] = 0.0;
+  }
   for (int i = 0; i < m_eq_; ++i) {
     base_values_[diag_[n_ + i]] -= dual_regularization;
-    removed_regularization_[n_ + i] = dual_regularization;
+    removed_regularization_[n_ + i] = -dual_regularization;
   }
   for (int i = 0; i < m_ineq_; ++i) {
     base_values_[diag_[n_ + m_eq_ + i]] += ineq_diagonal[i] - dual_regularization;
-    removed_regularization_[n_ + m_eq_ + i] = dual_regularization;
+    removed_regularization_[n_ + m_eq_ + i] = -dual_regularization;
   }
 }
 
@@ -164,7 +171,7 @@ void KktSystem::multiply_unregularized(const Eigen::VectorXd& v, Eigen::VectorXd
       out[row_indices_[p]] += values_[p] * vc;
     }
   }
-  out += removed_regularization_.cwiseProduct(v);
+  out -= removed_regularization_.cwiseProduct(v);
 }
 
 void KktSystem::solve(Eigen::VectorXd& rhs, int refinement_steps) {

@@ -32,7 +32,8 @@ class KktSystem {
   // Numeric values from the latest Hessian and Jacobians, with the given
   // diagonals: primal_diagonal = Σ_x, dual diagonals exclude δ_c (added here).
   void assemble(const ProblemData& data, const Eigen::VectorXd& primal_diagonal,
-                const Eigen::VectorXd& ineq_diagonal, double dual_regularization);
+                const Eigen::VectorXd& ineq_diagonal, double primal_regularization,
+                double dual_regularization);
 
   struct FactorOutcome {
     bool ok = false;
@@ -40,7 +41,8 @@ class KktSystem {
     int attempts = 0;
   };
   // Factorizes, increasing δ_w (Ipopt's rule) until the inertia is
-  // (n, m, 0). `last_delta_w` carries the previous iteration's δ_w.
+  // (n, m, 0). `last_delta_w` carries the previous iteration's δ_w. δ_w is
+  // part of the step (it convexifies), so refinement keeps it.
   FactorOutcome factorize(const SolverSettings& settings, double& last_delta_w);
 
   // Solves K x = rhs in place with up to `refinement_steps` steps of
@@ -60,7 +62,7 @@ class KktSystem {
   std::vector<int> diag_;
   std::vector<double> base_values_;  // assembled, without δ_w
   std::vector<double> values_;       // what was factorized (with δ_w)
-  Eigen::VectorXd removed_regularization_;  // δ_c on dual rows
+  Eigen::VectorXd removed_regularization_;  // −δ_c on dual rows, 0 on primal rows
   LdlFactorization ldl_;
   Eigen::VectorXd residual_, correction_, solution_;
   bool ready_ = false;

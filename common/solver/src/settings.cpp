@@ -45,6 +45,8 @@ bool SolverSettings::validate(std::string* error) const {
   if (max_backtracks < 1) return fail(error, "max_backtracks", max_backtracks, ">= 1");
   if (!(dual_regularization >= 0.0 && dual_regularization < 1.0))
     return fail(error, "dual_regularization", dual_regularization, "in [0, 1)");
+  if (!(primal_regularization_static >= 0.0 && primal_regularization_static < 1.0))
+    return fail(error, "primal_regularization_static", primal_regularization_static, "in [0, 1)");
   if (!finite_positive(primal_regularization_first))
     return fail(error, "primal_regularization_first", primal_regularization_first, "> 0");
   if (!(primal_regularization_max >= primal_regularization_first))

@@ -50,7 +50,12 @@ struct SolverSettings {
   bool stay_feasible = true;
 
   // --- linear algebra -----------------------------------------------------
-  double dual_regularization = 1e-8;  // δ_c on the constraint block (quasi-definite)
+  // Static regularization that makes the KKT matrix quasi-definite, so an
+  // LDLᵀ without pivoting never meets an exact zero pivot: δ_c on the
+  // constraint block (refined away), ε_w on the primal block (kept in the
+  // step as a tiny proximal term).
+  double dual_regularization = 1e-8;
+  double primal_regularization_static = 0.0;  // off by default: see docs/solver.md
   double primal_regularization_first = 1e-4;  // first δ_w tried on wrong inertia
   double primal_regularization_max = 1e40;
   int iterative_refinement_steps = 5;
