@@ -29,3 +29,14 @@ endif()
 if(FORMATION_BUILD_BENCHMARKS)
   add_subdirectory(benchmark)
 endif()
+
+# The main job until the mission exists: a closed-loop receding-horizon demo.
+find_package(CLI11 REQUIRED)
+add_executable(receding_horizon_demo demo/receding_horizon_demo.cpp)
+target_link_libraries(receding_horizon_demo PRIVATE
+  formation_test_problems CLI11::CLI11 formation::compiler_options)
+if(FORMATION_BUILD_TESTS)
+  add_test(NAME receding_horizon_demo_runs
+           COMMAND receding_horizon_demo --steps 5 --out ${CMAKE_CURRENT_BINARY_DIR}/demo-out)
+  set_tests_properties(receding_horizon_demo_runs PROPERTIES LABELS "integration")
+endif()

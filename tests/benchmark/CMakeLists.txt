@@ -13,3 +13,9 @@ add_executable(solver_benchmark solver_benchmark.cpp)
 target_link_libraries(solver_benchmark PRIVATE
   formation_ipopt_adapter formation_test_problems CLI11::CLI11 nlohmann_json::nlohmann_json
   formation::compiler_options)
+
+# Smoke test only: the benchmark runs and both solvers agree. Never a timing assertion.
+if(FORMATION_BUILD_TESTS)
+  add_test(NAME solver_benchmark_smoke COMMAND solver_benchmark --repetitions 3 --filter HS07)
+  set_tests_properties(solver_benchmark_smoke PROPERTIES LABELS "benchmark-smoke")
+endif()

@@ -61,6 +61,10 @@ class SolveRun {
   void solve_for_direction(double mu, const Eigen::VectorXd* corr_s, const Eigen::VectorXd* corr_l,
                            const Eigen::VectorXd* corr_u, const Eigen::VectorXd& eq_residual,
                            const Eigen::VectorXd& ineq_residual, Direction& out);
+  // Fraction-to-boundary step limits (Step 4): primal over s and the bound
+  // slacks, dual over λ, z_l, z_u.
+  double max_primal_step(const Direction& d, double tau) const;
+  double max_dual_step(const Direction& d, double tau) const;
   enum class LineSearchOutcome { kAccepted, kFailed };
   LineSearchOutcome line_search_l1();
   LineSearchOutcome line_search_paper();
@@ -334,11 +338,8 @@ bool SolveRun::compute_step(std::string* error) {
   // Mehrotra predictor–corrector: affine-scaling direction (μ = 0), then
   // σ = (μ_aff / μ)^3 and a corrector with the second-order term ΔS_aff Δλ_aff.
   solve_for_direction(0.0, nullptr, nullptr, nullptr, h_, ineq_residual, dir_aux_);
-  const double ap = std::min(fraction_to_boundary(it_.s, dir_aux_.ds, 1.0),
-                             fraction_to_bounds(sl_, su_, dir_aux_.dx, li, ui, 1.0));
-  const double ad = std::min({fraction_to_boundary(it_.lambda, dir_aux_.dlambda, 1.0),
-                              fraction_to_boundary(it_.zl, dir_aux_.dzl, 1.0),
-                              fraction_to_boundary(it_.zu, dir_aux_.dzu, 1.0)});
+  const double ap = max_primal_step(dir_aux_, 1.0);
+  const double ad = max_dual_step(dir_aux_, 1.0);
   double compl_aff = (it_.s + ap * dir_aux_.ds).dot(it_.lambda + ad * dir_aux_.dlambda);
   for (int k = 0; k < nl_; ++k)
     compl_aff += (sl_[k] + ap * dir_aux_.dx[li[k]]) * (it_.zl[k] + ad * dir_aux_.dzl[k]);
@@ -356,6 +357,18 @@ bool SolveRun::compute_step(std::string* error) {
   for (int k = 0; k < nu_; ++k) corr_u[k] = -dir_aux_.dx[ui[k]] * dir_aux_.dzu[k];
   solve_for_direction(mu_, &corr_s, &corr_l, &corr_u, h_, ineq_residual, dir_);
   return true;
+}
+
+// ---------------------------------------------------------------- Step 4 --
+
+double SolveRun::max_primal_step(const Direction& d, double tau) const {
+  return std::min(fraction_to_boundary(it_.s, d.ds, tau),
+                  fraction_to_bounds(sl_, su_, d.dx, data_.lower_index(), data_.upper_index(), tau));
+}
+
+double SolveRun::max_dual_step(const Direction& d, double tau) const {
+  return std::min({fraction_to_boundary(it_.lambda, d.dlambda, tau),
+                   fraction_to_boundary(it_.zl, d.dzl, tau), fraction_to_boundary(it_.zu, d.dzu, tau)});
 }
 
 // ---------------------------------------------------------------- Step 5 --
@@ -380,11 +393,8 @@ SolveRun::LineSearchOutcome SolveRun::line_search_l1() {
   const auto& li = data_.lower_index();
   const auto& ui = data_.upper_index();
   const Direction& d = dir_;
-  const double alpha_max = std::min(fraction_to_boundary(it_.s, d.ds, tau_),
-                                    fraction_to_bounds(sl_, su_, d.dx, li, ui, tau_));
-  const double alpha_d = std::min({fraction_to_boundary(it_.lambda, d.dlambda, tau_),
-                                   fraction_to_boundary(it_.zl, d.dzl, tau_),
-                                   fraction_to_boundary(it_.zu, d.dzu, tau_)});
+  const double alpha_max = max_primal_step(d, tau_);
+  const double alpha_d = max_dual_step(d, tau_);
   last_alpha_max_ = alpha_max;
 
   // Tiny step: the direction is below round-off relative to x. Take it
@@ -450,16 +460,11 @@ SolveRun::LineSearchOutcome SolveRun::line_search_l1() {
       Eigen::VectorXd c_eq = alpha * h_ + h_trial_;
       Eigen::VectorXd c_ineq = alpha * (g_ + it_.s) + (g_trial_ + s_trial_);
       solve_for_direction(mu_, nullptr, nullptr, nullptr, c_eq, c_ineq, dir_aux_);
-      const double alpha_soc = std::min(fraction_to_boundary(it_.s, dir_aux_.ds, tau_),
-                                        fraction_to_bounds(sl_, su_, dir_aux_.dx, li, ui, tau_));
+      const double alpha_soc = max_primal_step(dir_aux_, tau_);
       x_trial_ = it_.x + alpha_soc * dir_aux_.dx;
       s_trial_ = it_.s + alpha_soc * dir_aux_.ds;
       if (evaluate_trial(x_trial_) && armijo(merit_at_trial(s_trial_), alpha)) {
-        const double alpha_d_soc =
-            std::min({fraction_to_boundary(it_.lambda, dir_aux_.dlambda, tau_),
-                      fraction_to_boundary(it_.zl, dir_aux_.dzl, tau_),
-                      fraction_to_boundary(it_.zu, dir_aux_.dzu, tau_)});
-        accept(dir_aux_, alpha_soc, alpha_soc, alpha_d_soc);
+        accept(dir_aux_, alpha_soc, alpha_soc, max_dual_step(dir_aux_, tau_));
         return LineSearchOutcome::kAccepted;
       }
     }
@@ -522,14 +527,9 @@ bool SolveRun::try_fallback_step() {
   // take the largest step that lowers the paper's residual norm ‖F_μ‖²,
   // else a short step, so the iteration keeps moving. Repeated failures end
   // the solve with a numerical-error status.
-  const auto& li = data_.lower_index();
-  const auto& ui = data_.upper_index();
   const Direction& d = dir_;
-  const double alpha_max = std::min(fraction_to_boundary(it_.s, d.ds, tau_),
-                                    fraction_to_bounds(sl_, su_, d.dx, li, ui, tau_));
-  const double alpha_d = std::min({fraction_to_boundary(it_.lambda, d.dlambda, tau_),
-                                   fraction_to_boundary(it_.zl, d.dzl, tau_),
-                                   fraction_to_boundary(it_.zu, d.dzu, tau_)});
+  const double alpha_max = max_primal_step(d, tau_);
+  const double alpha_d = max_dual_step(d, tau_);
   const double phi0 = residual_norm_squared(it_, h_, g_);
   Iterate trial = it_;
   for (double alpha = alpha_max; alpha > 1e-4 * alpha_max; alpha *= 0.25) {
