@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Configures and builds the project. Usage: deploy/build.sh [--sanitize]
 #   (default)   Release build in build/
-#   --sanitize  AddressSanitizer + UBSan build of the unit tests in build-asan/
+#   --sanitize  AddressSanitizer + UBSan build (Debug: template-heavy test code
+#               compiles in minutes, not tens of minutes) in build-asan/
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/deploy/install-deps.sh"
@@ -10,7 +11,7 @@ build_dir="$root/build"
 args=(-DCMAKE_BUILD_TYPE=Release)
 if [ "${1:-}" = "--sanitize" ]; then
   build_dir="$root/build-asan"
-  args=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DFORMATION_SANITIZE=ON -DFORMATION_BUILD_BENCHMARKS=OFF)
+  args=(-DCMAKE_BUILD_TYPE=Debug -DFORMATION_SANITIZE=ON -DFORMATION_BUILD_BENCHMARKS=OFF)
 fi
 if [ "${CI:-}" = "true" ]; then args+=(-DFORMATION_WERROR=ON); fi
 
