@@ -22,6 +22,9 @@ include(FormationCompilerOptions)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(SuiteSparseLDL REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
 
 add_subdirectory(common)
 

@@ -1,3 +1,7 @@
 # common/: libraries shared by the agents, the ground station and the tools.
-#   solver/  the primal-dual interior-point NLP solver (no DDS dependency)
+#   solver/     the primal-dual interior-point NLP solver (no DDS dependency)
+#   model/      the formation model: scenarios, constraints, costs, metrics
+#   reference/  formation_reference, the centralized single-process run
 add_subdirectory(solver)
+add_subdirectory(model)
+add_subdirectory(reference)

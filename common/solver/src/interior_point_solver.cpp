@@ -67,6 +67,9 @@ class SolveRun {
   double max_dual_step(const Direction& d, double tau) const;
   enum class LineSearchOutcome { kAccepted, kFailed };
   LineSearchOutcome line_search_l1();
+  LineSearchOutcome line_search_filter();
+  bool tiny_step(const Direction& d, double alpha_max, double alpha_d);
+  double barrier_directional_derivative(const Direction& d) const;
   LineSearchOutcome line_search_paper();
   bool try_fallback_step();
   double barrier_value(double f, const Eigen::VectorXd& s, const Eigen::VectorXd& sl,
@@ -93,6 +96,9 @@ class SolveRun {
 
   Direction dir_, dir_aux_;
   Eigen::VectorXd rhs_, rs_, rzl_, rzu_, work_n_, primal_diag_, ineq_diag_;
+  // Filter of (θ, φ) pairs (Wächter & Biegler 2006), reset when μ changes.
+  std::vector<std::pair<double, double>> filter_;
+  double filter_mu_ = -1.0, theta_max_ = -1.0, theta_min_ = 0.0;
   double mu_ = 0.1, tau_ = 0.99, penalty_ = 0.0, delta_w_ = 0.0, last_delta_w_ = 0.0;
   bool mehrotra_ = false;
   bool feasible_mode_ = false;  // see SolverSettings::stay_feasible
@@ -197,7 +203,7 @@ bool SolveRun::initialize(const PrimalDualPoint* warm, std::string* error) {
   }
   tau_ = std::max(st_.fraction_to_boundary_min, 1.0 - mu_);
   mehrotra_ = st_.barrier == BarrierStrategy::kMehrotra;
-  if (st_.stay_feasible && st_.merit == MeritFunction::kL1Penalty && mi_ > 0 &&
+  if (st_.stay_feasible && st_.merit != MeritFunction::kResidualNormSquared && mi_ > 0 &&
       (g_.array() < 0.0).all()) {
     feasible_mode_ = true;
     it_.s = -g_;
@@ -389,14 +395,7 @@ bool SolveRun::evaluate_trial(const Eigen::VectorXd& x) {
   return true;
 }
 
-SolveRun::LineSearchOutcome SolveRun::line_search_l1() {
-  const auto& li = data_.lower_index();
-  const auto& ui = data_.upper_index();
-  const Direction& d = dir_;
-  const double alpha_max = max_primal_step(d, tau_);
-  const double alpha_d = max_dual_step(d, tau_);
-  last_alpha_max_ = alpha_max;
-
+bool SolveRun::tiny_step(const Direction& d, double alpha_max, double alpha_d) {
   // Tiny step: the direction is below round-off relative to x. Take it
   // without a merit test and let μ decrease (Ipopt does the same).
   double relative_step = 0.0;
@@ -404,20 +403,130 @@ SolveRun::LineSearchOutcome SolveRun::line_search_l1() {
     relative_step = std::max(relative_step, std::abs(d.dx[i]) / (1.0 + std::abs(it_.x[i])));
   for (int i = 0; i < mi_; ++i)
     relative_step = std::max(relative_step, std::abs(d.ds[i]) / (1.0 + std::abs(it_.s[i])));
-  if (relative_step < 10.0 * kEps) {
-    x_trial_ = it_.x + alpha_max * d.dx;
-    if (evaluate_trial(x_trial_)) {
-      accept(d, alpha_max, alpha_max, alpha_d);
-      force_mu_decrease_ = true;
-      return LineSearchOutcome::kAccepted;
-    }
-  }
+  if (relative_step >= 10.0 * kEps) return false;
+  x_trial_ = it_.x + alpha_max * d.dx;
+  if (!evaluate_trial(x_trial_)) return false;
+  accept(d, alpha_max, alpha_max, alpha_d);
+  force_mu_decrease_ = true;
+  return true;
+}
 
-  const double theta = h_.lpNorm<1>() + (g_ + it_.s).lpNorm<1>();
+double SolveRun::barrier_directional_derivative(const Direction& d) const {
   // Directional derivative of the barrier function along (Δx, Δs).
+  const auto& li = data_.lower_index();
+  const auto& ui = data_.upper_index();
   double dphi = data_.grad().dot(d.dx) - mu_ * (d.ds.array() / it_.s.array()).sum();
   for (int k = 0; k < nl_; ++k) dphi -= mu_ * d.dx[li[k]] / sl_[k];
   for (int k = 0; k < nu_; ++k) dphi += mu_ * d.dx[ui[k]] / su_[k];
+  return dphi;
+}
+
+SolveRun::LineSearchOutcome SolveRun::line_search_filter() {
+  // Ipopt's filter line search (Wächter & Biegler 2006, §2.3) on the
+  // barrier problem: a trial point is acceptable if the filter does not
+  // dominate it and it either improves θ = ‖h‖₁ + ‖g + s‖₁ or the barrier
+  // function φ enough; where the step is a descent step for φ and θ is
+  // small (the switching condition) it must pass an Armijo test instead.
+  constexpr double kGammaTheta = 1e-5, kGammaPhi = 1e-8, kDelta = 1.0;
+  constexpr double kSTheta = 1.1, kSPhi = 2.3, kEta = 1e-4, kGammaAlpha = 0.05;
+  const Direction& d = dir_;
+  const double alpha_max = max_primal_step(d, tau_);
+  const double alpha_d = max_dual_step(d, tau_);
+  last_alpha_max_ = alpha_max;
+  if (tiny_step(d, alpha_max, alpha_d)) return LineSearchOutcome::kAccepted;
+
+  const double theta = h_.lpNorm<1>() + (g_ + it_.s).lpNorm<1>();
+  const double phi = barrier_value(f_, it_.s, sl_, su_);
+  if (theta_max_ < 0.0) {
+    theta_max_ = 1e4 * std::max(1.0, theta);
+    theta_min_ = 1e-4 * std::max(1.0, theta);
+  }
+  if (filter_mu_ != mu_) {
+    filter_.clear();
+    filter_mu_ = mu_;
+  }
+  const double dphi = barrier_directional_derivative(d);
+  double alpha_min = kGammaAlpha * kGammaTheta;
+  if (dphi < 0.0) {
+    alpha_min = kGammaAlpha * std::min({kGammaTheta, kGammaPhi * theta / -dphi,
+                                        kDelta * std::pow(theta, kSTheta) / std::pow(-dphi, kSPhi)});
+  }
+  alpha_min = std::min(alpha_min, alpha_max);
+
+  const auto in_filter = [&](double th, double ph) {
+    for (const auto& [ft, fp] : filter_)
+      if (th >= ft && ph >= fp) return true;
+    return false;
+  };
+  // Returns 0 when rejected, 1 for an f-type (Armijo) step, 2 for an h-type step.
+  const auto acceptable = [&](double th, double ph, double alpha) -> int {
+    if (!std::isfinite(th) || !std::isfinite(ph) || th > theta_max_) return 0;
+    if (in_filter(th, ph)) return 0;
+    const bool switching =
+        dphi < 0.0 && alpha * std::pow(-dphi, kSPhi) > kDelta * std::pow(theta, kSTheta);
+    const double tol = 10.0 * kEps * std::max(1.0, std::abs(phi));
+    if (switching && theta <= theta_min_) return ph <= phi + kEta * alpha * dphi + tol ? 1 : 0;
+    if (th <= (1.0 - kGammaTheta) * theta || ph <= phi - kGammaPhi * theta + tol) return 2;
+    return 0;
+  };
+  const auto finish_step = [&](int kind) {
+    if (kind == 2) {
+      // Augment the filter with the current point's envelope.
+      const double ft = (1.0 - kGammaTheta) * theta, fp = phi - kGammaPhi * theta;
+      std::erase_if(filter_, [&](const auto& e) { return e.first >= ft && e.second >= fp; });
+      filter_.emplace_back(ft, fp);
+    }
+  };
+
+  for (double alpha = alpha_max; alpha >= alpha_min; alpha *= st_.backtrack_factor) {
+    x_trial_ = it_.x + alpha * d.dx;
+    s_trial_ = it_.s + alpha * d.ds;
+    if (!evaluate_trial(x_trial_)) continue;
+    const double th = h_trial_.lpNorm<1>() + (g_trial_ + s_trial_).lpNorm<1>();
+    const double ph = barrier_value(f_trial_, s_trial_, sl_trial_, su_trial_);
+    if (const int kind = acceptable(th, ph, alpha)) {
+      finish_step(kind);
+      accept(d, alpha, alpha, alpha_d);
+      return LineSearchOutcome::kAccepted;
+    }
+    if (alpha == alpha_max && st_.second_order_correction && th >= theta && theta > 0.0) {
+      // Second-order correction (up to 4 times, as Ipopt) against the Maratos effect.
+      Eigen::VectorXd c_eq = alpha * h_ + h_trial_;
+      Eigen::VectorXd c_ineq = alpha * (g_ + it_.s) + (g_trial_ + s_trial_);
+      double theta_soc_old = theta;
+      for (int p = 0; p < 4; ++p) {
+        solve_for_direction(mu_, nullptr, nullptr, nullptr, c_eq, c_ineq, dir_aux_);
+        const double alpha_soc = max_primal_step(dir_aux_, tau_);
+        x_trial_ = it_.x + alpha_soc * dir_aux_.dx;
+        s_trial_ = it_.s + alpha_soc * dir_aux_.ds;
+        if (!evaluate_trial(x_trial_)) break;
+        const double th_soc = h_trial_.lpNorm<1>() + (g_trial_ + s_trial_).lpNorm<1>();
+        const double ph_soc = barrier_value(f_trial_, s_trial_, sl_trial_, su_trial_);
+        if (const int kind = acceptable(th_soc, ph_soc, alpha)) {
+          finish_step(kind);
+          accept(dir_aux_, alpha_soc, alpha_soc, max_dual_step(dir_aux_, tau_));
+          return LineSearchOutcome::kAccepted;
+        }
+        if (th_soc > 0.99 * theta_soc_old) break;
+        theta_soc_old = th_soc;
+        c_eq = alpha_soc * c_eq + h_trial_;
+        c_ineq = alpha_soc * c_ineq + (g_trial_ + s_trial_);
+      }
+    }
+  }
+  return LineSearchOutcome::kFailed;
+}
+
+SolveRun::LineSearchOutcome SolveRun::line_search_l1() {
+  const Direction& d = dir_;
+  const double alpha_max = max_primal_step(d, tau_);
+  const double alpha_d = max_dual_step(d, tau_);
+  last_alpha_max_ = alpha_max;
+
+  if (tiny_step(d, alpha_max, alpha_d)) return LineSearchOutcome::kAccepted;
+
+  const double theta = h_.lpNorm<1>() + (g_ + it_.s).lpNorm<1>();
+  const double dphi = barrier_directional_derivative(d);
   if (theta > 0.0) {
     // ν >= (∇φᵀΔ + ½ ΔᵀWΔ) / ((1 − ρ) θ) makes Δ a descent direction of the
     // ℓ1 merit (Nocedal & Wright, eq. 18.36).
@@ -576,7 +685,7 @@ void SolveRun::accept(const Direction& d, double alpha_p, double alpha_s, double
                         kMultiplierSafeguard * mu_ / s[i]);
     }
   };
-  if (!feasible_mode_ && st_.stay_feasible && st_.merit == MeritFunction::kL1Penalty &&
+  if (!feasible_mode_ && st_.stay_feasible && st_.merit != MeritFunction::kResidualNormSquared &&
       mi_ > 0 && (g_.array() < 0.0).all()) {
     feasible_mode_ = true;
     it_.s = -g_;
@@ -699,9 +808,9 @@ SolverResult SolveRun::run(const PrimalDualPoint* warm_start, bool reused_symbol
     // Steps 4–6: step lengths, line search, update.
     const double ls_eval_before = data_.evaluation_seconds();
     const auto ls_start = Clock::now();
-    const LineSearchOutcome outcome = st_.merit == MeritFunction::kL1Penalty
-                                          ? line_search_l1()
-                                          : line_search_paper();
+    const LineSearchOutcome outcome = st_.merit == MeritFunction::kFilter      ? line_search_filter()
+                                      : st_.merit == MeritFunction::kL1Penalty ? line_search_l1()
+                                                                               : line_search_paper();
     bool moved = outcome == LineSearchOutcome::kAccepted;
     if (!moved) {
       if (mehrotra_) {

@@ -86,6 +86,7 @@ const char* to_string(BarrierStrategy strategy) {
 
 const char* to_string(MeritFunction merit) {
   switch (merit) {
+    case MeritFunction::kFilter: return "filter";
     case MeritFunction::kL1Penalty: return "l1-penalty";
     case MeritFunction::kResidualNormSquared: return "residual-norm-squared";
   }

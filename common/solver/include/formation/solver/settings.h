@@ -15,7 +15,8 @@ enum class BarrierStrategy {
 
 // Merit function for the backtracking line search (§4.2 Step 5).
 enum class MeritFunction {
-  kL1Penalty,          // barrier objective + ν(‖h‖₁ + ‖g+s‖₁); default.
+  kFilter,             // Ipopt's filter on (θ, φ) with second-order correction; default.
+  kL1Penalty,          // barrier objective + ν(‖h‖₁ + ‖g+s‖₁).
   kResidualNormSquared,  // the paper's φ(v) = ‖F_μ(v)‖²₂, with its step rule.
 };
 
@@ -37,7 +38,7 @@ struct SolverSettings {
   double fraction_to_boundary_min = 0.99;  // τ_min; τ = max(τ_min, 1 − μ)
 
   // --- line search --------------------------------------------------------
-  MeritFunction merit = MeritFunction::kL1Penalty;
+  MeritFunction merit = MeritFunction::kFilter;
   double armijo_factor = 1e-4;        // β in Step 5
   double backtrack_factor = 0.5;
   int max_backtracks = 40;
@@ -46,7 +47,7 @@ struct SolverSettings {
   // are reset to s = −g(x) and trial points with g_i(x) >= 0 are rejected
   // (KNITRO's "feasible mode"). A plan cut short by an iteration or time
   // limit is then still safe, and degenerate optima are approached from the
-  // inside. Used with the ℓ1 merit only.
+  // inside. Used with the filter and the ℓ1 merit.
   bool stay_feasible = true;
 
   // --- linear algebra -----------------------------------------------------

@@ -1,0 +1,87 @@
+#pragma once
+// The mission's figures, computed from what was flown (the trajectory) and
+// the scenario only, so that any tool recomputing them from trajectory.csv
+// gets the same numbers. One module for formation_reference and the
+// ground station. Definitions: docs/model.md, "Metrics".
+
+#include <Eigen/Core>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "formation/model/scenario.h"
+
+namespace formation::model {
+
+// One row of trajectory.csv: the state at t and the control applied over
+// [t, t + dt). ψ in rad, ω in rad/s.
+struct TrajectoryRow {
+  double t = 0;
+  int id = 0;
+  Eigen::Vector3d p{0, 0, 0};
+  double psi = 0, v = 0, omega = 0, vz = 0;
+  Role role = Role::kReconnaissance;
+  bool alive = true;
+};
+
+struct SolverStats {
+  std::vector<double> solve_ms;  // one entry per solve
+  int max_iter_hits = 0;
+  int failures = 0;              // solves whose plan was not used
+};
+
+// Connectivity of the live UAVs at one step.
+struct ConnectivitySample {
+  double t = 0;
+  int edges = 0;
+  int components = 0;
+  double lambda2 = 0;
+  int link_breaks = 0;  // links present at the previous step and gone now
+  std::vector<std::pair<int, int>> links;  // UAV ids
+};
+
+struct PerUav {
+  double overall = 0;
+  std::map<int, double> per_uav;
+};
+
+struct MissionResults {
+  std::string scenario;
+  std::string policy;
+  int steps = 0;
+  double sim_time_s = 0;
+  double wall_s = 0;
+  PerUav p_r, p_m;
+  double energy_j = 0;
+  double effort = 0;
+  double objective = 0;  // Σ_i ω_i Σ_t [w_t ‖p − p_ref‖² + ‖u‖²_M] over the flown trajectory
+  double min_separation_m = 0;
+  int collisions = 0;
+  double terrain_clearance_min_m = 0;
+  double connected_fraction = 0;
+  double lambda2_min = 0;
+  int link_breaks = 0;
+  double tracking_rms_m = 0;
+  SolverStats solver;
+
+  nlohmann::json to_json() const;
+};
+
+// Rows grouped by time step, in time order (rows of one step share t).
+std::vector<std::vector<TrajectoryRow>> group_by_step(const std::vector<TrajectoryRow>& rows);
+
+std::vector<ConnectivitySample> connectivity_series(const Scenario& scenario,
+                                                    const std::vector<TrajectoryRow>& rows);
+
+MissionResults compute_results(const Scenario& scenario, const std::vector<TrajectoryRow>& rows,
+                               const SolverStats& solver, double wall_s, const std::string& policy);
+
+// Files are written to a temporary name and renamed, so a reader never sees
+// half a file. Throws std::runtime_error naming the path on failure.
+void write_trajectory_csv(const std::string& path, const std::vector<TrajectoryRow>& rows);
+std::vector<TrajectoryRow> read_trajectory_csv(const std::string& path);
+void write_connectivity_csv(const std::string& path, const std::vector<ConnectivitySample>& series);
+void write_text_atomically(const std::string& path, const std::string& text);
+
+}  // namespace formation::model

@@ -1,0 +1,158 @@
+#pragma once
+// A mission description: time grid, vehicle limits, safety margins, the
+// virtual leader, the UAVs with their roles, and the threats. Loaded from
+// the YAML schema of docs/model.md (a contract: keys are extended, never
+// renamed). Every field is in SI units: metres, seconds, radians unless the
+// key says _deg.
+
+#include <Eigen/Core>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace formation::model {
+
+enum class Role { kReconnaissance, kRadarJammer, kMissileJammer };
+enum class ThreatKind { kRadar, kMissile, kMountain };
+
+const char* to_string(Role role);
+const char* to_string(ThreatKind kind);
+std::optional<Role> role_from_string(const std::string& text);
+std::optional<ThreatKind> threat_kind_from_string(const std::string& text);
+
+struct TimeGrid {
+  double dt = 1.0;         // control period [s]
+  double duration = 200;   // mission length [s]
+  int horizon = 20;        // K, prediction stages
+  int steps() const;       // number of control steps flown
+};
+
+struct VehicleLimits {
+  double v_min = 15, v_max = 80;   // airspeed [m/s]
+  double dv_max = 5;               // |v(t+1) − v(t)| per step [m/s]
+  double yaw_rate_max_deg = 2;     // |ω| [deg/s]
+  double climb_rate_max = 10;      // |v_z| [m/s]
+  double yaw_rate_max() const;     // [rad/s]
+};
+
+struct SafetyMargins {
+  double d_min = 40;               // anti-collision distance [m]
+  double comm_range = 10000;       // R_comm: a link exists within it [m]
+  double link_margin = 500;        // backbone links keep ‖p_i − p_j‖ <= R_comm − margin
+  double terrain_clearance = 100;  // altitude kept above a mountain top [m]
+  double terrain_buffer = 200;     // horizontal buffer around a footprint [m]
+};
+
+struct SolverLimits {
+  int max_iter = 100;   // C
+  double tol = 0.01;    // ξ
+};
+
+struct EnergyModel {
+  double c1 = 9.26e-4;  // blade profile term, E = Σ (c1 v³ + c2 / v) Δt
+  double c2 = 2250;     // induced term
+};
+
+// Weights of the per-UAV cost (docs/model.md, "Costs").
+struct CostWeights {
+  double tracking = 1e-4;        // per m² of ‖p − p_ref‖²
+  double speed = 1e-4;           // M: per (m/s)² of v²
+  double turn = 10.0;            // M: per (rad/s)² of ω²
+  double climb = 1e-3;           // M: per (m/s)² of v_z²
+  double missile_exposure = 1.0; // per stage of the smoothed exposure
+  double threat_violation = 1e4; // ρ per stage of elastic terrain / keep-out violation
+};
+
+// Piecewise-linear path of the virtual leader P_v(t): it starts at
+// `position` and flies through `waypoints` at the speed ‖velocity‖; past
+// the last waypoint (or without waypoints) it keeps its last direction.
+struct LeaderPath {
+  Eigen::Vector3d position{0, 0, 0};
+  Eigen::Vector3d velocity{40, 0, 0};
+  std::vector<Eigen::Vector3d> waypoints;
+
+  Eigen::Vector3d position_at(double t) const;
+  Eigen::Vector3d velocity_at(double t) const;
+  double heading_at(double t) const;  // yaw of the horizontal velocity [rad]
+};
+
+struct UavSpec {
+  int id = 0;
+  Role role = Role::kReconnaissance;
+  Eigen::Vector3d position{0, 0, 0};
+  double heading_deg = 0;
+  double speed = 40;
+  // Slot in the leader's frame (x along its heading, y to the left, z up).
+  Eigen::Vector3d slot{0, 0, 0};
+  std::string target;   // threat id, jammers only
+  double weight = 1.0;  // ω_i of the weighted sum, normalised to Σω = 1
+  // Jammers: the radar jammer's aperture θ and reach; the missile jammer's
+  // stand-off in front of the formation.
+  double aperture_deg = 30;
+  double jamming_range = 8000;
+  double standoff = 600;
+};
+
+struct Threat {
+  std::string id;
+  ThreatKind kind = ThreatKind::kRadar;
+  Eigen::Vector3d position{0, 0, 0};  // radar, missile site
+  double range = 0;          // radar detection / missile engagement range [m]
+  double jammed_range = 0;   // radar burn-through range while jammed [m]
+  double aperture_deg = 10;  // missile: shielding (interfere) angle
+  Eigen::Vector2d center{0, 0};  // mountain footprint centre
+  double radius = 0;         // mountain circumradius [m]
+  int sides = 6;
+  double rotation_deg = 0;
+  double height = 0;         // mountain height [m], at most 1000
+  double appear_at = 0;      // active on [appear_at, disappear_at)
+  double disappear_at = 1e300;
+  bool active_at(double t) const { return t >= appear_at && t < disappear_at; }
+};
+
+// Reserved for the fault-injection work; parsed and validated now.
+struct Fault {
+  double at = 0;
+  std::string kind;       // kill_uav, cut_link, restore_link
+  std::vector<int> uavs;  // one id (kill) or two (link)
+};
+
+struct Scenario {
+  std::string name;
+  std::string source;  // file it was read from
+  TimeGrid time;
+  VehicleLimits limits;
+  SafetyMargins safety;
+  SolverLimits solver;
+  EnergyModel energy;
+  CostWeights weights;
+  LeaderPath leader;
+  std::vector<UavSpec> uavs;
+  std::vector<Threat> threats;
+  std::vector<Fault> faults;
+
+  int uav_index(int id) const;                   // −1 when unknown
+  int threat_index(const std::string& id) const;  // −1 when unknown
+};
+
+// A scenario that cannot be used: names the file, the key path and what is wrong.
+class ScenarioError : public std::runtime_error {
+ public:
+  ScenarioError(const std::string& file, const std::string& key_path, const std::string& what);
+  const std::string& file() const { return file_; }
+  const std::string& key_path() const { return key_path_; }
+
+ private:
+  std::string file_, key_path_;
+};
+
+// Parses and validates; throws ScenarioError. Warnings (unknown keys,
+// weights renormalised) go to `warnings` when given.
+Scenario load_scenario(const std::string& path, std::vector<std::string>* warnings = nullptr);
+Scenario parse_scenario(const std::string& yaml_text, const std::string& source_name,
+                        std::vector<std::string>* warnings = nullptr);
+// The checks load_scenario runs after parsing (physics, ids, start state).
+void validate_scenario(const Scenario& scenario);
+
+}  // namespace formation::model

@@ -1,0 +1,523 @@
+#include "formation/model/formation_problem.h"
+
+#include <cmath>
+#include <map>
+#include <tuple>
+
+#include "formation/model/threat_geometry.h"
+
+namespace formation::model {
+
+const char* to_string(RowKind kind) {
+  switch (kind) {
+    case RowKind::kSpeedIncrease: return "speed_increase";
+    case RowKind::kSpeedDecrease: return "speed_decrease";
+    case RowKind::kTerrain: return "terrain";
+    case RowKind::kKeepOut: return "keep_out";
+    case RowKind::kHalfSpace: return "half_space";
+    case RowKind::kBall: return "ball";
+    case RowKind::kPairCollision: return "pair_collision";
+    case RowKind::kPairLink: return "pair_link";
+  }
+  return "?";
+}
+
+namespace {
+
+constexpr double kExposureLength = 100.0;  // [m] normalises distance shortfalls
+constexpr double kHingeSmoothing = 0.1;
+constexpr double kConeWidth = 0.02;        // cos 10° − cos 15°
+
+bool is_pair(RowKind kind) {
+  return kind == RowKind::kPairCollision || kind == RowKind::kPairLink;
+}
+bool is_elastic(RowKind kind) { return kind == RowKind::kTerrain || kind == RowKind::kKeepOut; }
+bool is_speed(RowKind kind) {
+  return kind == RowKind::kSpeedIncrease || kind == RowKind::kSpeedDecrease;
+}
+
+// The smooth hinge φ(z) = ½(z + √(z² + ε²)) ≈ max(z, 0): linear growth, so
+// a UAV far outside the shield pays in proportion, with bounded gradient.
+struct Scalar3 {
+  double f, d1, d2;
+};
+Scalar3 smooth_hinge(double z) {
+  const double e2 = kHingeSmoothing * kHingeSmoothing;
+  const double r = std::sqrt(z * z + e2);
+  return {0.5 * (z + r), 0.5 * (1 + z / r), 0.5 * e2 / (r * r * r)};
+}
+
+// A scalar function of a position with gradient and Hessian.
+struct Scalar3d {
+  double value = 0;
+  Eigen::Vector3d gradient = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d hessian = Eigen::Matrix3d::Zero();
+};
+
+// Exposure E(p) = Σ φ(z_j(p)), see docs/model.md (g3).
+Scalar3d exposure(const ExposureTerm& term, const Eigen::Vector3d& p) {
+  Scalar3d out;
+  const Eigen::Vector3d r = p - term.site;
+  const double rho = std::max(r.norm(), 1e-6);
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  const Eigen::Vector3d drho = r / rho;
+  const Eigen::Matrix3d d2rho = (I - drho * drho.transpose()) / rho;
+  auto add = [&](double z, const Eigen::Vector3d& dz, const Eigen::Matrix3d& d2z) {
+    const Scalar3 phi = smooth_hinge(z);
+    out.value += phi.f;
+    out.gradient += phi.d1 * dz;
+    out.hessian += phi.d2 * dz * dz.transpose() + phi.d1 * d2z;
+  };
+  if (!term.has_jammer) {
+    // No shield: the only protection is to leave the engagement range.
+    add((term.range - rho) / kExposureLength, -drho / kExposureLength, -d2rho / kExposureLength);
+    return out;
+  }
+  const Eigen::Vector3d axis = term.jammer - term.site;
+  const double axis_len = std::max(axis.norm(), 1e-6);
+  const Eigen::Vector3d e = axis / axis_len;
+  // Behind the jammer: d_m = ‖p − p_m‖ − ‖p_o − p_m‖ >= 0.
+  add((axis_len - rho) / kExposureLength, -drho / kExposureLength, -d2rho / kExposureLength);
+  // Inside the cone: CS = (r·e)/ρ >= cos(aperture).
+  const double re = r.dot(e);
+  const double cs = re / rho;
+  const Eigen::Vector3d dcs = e / rho - re * r / (rho * rho * rho);
+  const Eigen::Matrix3d d2cs = -(e * r.transpose() + r * e.transpose()) / (rho * rho * rho) -
+                               re * I / (rho * rho * rho) +
+                               3 * re * r * r.transpose() / std::pow(rho, 5);
+  // z = 1 about 5° outside a 10° cone.
+  const double width = kConeWidth;
+  add((term.cos_aperture - cs) / width, -dcs / width, -d2cs / width);
+  return out;
+}
+
+}  // namespace
+
+FormationProblem::FormationProblem(FormationProblemData data) : data_(std::move(data)) {
+  n_ = num_vehicles();
+  build_patterns();
+}
+
+solver::ProblemDimensions FormationProblem::dimensions() const {
+  return {data_.horizon * n_ * kVarsPerStage, data_.horizon * n_ * kEqPerStage,
+          static_cast<int>(data_.rows.size())};
+}
+
+Eigen::Vector3d FormationProblem::position(const Eigen::VectorXd& x, int stage, int vehicle) const {
+  return x.segment<3>(var(stage, vehicle) + kPx);
+}
+Eigen::Vector3d FormationProblem::control(const Eigen::VectorXd& x, int stage, int vehicle) const {
+  return x.segment<3>(var(stage, vehicle) + kV);
+}
+
+Eigen::VectorXd FormationProblem::rollout(const std::vector<double>& speeds) const {
+  Eigen::VectorXd x(dimensions().num_variables);
+  for (int i = 0; i < n_; ++i) {
+    Eigen::Vector4d s = data_.vehicles[i].state0;
+    const double v = speeds[i];
+    for (int k = 0; k < data_.horizon; ++k) {
+      s += data_.dt * Eigen::Vector4d(v * std::cos(s[3]), v * std::sin(s[3]), 0, 0);
+      const int o = var(k, i);
+      x.segment<3>(o) << v, 0, 0;
+      x.segment<4>(o + kPx) = s;
+      x[o + kE] = 0;
+    }
+  }
+  fit_elastic(x);
+  return x;
+}
+
+void FormationProblem::fit_elastic(Eigen::VectorXd& x) const {
+  for (int k = 0; k < data_.horizon; ++k)
+    for (int i = 0; i < n_; ++i) x[var(k, i) + kE] = 0;
+  Eigen::VectorXd g(data_.rows.size());
+  const_cast<FormationProblem*>(this)->inequalities(x, g);
+  for (int k = 0; k < data_.horizon; ++k)
+    for (int i = 0; i < n_; ++i) x[var(k, i) + kE] = 1e-3;
+  for (size_t r = 0; r < data_.rows.size(); ++r) {
+    const InequalityRow& row = data_.rows[r];
+    if (!is_elastic(row.kind)) continue;
+    double& e = x[var(row.stage, row.vehicle) + kE];
+    e = std::max(e, g[static_cast<int>(r)] + 1e-3);
+  }
+}
+
+void FormationProblem::variable_bounds(Eigen::Ref<Eigen::VectorXd> lower,
+                                       Eigen::Ref<Eigen::VectorXd> upper) const {
+  lower.setConstant(-solver::kInfinity);
+  upper.setConstant(solver::kInfinity);
+  const VehicleLimits& L = data_.limits;
+  for (int k = 0; k < data_.horizon; ++k)
+    for (int i = 0; i < n_; ++i) {
+      const int o = var(k, i);
+      double lo = L.v_min, hi = L.v_max;
+      if (k == 0) {  // |Δv| against the speed flown now is a bound on v_0
+        lo = std::max(lo, data_.vehicles[i].speed0 - L.dv_max);
+        hi = std::min(hi, data_.vehicles[i].speed0 + L.dv_max);
+        if (lo > hi) lo = hi = std::clamp(data_.vehicles[i].speed0, L.v_min, L.v_max);
+      }
+      lower[o + kV] = lo;
+      upper[o + kV] = hi;
+      lower[o + kOmega] = -L.yaw_rate_max();
+      upper[o + kOmega] = L.yaw_rate_max();
+      lower[o + kVz] = -L.climb_rate_max;
+      upper[o + kVz] = L.climb_rate_max;
+      lower[o + kE] = 0;
+    }
+}
+
+void FormationProblem::initial_point(Eigen::Ref<Eigen::VectorXd> x) const {
+  if (data_.initial_guess.size() == x.size()) {
+    x = data_.initial_guess;
+    return;
+  }
+  std::vector<double> speeds;
+  for (const auto& v : data_.vehicles) speeds.push_back(v.speed0);
+  x = rollout(speeds);
+}
+
+int FormationProblem::slot_p(int stage, int vehicle, int a, int b) const {
+  if (a < b) std::swap(a, b);
+  static constexpr int kLower[3][3] = {{0, -1, -1}, {1, 2, -1}, {3, 4, 5}};
+  return block_slot_[(stage * n_ + vehicle) * 11 + 3 + kLower[a][b]];
+}
+
+void FormationProblem::build_patterns() {
+  const int K = data_.horizon;
+  // Equality Jacobian: per (k, i), rows px, py, pz, ψ.
+  for (int k = 0; k < K; ++k)
+    for (int i = 0; i < n_; ++i) {
+      const int o = var(k, i), r = eq(k, i);
+      const int prev = k > 0 ? var(k - 1, i) : -1;
+      // px: px_{k+1}, v_k, [px_k, ψ_k]
+      jac_eq_.add(r, o + kPx);
+      jac_eq_.add(r, o + kV);
+      if (prev >= 0) {
+        jac_eq_.add(r, prev + kPx);
+        jac_eq_.add(r, prev + kPsi);
+      }
+      jac_eq_.add(r + 1, o + kPy);
+      jac_eq_.add(r + 1, o + kV);
+      if (prev >= 0) {
+        jac_eq_.add(r + 1, prev + kPy);
+        jac_eq_.add(r + 1, prev + kPsi);
+      }
+      jac_eq_.add(r + 2, o + kPz);
+      jac_eq_.add(r + 2, o + kVz);
+      if (prev >= 0) jac_eq_.add(r + 2, prev + kPz);
+      jac_eq_.add(r + 3, o + kPsi);
+      jac_eq_.add(r + 3, o + kOmega);
+      if (prev >= 0) jac_eq_.add(r + 3, prev + kPsi);
+    }
+  // Inequality Jacobian, row by row.
+  for (size_t r = 0; r < data_.rows.size(); ++r) {
+    const InequalityRow& row = data_.rows[r];
+    ineq_offset_.push_back(jac_ineq_.nonzeros());
+    const int o = var(row.stage, row.vehicle);
+    if (is_speed(row.kind)) {
+      jac_ineq_.add(static_cast<int>(r), o + kV);
+      jac_ineq_.add(static_cast<int>(r), var(row.stage - 1, row.vehicle) + kV);
+    } else {
+      for (int c = 0; c < 3; ++c) jac_ineq_.add(static_cast<int>(r), o + kPx + c);
+      if (is_elastic(row.kind)) jac_ineq_.add(static_cast<int>(r), o + kE);
+      if (is_pair(row.kind))
+        for (int c = 0; c < 3; ++c)
+          jac_ineq_.add(static_cast<int>(r), var(row.stage, row.other) + kPx + c);
+    }
+  }
+  // Hessian: per block u diagonal (3), position lower triangle (6), ψψ,
+  // and the (v_k, ψ_k) coupling of the dynamics; cross blocks per pair.
+  block_slot_.assign(static_cast<size_t>(K) * n_ * 11, -1);
+  for (int k = 0; k < K; ++k)
+    for (int i = 0; i < n_; ++i) {
+      const int o = var(k, i);
+      int* s = &block_slot_[(k * n_ + i) * 11];
+      for (int c = 0; c < 3; ++c) {
+        s[c] = hess_.nonzeros();
+        hess_.add(o + c, o + c);
+      }
+      int idx = 3;
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b <= a; ++b) {
+          s[idx++] = hess_.nonzeros();
+          hess_.add(o + kPx + a, o + kPx + b);
+        }
+      s[9] = hess_.nonzeros();
+      hess_.add(o + kPsi, o + kPsi);
+      if (k > 0) {
+        s[10] = hess_.nonzeros();
+        hess_.add(o + kV, var(k - 1, i) + kPsi);
+      }
+    }
+  std::map<std::tuple<int, int, int>, int> pair_blocks;
+  pair_slot_.assign(data_.rows.size(), -1);
+  for (size_t r = 0; r < data_.rows.size(); ++r) {
+    const InequalityRow& row = data_.rows[r];
+    if (!is_pair(row.kind)) continue;
+    const int a = std::min(row.vehicle, row.other), b = std::max(row.vehicle, row.other);
+    const auto key = std::make_tuple(row.stage, a, b);
+    auto it = pair_blocks.find(key);
+    if (it == pair_blocks.end()) {
+      const int first = hess_.nonzeros();
+      for (int rr = 0; rr < 3; ++rr)
+        for (int cc = 0; cc < 3; ++cc)
+          hess_.add(var(row.stage, b) + kPx + rr, var(row.stage, a) + kPx + cc);
+      it = pair_blocks.emplace(key, first).first;
+    }
+    pair_slot_[r] = it->second;
+  }
+}
+
+double FormationProblem::vehicle_objective(const Eigen::VectorXd& x, int i) const {
+  const CostWeights& w = data_.weights;
+  const PlanVehicle& veh = data_.vehicles[i];
+  double f = 0;
+  for (int k = 0; k < data_.horizon; ++k) {
+    const int o = var(k, i);
+    const Eigen::Vector3d e = x.segment<3>(o + kPx) - veh.reference[k];
+    f += w.tracking * e.squaredNorm() + w.speed * x[o + kV] * x[o + kV] +
+         w.turn * x[o + kOmega] * x[o + kOmega] + w.climb * x[o + kVz] * x[o + kVz] +
+         w.threat_violation * x[o + kE];
+  }
+  for (const auto& term : data_.exposure)
+    if (term.vehicle == i)
+      f += w.missile_exposure * exposure(term, x.segment<3>(var(term.stage, i) + kPx)).value;
+  return veh.weight * f;
+}
+
+bool FormationProblem::objective(const Eigen::VectorXd& x, double& value) {
+  value = 0;
+  for (int i = 0; i < n_; ++i) value += vehicle_objective(x, i);
+  return std::isfinite(value);
+}
+
+bool FormationProblem::gradient(const Eigen::VectorXd& x, Eigen::Ref<Eigen::VectorXd> grad) {
+  grad.setZero();
+  const CostWeights& w = data_.weights;
+  for (int i = 0; i < n_; ++i) {
+    const PlanVehicle& veh = data_.vehicles[i];
+    for (int k = 0; k < data_.horizon; ++k) {
+      const int o = var(k, i);
+      grad.segment<3>(o + kPx) = 2 * veh.weight * w.tracking * (x.segment<3>(o + kPx) - veh.reference[k]);
+      grad[o + kV] = 2 * veh.weight * w.speed * x[o + kV];
+      grad[o + kOmega] = 2 * veh.weight * w.turn * x[o + kOmega];
+      grad[o + kVz] = 2 * veh.weight * w.climb * x[o + kVz];
+      grad[o + kE] = veh.weight * w.threat_violation;
+    }
+  }
+  for (const auto& term : data_.exposure) {
+    const int o = var(term.stage, term.vehicle);
+    const double scale = data_.vehicles[term.vehicle].weight * w.missile_exposure;
+    grad.segment<3>(o + kPx) += scale * exposure(term, x.segment<3>(o + kPx)).gradient;
+  }
+  return grad.allFinite();
+}
+
+bool FormationProblem::equalities(const Eigen::VectorXd& x, Eigen::Ref<Eigen::VectorXd> h) {
+  const double dt = data_.dt;
+  for (int k = 0; k < data_.horizon; ++k)
+    for (int i = 0; i < n_; ++i) {
+      const int o = var(k, i);
+      const Eigen::Vector4d prev =
+          k > 0 ? Eigen::Vector4d(x.segment<4>(var(k - 1, i) + kPx)) : data_.vehicles[i].state0;
+      const double v = x[o + kV], psi = prev[3];
+      const Eigen::Vector4d f(v * std::cos(psi), v * std::sin(psi), x[o + kVz], x[o + kOmega]);
+      h.segment<4>(eq(k, i)) = x.segment<4>(o + kPx) - prev - dt * f;
+    }
+  return h.allFinite();
+}
+
+bool FormationProblem::equality_jacobian(const Eigen::VectorXd& x,
+                                         Eigen::Ref<Eigen::VectorXd> values) {
+  const double dt = data_.dt;
+  int n = 0;
+  for (int k = 0; k < data_.horizon; ++k)
+    for (int i = 0; i < n_; ++i) {
+      const int o = var(k, i);
+      const bool has_prev = k > 0;
+      const double psi = has_prev ? x[var(k - 1, i) + kPsi] : psi0(i);
+      const double v = x[o + kV], c = std::cos(psi), s = std::sin(psi);
+      values[n++] = 1;
+      values[n++] = -dt * c;
+      if (has_prev) {
+        values[n++] = -1;
+        values[n++] = dt * v * s;
+      }
+      values[n++] = 1;
+      values[n++] = -dt * s;
+      if (has_prev) {
+        values[n++] = -1;
+        values[n++] = -dt * v * c;
+      }
+      values[n++] = 1;
+      values[n++] = -dt;
+      if (has_prev) values[n++] = -1;
+      values[n++] = 1;
+      values[n++] = -dt;
+      if (has_prev) values[n++] = -1;
+    }
+  return values.allFinite();
+}
+
+bool FormationProblem::inequalities(const Eigen::VectorXd& x, Eigen::Ref<Eigen::VectorXd> g) {
+  for (size_t r = 0; r < data_.rows.size(); ++r) {
+    const InequalityRow& row = data_.rows[r];
+    const int o = var(row.stage, row.vehicle);
+    const Eigen::Vector3d p = x.segment<3>(o + kPx);
+    double value = 0;
+    switch (row.kind) {
+      case RowKind::kSpeedIncrease:
+        value = x[o + kV] - x[var(row.stage - 1, row.vehicle) + kV] - data_.limits.dv_max;
+        break;
+      case RowKind::kSpeedDecrease:
+        value = x[var(row.stage - 1, row.vehicle) + kV] - x[o + kV] - data_.limits.dv_max;
+        break;
+      case RowKind::kTerrain:
+        value = footprint_indicator(data_.mountains[row.mountain], data_.terrain_buffer, p.x(), p.y())
+                    .value -
+                p.z() / row.bound - x[o + kE];
+        break;
+      case RowKind::kKeepOut:
+        value = 1 - (p - row.point).squaredNorm() / (row.bound * row.bound) - x[o + kE];
+        break;
+      case RowKind::kHalfSpace:
+        value = (row.point.dot(p) - row.bound) / row.scale;
+        break;
+      case RowKind::kBall:
+        value = (p - row.point).squaredNorm() / (row.bound * row.bound) - 1;
+        break;
+      case RowKind::kPairCollision:
+        value = 1 - (p - x.segment<3>(var(row.stage, row.other) + kPx)).squaredNorm() /
+                        (row.bound * row.bound);
+        break;
+      case RowKind::kPairLink:
+        value = (p - x.segment<3>(var(row.stage, row.other) + kPx)).squaredNorm() /
+                    (row.bound * row.bound) -
+                1;
+        break;
+    }
+    g[static_cast<int>(r)] = value;
+  }
+  return g.allFinite();
+}
+
+bool FormationProblem::inequality_jacobian(const Eigen::VectorXd& x,
+                                           Eigen::Ref<Eigen::VectorXd> values) {
+  for (size_t r = 0; r < data_.rows.size(); ++r) {
+    const InequalityRow& row = data_.rows[r];
+    const int o = var(row.stage, row.vehicle);
+    const Eigen::Vector3d p = x.segment<3>(o + kPx);
+    double* v = values.data() + ineq_offset_[r];
+    Eigen::Vector3d d = Eigen::Vector3d::Zero();
+    switch (row.kind) {
+      case RowKind::kSpeedIncrease:
+        v[0] = 1;
+        v[1] = -1;
+        continue;
+      case RowKind::kSpeedDecrease:
+        v[0] = -1;
+        v[1] = 1;
+        continue;
+      case RowKind::kTerrain: {
+        const SmoothValue2 S =
+            footprint_indicator(data_.mountains[row.mountain], data_.terrain_buffer, p.x(), p.y());
+        d << S.gradient, -1.0 / row.bound;
+        break;
+      }
+      case RowKind::kKeepOut:
+        d = -2 * (p - row.point) / (row.bound * row.bound);
+        break;
+      case RowKind::kHalfSpace:
+        d = row.point / row.scale;
+        break;
+      case RowKind::kBall:
+        d = 2 * (p - row.point) / (row.bound * row.bound);
+        break;
+      case RowKind::kPairCollision:
+      case RowKind::kPairLink: {
+        const double sign = row.kind == RowKind::kPairLink ? 1.0 : -1.0;
+        d = sign * 2 * (p - x.segment<3>(var(row.stage, row.other) + kPx)) /
+            (row.bound * row.bound);
+        for (int c = 0; c < 3; ++c) v[3 + c] = -d[c];
+        break;
+      }
+    }
+    for (int c = 0; c < 3; ++c) v[c] = d[c];
+    if (is_elastic(row.kind)) v[3] = -1;
+  }
+  return values.allFinite();
+}
+
+bool FormationProblem::hessian(const Eigen::VectorXd& x, double objective_factor,
+                               const Eigen::VectorXd& y_eq, const Eigen::VectorXd& y_ineq,
+                               Eigen::Ref<Eigen::VectorXd> values) {
+  values.setZero();
+  const CostWeights& w = data_.weights;
+  const double dt = data_.dt;
+  auto add_p = [&](int k, int i, const Eigen::Matrix3d& H) {
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b <= a; ++b) values[slot_p(k, i, a, b)] += H(a, b);
+  };
+  for (int k = 0; k < data_.horizon; ++k)
+    for (int i = 0; i < n_; ++i) {
+      const double s = objective_factor * data_.vehicles[i].weight;
+      const int* slot = &block_slot_[(k * n_ + i) * 11];
+      values[slot[0]] += 2 * s * w.speed;
+      values[slot[1]] += 2 * s * w.turn;
+      values[slot[2]] += 2 * s * w.climb;
+      add_p(k, i, 2 * s * w.tracking * Eigen::Matrix3d::Identity());
+      if (k > 0) {
+        // Dynamics: −Δt v cos ψ_k and −Δt v sin ψ_k in rows p_x and p_y.
+        const int o = var(k, i), prev = var(k - 1, i);
+        const double psi = x[prev + kPsi], v = x[o + kV];
+        const double wx = y_eq[eq(k, i)], wy = y_eq[eq(k, i) + 1];
+        const double c = std::cos(psi), sn = std::sin(psi);
+        values[slot[10]] += wx * dt * sn - wy * dt * c;
+        values[block_slot_[((k - 1) * n_ + i) * 11 + 9]] += wx * dt * v * c + wy * dt * v * sn;
+      }
+    }
+  for (const auto& term : data_.exposure) {
+    const double s = objective_factor * data_.vehicles[term.vehicle].weight * w.missile_exposure;
+    add_p(term.stage, term.vehicle,
+          s * exposure(term, x.segment<3>(var(term.stage, term.vehicle) + kPx)).hessian);
+  }
+  for (size_t r = 0; r < data_.rows.size(); ++r) {
+    const InequalityRow& row = data_.rows[r];
+    const double lam = y_ineq[static_cast<int>(r)];
+    if (lam == 0) continue;
+    const double inv_b2 = 1.0 / (row.bound * row.bound);
+    switch (row.kind) {
+      case RowKind::kSpeedIncrease:
+      case RowKind::kSpeedDecrease:
+      case RowKind::kHalfSpace:
+        break;
+      case RowKind::kTerrain: {
+        const Eigen::Vector3d p = position(x, row.stage, row.vehicle);
+        const SmoothValue2 S =
+            footprint_indicator(data_.mountains[row.mountain], data_.terrain_buffer, p.x(), p.y());
+        Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+        H.topLeftCorner<2, 2>() = lam * S.hessian;
+        add_p(row.stage, row.vehicle, H);
+        break;
+      }
+      case RowKind::kKeepOut:
+        add_p(row.stage, row.vehicle, -2 * lam * inv_b2 * Eigen::Matrix3d::Identity());
+        break;
+      case RowKind::kBall:
+        add_p(row.stage, row.vehicle, 2 * lam * inv_b2 * Eigen::Matrix3d::Identity());
+        break;
+      case RowKind::kPairCollision:
+      case RowKind::kPairLink: {
+        const double c = (row.kind == RowKind::kPairLink ? 2.0 : -2.0) * lam * inv_b2;
+        add_p(row.stage, row.vehicle, c * Eigen::Matrix3d::Identity());
+        add_p(row.stage, row.other, c * Eigen::Matrix3d::Identity());
+        // Cross block ∂²/∂p_b∂p_a = −c I, stored as 9 entries (row p_b, col p_a).
+        for (int a = 0; a < 3; ++a) values[pair_slot_[r] + a * 3 + a] += -c;
+        break;
+      }
+    }
+  }
+  return values.allFinite();
+}
+
+}  // namespace formation::model

@@ -1,0 +1,270 @@
+#include "formation/model/metrics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "formation/model/communication_graph.h"
+#include "formation/model/threat_geometry.h"
+
+namespace formation::model {
+
+namespace {
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double pos = q * (v.size() - 1);
+  const size_t lo = static_cast<size_t>(std::floor(pos));
+  const size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - lo) * (v[hi] - v[lo]);
+}
+
+nlohmann::json per_uav_json(const PerUav& p) {
+  nlohmann::json per = nlohmann::json::object();
+  for (const auto& [id, value] : p.per_uav) per[std::to_string(id)] = value;
+  return {{"overall", p.overall}, {"per_uav", per}};
+}
+}  // namespace
+
+nlohmann::json MissionResults::to_json() const {
+  return {{"scenario", scenario},
+          {"policy", policy},
+          {"steps", steps},
+          {"sim_time_s", sim_time_s},
+          {"wall_s", wall_s},
+          {"p_r", per_uav_json(p_r)},
+          {"p_m", per_uav_json(p_m)},
+          {"energy_j", energy_j},
+          {"effort", effort},
+          {"objective", objective},
+          {"min_separation_m", min_separation_m},
+          {"collisions", collisions},
+          {"terrain_clearance_min_m", terrain_clearance_min_m},
+          {"connected_fraction", connected_fraction},
+          {"lambda2_min", lambda2_min},
+          {"link_breaks", link_breaks},
+          {"tracking_rms_m", tracking_rms_m},
+          {"solver",
+           {{"median_ms", percentile(solver.solve_ms, 0.5)},
+            {"p99_ms", percentile(solver.solve_ms, 0.99)},
+            {"solves", solver.solve_ms.size()},
+            {"max_iter_hits", solver.max_iter_hits},
+            {"failures", solver.failures}}}};
+}
+
+std::vector<std::vector<TrajectoryRow>> group_by_step(const std::vector<TrajectoryRow>& rows) {
+  std::vector<TrajectoryRow> sorted = rows;
+  std::stable_sort(sorted.begin(), sorted.end(), [](const auto& a, const auto& b) {
+    return a.t < b.t || (a.t == b.t && a.id < b.id);
+  });
+  std::vector<std::vector<TrajectoryRow>> out;
+  for (const auto& r : sorted) {
+    if (out.empty() || std::abs(out.back().front().t - r.t) > 1e-9) out.emplace_back();
+    out.back().push_back(r);
+  }
+  return out;
+}
+
+namespace {
+std::vector<JammerPosition> jammers_of(const Scenario& s, const std::vector<TrajectoryRow>& step) {
+  std::vector<JammerPosition> out;
+  for (const auto& r : step) {
+    const int u = s.uav_index(r.id);
+    if (u >= 0 && s.uavs[u].role != Role::kReconnaissance) out.push_back({u, r.p, r.alive});
+  }
+  return out;
+}
+}  // namespace
+
+std::vector<ConnectivitySample> connectivity_series(const Scenario& s,
+                                                    const std::vector<TrajectoryRow>& rows) {
+  std::vector<ConnectivitySample> out;
+  std::set<std::pair<int, int>> previous;
+  bool first = true;
+  for (const auto& step : group_by_step(rows)) {
+    std::vector<Eigen::Vector3d> p;
+    std::vector<bool> alive;
+    for (const auto& r : step) {
+      p.push_back(r.p);
+      alive.push_back(r.alive);
+    }
+    const auto links = links_in_range(p, alive, s.safety.comm_range);
+    ConnectivitySample sample;
+    sample.t = step.front().t;
+    sample.edges = static_cast<int>(links.size());
+    sample.components = connected_components(static_cast<int>(p.size()), alive, links);
+    sample.lambda2 = algebraic_connectivity(static_cast<int>(p.size()), alive, links);
+    std::set<std::pair<int, int>> now;
+    std::set<int> alive_ids;
+    for (const auto& r : step)
+      if (r.alive) alive_ids.insert(r.id);
+    for (const auto& l : links) {
+      const int a = std::min(step[l.a].id, step[l.b].id), b = std::max(step[l.a].id, step[l.b].id);
+      now.insert({a, b});
+      sample.links.push_back({a, b});
+    }
+    if (!first)
+      for (const auto& e : previous)
+        if (!now.count(e) && alive_ids.count(e.first) && alive_ids.count(e.second)) ++sample.link_breaks;
+    previous = now;
+    first = false;
+    out.push_back(sample);
+  }
+  return out;
+}
+
+MissionResults compute_results(const Scenario& s, const std::vector<TrajectoryRow>& rows,
+                               const SolverStats& solver, double wall_s, const std::string& policy) {
+  MissionResults res;
+  res.scenario = s.name;
+  res.policy = policy;
+  res.wall_s = wall_s;
+  res.solver = solver;
+  const auto steps = group_by_step(rows);
+  res.steps = static_cast<int>(steps.size());
+  res.sim_time_s = res.steps * s.time.dt;
+  res.min_separation_m = std::numeric_limits<double>::infinity();
+  res.terrain_clearance_min_m = std::numeric_limits<double>::infinity();
+  std::map<int, int> alive_steps, detected, exposed;
+  for (const auto& uav : s.uavs) alive_steps[uav.id] = detected[uav.id] = exposed[uav.id] = 0;
+  double tracking_sq = 0;
+  int tracking_n = 0;
+  for (const auto& step : steps) {
+    const double t = step.front().t;
+    const auto jammers = jammers_of(s, step);
+    for (size_t a = 0; a < step.size(); ++a) {
+      const TrajectoryRow& r = step[a];
+      if (!r.alive) continue;
+      const int u = s.uav_index(r.id);
+      if (u < 0) continue;
+      ++alive_steps[r.id];
+      bool seen = false, hit = false;
+      for (size_t k = 0; k < s.threats.size(); ++k) {
+        seen = seen || radar_detects(s, static_cast<int>(k), r.p, t, jammers);
+        hit = hit || missile_exposed(s, static_cast<int>(k), r.p, t, jammers);
+      }
+      detected[r.id] += seen;
+      exposed[r.id] += hit;
+      res.energy_j += (s.energy.c1 * r.v * r.v * r.v + s.energy.c2 / r.v) * s.time.dt;
+      const double effort = s.weights.speed * r.v * r.v + s.weights.turn * r.omega * r.omega +
+                            s.weights.climb * r.vz * r.vz;
+      res.effort += effort;
+      const double err2 = (r.p - reference_position(s, s.uavs[u], t)).squaredNorm();
+      tracking_sq += err2;
+      ++tracking_n;
+      res.objective += s.uavs[u].weight * (s.weights.tracking * err2 + effort);
+      res.terrain_clearance_min_m =
+          std::min(res.terrain_clearance_min_m, r.p.z() - terrain_height(s, r.p.x(), r.p.y(), t));
+      for (size_t b = a + 1; b < step.size(); ++b) {
+        if (!step[b].alive) continue;
+        const double d = (r.p - step[b].p).norm();
+        res.min_separation_m = std::min(res.min_separation_m, d);
+        if (d < s.safety.d_min) ++res.collisions;
+      }
+    }
+  }
+  double total_alive = 0, total_detected = 0, total_exposed = 0;
+  for (const auto& [id, n] : alive_steps) {
+    res.p_r.per_uav[id] = n ? double(detected[id]) / n : 0.0;
+    res.p_m.per_uav[id] = n ? double(exposed[id]) / n : 0.0;
+    total_alive += n;
+    total_detected += detected[id];
+    total_exposed += exposed[id];
+  }
+  res.p_r.overall = total_alive ? total_detected / total_alive : 0.0;
+  res.p_m.overall = total_alive ? total_exposed / total_alive : 0.0;
+  res.tracking_rms_m = tracking_n ? std::sqrt(tracking_sq / tracking_n) : 0.0;
+  const auto series = connectivity_series(s, rows);
+  int connected = 0;
+  res.lambda2_min = series.empty() ? 0.0 : std::numeric_limits<double>::infinity();
+  for (const auto& c : series) {
+    connected += c.components <= 1;
+    res.lambda2_min = std::min(res.lambda2_min, c.lambda2);
+    res.link_breaks += c.link_breaks;
+  }
+  res.connected_fraction = series.empty() ? 0.0 : double(connected) / series.size();
+  if (!std::isfinite(res.min_separation_m)) res.min_separation_m = 0;
+  if (!std::isfinite(res.terrain_clearance_min_m)) res.terrain_clearance_min_m = 0;
+  return res;
+}
+
+void write_text_atomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".partial";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot write " + tmp);
+    out << text;
+    out.flush();
+    if (!out) throw std::runtime_error("write failed: " + tmp);
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error("cannot rename " + tmp + " to " + path);
+  }
+}
+
+void write_trajectory_csv(const std::string& path, const std::vector<TrajectoryRow>& rows) {
+  std::ostringstream out;
+  out.precision(10);
+  out << "t,id,px,py,pz,psi,v,omega,vz,role,alive\n";
+  for (const auto& r : rows)
+    out << r.t << ',' << r.id << ',' << r.p.x() << ',' << r.p.y() << ',' << r.p.z() << ',' << r.psi
+        << ',' << r.v << ',' << r.omega << ',' << r.vz << ',' << to_string(r.role) << ','
+        << (r.alive ? 1 : 0) << '\n';
+  write_text_atomically(path, out.str());
+}
+
+std::vector<TrajectoryRow> read_trajectory_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot open " + path);
+  std::string line;
+  std::getline(in, line);
+  if (line.rfind("t,id,px,py,pz,psi,v,omega,vz,role,alive", 0) != 0)
+    throw std::runtime_error(path + ": unexpected header '" + line + "'");
+  std::vector<TrajectoryRow> rows;
+  int number = 1;
+  while (std::getline(in, line)) {
+    ++number;
+    if (line.empty()) continue;
+    std::stringstream ss(line);
+    std::string cell;
+    std::vector<std::string> cells;
+    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    if (cells.size() != 11)
+      throw std::runtime_error(path + ":" + std::to_string(number) + ": expected 11 columns");
+    try {
+      TrajectoryRow r;
+      r.t = std::stod(cells[0]);
+      r.id = std::stoi(cells[1]);
+      r.p = {std::stod(cells[2]), std::stod(cells[3]), std::stod(cells[4])};
+      r.psi = std::stod(cells[5]);
+      r.v = std::stod(cells[6]);
+      r.omega = std::stod(cells[7]);
+      r.vz = std::stod(cells[8]);
+      const auto role = role_from_string(cells[9]);
+      if (!role) throw std::invalid_argument("role");
+      r.role = *role;
+      r.alive = cells[10] == "1";
+      rows.push_back(r);
+    } catch (const std::exception&) {
+      throw std::runtime_error(path + ":" + std::to_string(number) + ": bad value");
+    }
+  }
+  return rows;
+}
+
+void write_connectivity_csv(const std::string& path, const std::vector<ConnectivitySample>& series) {
+  std::ostringstream out;
+  out.precision(10);
+  out << "t,edges,components,lambda2,link_breaks\n";
+  for (const auto& c : series)
+    out << c.t << ',' << c.edges << ',' << c.components << ',' << c.lambda2 << ',' << c.link_breaks
+        << '\n';
+  write_text_atomically(path, out.str());
+}
+
+}  // namespace formation::model

@@ -1,0 +1,428 @@
+#include "formation/model/problem_builder.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+
+#include "formation/model/threat_geometry.h"
+
+namespace formation::model {
+
+namespace {
+
+// When a distance constraint is violated by the previous plan (a threat
+// appeared, a jammer moved away), the bound is relaxed to what that plan
+// achieves plus this much per stage, so the problem stays feasible and the
+// UAV moves out over a few steps instead of failing (docs/model.md).
+// Recovery grows like k² because a vehicle turning at its rate limit
+// moves sideways like that (v ω k² Δt² / 2 ≈ 0.7 k² m at 40 m/s, 2°/s).
+constexpr double kRecoveryPerStage2 = 0.25;  // [m]
+double recovery(int k) { return kRecoveryPerStage2 * k * k; }
+constexpr double kShareMin = 0.1, kShareMax = 0.9, kShareStep = 0.2;
+
+std::int64_t make_tag(RowKind kind, int a, int b) {
+  return (static_cast<std::int64_t>(kind) << 42) | (static_cast<std::int64_t>(a & 0x1FFFFF) << 21) |
+         static_cast<std::int64_t>(b & 0x1FFFFF);
+}
+
+double reach(const Scenario& s) {
+  return s.limits.v_max * s.time.horizon * s.time.dt + 500.0;
+}
+
+std::vector<JammerPosition> jammers_at(const WorldSnapshot& w, const std::vector<int>& visible, int k) {
+  std::vector<JammerPosition> out;
+  const double dt = w.scenario->time.dt;
+  for (int j : visible) {
+    if (w.scenario->uavs[j].role == Role::kReconnaissance) continue;
+    out.push_back({j, planned_position(w.plans[j], k, w.states[j], dt), w.states[j].alive});
+  }
+  return out;
+}
+
+PlanVehicle make_vehicle(const WorldSnapshot& w, int u, Policy policy) {
+  const Scenario& s = *w.scenario;
+  PlanVehicle v;
+  v.uav_index = u;
+  v.id = s.uavs[u].id;
+  v.state0 = w.states[u].pose;
+  v.speed0 = w.states[u].speed;
+  v.weight = s.uavs[u].weight;
+  for (int k = 0; k < s.time.horizon; ++k) {
+    const double tk = w.t + (k + 1) * s.time.dt;
+    v.reference.push_back(policy == Policy::kNaive ? slot_position(s, s.uavs[u], tk)
+                                                   : reference_position(s, s.uavs[u], tk));
+  }
+  return v;
+}
+
+// Rows that involve this vehicle only: |Δv|, terrain, radar keep-out, and
+// the missile exposure terms. `visible`: UAVs whose plans are known.
+void add_own_rows(FormationProblemData& data, const WorldSnapshot& w, int vehicle, int u,
+                  const std::vector<int>& visible, Policy policy) {
+  const Scenario& s = *w.scenario;
+  const UavSpec& uav = s.uavs[u];
+  const int K = s.time.horizon;
+  const double dt = s.time.dt;
+  const Eigen::Vector3d here = w.states[u].position();
+  for (int k = 1; k < K; ++k) {
+    data.rows.push_back({RowKind::kSpeedIncrease, k, vehicle, -1, Eigen::Vector3d::Zero(), 1, 1, -1,
+                         make_tag(RowKind::kSpeedIncrease, uav.id, 0)});
+    data.rows.push_back({RowKind::kSpeedDecrease, k, vehicle, -1, Eigen::Vector3d::Zero(), 1, 1, -1,
+                         make_tag(RowKind::kSpeedDecrease, uav.id, 0)});
+  }
+  for (size_t m = 0; m < data.mountains.size(); ++m) {
+    const Threat& mt = data.mountains[m];
+    const double horizontal = (here.head<2>() - mt.center).norm();
+    if (horizontal > mt.radius + s.safety.terrain_buffer + 300.0 + reach(s)) continue;
+    const int ti = s.threat_index(mt.id);
+    for (int k = 0; k < K; ++k) {
+      if (!mt.active_at(w.t + (k + 1) * dt)) continue;
+      data.rows.push_back({RowKind::kTerrain, k, vehicle, -1, Eigen::Vector3d::Zero(), mt.height + s.safety.terrain_clearance,
+                           1, static_cast<int>(m), make_tag(RowKind::kTerrain, uav.id, ti)});
+    }
+  }
+  if (policy == Policy::kNaive) return;
+  for (size_t r = 0; r < s.threats.size(); ++r) {
+    const Threat& threat = s.threats[r];
+    if (threat.kind == ThreatKind::kRadar) {
+      const bool own_target = uav.role == Role::kRadarJammer && uav.target == threat.id;
+      for (int k = 0; k < K; ++k) {
+        const double tk = w.t + (k + 1) * dt;
+        if (!threat.active_at(tk)) continue;
+        const Eigen::Vector3d prev = planned_position(w.plans[u], k, w.states[u], dt);
+        // The jammer keeps out of its radar's burn-through range; everyone
+        // else out of the effective range, jammed or not.
+        const double range = own_target ? threat.jammed_range
+                                        : radar_effective_range(s, static_cast<int>(r), prev,
+                                                                jammers_at(w, visible, k));
+        if (range <= 0) continue;
+        const double d_prev = (prev - threat.position).norm();
+        if ((here - threat.position).norm() - range > reach(s)) continue;
+        (void)d_prev;
+        data.rows.push_back({RowKind::kKeepOut, k, vehicle, -1, threat.position, range, 1, -1,
+                             make_tag(RowKind::kKeepOut, uav.id, static_cast<int>(r))});
+      }
+    } else if (threat.kind == ThreatKind::kMissile) {
+      if (uav.role == Role::kMissileJammer && uav.target == threat.id) continue;
+      // The shield: the first live jammer of this site whose plan is known.
+      int shield = -1;
+      for (int j : visible)
+        if (s.uavs[j].role == Role::kMissileJammer && s.uavs[j].target == threat.id &&
+            w.states[j].alive) {
+          shield = j;
+          break;
+        }
+      for (int k = 0; k < K; ++k) {
+        const double tk = w.t + (k + 1) * dt;
+        if (!threat.active_at(tk)) continue;
+        const Eigen::Vector3d prev = planned_position(w.plans[u], k, w.states[u], dt);
+        if ((prev - threat.position).norm() > threat.range + 1000.0) continue;
+        ExposureTerm term;
+        term.stage = k;
+        term.vehicle = vehicle;
+        term.site = threat.position;
+        term.range = threat.range;
+        term.cos_aperture = std::cos(threat.aperture_deg * M_PI / 180.0);
+        if (shield >= 0) {
+          term.has_jammer = true;
+          term.jammer = planned_position(w.plans[shield], k, w.states[shield], dt);
+        }
+        data.exposure.push_back(term);
+      }
+    }
+  }
+}
+
+FormationProblemData base_data(const Scenario& s) {
+  FormationProblemData data;
+  data.horizon = s.time.horizon;
+  data.dt = s.time.dt;
+  data.limits = s.limits;
+  data.weights = s.weights;
+  data.terrain_buffer = s.safety.terrain_buffer;
+  for (const auto& threat : s.threats)
+    if (threat.kind == ThreatKind::kMountain) data.mountains.push_back(threat);
+  return data;
+}
+
+double link_bound(const Scenario& s, double d_prev, int k) {
+  const double target = s.safety.comm_range - s.safety.link_margin;
+  if (d_prev <= target) return target;
+  return std::min(s.safety.comm_range, std::max(target, d_prev - recovery(k)));
+}
+
+double collision_bound(const Scenario& s, double d_prev, int k) {
+  return std::min(s.safety.d_min, std::max(1.0, d_prev + recovery(k)));
+}
+
+double warm_start_mu() {
+  if (const char* e = std::getenv("FORMATION_WARM_MU")) return std::atof(e);
+  return 1e-3;
+}
+}  // namespace
+
+Plan shift_plan(const Plan& plan, double dt) {
+  if (plan.empty()) return plan;
+  Plan out;
+  out.t0 = plan.t0 + dt;
+  out.positions.assign(plan.positions.begin() + 1, plan.positions.end());
+  out.controls.assign(plan.controls.begin() + 1, plan.controls.end());
+  // Extrapolate the last stage with the last control along the last direction.
+  const size_t n = plan.positions.size();
+  Eigen::Vector3d step = n >= 2 ? Eigen::Vector3d(plan.positions[n - 1] - plan.positions[n - 2])
+                                : Eigen::Vector3d::Zero();
+  out.positions.push_back(plan.positions.back() + step);
+  out.controls.push_back(plan.controls.back());
+  return out;
+}
+
+Plan extrapolate(const VehicleState& state, double t0, int horizon, double dt) {
+  Plan plan;
+  plan.t0 = t0;
+  VehicleState s = state;
+  const Control c{state.speed, 0, 0};
+  for (int k = 0; k < horizon; ++k) {
+    s = step(s, c, dt);
+    plan.positions.push_back(s.position());
+    plan.controls.push_back(c);
+  }
+  return plan;
+}
+
+Eigen::Vector3d planned_position(const Plan& plan, int k, const VehicleState& fallback, double dt) {
+  if (plan.empty()) {
+    const double psi = fallback.pose[3];
+    return fallback.position() +
+           (k + 1) * dt * fallback.speed * Eigen::Vector3d(std::cos(psi), std::sin(psi), 0);
+  }
+  const int n = static_cast<int>(plan.positions.size());
+  if (k < n) return plan.positions[k];
+  const Eigen::Vector3d step = n >= 2 ? Eigen::Vector3d(plan.positions[n - 1] - plan.positions[n - 2])
+                                      : Eigen::Vector3d::Zero();
+  return plan.positions.back() + (k - n + 1) * step;
+}
+
+FormationProblemData build_centralized(const WorldSnapshot& w, Policy policy) {
+  const Scenario& s = *w.scenario;
+  FormationProblemData data = base_data(s);
+  std::vector<int> alive;
+  for (size_t u = 0; u < s.uavs.size(); ++u)
+    if (w.states[u].alive) alive.push_back(static_cast<int>(u));
+  for (int u : alive) data.vehicles.push_back(make_vehicle(w, u, policy));
+  for (size_t i = 0; i < alive.size(); ++i) add_own_rows(data, w, static_cast<int>(i), alive[i], alive, policy);
+
+  const int K = s.time.horizon;
+  const double dt = s.time.dt;
+  std::vector<Eigen::Vector3d> here;
+  for (int u : alive) here.push_back(w.states[u].position());
+  const double near = s.safety.d_min + 2.0 * reach(s);
+  for (size_t a = 0; a < alive.size(); ++a)
+    for (size_t b = a + 1; b < alive.size(); ++b) {
+      if ((here[a] - here[b]).norm() > near) continue;
+      const int ua = alive[a], ub = alive[b];
+      for (int k = 0; k < K; ++k) {
+        const double d_prev = (planned_position(w.plans[ua], k, w.states[ua], dt) -
+                               planned_position(w.plans[ub], k, w.states[ub], dt)).norm();
+        data.rows.push_back({RowKind::kPairCollision, k, static_cast<int>(a), static_cast<int>(b), Eigen::Vector3d::Zero(),
+                             collision_bound(s, d_prev, k), 1, -1,
+                             make_tag(RowKind::kPairCollision, s.uavs[ua].id, s.uavs[ub].id)});
+      }
+    }
+  if (policy == Policy::kFormation) {
+    const std::vector<bool> all_alive(alive.size(), true);
+    const auto links = links_in_range(here, all_alive, s.safety.comm_range);
+    for (const Link& l : backbone_links(here, links)) {
+      const int ua = alive[l.a], ub = alive[l.b];
+      for (int k = 0; k < K; ++k) {
+        const double d_prev = (planned_position(w.plans[ua], k, w.states[ua], dt) -
+                               planned_position(w.plans[ub], k, w.states[ub], dt)).norm();
+        data.rows.push_back({RowKind::kPairLink, k, l.a, l.b, Eigen::Vector3d::Zero(), link_bound(s, d_prev, k), 1, -1,
+                             make_tag(RowKind::kPairLink, s.uavs[ua].id, s.uavs[ub].id)});
+      }
+    }
+  }
+  return data;
+}
+
+FormationProblemData build_local(const WorldSnapshot& w, int self, const std::vector<int>& neighbours,
+                                 const Plan& base, CouplingShares& shares, Policy policy) {
+  const Scenario& s = *w.scenario;
+  FormationProblemData data = base_data(s);
+  data.vehicles.push_back(make_vehicle(w, self, policy));
+  std::vector<int> visible{self};
+  visible.insert(visible.end(), neighbours.begin(), neighbours.end());
+  add_own_rows(data, w, 0, self, visible, policy);
+
+  const int K = s.time.horizon;
+  const double dt = s.time.dt;
+  const int self_id = s.uavs[self].id;
+  const auto q_self = [&](int k) { return planned_position(base, k, w.states[self], dt); };
+  const Eigen::Vector3d here = w.states[self].position();
+
+  // The backbone among self and its neighbours, from one-hop positions.
+  std::vector<Eigen::Vector3d> pos{here};
+  for (int j : neighbours) pos.push_back(w.states[j].position());
+  const std::vector<bool> all_alive(pos.size(), true);
+  const auto backbone = backbone_links(pos, links_in_range(pos, all_alive, s.safety.comm_range));
+
+  const double near = s.safety.d_min + 2.0 * reach(s);
+  for (size_t n = 0; n < neighbours.size(); ++n) {
+    const int j = neighbours[n];
+    const int other_id = s.uavs[j].id;
+    const auto share_of = [&](RowKind kind) -> std::vector<double>& {
+      auto& v = shares[{other_id, kind}];
+      if (static_cast<int>(v.size()) != K) v.assign(K, 0.5);
+      return v;
+    };
+    if ((here - w.states[j].position()).norm() <= near) {
+      std::vector<double>& sigma = share_of(RowKind::kHalfSpace);
+      for (int k = 0; k < K; ++k) {
+        const Eigen::Vector3d qi = q_self(k), qj = planned_position(w.plans[j], k, w.states[j], dt);
+        const double D = std::max((qj - qi).norm(), 1e-3);
+        const Eigen::Vector3d normal = (qj - qi) / D;
+        // Plane between the two plans; self keeps (1−σ)·d_min on its side.
+        const double d_req = collision_bound(s, D, k);
+        const double bound = normal.dot(qi) + (1.0 - sigma[k]) * (D - d_req);
+        data.rows.push_back({RowKind::kHalfSpace, k, 0, -1, normal, bound, s.safety.d_min, -1,
+                             make_tag(RowKind::kHalfSpace, self_id, other_id)});
+      }
+    }
+    const bool on_backbone = std::any_of(backbone.begin(), backbone.end(), [&](const Link& l) {
+      return l.a == 0 && l.b == static_cast<int>(n) + 1;
+    });
+    if (policy == Policy::kFormation && on_backbone) {
+      std::vector<double>& sigma = share_of(RowKind::kBall);
+      for (int k = 0; k < K; ++k) {
+        const Eigen::Vector3d qi = q_self(k), qj = planned_position(w.plans[j], k, w.states[j], dt);
+        const double r = link_bound(s, (qj - qi).norm(), k);
+        const Eigen::Vector3d centre = qi + sigma[k] * (qj - qi);
+        data.rows.push_back({RowKind::kBall, k, 0, -1, centre, sigma[k] * r, 1, -1,
+                             make_tag(RowKind::kBall, self_id, other_id)});
+      }
+    }
+  }
+  return data;
+}
+
+std::map<CouplingKey, std::vector<double>> coupling_prices(const FormationProblem& problem,
+                                                           const solver::PrimalDualPoint& solution) {
+  std::map<CouplingKey, std::vector<double>> out;
+  const auto& rows = problem.data().rows;
+  const int K = problem.horizon();
+  for (size_t r = 0; r < rows.size(); ++r) {
+    const InequalityRow& row = rows[r];
+    if (row.kind != RowKind::kHalfSpace && row.kind != RowKind::kBall) continue;
+    const int other_id = static_cast<int>(row.tag & 0x1FFFFF);
+    auto& v = out[{other_id, row.kind}];
+    if (static_cast<int>(v.size()) != K) v.assign(K, 0.0);
+    const double lambda = solution.ineq_multipliers[static_cast<int>(r)];
+    // Per metre of the unscaled constraint: the half-space row is divided
+    // by its scale, the ball row is ‖p−c‖²/r² − 1 with gradient 2/r there.
+    v[row.stage] = row.kind == RowKind::kHalfSpace ? lambda / row.scale : 2.0 * lambda / row.bound;
+  }
+  return out;
+}
+
+void update_shares(CouplingShares& shares, const std::map<CouplingKey, std::vector<double>>& own,
+                   const std::map<CouplingKey, std::vector<double>>& theirs) {
+  for (auto& [key, sigma] : shares) {
+    const auto a = own.find(key);
+    const auto b = theirs.find(key);
+    if (a == own.end() || b == theirs.end()) continue;
+    for (size_t k = 0; k < sigma.size() && k < a->second.size() && k < b->second.size(); ++k) {
+      const double la = a->second[k], lb = b->second[k];
+      if (!(la + lb > 1e-9) || !std::isfinite(la + lb)) continue;
+      // The side whose share binds harder (higher price) gets more room.
+      sigma[k] = std::clamp(sigma[k] + kShareStep * (la - lb) / (la + lb), kShareMin, kShareMax);
+    }
+  }
+}
+
+void shift_shares(CouplingShares& shares) {
+  for (auto& [key, sigma] : shares) {
+    if (sigma.empty()) continue;
+    std::rotate(sigma.begin(), sigma.begin() + 1, sigma.end());
+    sigma.back() = sigma[sigma.size() >= 2 ? sigma.size() - 2 : 0];
+  }
+}
+
+Plan plan_of(const FormationProblem& problem, const Eigen::VectorXd& x, int vehicle, double t0) {
+  Plan plan;
+  plan.t0 = t0;
+  for (int k = 0; k < problem.horizon(); ++k) {
+    plan.positions.push_back(problem.position(x, k, vehicle));
+    const Eigen::Vector3d u = problem.control(x, k, vehicle);
+    plan.controls.push_back({u[0], u[1], u[2]});
+  }
+  return plan;
+}
+
+solver::PrimalDualPoint map_warm_start(const FormationProblem& from,
+                                       const solver::PrimalDualPoint& sol, FormationProblem& to,
+                                       int shift) {
+  const auto dims = to.dimensions();
+  const int K = to.horizon();
+  solver::PrimalDualPoint ws;
+  ws.x.resize(dims.num_variables);
+  ws.eq_multipliers.setZero(dims.num_equalities);
+  ws.lower_bound_multipliers.setConstant(dims.num_variables, 1e-3);
+  ws.upper_bound_multipliers.setConstant(dims.num_variables, 1e-3);
+  const double kWarmMu = warm_start_mu();
+  std::map<int, int> from_vehicle;
+  for (int i = 0; i < from.num_vehicles(); ++i) from_vehicle[from.data().vehicles[i].id] = i;
+  const Eigen::VectorXd cold = [&] {
+    Eigen::VectorXd x(dims.num_variables);
+    to.initial_point(x);
+    return x;
+  }();
+  for (int i = 0; i < to.num_vehicles(); ++i) {
+    const auto it = from_vehicle.find(to.data().vehicles[i].id);
+    if (it == from_vehicle.end()) {
+      for (int k = 0; k < K; ++k) ws.x.segment<8>(to.var(k, i)) = cold.segment<8>(to.var(k, i));
+      continue;
+    }
+    const int fi = it->second;
+    // Re-integrate the shifted controls from the new start state so the
+    // warm start satisfies the dynamics exactly.
+    Eigen::Vector4d s = to.data().vehicles[i].state0;
+    for (int k = 0; k < K; ++k) {
+      const int fk = std::min(k + shift, from.horizon() - 1);
+      const int fo = from.var(fk, fi), o = to.var(k, i);
+      const Eigen::Vector3d u = sol.x.segment<3>(fo);
+      s += to.data().dt * Eigen::Vector4d(u[0] * std::cos(s[3]), u[0] * std::sin(s[3]), u[2], u[1]);
+      ws.x.segment<3>(o) = u;
+      ws.x.segment<4>(o + FormationProblem::kPx) = s;
+      ws.eq_multipliers.segment<4>(to.eq(k, i)) = sol.eq_multipliers.segment<4>(from.eq(fk, fi));
+      ws.lower_bound_multipliers.segment<8>(o) = sol.lower_bound_multipliers.segment<8>(fo);
+      ws.upper_bound_multipliers.segment<8>(o) = sol.upper_bound_multipliers.segment<8>(fo);
+    }
+  }
+  // Keep the first-stage speed inside its (|Δv|-tightened) bounds.
+  Eigen::VectorXd lo(dims.num_variables), hi(dims.num_variables);
+  to.variable_bounds(lo, hi);
+  ws.x = ws.x.cwiseMax(lo).cwiseMin(hi);
+  to.fit_elastic(ws.x);
+
+  std::map<std::pair<std::int64_t, int>, int> from_row;
+  const auto& frows = from.data().rows;
+  for (size_t r = 0; r < frows.size(); ++r) from_row[{frows[r].tag, frows[r].stage}] = static_cast<int>(r);
+  Eigen::VectorXd g(dims.num_inequalities);
+  to.inequalities(ws.x, g);
+  ws.ineq_multipliers.resize(dims.num_inequalities);
+  ws.slacks.resize(dims.num_inequalities);
+  const auto& rows = to.data().rows;
+  for (size_t r = 0; r < rows.size(); ++r) {
+    const int ri = static_cast<int>(r);
+    const auto it = from_row.find({rows[r].tag, std::min(rows[r].stage + shift, from.horizon() - 1)});
+    // Slack from the new constraint values; multipliers carried over but
+    // kept off zero so the barrier restarts near the central path
+    // (complementarity >= kWarmMu) rather than at its end.
+    const double slack = std::max(-g[ri], 1e-4);
+    ws.slacks[ri] = slack;
+    const double carried = it != from_row.end() ? sol.ineq_multipliers[it->second] : 0.0;
+    ws.ineq_multipliers[ri] = std::max(carried, kWarmMu / slack);
+  }
+  return ws;
+}
+
+}  // namespace formation::model

@@ -1,0 +1,495 @@
+#include "formation/model/scenario.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "formation/model/threat_geometry.h"
+
+namespace formation::model {
+
+const char* to_string(Role role) {
+  switch (role) {
+    case Role::kReconnaissance: return "reconnaissance";
+    case Role::kRadarJammer: return "radar_jammer";
+    case Role::kMissileJammer: return "missile_jammer";
+  }
+  return "?";
+}
+
+const char* to_string(ThreatKind kind) {
+  switch (kind) {
+    case ThreatKind::kRadar: return "radar";
+    case ThreatKind::kMissile: return "missile";
+    case ThreatKind::kMountain: return "mountain";
+  }
+  return "?";
+}
+
+std::optional<Role> role_from_string(const std::string& text) {
+  if (text == "reconnaissance") return Role::kReconnaissance;
+  if (text == "radar_jammer") return Role::kRadarJammer;
+  if (text == "missile_jammer") return Role::kMissileJammer;
+  return std::nullopt;
+}
+
+std::optional<ThreatKind> threat_kind_from_string(const std::string& text) {
+  if (text == "radar") return ThreatKind::kRadar;
+  if (text == "missile") return ThreatKind::kMissile;
+  if (text == "mountain") return ThreatKind::kMountain;
+  return std::nullopt;
+}
+
+int TimeGrid::steps() const { return static_cast<int>(std::floor(duration / dt + 1e-9)); }
+double VehicleLimits::yaw_rate_max() const { return yaw_rate_max_deg * M_PI / 180.0; }
+
+int Scenario::uav_index(int id) const {
+  for (size_t i = 0; i < uavs.size(); ++i)
+    if (uavs[i].id == id) return static_cast<int>(i);
+  return -1;
+}
+
+int Scenario::threat_index(const std::string& id) const {
+  for (size_t i = 0; i < threats.size(); ++i)
+    if (threats[i].id == id) return static_cast<int>(i);
+  return -1;
+}
+
+namespace {
+std::string format_error(const std::string& file, const std::string& key, const std::string& what) {
+  std::string out = file.empty() ? std::string("<scenario>") : file;
+  if (!key.empty()) out += ": " + key;
+  return out + ": " + what;
+}
+}  // namespace
+
+ScenarioError::ScenarioError(const std::string& file, const std::string& key_path,
+                             const std::string& what)
+    : std::runtime_error(format_error(file, key_path, what)), file_(file), key_path_(key_path) {}
+
+namespace {
+
+// Reads typed values out of a YAML map and reports problems with the full
+// key path ("uavs[2].position").
+class Reader {
+ public:
+  Reader(std::string file, std::vector<std::string>* warnings)
+      : file_(std::move(file)), warnings_(warnings) {}
+
+  [[noreturn]] void fail(const std::string& path, const std::string& what) const {
+    throw ScenarioError(file_, path, what);
+  }
+
+  void expect_map(const YAML::Node& node, const std::string& path) const {
+    if (!node.IsMap()) fail(path, "expected a map of keys");
+  }
+
+  // Warns about keys this version does not know (the schema may be extended
+  // by other tools; a typo of a required key is caught as "missing").
+  void note_unknown(const YAML::Node& node, const std::string& path,
+                    std::initializer_list<const char*> known) const {
+    if (!warnings_ || !node.IsMap()) return;
+    for (const auto& kv : node) {
+      const std::string key = kv.first.as<std::string>();
+      if (std::none_of(known.begin(), known.end(), [&](const char* k) { return key == k; }))
+        warnings_->push_back(format_error(file_, join(path, key), "unknown key, ignored"));
+    }
+  }
+
+  static std::string join(const std::string& path, const std::string& key) {
+    return path.empty() ? key : path + "." + key;
+  }
+
+  double number(const YAML::Node& node, const std::string& path) const {
+    if (!node.IsScalar()) fail(path, "expected a number");
+    double value = 0;
+    const std::string text = node.Scalar();
+    try {
+      value = node.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(path, "expected a number, got '" + text + "'");
+    }
+    if (!std::isfinite(value)) fail(path, "must be finite, got '" + text + "'");
+    return value;
+  }
+
+  double number(const YAML::Node& map, const std::string& path, const char* key) const {
+    const YAML::Node node = map[key];
+    if (!node) fail(join(path, key), "missing key");
+    return number(node, join(path, key));
+  }
+
+  double number_or(const YAML::Node& map, const std::string& path, const char* key,
+                   double fallback) const {
+    const YAML::Node node = map[key];
+    if (!node || node.IsNull()) return fallback;
+    return number(node, join(path, key));
+  }
+
+  int integer(const YAML::Node& node, const std::string& path) const {
+    const double value = number(node, path);
+    if (value != std::floor(value) || std::abs(value) > 1e9) fail(path, "expected an integer");
+    return static_cast<int>(value);
+  }
+
+  std::string text(const YAML::Node& map, const std::string& path, const char* key) const {
+    const YAML::Node node = map[key];
+    if (!node) fail(join(path, key), "missing key");
+    if (!node.IsScalar()) fail(join(path, key), "expected a string");
+    return node.Scalar();
+  }
+
+  Eigen::VectorXd vector(const YAML::Node& map, const std::string& path, const char* key,
+                         int size) const {
+    const YAML::Node node = map[key];
+    const std::string p = join(path, key);
+    if (!node) fail(p, "missing key");
+    return vector(node, p, size);
+  }
+
+  Eigen::VectorXd vector(const YAML::Node& node, const std::string& p, int size) const {
+    if (!node.IsSequence() || static_cast<int>(node.size()) != size)
+      fail(p, "expected a list of " + std::to_string(size) + " numbers");
+    Eigen::VectorXd v(size);
+    for (int i = 0; i < size; ++i) v[i] = number(node[i], p + "[" + std::to_string(i) + "]");
+    return v;
+  }
+
+  const std::string& file() const { return file_; }
+  void warn(const std::string& path, const std::string& what) const {
+    if (warnings_) warnings_->push_back(format_error(file_, path, what));
+  }
+
+ private:
+  std::string file_;
+  std::vector<std::string>* warnings_;
+};
+
+void positive(const Reader& r, double value, const std::string& path) {
+  if (!(value > 0)) r.fail(path, "must be positive, got " + std::to_string(value));
+}
+void non_negative(const Reader& r, double value, const std::string& path) {
+  if (value < 0) r.fail(path, "must not be negative, got " + std::to_string(value));
+}
+
+UavSpec parse_uav(const Reader& r, const YAML::Node& node, const std::string& path) {
+  r.expect_map(node, path);
+  r.note_unknown(node, path, {"id", "role", "position", "heading_deg", "speed", "slot", "target",
+                              "weight", "aperture_deg", "jamming_range", "standoff"});
+  UavSpec uav;
+  if (!node["id"]) r.fail(path + ".id", "missing key");
+  uav.id = r.integer(node["id"], path + ".id");
+  const std::string role = r.text(node, path, "role");
+  const auto parsed = role_from_string(role);
+  if (!parsed)
+    r.fail(path + ".role",
+           "unknown role '" + role + "' (reconnaissance, radar_jammer, missile_jammer)");
+  uav.role = *parsed;
+  uav.position = r.vector(node, path, "position", 3);
+  uav.heading_deg = r.number_or(node, path, "heading_deg", 0.0);
+  uav.speed = r.number(node, path, "speed");
+  if (node["slot"]) {
+    uav.slot = r.vector(node, path, "slot", 3);
+  } else {
+    uav.slot = Eigen::Vector3d::Constant(std::nan(""));  // filled from the start position
+  }
+  if (node["target"]) uav.target = r.text(node, path, "target");
+  uav.weight = r.number_or(node, path, "weight", 1.0);
+  positive(r, uav.weight, path + ".weight");
+  uav.aperture_deg = r.number_or(node, path, "aperture_deg", uav.aperture_deg);
+  if (!(uav.aperture_deg > 0 && uav.aperture_deg < 180))
+    r.fail(path + ".aperture_deg", "must be in (0, 180)");
+  uav.jamming_range = r.number_or(node, path, "jamming_range", uav.jamming_range);
+  positive(r, uav.jamming_range, path + ".jamming_range");
+  uav.standoff = r.number_or(node, path, "standoff", uav.standoff);
+  non_negative(r, uav.standoff, path + ".standoff");
+  return uav;
+}
+
+Threat parse_threat(const Reader& r, const YAML::Node& node, const std::string& path) {
+  r.expect_map(node, path);
+  Threat threat;
+  threat.id = r.text(node, path, "id");
+  if (threat.id.empty()) r.fail(path + ".id", "must not be empty");
+  const std::string type = r.text(node, path, "type");
+  const auto kind = threat_kind_from_string(type);
+  if (!kind) r.fail(path + ".type", "unknown threat type '" + type + "' (radar, missile, mountain)");
+  threat.kind = *kind;
+  threat.appear_at = r.number_or(node, path, "appear_at", 0.0);
+  threat.disappear_at = r.number_or(node, path, "disappear_at", 1e300);
+  if (threat.disappear_at <= threat.appear_at)
+    r.fail(path + ".disappear_at", "must be later than appear_at");
+  switch (threat.kind) {
+    case ThreatKind::kRadar:
+      r.note_unknown(node, path, {"id", "type", "position", "range", "jammed_range", "appear_at",
+                                  "disappear_at"});
+      threat.position = r.vector(node, path, "position", 3);
+      threat.range = r.number(node, path, "range");
+      positive(r, threat.range, path + ".range");
+      threat.jammed_range = r.number_or(node, path, "jammed_range", 0.3 * threat.range);
+      non_negative(r, threat.jammed_range, path + ".jammed_range");
+      if (threat.jammed_range > threat.range)
+        r.fail(path + ".jammed_range", "must not exceed range");
+      break;
+    case ThreatKind::kMissile:
+      r.note_unknown(node, path, {"id", "type", "position", "range", "aperture_deg", "appear_at",
+                                  "disappear_at"});
+      threat.position = r.vector(node, path, "position", 3);
+      threat.range = r.number(node, path, "range");
+      positive(r, threat.range, path + ".range");
+      threat.aperture_deg = r.number_or(node, path, "aperture_deg", 10.0);
+      if (!(threat.aperture_deg > 0 && threat.aperture_deg < 90))
+        r.fail(path + ".aperture_deg", "must be in (0, 90)");
+      break;
+    case ThreatKind::kMountain: {
+      r.note_unknown(node, path, {"id", "type", "center", "radius", "sides", "height",
+                                  "rotation_deg", "appear_at", "disappear_at"});
+      const Eigen::VectorXd c = r.vector(node, path, "center", 2);
+      threat.center = c;
+      threat.radius = r.number(node, path, "radius");
+      positive(r, threat.radius, path + ".radius");
+      threat.sides = node["sides"] ? r.integer(node["sides"], path + ".sides") : 6;
+      if (threat.sides < 3 || threat.sides > 64) r.fail(path + ".sides", "must be in [3, 64]");
+      threat.height = r.number(node, path, "height");
+      positive(r, threat.height, path + ".height");
+      if (threat.height > 1000) r.fail(path + ".height", "must be at most 1000 m");
+      threat.rotation_deg = r.number_or(node, path, "rotation_deg", 0.0);
+      break;
+    }
+  }
+  return threat;
+}
+
+}  // namespace
+
+Scenario parse_scenario(const std::string& yaml_text, const std::string& source_name,
+                        std::vector<std::string>* warnings) {
+  Reader r(source_name, warnings);
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::ParserException& e) {
+    r.fail("", std::string("not valid YAML: ") + e.what());
+  }
+  if (!root || root.IsNull()) r.fail("", "empty file");
+  r.expect_map(root, "(top level)");
+  r.note_unknown(root, "", {"name", "time", "limits", "safety", "solver", "energy", "weights",
+                            "leader", "uavs", "threats", "faults"});
+  try {
+    Scenario s;
+    s.source = source_name;
+    s.name = r.text(root, "", "name");
+
+    const YAML::Node time = root["time"];
+    if (!time) r.fail("time", "missing key");
+    r.expect_map(time, "time");
+    s.time.dt = r.number(time, "time", "dt");
+    positive(r, s.time.dt, "time.dt");
+    s.time.duration = r.number(time, "time", "duration");
+    positive(r, s.time.duration, "time.duration");
+    if (s.time.duration < s.time.dt) r.fail("time.duration", "shorter than one step dt");
+    if (s.time.duration / s.time.dt > 1e6) r.fail("time.duration", "more than 1e6 steps");
+    s.time.horizon = time["horizon"] ? r.integer(time["horizon"], "time.horizon") : 20;
+    if (s.time.horizon < 1 || s.time.horizon > 200) r.fail("time.horizon", "must be in [1, 200]");
+
+    const YAML::Node limits = root["limits"];
+    if (!limits) r.fail("limits", "missing key");
+    r.expect_map(limits, "limits");
+    s.limits.v_min = r.number(limits, "limits", "v_min");
+    s.limits.v_max = r.number(limits, "limits", "v_max");
+    s.limits.dv_max = r.number(limits, "limits", "dv_max");
+    s.limits.yaw_rate_max_deg = r.number(limits, "limits", "yaw_rate_max_deg");
+    s.limits.climb_rate_max = r.number_or(limits, "limits", "climb_rate_max", 10.0);
+    positive(r, s.limits.v_min, "limits.v_min");
+    positive(r, s.limits.v_max, "limits.v_max");
+    if (s.limits.v_min > s.limits.v_max)
+      r.fail("limits.v_min", "v_min (" + std::to_string(s.limits.v_min) + ") > v_max (" +
+                                 std::to_string(s.limits.v_max) + ")");
+    positive(r, s.limits.dv_max, "limits.dv_max");
+    positive(r, s.limits.yaw_rate_max_deg, "limits.yaw_rate_max_deg");
+    positive(r, s.limits.climb_rate_max, "limits.climb_rate_max");
+
+    const YAML::Node safety = root["safety"];
+    if (!safety) r.fail("safety", "missing key");
+    r.expect_map(safety, "safety");
+    s.safety.d_min = r.number(safety, "safety", "d_min");
+    s.safety.comm_range = r.number(safety, "safety", "comm_range");
+    s.safety.link_margin = r.number_or(safety, "safety", "link_margin", 500.0);
+    s.safety.terrain_clearance = r.number_or(safety, "safety", "terrain_clearance", 100.0);
+    s.safety.terrain_buffer = r.number_or(safety, "safety", "terrain_buffer", 200.0);
+    positive(r, s.safety.d_min, "safety.d_min");
+    positive(r, s.safety.comm_range, "safety.comm_range");
+    non_negative(r, s.safety.link_margin, "safety.link_margin");
+    if (s.safety.link_margin >= s.safety.comm_range - s.safety.d_min)
+      r.fail("safety.link_margin", "leaves no room between d_min and comm_range");
+    non_negative(r, s.safety.terrain_clearance, "safety.terrain_clearance");
+    non_negative(r, s.safety.terrain_buffer, "safety.terrain_buffer");
+
+    if (const YAML::Node solver = root["solver"]) {
+      r.expect_map(solver, "solver");
+      if (solver["max_iter"]) s.solver.max_iter = r.integer(solver["max_iter"], "solver.max_iter");
+      if (s.solver.max_iter < 1) r.fail("solver.max_iter", "must be at least 1");
+      s.solver.tol = r.number_or(solver, "solver", "tol", s.solver.tol);
+      positive(r, s.solver.tol, "solver.tol");
+    }
+    if (const YAML::Node energy = root["energy"]) {
+      r.expect_map(energy, "energy");
+      s.energy.c1 = r.number_or(energy, "energy", "c1", s.energy.c1);
+      s.energy.c2 = r.number_or(energy, "energy", "c2", s.energy.c2);
+      non_negative(r, s.energy.c1, "energy.c1");
+      non_negative(r, s.energy.c2, "energy.c2");
+    }
+    if (const YAML::Node w = root["weights"]) {
+      r.expect_map(w, "weights");
+      s.weights.tracking = r.number_or(w, "weights", "tracking", s.weights.tracking);
+      s.weights.speed = r.number_or(w, "weights", "speed", s.weights.speed);
+      s.weights.turn = r.number_or(w, "weights", "turn", s.weights.turn);
+      s.weights.climb = r.number_or(w, "weights", "climb", s.weights.climb);
+      s.weights.missile_exposure =
+          r.number_or(w, "weights", "missile_exposure", s.weights.missile_exposure);
+      s.weights.threat_violation =
+          r.number_or(w, "weights", "threat_violation", s.weights.threat_violation);
+      positive(r, s.weights.threat_violation, "weights.threat_violation");
+      positive(r, s.weights.tracking, "weights.tracking");
+      non_negative(r, s.weights.speed, "weights.speed");
+      non_negative(r, s.weights.turn, "weights.turn");
+      non_negative(r, s.weights.climb, "weights.climb");
+      non_negative(r, s.weights.missile_exposure, "weights.missile_exposure");
+    }
+
+    const YAML::Node leader = root["leader"];
+    if (!leader) r.fail("leader", "missing key");
+    r.expect_map(leader, "leader");
+    s.leader.position = r.vector(leader, "leader", "position", 3);
+    s.leader.velocity = r.vector(leader, "leader", "velocity", 3);
+    if (s.leader.velocity.head<2>().norm() < 1e-9)
+      r.fail("leader.velocity", "needs a horizontal component (it sets the formation's heading)");
+    if (const YAML::Node wp = leader["waypoints"]) {
+      if (!wp.IsSequence()) r.fail("leader.waypoints", "expected a list of [x, y, z]");
+      for (size_t i = 0; i < wp.size(); ++i)
+        s.leader.waypoints.push_back(
+            r.vector(wp[i], "leader.waypoints[" + std::to_string(i) + "]", 3));
+    }
+
+    const YAML::Node uavs = root["uavs"];
+    if (!uavs) r.fail("uavs", "missing key");
+    if (!uavs.IsSequence() || uavs.size() == 0) r.fail("uavs", "expected a non-empty list");
+    if (uavs.size() > 1000) r.fail("uavs", "more than 1000 UAVs");
+    for (size_t i = 0; i < uavs.size(); ++i)
+      s.uavs.push_back(parse_uav(r, uavs[i], "uavs[" + std::to_string(i) + "]"));
+
+    if (const YAML::Node threats = root["threats"]) {
+      if (!threats.IsSequence() && !threats.IsNull()) r.fail("threats", "expected a list");
+      for (size_t i = 0; i < threats.size(); ++i)
+        s.threats.push_back(parse_threat(r, threats[i], "threats[" + std::to_string(i) + "]"));
+    }
+    if (const YAML::Node faults = root["faults"]) {
+      if (!faults.IsSequence() && !faults.IsNull()) r.fail("faults", "expected a list");
+      for (size_t i = 0; i < faults.size(); ++i) {
+        const std::string p = "faults[" + std::to_string(i) + "]";
+        const YAML::Node f = faults[i];
+        r.expect_map(f, p);
+        Fault fault;
+        fault.at = r.number(f, p, "at");
+        fault.kind = r.text(f, p, "kind");
+        if (fault.kind != "kill_uav" && fault.kind != "cut_link" && fault.kind != "restore_link")
+          r.fail(p + ".kind", "unknown fault '" + fault.kind +
+                                  "' (kill_uav, cut_link, restore_link)");
+        const YAML::Node ids = f["uavs"];
+        if (!ids || !ids.IsSequence()) r.fail(p + ".uavs", "expected a list of UAV ids");
+        for (size_t k = 0; k < ids.size(); ++k)
+          fault.uavs.push_back(r.integer(ids[k], p + ".uavs[" + std::to_string(k) + "]"));
+        const size_t want = fault.kind == "kill_uav" ? 1 : 2;
+        if (fault.uavs.size() != want)
+          r.fail(p + ".uavs", "expected " + std::to_string(want) + " UAV id(s)");
+        s.faults.push_back(fault);
+      }
+    }
+
+    // Slots default to the start offset from the leader, in its frame.
+    const double h0 = s.leader.heading_at(0.0);
+    for (auto& uav : s.uavs) {
+      if (std::isnan(uav.slot[0])) {
+        const Eigen::Vector3d d = uav.position - s.leader.position;
+        uav.slot = {std::cos(h0) * d.x() + std::sin(h0) * d.y(),
+                    -std::sin(h0) * d.x() + std::cos(h0) * d.y(), d.z()};
+      }
+    }
+    // Σω = 1 (§4.1): renormalise, and say so.
+    double total = 0;
+    for (const auto& uav : s.uavs) total += uav.weight;
+    if (std::abs(total - 1.0) > 1e-6) {
+      r.warn("uavs[*].weight", "weights sum to " + std::to_string(total) +
+                                   ", renormalised to 1 (the weighted sum of §4.1)");
+      for (auto& uav : s.uavs) uav.weight /= total;
+    }
+    validate_scenario(s);
+    return s;
+  } catch (const YAML::Exception& e) {
+    r.fail("", std::string("malformed YAML: ") + e.what());
+  }
+}
+
+void validate_scenario(const Scenario& s) {
+  const auto fail = [&](const std::string& path, const std::string& what) {
+    throw ScenarioError(s.source, path, what);
+  };
+  std::set<std::string> threat_ids;
+  for (size_t i = 0; i < s.threats.size(); ++i)
+    if (!threat_ids.insert(s.threats[i].id).second)
+      fail("threats[" + std::to_string(i) + "].id", "duplicate threat id '" + s.threats[i].id + "'");
+  std::set<int> ids;
+  for (size_t i = 0; i < s.uavs.size(); ++i) {
+    const UavSpec& uav = s.uavs[i];
+    const std::string p = "uavs[" + std::to_string(i) + "]";
+    if (uav.id < 0) fail(p + ".id", "must not be negative");
+    if (!ids.insert(uav.id).second) fail(p + ".id", "duplicate UAV id " + std::to_string(uav.id));
+    if (uav.speed < s.limits.v_min || uav.speed > s.limits.v_max)
+      fail(p + ".speed", "start speed " + std::to_string(uav.speed) + " outside [v_min, v_max]");
+    if (uav.role == Role::kReconnaissance) {
+      if (!uav.target.empty()) fail(p + ".target", "a reconnaissance UAV has no target");
+      continue;
+    }
+    if (uav.target.empty()) fail(p + ".target", std::string("missing key (a ") + to_string(uav.role) +
+                                                    " needs a target threat)");
+    const int t = s.threat_index(uav.target);
+    if (t < 0) fail(p + ".target", "unknown threat '" + uav.target + "'");
+    const ThreatKind want =
+        uav.role == Role::kRadarJammer ? ThreatKind::kRadar : ThreatKind::kMissile;
+    if (s.threats[t].kind != want)
+      fail(p + ".target", "'" + uav.target + "' is a " + to_string(s.threats[t].kind) + ", a " +
+                              to_string(uav.role) + " needs a " + to_string(want));
+  }
+  for (size_t i = 0; i < s.uavs.size(); ++i) {
+    const UavSpec& uav = s.uavs[i];
+    const std::string p = "uavs[" + std::to_string(i) + "].position";
+    const double ground = terrain_height(s, uav.position.x(), uav.position.y(), 0.0);
+    if (uav.position.z() <= ground)
+      fail(p, "starts inside terrain (altitude " + std::to_string(uav.position.z()) +
+                  " m, terrain " + std::to_string(ground) + " m)");
+    for (size_t j = 0; j < i; ++j) {
+      const double d = (uav.position - s.uavs[j].position).norm();
+      if (d < s.safety.d_min)
+        fail(p, "starts " + std::to_string(d) + " m from UAV " + std::to_string(s.uavs[j].id) +
+                    ", closer than d_min");
+    }
+  }
+  for (size_t i = 0; i < s.faults.size(); ++i)
+    for (int id : s.faults[i].uavs)
+      if (s.uav_index(id) < 0)
+        fail("faults[" + std::to_string(i) + "].uavs", "unknown UAV id " + std::to_string(id));
+}
+
+Scenario load_scenario(const std::string& path, std::vector<std::string>* warnings) {
+  std::ifstream in(path);
+  if (!in) throw ScenarioError(path, "", "cannot open file");
+  std::stringstream text;
+  text << in.rdbuf();
+  return parse_scenario(text.str(), path, warnings);
+}
+
+}  // namespace formation::model

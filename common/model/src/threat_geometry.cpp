@@ -1,0 +1,214 @@
+#include "formation/model/threat_geometry.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace formation::model {
+
+namespace {
+constexpr double kDegToRad = M_PI / 180.0;
+// Smooth-footprint shape (docs/model.md, g1): log-sum-exp sharpness and the
+// width of the sigmoid edge.
+constexpr double kLseSharpness = 1.0 / 20.0;  // [1/m]
+constexpr double kEdgeWidth = 20.0;           // [m]
+// Jammers start moving to their ideal position this far (beyond the
+// threat's range) before the formation centre gets there.
+constexpr double kEngageLead = 3000.0;  // [m]
+
+double angle_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  const double na = a.norm(), nb = b.norm();
+  if (na < 1e-9 || nb < 1e-9) return 0.0;
+  return std::acos(std::clamp(a.dot(b) / (na * nb), -1.0, 1.0));
+}
+}  // namespace
+
+Eigen::Vector3d LeaderPath::position_at(double t) const {
+  const double speed = velocity.norm();
+  Eigen::Vector3d p = position;
+  double remaining = std::max(0.0, t) * speed;
+  for (const auto& w : waypoints) {
+    const double len = (w - p).norm();
+    if (remaining <= len) return p + (w - p) * (len > 0 ? remaining / len : 0.0);
+    remaining -= len;
+    p = w;
+  }
+  return p + velocity_at(t) * (speed > 0 ? remaining / speed : 0.0);
+}
+
+Eigen::Vector3d LeaderPath::velocity_at(double t) const {
+  const double speed = velocity.norm();
+  Eigen::Vector3d p = position;
+  Eigen::Vector3d direction = velocity / std::max(speed, 1e-12);
+  double remaining = std::max(0.0, t) * speed;
+  for (const auto& w : waypoints) {
+    const double len = (w - p).norm();
+    if (len > 1e-9) direction = (w - p) / len;
+    if (remaining <= len) return direction * speed;
+    remaining -= len;
+    p = w;
+  }
+  return direction * speed;
+}
+
+double LeaderPath::heading_at(double t) const {
+  const Eigen::Vector3d v = velocity_at(t);
+  if (v.head<2>().norm() < 1e-9) return std::atan2(velocity.y(), velocity.x());
+  return std::atan2(v.y(), v.x());
+}
+
+Eigen::Vector3d slot_position(const Scenario& s, const UavSpec& uav, double t) {
+  const double h = s.leader.heading_at(t);
+  const Eigen::Vector3d& q = uav.slot;
+  return s.leader.position_at(t) +
+         Eigen::Vector3d(std::cos(h) * q.x() - std::sin(h) * q.y(),
+                         std::sin(h) * q.x() + std::cos(h) * q.y(), q.z());
+}
+
+Eigen::Vector3d formation_centre(const Scenario& s, double t) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& uav : s.uavs) mean += slot_position(s, uav, t);
+  return mean / static_cast<double>(s.uavs.size());
+}
+
+Eigen::Vector3d reference_position(const Scenario& s, const UavSpec& uav, double t) {
+  const Eigen::Vector3d slot = slot_position(s, uav, t);
+  if (uav.role == Role::kReconnaissance) return slot;
+  const int ti = s.threat_index(uav.target);
+  if (ti < 0) return slot;
+  const Threat& threat = s.threats[ti];
+  if (!threat.active_at(t)) return slot;
+  const Eigen::Vector3d centre = formation_centre(s, t);
+  const Eigen::Vector3d offset = centre - threat.position;
+  const double distance = offset.norm();
+  if (distance < 1e-6) return slot;
+  const Eigen::Vector3d direction = offset / distance;
+  double rho = 0;
+  if (uav.role == Role::kRadarJammer) {
+    // p_l2: on the radar-to-formation line, `standoff` ahead of the centre,
+    // outside the burn-through range and within the jammer's reach.
+    const double inner = threat.jammed_range + 200.0;
+    const double outer = std::max(inner, uav.jamming_range - 200.0);
+    rho = std::clamp(distance - uav.standoff, inner, outer);
+  } else {
+    // p_l1: on the missile-to-formation line, `standoff` ahead of the
+    // centre, so the formation lies beyond it inside its shielding cone.
+    rho = std::max(distance - uav.standoff, 200.0);
+  }
+  const Eigen::Vector3d ideal = threat.position + direction * rho;
+  const double blend = std::clamp((threat.range + kEngageLead - distance) / kEngageLead, 0.0, 1.0);
+  return (1.0 - blend) * slot + blend * ideal;
+}
+
+namespace {
+// Outward face normals and the apothem of a regular polygon.
+struct Polygon {
+  std::vector<Eigen::Vector2d> normals;
+  double apothem = 0;
+};
+Polygon polygon_of(const Threat& m) {
+  Polygon poly;
+  const double step = 2.0 * M_PI / m.sides;
+  for (int k = 0; k < m.sides; ++k) {
+    const double a = m.rotation_deg * kDegToRad + (k + 0.5) * step;
+    poly.normals.emplace_back(std::cos(a), std::sin(a));
+  }
+  poly.apothem = m.radius * std::cos(M_PI / m.sides);
+  return poly;
+}
+}  // namespace
+
+bool inside_polygon(const Threat& m, double x, double y) {
+  const Polygon poly = polygon_of(m);
+  const Eigen::Vector2d d(x - m.center.x(), y - m.center.y());
+  for (const auto& n : poly.normals)
+    if (n.dot(d) > poly.apothem) return false;
+  return true;
+}
+
+double terrain_height(const Scenario& s, double x, double y, double t) {
+  double h = 0;
+  for (const auto& threat : s.threats)
+    if (threat.kind == ThreatKind::kMountain && threat.active_at(t) && inside_polygon(threat, x, y))
+      h = std::max(h, threat.height);
+  return h;
+}
+
+SmoothValue2 footprint_indicator(const Threat& m, double buffer, double x, double y) {
+  const Polygon poly = polygon_of(m);
+  const Eigen::Vector2d d(x - m.center.x(), y - m.center.y());
+  // G = (1/κ) log Σ exp(κ n_k·d) >= max_k n_k·d, a smooth polygon gauge.
+  std::vector<double> e(poly.normals.size());
+  double e_max = -1e300;
+  for (size_t k = 0; k < e.size(); ++k) {
+    e[k] = kLseSharpness * poly.normals[k].dot(d);
+    e_max = std::max(e_max, e[k]);
+  }
+  double sum = 0;
+  for (double& ek : e) sum += (ek = std::exp(ek - e_max));
+  const double G = (e_max + std::log(sum)) / kLseSharpness;
+  Eigen::Vector2d dG = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d nn = Eigen::Matrix2d::Zero();
+  for (size_t k = 0; k < e.size(); ++k) {
+    const double pk = e[k] / sum;
+    dG += pk * poly.normals[k];
+    nn += pk * poly.normals[k] * poly.normals[k].transpose();
+  }
+  const Eigen::Matrix2d d2G = kLseSharpness * (nn - dG * dG.transpose());
+  // The edge sits far enough out that S >= σ(5) over the exact footprint:
+  // the log-sum-exp overshoot is at most log(n)/κ.
+  const double edge = poly.apothem +
+                      std::max(buffer, 5.0 * kEdgeWidth + std::log(double(m.sides)) / kLseSharpness);
+  const double z = (edge - G) / kEdgeWidth;
+  SmoothValue2 out;
+  const double S = 1.0 / (1.0 + std::exp(-z));
+  const double s1 = S * (1.0 - S), s2 = s1 * (1.0 - 2.0 * S);
+  out.value = S;
+  out.gradient = -s1 / kEdgeWidth * dG;
+  out.hessian = s2 / (kEdgeWidth * kEdgeWidth) * dG * dG.transpose() - s1 / kEdgeWidth * d2G;
+  return out;
+}
+
+double radar_effective_range(const Scenario& s, int radar_index, const Eigen::Vector3d& p,
+                             const std::vector<JammerPosition>& jammers) {
+  const Threat& radar = s.threats[radar_index];
+  for (const auto& j : jammers) {
+    if (!j.alive || j.uav_index < 0) continue;
+    const UavSpec& uav = s.uavs[j.uav_index];
+    if (uav.role != Role::kRadarJammer || uav.target != radar.id) continue;
+    const Eigen::Vector3d to_jammer = j.position - radar.position;
+    if (to_jammer.norm() > uav.jamming_range) continue;
+    if (angle_between(p - radar.position, to_jammer) <= 0.5 * uav.aperture_deg * kDegToRad)
+      return radar.jammed_range;
+  }
+  return radar.range;
+}
+
+bool radar_detects(const Scenario& s, int radar_index, const Eigen::Vector3d& p, double t,
+                   const std::vector<JammerPosition>& jammers) {
+  const Threat& radar = s.threats[radar_index];
+  if (radar.kind != ThreatKind::kRadar || !radar.active_at(t)) return false;
+  return (p - radar.position).norm() < radar_effective_range(s, radar_index, p, jammers);
+}
+
+bool missile_protected(const Threat& missile, const Eigen::Vector3d& p,
+                       const Eigen::Vector3d& jammer) {
+  const Eigen::Vector3d a = p - missile.position, b = jammer - missile.position;
+  if (a.norm() < b.norm()) return false;  // d_m < 0: in front of the jammer
+  return angle_between(a, b) <= missile.aperture_deg * kDegToRad;
+}
+
+bool missile_exposed(const Scenario& s, int missile_index, const Eigen::Vector3d& p, double t,
+                     const std::vector<JammerPosition>& jammers) {
+  const Threat& missile = s.threats[missile_index];
+  if (missile.kind != ThreatKind::kMissile || !missile.active_at(t)) return false;
+  if ((p - missile.position).norm() > missile.range) return false;
+  for (const auto& j : jammers) {
+    if (!j.alive || j.uav_index < 0) continue;
+    const UavSpec& uav = s.uavs[j.uav_index];
+    if (uav.role != Role::kMissileJammer || uav.target != missile.id) continue;
+    if (missile_protected(missile, p, j.position)) return false;
+  }
+  return true;
+}
+
+}  // namespace formation::model

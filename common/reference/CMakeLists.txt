@@ -1,0 +1,10 @@
+# The centralized reference simulator (no DDS): formation_reference.
+add_library(formation_reference_mission STATIC reference_mission.cpp)
+target_include_directories(formation_reference_mission PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(formation_reference_mission
+  PUBLIC formation::model formation::solver
+  PRIVATE formation::compiler_options)
+
+add_executable(formation_reference formation_reference_main.cpp)
+target_link_libraries(formation_reference PRIVATE
+  formation_reference_mission CLI11::CLI11 formation::compiler_options)

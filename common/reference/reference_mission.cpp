@@ -1,0 +1,128 @@
+#include "reference_mission.h"
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <memory>
+
+#include "formation/model/formation_problem.h"
+#include "formation/model/vehicle.h"
+#include "formation/solver/interior_point_solver.h"
+
+namespace formation::reference {
+
+using model::Plan;
+using model::VehicleState;
+
+solver::SolverSettings solver_settings_for(const model::Scenario& scenario) {
+  solver::SolverSettings settings = solver::SolverSettings::paper();
+  settings.max_iterations = scenario.solver.max_iter;
+  settings.tolerance = scenario.solver.tol;
+  settings.acceptable_tolerance = std::max(settings.acceptable_tolerance, scenario.solver.tol);
+  if (const char* e = std::getenv("FORMATION_SOLVER_EXPERIMENT")) {
+    const std::string v = e;
+    if (v == "mehrotra") settings.barrier = solver::BarrierStrategy::kMehrotra;
+    if (v == "nofeas") settings.stay_feasible = false;
+    if (v == "paper") settings.merit = solver::MeritFunction::kResidualNormSquared;
+    if (v == "iter") settings.max_iterations = 1000;
+  }
+  return settings;
+}
+
+namespace {
+// A plan is flown if the solve converged, or stopped at a limit with the
+// dynamics and constraints (nearly) satisfied: the feasible mode keeps
+// inequalities satisfied, so such a plan is safe if not optimal.
+bool usable(const solver::SolverResult& r) {
+  if (solver::succeeded(r.status)) return true;
+  return (r.status == solver::SolverStatus::kMaxIterations ||
+          r.status == solver::SolverStatus::kTimeLimit ||
+          r.status == solver::SolverStatus::kNumericalError) &&
+         r.primal_residual < 1e-2;
+}
+// Lists the constraints a plan violates (verbose mode): what kept a solve
+// from converging.
+void report_violations(model::FormationProblem& problem, const Eigen::VectorXd& x) {
+  const auto dims = problem.dimensions();
+  Eigen::VectorXd g(dims.num_inequalities), h(dims.num_equalities);
+  problem.inequalities(x, g);
+  problem.equalities(x, h);
+  int shown = 0;
+  for (int r = 0; r < g.size() && shown < 5; ++r)
+    if (g[r] > 1e-4) {
+      const auto& row = problem.data().rows[r];
+      std::fprintf(stderr, "    violated %s stage %d vehicle %d (id %d): g = %.3g\n",
+                   model::to_string(row.kind), row.stage, row.vehicle,
+                   problem.data().vehicles[row.vehicle].id, g[r]);
+      ++shown;
+    }
+  if (h.size() > 0 && h.lpNorm<Eigen::Infinity>() > 1e-4)
+    std::fprintf(stderr, "    dynamics residual %.3g\n", h.lpNorm<Eigen::Infinity>());
+}
+}  // namespace
+
+MissionLog run_reference_mission(const model::Scenario& s, const MissionOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  MissionLog log;
+  const int n = static_cast<int>(s.uavs.size());
+  const int steps = options.max_steps >= 0 ? std::min(options.max_steps, s.time.steps()) : s.time.steps();
+  const double dt = s.time.dt;
+  std::vector<VehicleState> states;
+  std::vector<Plan> plans;
+  for (const auto& uav : s.uavs) {
+    states.push_back(model::initial_state(uav));
+    plans.push_back(model::extrapolate(states.back(), 0.0, s.time.horizon, dt));
+  }
+  solver::InteriorPointSolver solver(solver_settings_for(s));
+  std::unique_ptr<model::FormationProblem> previous;
+  solver::PrimalDualPoint previous_solution;
+
+  for (int step = 0; step < steps; ++step) {
+    const double t = step * dt;
+    model::WorldSnapshot world{&s, t, states, plans};
+    auto problem = std::make_unique<model::FormationProblem>(model::build_centralized(world, options.policy));
+    solver::PrimalDualPoint warm;
+    if (previous) warm = model::map_warm_start(*previous, previous_solution, *problem, 1);
+    const solver::SolverResult result = solver.solve(*problem, previous ? &warm : nullptr);
+    log.solver.solve_ms.push_back(result.timings.total_s * 1e3);
+    if (result.status == solver::SolverStatus::kMaxIterations) ++log.solver.max_iter_hits;
+    const bool ok = usable(result);
+    if (!ok) ++log.solver.failures;
+    if (options.verbose) {
+      std::fprintf(stderr, "t=%6.1f %s\n", t, result.brief_report().c_str());
+      report_violations(*problem, result.solution.x);
+    }
+
+    for (int v = 0; v < problem->num_vehicles(); ++v) {
+      const int u = problem->data().vehicles[v].uav_index;
+      if (ok) plans[u] = model::plan_of(*problem, result.solution.x, v, t);
+    }
+    for (int u = 0; u < n; ++u) {
+      model::TrajectoryRow row;
+      row.t = t;
+      row.id = s.uavs[u].id;
+      row.p = states[u].position();
+      row.psi = states[u].pose[3];
+      row.role = s.uavs[u].role;
+      row.alive = states[u].alive;
+      const model::Control c = model::saturate(plans[u].controls.front(), states[u], s.limits);
+      row.v = c.v;
+      row.omega = c.omega;
+      row.vz = c.vz;
+      log.trajectory.push_back(row);
+      states[u] = model::step(states[u], c, dt);
+      plans[u] = model::shift_plan(plans[u], dt);
+    }
+    if (ok) {
+      previous = std::move(problem);
+      previous_solution = result.solution;
+    } else {
+      previous.reset();
+    }
+  }
+  log.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return log;
+}
+
+}  // namespace formation::reference
