@@ -26,6 +26,24 @@ if(FORMATION_BUILD_TESTS)
   gtest_discover_tests(solver_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
 endif()
 
+if(FORMATION_BUILD_TESTS)
+  add_executable(model_tests
+    model/model_derivatives_test.cpp
+    model/bad_scenario_test.cpp
+    model/reference_mission_test.cpp)
+  target_compile_definitions(model_tests PRIVATE
+    FORMATION_REFERENCE_BIN="$<TARGET_FILE:formation_reference>"
+    FORMATION_PAPER_SCENARIO="${PROJECT_SOURCE_DIR}/deploy/scenarios/paper-six-uav.yaml")
+  target_link_libraries(model_tests PRIVATE
+    formation_reference_mission formation::model GTest::gtest_main formation::compiler_options)
+  add_dependencies(model_tests formation_reference)
+  gtest_discover_tests(model_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
+  add_test(NAME formation_reference_paper_short
+           COMMAND formation_reference --scenario ${PROJECT_SOURCE_DIR}/deploy/scenarios/paper-six-uav.yaml
+                   --steps 20 --out ${CMAKE_CURRENT_BINARY_DIR}/reference-out)
+  set_tests_properties(formation_reference_paper_short PROPERTIES LABELS "integration")
+endif()
+
 if(FORMATION_BUILD_BENCHMARKS)
   add_subdirectory(benchmark)
 endif()

@@ -1,0 +1,103 @@
+// Every bad-scenario case of issue #3: formation_reference exits with code
+// 2, names the file, the key path and what is wrong, and writes nothing.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Outcome {
+  int exit_code = -1;
+  std::string output;
+};
+
+Outcome run(const std::string& args) {
+  const std::string command = std::string(FORMATION_REFERENCE_BIN) + " " + args + " 2>&1";
+  Outcome out;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return out;
+  std::array<char, 512> buffer{};
+  while (fgets(buffer.data(), buffer.size(), pipe)) out.output += buffer.data();
+  const int status = pclose(pipe);
+  out.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return out;
+}
+
+const char* kValid = R"(name: t
+time: {dt: 1.0, duration: 5, horizon: 5}
+limits: {v_min: 15, v_max: 80, dv_max: 5, yaw_rate_max_deg: 2}
+safety: {d_min: 40, comm_range: 10000}
+leader: {position: [0, 0, 2000], velocity: [40, 0, 0]}
+uavs:
+  - {id: 1, role: reconnaissance, position: [0, 0, 2000], speed: 40, weight: 0.5}
+  - {id: 2, role: radar_jammer, position: [-500, 0, 2000], speed: 40, target: radar-1, weight: 0.5}
+threats:
+  - {id: radar-1, type: radar, position: [500, 3000, 0], range: 5000, jammed_range: 1500}
+  - {id: ridge, type: mountain, center: [3000, 3000], radius: 500, height: 900}
+)";
+
+struct BadCase {
+  const char* name;
+  const char* from;   // replaced in kValid ...
+  const char* to;     // ... by this
+  const char* expect; // regex the message must match
+};
+
+class BadScenario : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(BadScenario, ExitsWithCodeTwoAndAClearMessage) {
+  const BadCase& c = GetParam();
+  std::string text = kValid;
+  const size_t at = text.find(c.from);
+  ASSERT_NE(at, std::string::npos) << c.from;
+  text.replace(at, std::string(c.from).size(), c.to);
+  const fs::path dir = fs::temp_directory_path() / ("bad-scenario-" + std::string(c.name));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path file = dir / "scenario.yaml";
+  std::ofstream(file) << text;
+  const fs::path out = dir / "out";
+  const Outcome o = run("--scenario " + file.string() + " --out " + out.string());
+  EXPECT_EQ(o.exit_code, 2) << o.output;
+  EXPECT_NE(o.output.find(file.string()), std::string::npos) << "message must name the file: " << o.output;
+  EXPECT_TRUE(std::regex_search(o.output, std::regex(c.expect))) << o.output;
+  EXPECT_FALSE(fs::exists(out)) << "nothing may be written for a bad scenario";
+  fs::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, BadScenario,
+    ::testing::Values(
+        BadCase{"missing_key", "dt: 1.0, ", "", "time\\.dt: missing key"},
+        BadCase{"wrong_type", "v_max: 80", "v_max: fast", "limits\\.v_max: expected a number"},
+        BadCase{"nan", "d_min: 40", "d_min: .nan", "safety\\.d_min: must be finite"},
+        BadCase{"inf", "duration: 5", "duration: .inf", "time\\.duration: must be finite"},
+        BadCase{"negative_range", "range: 5000", "range: -5000", "threats\\[0\\]\\.range: must be positive"},
+        BadCase{"vmin_above_vmax", "v_min: 15", "v_min: 90", "limits\\.v_min: v_min .* > v_max"},
+        BadCase{"duplicate_id", "{id: 2, role", "{id: 1, role", "uavs\\[1\\]\\.id: duplicate UAV id 1"},
+        BadCase{"unknown_target", "target: radar-1", "target: radar-9", "uavs\\[1\\]\\.target: unknown threat 'radar-9'"},
+        BadCase{"target_wrong_kind", "target: radar-1", "target: ridge", "uavs\\[1\\]\\.target: 'ridge' is a mountain"},
+        BadCase{"unknown_role", "role: reconnaissance", "role: bomber", "uavs\\[0\\]\\.role: unknown role 'bomber'"},
+        BadCase{"inside_terrain", "[0, 0, 2000], speed", "[3000, 3000, 800], speed", "uavs\\[0\\]\\.position: starts inside terrain"},
+        BadCase{"within_dmin", "[-500, 0, 2000]", "[-20, 0, 2000]", "uavs\\[1\\]\\.position: starts .* closer than d_min"},
+        BadCase{"not_yaml", "name: t", "name: [unclosed", "not valid YAML"},
+        BadCase{"missing_section", "safety: {d_min: 40, comm_range: 10000}\n", "", "safety: missing key"}),
+    [](const ::testing::TestParamInfo<BadCase>& param_info) { return std::string(param_info.param.name); });
+
+TEST(BadCommandLine, MissingFileAndUnknownOptionExitWithCodeTwo) {
+  EXPECT_EQ(run("--scenario /nonexistent/s.yaml --out /tmp/never-written").exit_code, 2);
+  EXPECT_FALSE(fs::exists("/tmp/never-written"));
+  EXPECT_EQ(run("--scenario x --out y --bogus").exit_code, 2);
+  EXPECT_EQ(run("--scenario x --out y --policy reckless").exit_code, 2);
+}
+
+}  // namespace

@@ -1,0 +1,114 @@
+// Finite-difference checks of every constraint and cost of the formation
+// model, first and second derivatives, on problems where each row kind and
+// the missile exposure term are present.
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "formation/model/formation_problem.h"
+#include "formation/model/problem_builder.h"
+#include "formation/model/scenario.h"
+#include "formation/model/threat_geometry.h"
+#include "formation/solver/derivative_checker.h"
+
+namespace formation::model {
+namespace {
+
+Scenario test_scenario() {
+  // Small geometry that puts every threat within the horizon's reach.
+  return parse_scenario(R"(
+name: derivatives
+time: {dt: 1.0, duration: 10, horizon: 6}
+limits: {v_min: 15, v_max: 80, dv_max: 5, yaw_rate_max_deg: 2}
+safety: {d_min: 40, comm_range: 3000, link_margin: 500}
+leader: {position: [0, 0, 800], velocity: [40, 0, 0]}
+uavs:
+  - {id: 1, role: reconnaissance, position: [0, 0, 800], speed: 40, weight: 0.4}
+  - {id: 2, role: radar_jammer, position: [-100, 60, 700], speed: 40, target: r1, weight: 0.3}
+  - {id: 3, role: missile_jammer, position: [-200, -80, 900], speed: 40, target: m1, weight: 0.3}
+threats:
+  - {id: r1, type: radar, position: [300, 600, 0], range: 1200, jammed_range: 400}
+  - {id: m1, type: missile, position: [900, 0, 0], range: 2000, aperture_deg: 10}
+  - {id: hill, type: mountain, center: [250, 0], radius: 150, sides: 5, height: 700}
+)",
+                        "derivatives.yaml");
+}
+
+WorldSnapshot world_of(const Scenario& s) {
+  WorldSnapshot w{&s, 0.0, {}, {}};
+  for (const auto& uav : s.uavs) {
+    w.states.push_back(initial_state(uav));
+    w.plans.push_back(extrapolate(w.states.back(), 0.0, s.time.horizon, s.time.dt));
+  }
+  return w;
+}
+
+// A point off the rollout: perturbed so no row sits at a kink.
+Eigen::VectorXd test_point(FormationProblem& problem) {
+  Eigen::VectorXd x(problem.dimensions().num_variables);
+  problem.initial_point(x);
+  Eigen::VectorXd noise = Eigen::VectorXd::Random(x.size());
+  for (int i = 0; i < x.size(); ++i) {
+    const int field = i % FormationProblem::kVarsPerStage;
+    const double scale = field == FormationProblem::kOmega ? 0.01 : field == FormationProblem::kPsi ? 0.05
+                       : field == FormationProblem::kE     ? 0.0
+                                                           : 3.0;
+    x[i] += scale * noise[i];
+  }
+  return x;
+}
+
+std::set<RowKind> kinds(const FormationProblem& p) {
+  std::set<RowKind> out;
+  for (const auto& r : p.data().rows) out.insert(r.kind);
+  return out;
+}
+
+TEST(ModelDerivatives, CentralizedProblemMatchesFiniteDifferences) {
+  const Scenario s = test_scenario();
+  FormationProblem problem(build_centralized(world_of(s), Policy::kFormation));
+  const auto present = kinds(problem);
+  for (RowKind k : {RowKind::kSpeedIncrease, RowKind::kSpeedDecrease, RowKind::kTerrain,
+                    RowKind::kKeepOut, RowKind::kPairCollision, RowKind::kPairLink})
+    EXPECT_TRUE(present.count(k)) << "row kind missing from the test problem: " << to_string(k);
+  EXPECT_FALSE(problem.data().exposure.empty());
+  const auto report = solver::check_derivatives(problem, test_point(problem));
+  EXPECT_TRUE(report.ok) << report.summary();
+}
+
+TEST(ModelDerivatives, LocalProblemMatchesFiniteDifferences) {
+  const Scenario s = test_scenario();
+  const WorldSnapshot w = world_of(s);
+  CouplingShares shares;
+  FormationProblem problem(build_local(w, 0, {1, 2}, w.plans[0], shares, Policy::kFormation));
+  const auto present = kinds(problem);
+  EXPECT_TRUE(present.count(RowKind::kHalfSpace));
+  EXPECT_TRUE(present.count(RowKind::kBall));
+  const auto report = solver::check_derivatives(problem, test_point(problem));
+  EXPECT_TRUE(report.ok) << report.summary();
+}
+
+TEST(ModelDerivatives, FootprintIndicatorGradientAndHessian) {
+  const Scenario s = test_scenario();
+  const Threat& hill = s.threats[2];
+  const double h = 1e-4;
+  for (const Eigen::Vector2d& p : {Eigen::Vector2d(250, 0), Eigen::Vector2d(400, 30),
+                                  Eigen::Vector2d(120, -150), Eigen::Vector2d(600, 400)}) {
+    const SmoothValue2 v = footprint_indicator(hill, 200, p.x(), p.y());
+    for (int a = 0; a < 2; ++a) {
+      Eigen::Vector2d e = Eigen::Vector2d::Zero();
+      e[a] = h;
+      const SmoothValue2 hi = footprint_indicator(hill, 200, p.x() + e.x(), p.y() + e.y());
+      const SmoothValue2 lo = footprint_indicator(hill, 200, p.x() - e.x(), p.y() - e.y());
+      EXPECT_NEAR((hi.value - lo.value) / (2 * h), v.gradient[a], 1e-7);
+      for (int b = 0; b < 2; ++b)
+        EXPECT_NEAR((hi.gradient[b] - lo.gradient[b]) / (2 * h), v.hessian(b, a), 1e-7);
+    }
+  }
+  // Over the exact footprint the indicator is at least σ(5).
+  EXPECT_GT(footprint_indicator(hill, 0, 250 + 0.99 * 150 * std::cos(M_PI / 5), 0).value, 0.99);
+}
+
+}  // namespace
+}  // namespace formation::model
