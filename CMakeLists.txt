@@ -27,6 +27,8 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 
 add_subdirectory(common)
+add_subdirectory(agent)
+add_subdirectory(ground_station)
 
 if(FORMATION_BUILD_TESTS OR FORMATION_BUILD_BENCHMARKS)
   enable_testing()

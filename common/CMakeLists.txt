@@ -2,6 +2,8 @@
 #   solver/     the primal-dual interior-point NLP solver (no DDS dependency)
 #   model/      the formation model: scenarios, constraints, costs, metrics
 #   reference/  formation_reference, the centralized single-process run
+#   dds/        message types (generated from idl/) and the DDS participant wrapper
 add_subdirectory(solver)
 add_subdirectory(model)
 add_subdirectory(reference)
+add_subdirectory(dds)

@@ -1,0 +1,130 @@
+#pragma once
+// One DDS participant of the formation, with typed writers and readers on
+// the topics of docs/distributed.md. QoS comes from the XML profiles in
+// deploy/dds/formation_qos.xml. Every entity is deleted explicitly in the
+// destructor (Fast DDS does not do it at process exit).
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <atomic>
+#include <functional>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "formationPubSubTypes.h"
+
+namespace formation::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+
+inline std::string state_topic(int id) { return "uav" + std::to_string(id) + "/state"; }
+inline std::string plan_topic(int id) { return "uav" + std::to_string(id) + "/plan"; }
+inline std::string prices_topic(int id) { return "uav" + std::to_string(id) + "/prices"; }
+inline const char* kThreatTopic = "formation/threats";
+inline const char* kCommandTopic = "formation/commands";
+inline const char* kConnectivityTopic = "formation/connectivity";
+
+class DdsError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+template <class T>
+class Writer {
+ public:
+  explicit Writer(fdds::DataWriter* writer) : writer_(writer) {}
+  bool write(const T& sample) {
+    return writer_->write(const_cast<T*>(&sample));
+  }
+  int matched() const {
+    fdds::PublicationMatchedStatus status;
+    writer_->get_publication_matched_status(status);
+    return status.current_count;
+  }
+
+ private:
+  fdds::DataWriter* writer_;
+};
+
+// Calls `on_sample` from the DDS thread for every valid sample taken.
+template <class T>
+class Reader : public fdds::DataReaderListener {
+ public:
+  using Callback = std::function<void(const T&)>;
+  explicit Reader(Callback on_sample) : on_sample_(std::move(on_sample)) {}
+  void on_data_available(fdds::DataReader* reader) override {
+    T sample;
+    fdds::SampleInfo info;
+    while (reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
+      if (info.valid_data) on_sample_(sample);
+  }
+  void on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& status) override {
+    alive_writers_ = status.alive_count;
+  }
+  int alive_writers() const { return alive_writers_; }
+
+ private:
+  Callback on_sample_;
+  std::atomic<int> alive_writers_{0};
+};
+
+class Node {
+ public:
+  // Loads the QoS profiles from `qos_file` and joins `domain`.
+  Node(const std::string& name, const std::string& qos_file, int domain);
+  ~Node();
+  Node(const Node&) = delete;
+  Node& operator=(const Node&) = delete;
+
+  template <class T, class PubSubType>
+  std::unique_ptr<Writer<T>> make_writer(const std::string& topic, const std::string& profile) {
+    fdds::DataWriter* w =
+        publisher_->create_datawriter_with_profile(topic_for<PubSubType>(topic), profile);
+    if (!w) throw DdsError("cannot create a writer on " + topic + " with profile " + profile);
+    return std::make_unique<Writer<T>>(w);
+  }
+
+  template <class T, class PubSubType>
+  Reader<T>* make_reader(const std::string& topic, const std::string& profile,
+                         typename Reader<T>::Callback on_sample) {
+    auto listener = std::make_unique<Reader<T>>(std::move(on_sample));
+    fdds::DataReader* r = subscriber_->create_datareader_with_profile(
+        topic_for<PubSubType>(topic), profile, listener.get());
+    if (!r) throw DdsError("cannot create a reader on " + topic + " with profile " + profile);
+    Reader<T>* raw = listener.get();
+    listeners_.push_back(std::move(listener));
+    return raw;
+  }
+
+ private:
+  template <class PubSubType>
+  fdds::Topic* topic_for(const std::string& name) {
+    auto it = topics_.find(name);
+    if (it != topics_.end()) return it->second;
+    fdds::TypeSupport type(new PubSubType());
+    const std::string type_name = type.get_type_name();
+    if (participant_->find_type(type_name).empty()) type.register_type(participant_);
+    fdds::Topic* topic = participant_->create_topic(name, type_name, fdds::TOPIC_QOS_DEFAULT);
+    if (!topic) throw DdsError("cannot create topic " + name);
+    topics_[name] = topic;
+    return topic;
+  }
+
+  fdds::DomainParticipant* participant_ = nullptr;
+  fdds::Publisher* publisher_ = nullptr;
+  fdds::Subscriber* subscriber_ = nullptr;
+  std::map<std::string, fdds::Topic*> topics_;
+  std::vector<std::unique_ptr<fdds::DataReaderListener>> listeners_;
+};
+
+}  // namespace formation::dds

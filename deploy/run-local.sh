@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# Runs a scenario as one ground station plus one uav_agent per UAV on this
+# host (lockstep). Forwards Ctrl-C, leaves no orphan process and no stale
+# /dev/shm file of its own, exits non-zero if any process failed.
+# Usage: deploy/run-local.sh SCENARIO OUTDIR [--domain N] [--realtime]
+set -uo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+bin="${FORMATION_BIN_DIR:-$root/build}"
+if [ $# -lt 2 ]; then
+  echo "usage: $0 SCENARIO OUTDIR [--domain N] [--realtime]" >&2
+  exit 2
+fi
+scenario="$1"; out="$2"; shift 2
+domain=$(( (RANDOM % 200) + 1 )); mode=--lockstep
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --domain) domain="$2"; shift 2 ;;
+    --realtime) mode=--realtime; shift ;;
+    *) echo "unknown option: $1" >&2; exit 2 ;;
+  esac
+done
+[ -f "$scenario" ] || { echo "error: $scenario: cannot open file" >&2; exit 2; }
+# The UAV ids, from the scenario (the ground station validates the file).
+ids=$(sed -n 's/^[[:space:]]*-[[:space:]]*{[[:space:]]*id:[[:space:]]*\([0-9][0-9]*\).*role:.*/\1/p' "$scenario")
+if [ -z "$ids" ]; then
+  ids=$(awk '/^uavs:/{u=1;next} /^[a-z]/{u=0} u && /id:/{gsub(/[^0-9]/,"",$0); print}' "$scenario" | head -1000)
+fi
+[ -n "$ids" ] || { echo "error: $scenario: uavs: no UAV ids found" >&2; exit 2; }
+
+shm_before=$(ls /dev/shm 2>/dev/null | grep '^fastrtps_' | sort || true)
+pids=()
+cleanup() {
+  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; done
+  sleep 0.5
+  for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null || true; done
+  wait 2>/dev/null
+  # Shared-memory segments this run created and left behind.
+  shm_after=$(ls /dev/shm 2>/dev/null | grep '^fastrtps_' | sort || true)
+  comm -13 <(echo "$shm_before") <(echo "$shm_after") | while read -r f; do
+    [ -n "$f" ] && rm -f "/dev/shm/$f"
+  done
+}
+trap 'echo "interrupted: stopping all processes" >&2; cleanup; exit 130' INT TERM
+
+mkdir -p "$out"
+"$bin/ground_station/ground_station" --scenario "$scenario" --out "$out" $mode --domain "$domain" &
+gs=$!; pids+=("$gs")
+for id in $ids; do
+  "$bin/agent/uav_agent" --scenario "$scenario" --id "$id" $mode --domain "$domain" &
+  pids+=("$!")
+done
+status=0
+wait "$gs" || status=$?
+for p in "${pids[@]:1}"; do
+  # Agents end on the ground station's stop command; give them a moment.
+  for _ in $(seq 50); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done
+  wait "$p" || { rc=$?; [ $status -eq 0 ] && status=$rc; }
+done
+trap - INT TERM
+cleanup
+exit $status
