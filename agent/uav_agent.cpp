@@ -330,9 +330,11 @@ class UavAgent {
   const model::Scenario& s_;
   Options opt_;
   int self_;
+  std::atomic<unsigned long long> rejected_{0};
+  // Declared before the node: DDS threads write into it until the node is gone.
+  agent::Mailbox mail_;
   formation::dds::Node node_;
   solver::InteriorPointSolver solver_;
-  agent::Mailbox mail_;
   std::unique_ptr<formation::dds::Writer<msg::UavState>> state_w_;
   std::unique_ptr<formation::dds::Writer<msg::PredictedPlan>> plan_w_;
   std::unique_ptr<formation::dds::Writer<msg::DualPrices>> prices_w_;
@@ -345,7 +347,7 @@ class UavAgent {
   std::map<int, double> link_table_;
   std::set<int> dead_;
   unsigned long long sent_ = 0, dropped_ = 0, misses_ = 0;
-  std::atomic<unsigned long long> rejected_{0};
+
   double age_sum_ = 0, last_solve_ms_ = 0;
   long age_n_ = 0;
   int last_status_ = 0;

@@ -27,7 +27,7 @@ if [ -z "$ids" ]; then
 fi
 [ -n "$ids" ] || { echo "error: $scenario: uavs: no UAV ids found" >&2; exit 2; }
 
-shm_before=$(ls /dev/shm 2>/dev/null | grep '^fastrtps_' | sort || true)
+shm_before=$(ls /dev/shm 2>/dev/null | grep -E '^(sem\.)?fastrtps_' | sort || true)
 pids=()
 cleanup() {
   for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; done
@@ -35,7 +35,7 @@ cleanup() {
   for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null || true; done
   wait 2>/dev/null
   # Shared-memory segments this run created and left behind.
-  shm_after=$(ls /dev/shm 2>/dev/null | grep '^fastrtps_' | sort || true)
+  shm_after=$(ls /dev/shm 2>/dev/null | grep -E '^(sem\.)?fastrtps_' | sort || true)
   comm -13 <(echo "$shm_before") <(echo "$shm_after") | while read -r f; do
     [ -n "$f" ] && rm -f "/dev/shm/$f"
   done

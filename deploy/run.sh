@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
-# The main job. Installs missing Debian packages, builds, and runs it.
-# For now that is the closed-loop solver demo: one UAV flying the benchmark
-# scenario with the interior-point solver warm-started every step. The
-# six-UAV mission over Fast DDS replaces it (issue #4).
-# Usage: deploy/run.sh [OUTDIR]
+# The main job: installs missing Debian packages, builds, and flies the
+# six-UAV paper mission as seven processes on this host (a ground station
+# and one agent per UAV over Fast DDS, lockstep).
+# Usage: deploy/run.sh [SCENARIO] [OUTDIR]
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-out="${1:-$root/out/solver-demo}"
+scenario="${1:-$root/deploy/scenarios/paper-six-uav.yaml}"
+out="${2:-$root/out/paper-six-uav}"
 "$root/deploy/build.sh"
-"$root/build/tests/receding_horizon_demo" --steps 40 --out "$out"
+"$root/deploy/run-local.sh" "$scenario" "$out"
+echo "results in $out (results.json, trajectory.csv, connectivity.csv)"

@@ -80,13 +80,14 @@ msg::Threat to_msg(const model::Threat& t, double time) {
 }
 
 int run(const model::Scenario& s, const Options& opt) {
+  // The inbox outlives the node: DDS threads write into it until the node is gone.
+  Inbox inbox;
+  unsigned long long rejected = 0;
   formation::dds::Node node("ground_station", opt.qos, opt.domain);
   auto commands = node.make_writer<msg::Command, msg::CommandPubSubType>(formation::dds::kCommandTopic, "latched_writer");
   auto threats = node.make_writer<msg::Threat, msg::ThreatPubSubType>(formation::dds::kThreatTopic, "latched_writer");
   auto connectivity = node.make_writer<msg::ConnectivityReport, msg::ConnectivityReportPubSubType>(
       formation::dds::kConnectivityTopic, "stream_writer");
-  Inbox inbox;
-  unsigned long long rejected = 0;
   for (const auto& uav : s.uavs) {
     const int id = uav.id;
     node.make_reader<msg::UavState, msg::UavStatePubSubType>(

@@ -44,6 +44,21 @@ if(FORMATION_BUILD_TESTS)
   set_tests_properties(formation_reference_paper_short PROPERTIES LABELS "integration")
 endif()
 
+if(FORMATION_BUILD_TESTS)
+  add_executable(distributed_tests distributed/distributed_mission_test.cpp)
+  target_compile_definitions(distributed_tests PRIVATE
+    FORMATION_BUILD_DIR="${PROJECT_BINARY_DIR}"
+    FORMATION_RUN_LOCAL="${PROJECT_SOURCE_DIR}/deploy/run-local.sh"
+    FORMATION_REFERENCE_BIN="$<TARGET_FILE:formation_reference>"
+    FORMATION_PAPER_SCENARIO="${PROJECT_SOURCE_DIR}/deploy/scenarios/paper-six-uav.yaml")
+  target_link_libraries(distributed_tests PRIVATE
+    nlohmann_json::nlohmann_json GTest::gtest_main formation::compiler_options)
+  add_dependencies(distributed_tests uav_agent ground_station formation_reference)
+  # Real processes over DDS: run these one at a time, never beside each other.
+  gtest_discover_tests(distributed_tests DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS "integration" RUN_SERIAL TRUE TIMEOUT 300)
+endif()
+
 if(FORMATION_BUILD_BENCHMARKS)
   add_subdirectory(benchmark)
 endif()

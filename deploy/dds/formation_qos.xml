@@ -51,7 +51,13 @@
          commands so far (transient local). -->
     <data_writer profile_name="latched_writer">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
+        <!-- Threats are keyed by id: room for many (the default is 10). -->
+        <resourceLimitsQos>
+          <max_samples>16384</max_samples>
+          <max_instances>1024</max_instances>
+          <max_samples_per_instance>16</max_samples_per_instance>
+        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -60,7 +66,13 @@
     </data_writer>
     <data_reader profile_name="latched_reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
+        <!-- Threats are keyed by id: room for many (the default is 10). -->
+        <resourceLimitsQos>
+          <max_samples>16384</max_samples>
+          <max_instances>1024</max_instances>
+          <max_samples_per_instance>16</max_samples_per_instance>
+        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
