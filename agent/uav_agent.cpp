@@ -297,10 +297,7 @@ class UavAgent {
       if (previous_) warm = model::map_warm_start(*previous_, previous_solution_, *problem, round == 1 ? 1 : 0);
       const auto result = solver_.solve(*problem, previous_ ? &warm : nullptr);
       last_solve_ms_ = result.timings.total_s * 1e3;
-      const bool ok = solver::succeeded(result.status) ||
-                      ((result.status == solver::SolverStatus::kMaxIterations ||
-                        result.status == solver::SolverStatus::kNumericalError) &&
-                       result.primal_residual < 1e-2);
+      const bool ok = reference::plan_usable(result);
       last_status_ = solver::succeeded(result.status) ? 0 : ok ? 1 : 2;
       if (ok) {
         own = model::plan_of(*problem, result.solution.x, 0, t);

@@ -2,8 +2,6 @@
 
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
-#include <string>
 #include <memory>
 
 #include "formation/model/formation_problem.h"
@@ -20,27 +18,18 @@ solver::SolverSettings solver_settings_for(const model::Scenario& scenario) {
   settings.max_iterations = scenario.solver.max_iter;
   settings.tolerance = scenario.solver.tol;
   settings.acceptable_tolerance = std::max(settings.acceptable_tolerance, scenario.solver.tol);
-  if (const char* e = std::getenv("FORMATION_SOLVER_EXPERIMENT")) {
-    const std::string v = e;
-    if (v == "mehrotra") settings.barrier = solver::BarrierStrategy::kMehrotra;
-    if (v == "nofeas") settings.stay_feasible = false;
-    if (v == "paper") settings.merit = solver::MeritFunction::kResidualNormSquared;
-    if (v == "iter") settings.max_iterations = 1000;
-  }
   return settings;
 }
 
-namespace {
-// A plan is flown if the solve converged, or stopped at a limit with the
-// dynamics and constraints (nearly) satisfied: the feasible mode keeps
-// inequalities satisfied, so such a plan is safe if not optimal.
-bool usable(const solver::SolverResult& r) {
+bool plan_usable(const solver::SolverResult& r) {
   if (solver::succeeded(r.status)) return true;
   return (r.status == solver::SolverStatus::kMaxIterations ||
           r.status == solver::SolverStatus::kTimeLimit ||
           r.status == solver::SolverStatus::kNumericalError) &&
          r.primal_residual < 1e-2;
 }
+
+namespace {
 // Lists the constraints a plan violates (verbose mode): what kept a solve
 // from converging.
 void report_violations(model::FormationProblem& problem, const Eigen::VectorXd& x) {
@@ -87,7 +76,7 @@ MissionLog run_reference_mission(const model::Scenario& s, const MissionOptions&
     const solver::SolverResult result = solver.solve(*problem, previous ? &warm : nullptr);
     log.solver.solve_ms.push_back(result.timings.total_s * 1e3);
     if (result.status == solver::SolverStatus::kMaxIterations) ++log.solver.max_iter_hits;
-    const bool ok = usable(result);
+    const bool ok = plan_usable(result);
     if (!ok) ++log.solver.failures;
     if (options.verbose) {
       std::fprintf(stderr, "t=%6.1f %s\n", t, result.brief_report().c_str());

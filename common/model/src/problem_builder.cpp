@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 
 #include "formation/model/threat_geometry.h"
 
@@ -96,9 +95,7 @@ void add_own_rows(FormationProblemData& data, const WorldSnapshot& w, int vehicl
                                         : radar_effective_range(s, static_cast<int>(r), prev,
                                                                 jammers_at(w, visible, k));
         if (range <= 0) continue;
-        const double d_prev = (prev - threat.position).norm();
         if ((here - threat.position).norm() - range > reach(s)) continue;
-        (void)d_prev;
         data.rows.push_back({RowKind::kKeepOut, k, vehicle, -1, threat.position, range, 1, -1,
                              make_tag(RowKind::kKeepOut, uav.id, static_cast<int>(r))});
       }
@@ -155,10 +152,9 @@ double collision_bound(const Scenario& s, double d_prev, int k) {
   return std::min(s.safety.d_min, std::max(1.0, d_prev + recovery(k)));
 }
 
-double warm_start_mu() {
-  if (const char* e = std::getenv("FORMATION_WARM_MU")) return std::atof(e);
-  return 1e-3;
-}
+// Complementarity a warm start is pushed back to: restarting at the end of
+// the central path (μ → 0) stalled the next solve; 1e-3 keeps it near it.
+constexpr double kWarmMu = 1e-3;
 }  // namespace
 
 Plan shift_plan(const Plan& plan, double dt) {
@@ -367,7 +363,6 @@ solver::PrimalDualPoint map_warm_start(const FormationProblem& from,
   ws.eq_multipliers.setZero(dims.num_equalities);
   ws.lower_bound_multipliers.setConstant(dims.num_variables, 1e-3);
   ws.upper_bound_multipliers.setConstant(dims.num_variables, 1e-3);
-  const double kWarmMu = warm_start_mu();
   std::map<int, int> from_vehicle;
   for (int i = 0; i < from.num_vehicles(); ++i) from_vehicle[from.data().vehicles[i].id] = i;
   const Eigen::VectorXd cold = [&] {
