@@ -1,22 +1,73 @@
 #pragma once
-// What an agent has heard from the others: the newest state, plan and
-// prices of every UAV, filled from the DDS threads, read by the agent loop.
+// What an agent has heard from the others, filled from the DDS threads and
+// read by the agent loop. Every state, plan and price sample is kept under
+// its (step, round) for the last few steps, so the agent uses exactly the
+// round it asks for even when a faster neighbour has already published the
+// next one: that is what makes two lockstep runs identical.
 
+#include <algorithm>
 #include <chrono>
 #include <condition_variable>
+#include <deque>
 #include <map>
 #include <mutex>
+#include <optional>
+#include <vector>
 
 #include "formation.h"
 
 namespace formation::agent {
 
+// When a sample was made: step, then round; round −1 (the report after the
+// step) comes after every exchange round of that step.
+struct Stamp {
+  int step = 0, round = 0;
+  static Stamp of(int step, int round) { return {step, round}; }
+  long long order() const { return static_cast<long long>(step) * (1 << 20) + (round < 0 ? (1 << 20) - 1 : round); }
+  bool operator<(const Stamp& o) const { return order() < o.order(); }
+  bool operator<=(const Stamp& o) const { return order() <= o.order(); }
+};
+
+// The samples of one kind from one UAV, oldest first.
+template <class M>
+class History {
+ public:
+  // Keeps samples of the last `kSteps` steps only.
+  static constexpr int kSteps = 3;
+  void put(const M& m) {
+    const Stamp s = Stamp::of(m.step(), m.round());
+    samples_[s.order()] = m;
+    while (!samples_.empty() && samples_.begin()->second.step() < m.step() - kSteps) samples_.erase(samples_.begin());
+  }
+  // The newest sample made at or before `s`; none when there is nothing that old.
+  const M* at_or_before(Stamp s) const {
+    auto it = samples_.upper_bound(s.order());
+    if (it == samples_.begin()) return nullptr;
+    return &std::prev(it)->second;
+  }
+  const M* newest() const { return samples_.empty() ? nullptr : &samples_.rbegin()->second; }
+  int count_step(int step) const {
+    return static_cast<int>(std::count_if(samples_.begin(), samples_.end(),
+                                          [&](const auto& kv) { return kv.second.step() == step; }));
+  }
+  bool reached(Stamp s) const { return !samples_.empty() && samples_.rbegin()->first >= s.order(); }
+
+ private:
+  std::map<long long, M> samples_;
+};
+
 struct Heard {
-  msg::UavState state;
-  msg::PredictedPlan plan;
-  msg::DualPrices prices;
-  bool has_state = false, has_plan = false, has_prices = false;
+  History<msg::UavState> states;
+  History<msg::PredictedPlan> plans;
+  History<msg::DualPrices> prices;
   std::chrono::steady_clock::time_point received;
+};
+
+// Commands for the agent loop, applied at the start of the step they name.
+struct PendingCommand {
+  std::string kind;
+  int step = 0;
+  std::vector<int> uavs;
 };
 
 class Mailbox {
@@ -24,58 +75,109 @@ class Mailbox {
   void put_state(const msg::UavState& s) {
     std::lock_guard lock(mutex_);
     Heard& h = heard_[s.id()];
-    if (h.has_state && newer(h.state.step(), h.state.round(), s.step(), s.round())) return;
-    h.state = s;
-    h.has_state = true;
+    h.states.put(s);
     h.received = std::chrono::steady_clock::now();
     ++received_;
     changed_.notify_all();
   }
   void put_plan(const msg::PredictedPlan& p) {
     std::lock_guard lock(mutex_);
-    Heard& h = heard_[p.id()];
-    if (h.has_plan && newer(h.plan.step(), h.plan.round(), p.step(), p.round())) return;
-    h.plan = p;
-    h.has_plan = true;
+    heard_[p.id()].plans.put(p);
     ++received_;
     changed_.notify_all();
   }
   void put_prices(const msg::DualPrices& p) {
     std::lock_guard lock(mutex_);
-    Heard& h = heard_[p.id()];
-    if (h.has_prices && newer(h.prices.step(), h.prices.round(), p.step(), p.round())) return;
-    h.prices = p;
-    h.has_prices = true;
+    heard_[p.id()].prices.put(p);
     ++received_;
+    changed_.notify_all();
+  }
+  // The ground station republishes the whole map at every revision; a
+  // revision counts once all of its samples are here.
+  void put_threat(const msg::Threat& t) {
+    std::lock_guard lock(mutex_);
+    threats_[t.id().to_string()] = t;
+    int of_revision = 0;
+    for (const auto& [id, m] : threats_) of_revision += m.revision() == t.revision();
+    if (t.revision() > threat_revision_ && of_revision >= t.map_size()) {
+      threat_revision_ = t.revision();
+      ++threat_updates_;
+    }
     changed_.notify_all();
   }
   void put_command(const msg::Command& c) {
     std::lock_guard lock(mutex_);
-    if (c.kind() == "step") latest_step_ = std::max(latest_step_, c.step());
-    if (c.kind() == "stop") stop_ = true;
+    if (c.kind() == "step") {
+      latest_step_ = std::max(latest_step_, c.step());
+      required_revision_[c.step()] = c.threat_revision();
+    } else if (c.kind() == "stop") {
+      stop_ = true;
+    } else if (c.kind() == "start") {
+      epoch_ns_ = c.epoch_ns();
+    } else if (c.kind() == "kill" || c.kind() == "cut" || c.kind() == "restore") {
+      commands_.push_back({c.kind().to_string(), c.step(), std::vector<int>(c.uavs().begin(), c.uavs().end())});
+    }
     changed_.notify_all();
   }
 
-  // Waits until `ready(heard)` holds or the deadline passes; returns ready's value.
+  // Waits until `ready(heard)` holds, a stop arrives, or the deadline passes.
   template <class Pred>
   bool wait_until(std::chrono::steady_clock::time_point deadline, Pred ready) {
     std::unique_lock lock(mutex_);
-    return changed_.wait_until(lock, deadline, [&] { return ready(heard_) || stop_; }) && !stop_
-               ? true
-               : ready(heard_);
+    changed_.wait_until(lock, deadline, [&] { return stop_ || ready(heard_); });
+    return ready(heard_);
   }
+  // Lockstep: until the ground station has opened `step` and the threat map
+  // it requires for that step has arrived.
   bool wait_for_step(int step, std::chrono::steady_clock::time_point deadline) {
     std::unique_lock lock(mutex_);
-    changed_.wait_until(lock, deadline, [&] { return latest_step_ >= step || stop_; });
-    return latest_step_ >= step && !stop_;
+    const auto open = [&] {
+      if (latest_step_ < step) return false;
+      const auto it = required_revision_.find(step);
+      return it == required_revision_.end() || threat_revision_ >= it->second;
+    };
+    changed_.wait_until(lock, deadline, [&] { return open() || stop_; });
+    if (!open() || stop_) return false;
+    required_revision_.erase(required_revision_.begin(), required_revision_.lower_bound(step));
+    return true;
+  }
+  std::optional<long long> wait_for_epoch(std::chrono::steady_clock::time_point deadline) {
+    std::unique_lock lock(mutex_);
+    changed_.wait_until(lock, deadline, [&] { return epoch_ns_.has_value() || stop_; });
+    return stop_ ? std::nullopt : epoch_ns_;
   }
   bool stopped() {
     std::lock_guard lock(mutex_);
     return stop_;
   }
-  std::map<int, Heard> snapshot() {
+  // Takes the commands that apply at or before `step`, in the order sent.
+  std::vector<PendingCommand> take_commands(int step) {
     std::lock_guard lock(mutex_);
-    return heard_;
+    std::vector<PendingCommand> due;
+    for (auto it = commands_.begin(); it != commands_.end();) {
+      if (it->step <= step) {
+        due.push_back(*it);
+        it = commands_.erase(it);
+      } else {
+        ++it;
+      }
+    }
+    return due;
+  }
+  // The newest complete threat map if it changed since the last call.
+  std::optional<std::vector<msg::Threat>> threats_if_changed() {
+    std::lock_guard lock(mutex_);
+    if (threat_updates_ == threat_updates_seen_) return std::nullopt;
+    threat_updates_seen_ = threat_updates_;
+    std::vector<msg::Threat> map;
+    for (const auto& [id, m] : threats_)
+      if (m.revision() == threat_revision_) map.push_back(m);
+    return map;
+  }
+  template <class F>
+  auto with_heard(F f) {
+    std::lock_guard lock(mutex_);
+    return f(heard_);
   }
   unsigned long long received() {
     std::lock_guard lock(mutex_);
@@ -83,14 +185,15 @@ class Mailbox {
   }
 
  private:
-  // True when (s0, r0) is later than (s1, r1); round −1 (report) ends a step.
-  static bool newer(int s0, int r0, int s1, int r1) {
-    const int a = r0 < 0 ? 1 << 20 : r0, b = r1 < 0 ? 1 << 20 : r1;
-    return s0 > s1 || (s0 == s1 && a > b);
-  }
   std::mutex mutex_;
   std::condition_variable changed_;
   std::map<int, Heard> heard_;
+  std::map<std::string, msg::Threat> threats_;
+  int threat_revision_ = -1;
+  unsigned long long threat_updates_ = 0, threat_updates_seen_ = 0;
+  std::map<int, int> required_revision_;
+  std::deque<PendingCommand> commands_;
+  std::optional<long long> epoch_ns_;
   int latest_step_ = -1;
   bool stop_ = false;
   unsigned long long received_ = 0;

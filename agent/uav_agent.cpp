@@ -3,9 +3,12 @@
 // One UAV of the formation as its own process: owns its simulated vehicle,
 // solves its local subproblem with the interior-point solver every round,
 // and exchanges state, plan and dual prices with the UAVs it can hear over
-// Fast DDS (docs/distributed.md). Exit codes: 0 done, 2 bad input, 1 failure.
+// Fast DDS (docs/distributed.md). The threat map comes from the ground
+// station over DDS, like the commands (step, stop, kill, cut, restore).
+// Exit codes: 0 done (or killed by command), 2 bad input, 1 failure.
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -15,6 +18,7 @@
 #include <set>
 #include <thread>
 
+#include "formation/dds/conversions.h"
 #include "formation/dds/node.h"
 #include "formation/model/formation_problem.h"
 #include "formation/model/problem_builder.h"
@@ -29,9 +33,15 @@ namespace {
 using namespace formation;
 using Clock = std::chrono::steady_clock;
 using agent::Heard;
+using agent::Stamp;
+using formation::dds::finite;
+using formation::dds::from_msg;
+using formation::dds::to_msg;
 
 std::atomic<bool> g_interrupted{false};
 void on_signal(int) { g_interrupted = true; }
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 struct Options {
   std::string scenario;
@@ -43,31 +53,24 @@ struct Options {
   int timeout_ms = 2000;
 };
 
-msg::Vec3 to_msg(const Eigen::Vector3d& p) {
-  msg::Vec3 v;
-  v.x(p.x());
-  v.y(p.y());
-  v.z(p.z());
-  return v;
-}
-Eigen::Vector3d from_msg(const msg::Vec3& v) { return {v.x(), v.y(), v.z()}; }
-bool finite(const msg::Vec3& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
-
 // A neighbour's plan as of `step`: a plan computed `lag` steps ago loses its
 // first `lag` stages and is extrapolated at the end.
 model::Plan plan_at(const msg::PredictedPlan& m, int step, double dt) {
-  model::Plan plan;
-  std::vector<Eigen::Vector3d> pos;
-  for (const auto& v : m.positions()) pos.push_back(from_msg(v));
+  model::Plan received, plan;
+  for (const auto& v : m.positions()) received.positions.push_back(from_msg(v));
   const int lag = std::max(0, step - m.step());
-  model::VehicleState dummy;
-  for (size_t k = 0; k < pos.size(); ++k) {
-    model::Plan tmp;
-    tmp.positions = pos;
-    plan.positions.push_back(model::planned_position(tmp, static_cast<int>(k) + lag, dummy, dt));
-  }
+  model::VehicleState unused;
+  for (size_t k = 0; k < received.positions.size(); ++k)
+    plan.positions.push_back(model::planned_position(received, static_cast<int>(k) + lag, unused, dt));
   return plan;
 }
+
+// What the agent uses of one neighbour in one round.
+struct Selected {
+  const msg::UavState* state = nullptr;
+  const msg::PredictedPlan* plan = nullptr;
+  const msg::DualPrices* prices = nullptr;
+};
 
 class UavAgent {
  public:
@@ -85,7 +88,7 @@ class UavAgent {
     for (const auto& uav : s_.uavs) {
       if (uav.id == id) continue;
       const int other = uav.id;
-      node_.make_reader<msg::UavState, msg::UavStatePubSubType>(
+      state_readers_[other] = node_.make_reader<msg::UavState, msg::UavStatePubSubType>(
           formation::dds::state_topic(other), "stream_reader", [this, other](const msg::UavState& m) {
             if (valid(m, other)) mail_.put_state(m);
           });
@@ -98,25 +101,43 @@ class UavAgent {
             if (valid(m, other)) mail_.put_prices(m);
           });
     }
+    node_.make_reader<msg::Threat, msg::ThreatPubSubType>(
+        formation::dds::kThreatTopic, "latched_reader", [this](const msg::Threat& m) {
+          const auto parsed = formation::dds::from_msg(m);
+          if (!parsed.threat) {
+            ++rejected_;
+            std::fprintf(stderr, "uav %d: threat sample refused: %s\n", opt_.id, parsed.error.c_str());
+            return;
+          }
+          mail_.put_threat(m);
+        });
     node_.make_reader<msg::Command, msg::CommandPubSubType>(
         formation::dds::kCommandTopic, "latched_reader", [this](const msg::Command& c) { mail_.put_command(c); });
   }
 
   int run() {
-    if (!wait_for_peers()) return 1;
+    if (!wait_for_peers()) return g_interrupted ? 130 : 1;
     const int steps = s_.time.steps();
-    const auto t0 = Clock::now();
     for (int step = 0; step < steps; ++step) {
       if (g_interrupted) return 130;
+      const auto wait_start = Clock::now();
       if (opt_.realtime) {
-        std::this_thread::sleep_until(t0 + std::chrono::duration_cast<Clock::duration>(
-                                               std::chrono::duration<double>(step * s_.time.dt)));
+        std::this_thread::sleep_until(step_start(step));
+        if (mail_.stopped()) return 0;
       } else {
         // The ground station drives time; it may have stopped (end or Ctrl-C).
         while (!mail_.wait_for_step(step, Clock::now() + std::chrono::milliseconds(200))) {
           if (mail_.stopped() || g_interrupted) return mail_.stopped() ? 0 : 130;
         }
       }
+      wait_s_ += seconds_since(wait_start);
+      apply_commands(step);
+      if (killed_) {
+        std::fprintf(stderr, "uav %d: lost by ground-station command at step %d, leaving the formation\n", opt_.id,
+                     step);
+        return 0;
+      }
+      apply_threats();
       if (!fly_step(step)) return 1;
     }
     return 0;
@@ -125,42 +146,107 @@ class UavAgent {
  private:
   template <class M>
   bool valid(const M& m, int sender) {
-    if (m.id() != sender) return false;  // a sample claiming another id is dropped
+    if (m.id() != sender) return ++rejected_, false;  // a sample claiming another id is dropped
     return true;
   }
   bool valid(const msg::UavState& m, int sender) {
-    if (m.id() != sender || !finite(m.position()) || !std::isfinite(m.heading()) ||
-        !std::isfinite(m.speed()) || s_.uav_index(m.id()) < 0) {
-      ++rejected_;
-      return false;
-    }
+    if (m.id() != sender || !finite(m.position()) || !std::isfinite(m.heading()) || !std::isfinite(m.speed()) ||
+        !std::isfinite(m.omega()) || !std::isfinite(m.vz()))
+      return ++rejected_, false;
     return true;
   }
   bool valid(const msg::PredictedPlan& m, int sender) {
-    if (m.id() != sender || s_.uav_index(m.id()) < 0) return ++rejected_, false;
+    if (m.id() != sender || static_cast<int>(m.positions().size()) != s_.time.horizon) return ++rejected_, false;
     for (const auto& p : m.positions())
       if (!finite(p)) return ++rejected_, false;
     return true;
   }
+  bool valid(const msg::DualPrices& m, int sender) {
+    if (m.id() != sender) return ++rejected_, false;
+    for (const auto& c : m.couplings()) {
+      if (c.price().size() != c.share().size() || c.kind() > 1) return ++rejected_, false;
+      for (double v : c.price())
+        if (!std::isfinite(v) || v < 0) return ++rejected_, false;
+      for (double v : c.share())
+        if (!std::isfinite(v) || v <= 0 || v >= 1) return ++rejected_, false;
+    }
+    return true;
+  }
 
-  // Announces itself once every writer has matched its readers.
+  // Real time: step k starts at the ground station's epoch + k dt of the
+  // system clock (shared across machines when their clocks are synchronised).
+  Clock::time_point step_start(int step) const {
+    const auto sys_now = std::chrono::system_clock::now();
+    const auto start = std::chrono::system_clock::time_point(std::chrono::nanoseconds(epoch_ns_)) +
+                       std::chrono::duration_cast<std::chrono::system_clock::duration>(
+                           std::chrono::duration<double>(step * s_.time.dt));
+    return Clock::now() + std::chrono::duration_cast<Clock::duration>(start - sys_now);
+  }
+
+  // Announces itself (hello, step −1) once every writer has matched its
+  // readers, until the ground station starts step 0 (lockstep) or sends
+  // the start epoch (real time).
   bool wait_for_peers() {
     const int n = static_cast<int>(s_.uavs.size());
-    const auto deadline = Clock::now() + std::chrono::seconds(30);
+    const auto deadline = Clock::now() + std::chrono::seconds(60);
     while (state_w_->matched() < n || plan_w_->matched() < n - 1 || prices_w_->matched() < n - 1) {
-      if (Clock::now() > deadline || g_interrupted) {
-        std::cerr << "uav " << opt_.id << ": peers not discovered within 30 s\n";
+      if (Clock::now() > deadline || g_interrupted || mail_.stopped()) {
+        std::fprintf(stderr, "uav %d: peers not discovered within 60 s\n", opt_.id);
         return false;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
-    if (opt_.realtime) return true;
-    // Hello (step −1) until the ground station starts step 0.
-    while (!mail_.wait_for_step(0, Clock::now() + std::chrono::milliseconds(100))) {
+    while (true) {
       if (Clock::now() > deadline || g_interrupted || mail_.stopped()) return false;
       publish_state(-1, 0, {});
+      const auto poll = Clock::now() + std::chrono::milliseconds(100);
+      if (opt_.realtime) {
+        if (const auto epoch = mail_.wait_for_epoch(poll)) {
+          epoch_ns_ = *epoch;
+          return true;
+        }
+      } else if (mail_.wait_for_step(0, poll)) {
+        return true;
+      }
     }
-    return true;
+  }
+
+  void apply_commands(int step) {
+    for (const auto& c : mail_.take_commands(step)) {
+      if (c.kind == "kill" && !c.uavs.empty()) {
+        if (c.uavs[0] == opt_.id) killed_ = true;
+        else dead_.insert(c.uavs[0]);
+      } else if ((c.kind == "cut" || c.kind == "restore") && c.uavs.size() == 2) {
+        const int a = c.uavs[0], b = c.uavs[1];
+        const int other = a == opt_.id ? b : b == opt_.id ? a : -1;
+        if (other < 0) continue;
+        if (c.kind == "cut") cut_.insert(other);
+        else cut_.erase(other);
+      }
+    }
+  }
+
+  // The ground station's threat map replaces the file's, in its order.
+  void apply_threats() {
+    auto map = mail_.threats_if_changed();
+    if (!map) return;
+    std::vector<std::pair<int, model::Threat>> ordered;
+    for (const auto& m : *map) {
+      const auto parsed = formation::dds::from_msg(m);
+      if (parsed.threat) ordered.emplace_back(m.order(), *parsed.threat);
+    }
+    std::sort(ordered.begin(), ordered.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    s_.threats.clear();
+    for (auto& [order, threat] : ordered) s_.threats.push_back(std::move(threat));
+    previous_.reset();  // the rows changed: a cold start is cheaper than mapping
+  }
+
+  bool publish(auto& writer, const auto& sample) {
+    const auto t0 = Clock::now();
+    const bool ok = writer->write(sample);
+    if (ok) ++sent_;
+    publish_s_ += seconds_since(t0);
+    return ok;
   }
 
   void publish_state(int step, int round, const model::Control& applied) {
@@ -187,10 +273,19 @@ class UavAgent {
     m.sent(sent_ + 1);
     m.received(mail_.received());
     m.dropped(dropped_ + rejected_);
+    m.misses(misses_);
     m.mean_age_s(age_n_ ? age_sum_ / age_n_ : 0.0);
     m.solve_ms(last_solve_ms_);
     m.solver_status(last_status_);
-    if (state_w_->write(m)) ++sent_;
+    m.solve_s(solve_s_);
+    m.wait_s(wait_s_);
+    m.publish_s(publish_s_);
+    m.bytes_sent(bytes_sent());
+    publish(state_w_, m);
+  }
+
+  unsigned long long bytes_sent() const {
+    return state_w_->bytes_written() + plan_w_->bytes_written() + prices_w_->bytes_written();
   }
 
   void publish_plan_and_prices(int step, int round) {
@@ -199,7 +294,7 @@ class UavAgent {
     plan.step(step);
     plan.round(round);
     for (const auto& p : plans_[self_].positions) plan.positions().push_back(to_msg(p));
-    if (plan_w_->write(plan)) ++sent_;
+    publish(plan_w_, plan);
     msg::DualPrices prices;
     prices.id(opt_.id);
     prices.step(step);
@@ -213,26 +308,41 @@ class UavAgent {
       c.share(sigma);
       prices.couplings().push_back(c);
     }
-    if (prices_w_->write(prices)) ++sent_;
+    publish(prices_w_, prices);
   }
 
-  // Waits until every UAV in `who` has published its round-`round` data of
-  // this step (state at round 0, plan and prices at every round), or the
-  // timeout passes; what is missing is then replaced by older data.
-  void wait_round(int step, int round, const std::set<int>& who) {
-    const auto at_least = [&](int s, int r) { return s > step || (s == step && (r < 0 || r >= round)); };
-    const auto deadline = Clock::now() + std::chrono::milliseconds(opt_.timeout_ms);
+  // A UAV whose DDS writer lost liveliness (process gone, radio silent for
+  // the lease) is not waited for.
+  bool silent(int id) const {
+    const auto it = state_readers_.find(id);
+    return it != state_readers_.end() && it->second->ever_alive() && it->second->alive_writers() == 0;
+  }
+
+  // Waits until every UAV in `who` has published its data of (step, round)
+  // (state at round 0, plan and prices at every round), or the deadline
+  // passes; what is missing is then replaced by older data.
+  void wait_round(int step, int round, const std::set<int>& who, Clock::time_point deadline) {
+    const auto t0 = Clock::now();
+    const Stamp want = Stamp::of(step, round);
     mail_.wait_until(deadline, [&](const std::map<int, Heard>& heard) {
       for (int id : who) {
+        if (silent(id)) continue;
         const auto it = heard.find(id);
         if (it == heard.end()) return false;
         const Heard& h = it->second;
-        if (round == 0 && !(h.has_state && h.state.step() >= step)) return false;
-        if (!h.has_plan || !at_least(h.plan.step(), h.plan.round())) return false;
-        if (!h.has_prices || !at_least(h.prices.step(), h.prices.round())) return false;
+        if (round == 0 && !h.states.reached(Stamp::of(step, 0))) return false;
+        if (!h.plans.reached(want) || !h.prices.reached(want)) return false;
       }
       return true;
     });
+    wait_s_ += seconds_since(t0);
+  }
+
+  Clock::time_point round_deadline(int step, int round) const {
+    if (!opt_.realtime) return Clock::now() + std::chrono::milliseconds(opt_.timeout_ms);
+    // Real time: the exchange must end within 80 % of the period.
+    return step_start(step) + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
+                                  0.8 * s_.time.dt * (round + 1) / opt_.rounds));
   }
 
   bool fly_step(int step) {
@@ -243,53 +353,63 @@ class UavAgent {
       if (uav.id != opt_.id && !dead_.count(uav.id)) expected.insert(uav.id);
     publish_state(step, 0, {});
     publish_plan_and_prices(step, 0);
-    wait_round(step, 0, expected);
+    wait_round(step, 0, expected, round_deadline(step, 0));
 
-    // The radio: only UAVs within comm range over links not cut are heard.
-    auto heard = mail_.snapshot();
+    // The radio: only UAVs within comm range over links not cut are heard;
+    // the rest of their samples of this step are discarded.
     std::vector<int> neighbours;
     link_table_.clear();
     const Eigen::Vector3d here = states_[self_].position();
-    for (const auto& [id, h] : heard) {
-      const int u = s_.uav_index(id);
-      if (u < 0 || !h.has_state || dead_.count(id)) continue;
-      const Eigen::Vector3d there = from_msg(h.state.position());
-      const double d = (there - here).norm();
-      if (d > s_.safety.comm_range || !h.state.alive()) {
-        ++dropped_;
-        continue;
+    mail_.with_heard([&](const std::map<int, Heard>& heard) {
+      for (const auto& [id, h] : heard) {
+        const int u = s_.uav_index(id);
+        const msg::UavState* st = h.states.at_or_before(Stamp::of(step, 0));
+        if (u < 0 || u == self_ || !st || dead_.count(id) || silent(id)) continue;
+        const Eigen::Vector3d there = from_msg(st->position());
+        const double d = (there - here).norm();
+        if (d > s_.safety.comm_range || !st->alive() || cut_.count(id)) {
+          dropped_ += h.states.count_step(step) + h.plans.count_step(step) + h.prices.count_step(step);
+          continue;
+        }
+        if (st->step() != step || st->round() != 0) ++misses_;
+        states_[u].pose << there, st->heading();
+        states_[u].speed = st->speed();
+        states_[u].alive = st->alive();
+        link_table_[id] = d;
+        neighbours.push_back(u);
       }
-      if (h.state.step() != step || h.state.round() != 0) ++misses_;
-      states_[u].pose << there, h.state.heading();
-      states_[u].speed = h.state.speed();
-      states_[u].alive = h.state.alive();
-      link_table_[id] = d;
-      neighbours.push_back(u);
-    }
+      return 0;
+    });
     std::sort(neighbours.begin(), neighbours.end());
 
     model::Plan own = plans_[self_];
     for (int round = 1; round <= opt_.rounds; ++round) {
-      heard = mail_.snapshot();
-      for (int u : neighbours) {
-        const Heard& h = heard[s_.uavs[u].id];
-        if (h.has_plan) plans_[u] = plan_at(h.plan, step, dt);
-        age_sum_ += std::chrono::duration<double>(Clock::now() - h.received).count();
-        ++age_n_;
-      }
-      if (round > 1) {
-        // Price update with the prices both sides published after round − 1.
-        std::map<model::CouplingKey, std::vector<double>> theirs;
+      // Exactly the neighbours' round − 1 (or, if late, their newest older data).
+      const Stamp want = Stamp::of(step, round - 1);
+      std::map<model::CouplingKey, std::vector<double>> theirs;
+      mail_.with_heard([&](const std::map<int, Heard>& heard) {
         for (int u : neighbours) {
-          const Heard& h = heard[s_.uavs[u].id];
-          if (!h.has_prices) continue;
-          for (const auto& c : h.prices.couplings())
-            if (c.other() == opt_.id)
-              theirs[model::CouplingKey{s_.uavs[u].id, c.kind() == 0 ? model::RowKind::kHalfSpace : model::RowKind::kBall}] =
-                  c.price();
+          const auto it = heard.find(s_.uavs[u].id);
+          if (it == heard.end()) continue;
+          const Heard& h = it->second;
+          const msg::PredictedPlan* plan = h.plans.at_or_before(want);
+          if (plan) plans_[u] = plan_at(*plan, step, dt);
+          if (!plan || plan->step() != step || plan->round() != round - 1) ++misses_;
+          age_sum_ += std::chrono::duration<double>(Clock::now() - h.received).count();
+          ++age_n_;
+          const msg::DualPrices* prices = h.prices.at_or_before(want);
+          if (round > 1 && prices)
+            for (const auto& c : prices->couplings())
+              if (c.other() == opt_.id)
+                theirs[model::CouplingKey{s_.uavs[u].id, c.kind() == 0 ? model::RowKind::kHalfSpace
+                                                                       : model::RowKind::kBall}] = c.price();
         }
-        model::update_shares(shares_, own_prices_, theirs);
-      }
+        return 0;
+      });
+      // Price update with the prices both sides published after round − 1.
+      if (round > 1) model::update_shares(shares_, own_prices_, theirs);
+
+      const auto solve_start = Clock::now();
       model::WorldSnapshot world{&s_, t, states_, plans_};
       auto problem = std::make_unique<model::FormationProblem>(
           model::build_local(world, self_, neighbours, own, shares_, model::Policy::kFormation));
@@ -308,11 +428,12 @@ class UavAgent {
         previous_.reset();
       }
       plans_[self_] = own;
+      solve_s_ += seconds_since(solve_start);
       if (round < opt_.rounds) {
         std::set<int> who;
         for (int u : neighbours) who.insert(s_.uavs[u].id);
         publish_plan_and_prices(step, round);
-        wait_round(step, round, who);
+        wait_round(step, round, who, round_deadline(step, round));
       }
     }
     // Fly the first control of the plan; report what was flown.
@@ -324,7 +445,7 @@ class UavAgent {
     return true;
   }
 
-  const model::Scenario& s_;
+  model::Scenario s_;  // the threats are the ground station's map, not the file's
   Options opt_;
   int self_;
   std::atomic<unsigned long long> rejected_{0};
@@ -335,6 +456,7 @@ class UavAgent {
   std::unique_ptr<formation::dds::Writer<msg::UavState>> state_w_;
   std::unique_ptr<formation::dds::Writer<msg::PredictedPlan>> plan_w_;
   std::unique_ptr<formation::dds::Writer<msg::DualPrices>> prices_w_;
+  std::map<int, formation::dds::Reader<msg::UavState>*> state_readers_;
   std::vector<model::VehicleState> states_;
   std::vector<model::Plan> plans_;
   model::CouplingShares shares_;
@@ -342,9 +464,11 @@ class UavAgent {
   std::unique_ptr<model::FormationProblem> previous_;
   solver::PrimalDualPoint previous_solution_;
   std::map<int, double> link_table_;
-  std::set<int> dead_;
+  std::set<int> dead_, cut_;
+  bool killed_ = false;
+  long long epoch_ns_ = 0;
   unsigned long long sent_ = 0, dropped_ = 0, misses_ = 0;
-
+  double solve_s_ = 0, wait_s_ = 0, publish_s_ = 0;
   double age_sum_ = 0, last_solve_ms_ = 0;
   long age_n_ = 0;
   int last_status_ = 0;
@@ -363,7 +487,8 @@ int main(int argc, char** argv) {
   app.add_option("--domain", opt.domain, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--qos", opt.qos, "QoS profiles XML")->check(CLI::ExistingFile);
   app.add_option("--rounds", opt.rounds, "exchange rounds per control step")->check(CLI::Range(1, 50));
-  app.add_option("--timeout-ms", opt.timeout_ms, "wait per round before falling back")->check(CLI::Range(1, 600000));
+  app.add_option("--timeout-ms", opt.timeout_ms, "lockstep: wait per round before falling back")
+      ->check(CLI::Range(1, 600000));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

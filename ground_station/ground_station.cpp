@@ -1,31 +1,41 @@
-// ground_station --scenario FILE --out DIR [--lockstep | --realtime]
+// ground_station --scenario FILE --out DIR [--lockstep | --realtime] [--commands FILE|-]
 //
-// Publishes the threat map, drives simulated time in lockstep (or observes
-// in real time), logs every UAV's reported state and the connectivity of
-// the formation, and writes DIR/trajectory.csv, DIR/connectivity.csv and
-// DIR/results.json with the metrics module of formation_reference.
-// Exit codes: 0 done, 2 bad input, 1 failure (e.g. agents never appeared).
+// Publishes the threat map, drives simulated time in lockstep (or gives the
+// start epoch and observes in real time), takes operator commands (inject,
+// move or remove threats; kill a UAV; cut or restore a link) on stdin or
+// from a file, logs every UAV's reported state and the connectivity of the
+// formation, and writes DIR/trajectory.csv, DIR/connectivity.csv,
+// DIR/events.csv and DIR/results.json with the metrics module of
+// formation_reference. Exit codes: 0 done, 2 bad input, 1 failure (agents
+// never appeared or a UAV was lost without a kill command), 130 interrupted.
 
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
 #include <csignal>
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <mutex>
 #include <set>
+#include <sstream>
 #include <thread>
 
+#include "formation/dds/conversions.h"
 #include "formation/dds/node.h"
 #include "formation/model/communication_graph.h"
 #include "formation/model/metrics.h"
 #include "formation/model/scenario.h"
+#include "formation/model/scenario_timeline.h"
+#include "operator_commands.h"
 
 namespace {
 
 using namespace formation;
+using ground_station::OperatorCommand;
 using Clock = std::chrono::steady_clock;
 std::atomic<bool> g_interrupted{false};
 void on_signal(int) { g_interrupted = true; }
@@ -36,6 +46,7 @@ struct Options {
   int domain = 0;
   std::string qos = FORMATION_DEFAULT_QOS_FILE;
   int timeout_ms = 10000;
+  std::string commands = "-";  // "-": stdin; "": none
 };
 
 // Reports (round −1 states) and hellos, filled from the DDS threads.
@@ -47,6 +58,7 @@ class Inbox {
     else if (m.round() < 0) reports_[m.step()][m.id()] = m;
     changed_.notify_all();
   }
+  void poke() { changed_.notify_all(); }
   template <class Pred>
   bool wait(Clock::time_point deadline, Pred pred) {
     std::unique_lock lock(mutex_);
@@ -60,177 +72,368 @@ class Inbox {
   std::condition_variable changed_;
 };
 
-msg::Threat to_msg(const model::Threat& t, double time) {
-  msg::Threat m;
-  m.id(t.id);
-  m.kind(model::to_string(t.kind));
-  msg::Vec3 p;
-  p.x(t.kind == model::ThreatKind::kMountain ? t.center.x() : t.position.x());
-  p.y(t.kind == model::ThreatKind::kMountain ? t.center.y() : t.position.y());
-  p.z(t.position.z());
-  m.position(p);
-  m.range(t.range);
-  m.jammed_range(t.jammed_range);
-  m.aperture_deg(t.aperture_deg);
-  m.radius(t.radius);
-  m.sides(t.sides);
-  m.height(t.height);
-  m.active(t.active_at(time));
-  return m;
+// Operator lines, read on their own thread so a silent stdin never blocks the clock.
+class CommandQueue {
+ public:
+  void push(std::string line, int number) {
+    std::lock_guard lock(mutex_);
+    lines_.emplace_back(number, std::move(line));
+  }
+  std::vector<std::pair<int, std::string>> take() {
+    std::lock_guard lock(mutex_);
+    return std::exchange(lines_, {});
+  }
+
+ private:
+  std::mutex mutex_;
+  std::vector<std::pair<int, std::string>> lines_;
+};
+
+// One line of events.csv: what the operator or the scenario asked, when it
+// took effect, and whether it was applied.
+struct Event {
+  double t = 0;
+  int step = 0;
+  std::string source, command, outcome;
+};
+
+std::string csv_field(const std::string& text) {
+  std::string out = "\"";
+  for (char ch : text) out += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+  return out + "\"";
 }
 
-int run(const model::Scenario& s, const Options& opt) {
-  // The inbox outlives the node: DDS threads write into it until the node is gone.
-  Inbox inbox;
-  unsigned long long rejected = 0;
-  formation::dds::Node node("ground_station", opt.qos, opt.domain);
-  auto commands = node.make_writer<msg::Command, msg::CommandPubSubType>(formation::dds::kCommandTopic, "latched_writer");
-  auto threats = node.make_writer<msg::Threat, msg::ThreatPubSubType>(formation::dds::kThreatTopic, "latched_writer");
-  auto connectivity = node.make_writer<msg::ConnectivityReport, msg::ConnectivityReportPubSubType>(
-      formation::dds::kConnectivityTopic, "stream_writer");
-  for (const auto& uav : s.uavs) {
-    const int id = uav.id;
-    node.make_reader<msg::UavState, msg::UavStatePubSubType>(
-        formation::dds::state_topic(id), "stream_reader", [&inbox, &rejected, id](const msg::UavState& m) {
-          const bool ok = m.id() == id && std::isfinite(m.position().x()) && std::isfinite(m.position().y()) &&
-                          std::isfinite(m.position().z()) && std::isfinite(m.speed()) && m.speed() > 0;
-          if (ok) inbox.put(m);
-          else ++rejected;
-        });
-  }
-  for (const auto& t : s.threats) threats->write(to_msg(t, 0.0));
+void write_events_csv(const std::filesystem::path& path, const std::vector<Event>& events) {
+  std::ostringstream text;
+  text << "t,step,source,command,outcome\n";
+  for (const auto& e : events)
+    text << e.t << "," << e.step << "," << e.source << "," << csv_field(e.command) << "," << csv_field(e.outcome)
+         << "\n";
+  model::write_text_atomically(path.string(), text.str());
+}
 
-  const auto start = Clock::now();
-  const int n = static_cast<int>(s.uavs.size());
-  int seq = 0;
-  const auto command = [&](const std::string& kind, int step) {
+class GroundStation {
+ public:
+  GroundStation(const model::Scenario& s, const Options& opt)
+      : opt_(opt), timeline_(s), node_("ground_station", opt.qos, opt.domain) {
+    commands_ = node_.make_writer<msg::Command, msg::CommandPubSubType>(formation::dds::kCommandTopic, "latched_writer");
+    threats_ = node_.make_writer<msg::Threat, msg::ThreatPubSubType>(formation::dds::kThreatTopic, "latched_writer");
+    connectivity_ = node_.make_writer<msg::ConnectivityReport, msg::ConnectivityReportPubSubType>(
+        formation::dds::kConnectivityTopic, "stream_writer");
+    for (const auto& uav : s.uavs) {
+      const int id = uav.id;
+      readers_[id] = node_.make_reader<msg::UavState, msg::UavStatePubSubType>(
+          formation::dds::state_topic(id), "stream_reader", [this, id](const msg::UavState& m) {
+            if (valid(m, id)) inbox_.put(m);
+            else ++rejected_;
+          });
+    }
+    for (const auto& f : s.faults) scheduled_.push_back(ground_station::command_of(f));
+  }
+
+  // A file is read at once; stdin on its own thread, so that a silent
+  // terminal never blocks the clock. std::getline cannot be interrupted, so
+  // that thread is detached and shares the queue, which outlives the station.
+  void read_commands_from(std::istream& in, bool follow) {
+    if (!follow) {
+      std::string line;
+      for (int number = 1; std::getline(in, line); ++number) queue_->push(line, number);
+      return;
+    }
+    std::thread([queue = queue_, &in] {
+      std::string line;
+      for (int number = 1; std::getline(in, line); ++number) queue->push(line, number);
+    }).detach();
+  }
+
+  int run() {
+    const model::Scenario& s0 = timeline_.initial();
+    const int n = static_cast<int>(s0.uavs.size());
+    publish_threat_map(0.0);
+    if (!inbox_.wait(Clock::now() + std::chrono::seconds(60),
+                     [&] { return static_cast<int>(inbox_.hello_.size()) == n; })) {
+      std::cerr << "ground_station: only " << inbox_.hello_.size() << " of " << n << " agents appeared within 60 s\n";
+      command("stop", -1);
+      return g_interrupted ? 130 : 1;
+    }
+    const auto start = Clock::now();
+    if (opt_.realtime) {
+      // Step 0 starts half a second from now on everyone's system clock.
+      epoch_ = std::chrono::system_clock::now() + std::chrono::milliseconds(500);
+      command("start", 0, {}, std::chrono::duration_cast<std::chrono::nanoseconds>(epoch_.time_since_epoch()).count());
+    }
+    const int steps = s0.time.steps();
+    int completed = 0;
+    for (int step = 0; step < steps && !g_interrupted; ++step) {
+      const double t = step * s0.time.dt;
+      if (opt_.realtime) std::this_thread::sleep_until(epoch_ + std::chrono::duration_cast<std::chrono::system_clock::duration>(
+                                                                      std::chrono::duration<double>(t)));
+      apply_due_commands(step, t);
+      publish_threat_changes(t);
+      if (!opt_.realtime) command("step", step);
+      collect_step(step, t);
+      completed = step + 1;
+      if (static_cast<int>(lost_.size() + killed_.size()) == n) break;
+    }
+    command("stop", -1);
+    const double wall = std::chrono::duration<double>(Clock::now() - start).count();
+    write_results(completed, wall);
+    if (g_interrupted) return 130;
+    return completed == steps && lost_.empty() ? 0 : 1;
+  }
+
+ private:
+  static bool valid(const msg::UavState& m, int id) {
+    return m.id() == id && formation::dds::finite(m.position()) && std::isfinite(m.heading()) &&
+           std::isfinite(m.speed()) && m.speed() > 0 && std::isfinite(m.omega()) && std::isfinite(m.vz());
+  }
+
+  void command(const std::string& kind, int step, std::vector<int> uavs = {}, long long epoch_ns = 0) {
     msg::Command c;
-    c.seq(seq++);
+    c.seq(seq_++);
     c.kind(kind);
     c.step(step);
-    commands->write(c);
-  };
-  if (!opt.realtime) {
-    if (!inbox.wait(Clock::now() + std::chrono::seconds(60),
-                    [&] { return static_cast<int>(inbox.hello_.size()) == n; })) {
-      std::cerr << "ground_station: only " << inbox.hello_.size() << " of " << n
-                << " agents appeared within 60 s\n";
-      command("stop", -1);
-      return 1;
+    c.uavs(uavs);
+    c.threat_revision(revision_);
+    c.epoch_ns(epoch_ns);
+    commands_->write(c);
+  }
+
+  // Every threat of the current map, as revision `revision_`.
+  void publish_threat_map(double t) {
+    const model::Scenario& s = timeline_.current();
+    if (s.threats.empty()) return;
+    ++revision_;
+    for (size_t i = 0; i < s.threats.size(); ++i)
+      threats_->write(formation::dds::to_msg(s.threats[i], t, static_cast<int>(i), revision_,
+                                            static_cast<int>(s.threats.size())));
+    for (const auto& threat : s.threats) was_active_[threat.id] = threat.active_at(t);
+  }
+  // A threat whose window opened or closed since the last step is
+  // republished so listeners see its `active` flag change.
+  void publish_threat_changes(double t) {
+    const model::Scenario& s = timeline_.current();
+    bool changed = false;
+    for (const auto& threat : s.threats) changed = changed || was_active_[threat.id] != threat.active_at(t);
+    if (changed) publish_threat_map(t);
+  }
+
+  void apply_due_commands(int step, double t) {
+    // Lines typed (or piped) since the last step.
+    for (auto& [number, line] : queue_->take()) {
+      try {
+        auto c = ground_station::parse_operator_command(line);
+        if (!c) continue;
+        c->text = line;
+        if (c->at && *c->at + 1e-9 < t) throw ground_station::OperatorCommandError(
+            "at " + std::to_string(*c->at) + ": that time has passed (now t = " + std::to_string(t) + ")");
+        scheduled_.push_back(*c);
+      } catch (const ground_station::OperatorCommandError& e) {
+        refuse(step, t, "operator", line, "line " + std::to_string(number) + ": " + e.what());
+      }
+    }
+    std::vector<OperatorCommand> later;
+    model::Scenario next = timeline_.current();
+    bool threats_changed = false;
+    for (const auto& c : scheduled_) {
+      if (c.at && *c.at > t + 1e-9) {
+        later.push_back(c);
+        continue;
+      }
+      const std::string source = c.text.find("(scenario faults)") != std::string::npos ? "scenario" : "operator";
+      try {
+        ground_station::apply_operator_command(c, t, next);
+        switch (c.verb) {
+          case OperatorCommand::Verb::kAdd:
+          case OperatorCommand::Verb::kMove:
+          case OperatorCommand::Verb::kRemove:
+            threats_changed = true;
+            break;
+          case OperatorCommand::Verb::kKill:
+            if (killed_.count(c.uavs[0]) || lost_.count(c.uavs[0]))
+              throw ground_station::OperatorCommandError("kill: UAV " + std::to_string(c.uavs[0]) + " is already gone");
+            killed_.insert(c.uavs[0]);
+            command("kill", step, c.uavs);
+            break;
+          case OperatorCommand::Verb::kCut:
+            cut_.insert({std::min(c.uavs[0], c.uavs[1]), std::max(c.uavs[0], c.uavs[1])});
+            command("cut", step, c.uavs);
+            break;
+          case OperatorCommand::Verb::kRestore:
+            cut_.erase({std::min(c.uavs[0], c.uavs[1]), std::max(c.uavs[0], c.uavs[1])});
+            command("restore", step, c.uavs);
+            break;
+        }
+        events_.push_back({t, step, source, c.text, "applied"});
+        std::fprintf(stderr, "ground_station: t = %g s: %s\n", t, c.text.c_str());
+      } catch (const ground_station::OperatorCommandError& e) {
+        refuse(step, t, source, c.text, e.what());
+      }
+    }
+    scheduled_ = std::move(later);
+    if (threats_changed) {
+      timeline_.change_at(t, next);
+      publish_threat_map(t);
     }
   }
-  std::vector<model::TrajectoryRow> rows;
-  std::set<int> dead;
-  model::SolverStats solver;
-  const int steps = s.time.steps();
-  std::vector<bool> was_active;
-  for (const auto& t : s.threats) was_active.push_back(t.active_at(0.0));
-  int completed = 0;
-  for (int step = 0; step < steps && !g_interrupted; ++step) {
-    const double t = step * s.time.dt;
-    for (size_t i = 0; i < s.threats.size(); ++i)
-      if (s.threats[i].active_at(t) != was_active[i]) {
-        was_active[i] = s.threats[i].active_at(t);
-        threats->write(to_msg(s.threats[i], t));
-      }
-    if (!opt.realtime) command("step", step);
-    const auto timeout = opt.realtime ? std::chrono::milliseconds(static_cast<int>(s.time.dt * 1000) + opt.timeout_ms)
-                                      : std::chrono::milliseconds(opt.timeout_ms);
-    inbox.wait(Clock::now() + timeout, [&] {
-      const auto it = inbox.reports_.find(step);
-      return it != inbox.reports_.end() && static_cast<int>(it->second.size()) + static_cast<int>(dead.size()) >= n;
+
+  void refuse(int step, double t, const std::string& source, const std::string& line, const std::string& why) {
+    std::fprintf(stderr, "ground_station: command refused: %s\n", why.c_str());
+    events_.push_back({t, step, source, line, "refused: " + why});
+  }
+
+  bool silent(int id) const {
+    const auto* r = readers_.at(id);
+    return r->ever_alive() && r->alive_writers() == 0;
+  }
+
+  void collect_step(int step, double t) {
+    const model::Scenario& s = timeline_.current();
+    const int n = static_cast<int>(s.uavs.size());
+    Clock::time_point deadline;
+    if (opt_.realtime) {
+      // A report is due one period after the step started, with some slack.
+      const auto due = epoch_ + std::chrono::duration_cast<std::chrono::system_clock::duration>(
+                                    std::chrono::duration<double>(t + 1.5 * s.time.dt));
+      deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(due - std::chrono::system_clock::now());
+    } else {
+      deadline = Clock::now() + std::chrono::milliseconds(opt_.timeout_ms);
+    }
+    inbox_.wait(deadline, [&] {
+      const auto it = inbox_.reports_.find(step);
+      int have = it == inbox_.reports_.end() ? 0 : static_cast<int>(it->second.size());
+      for (const auto& uav : s.uavs)
+        if ((killed_.count(uav.id) || lost_.count(uav.id) || silent(uav.id)) &&
+            !(it != inbox_.reports_.end() && it->second.count(uav.id)))
+          ++have;
+      return have >= n;
     });
-    std::lock_guard lock(inbox.mutex_);
-    const auto& reports = inbox.reports_[step];
+    std::lock_guard lock(inbox_.mutex_);
+    const auto& reports = inbox_.reports_[step];
+    std::vector<model::TrajectoryRow> now;
     for (const auto& uav : s.uavs) {
+      if (killed_.count(uav.id)) continue;
       const auto it = reports.find(uav.id);
       if (it == reports.end()) {
-        if (!dead.count(uav.id))
-          std::cerr << "ground_station: UAV " << uav.id << " did not report step " << step << ", marked lost\n";
-        dead.insert(uav.id);
+        if (!lost_.count(uav.id))
+          std::fprintf(stderr, "ground_station: UAV %d did not report step %d, marked lost\n", uav.id, step);
+        if (lost_.insert(uav.id).second) events_.push_back({t, step, "ground_station", "lost " + std::to_string(uav.id), "no report"});
         continue;
       }
       const msg::UavState& m = it->second;
       model::TrajectoryRow r;
       r.t = t;
       r.id = uav.id;
-      r.p = {m.position().x(), m.position().y(), m.position().z()};
+      r.p = formation::dds::from_msg(m.position());
       r.psi = m.heading();
       r.v = m.speed();
       r.omega = m.omega();
       r.vz = m.vz();
       r.role = uav.role;
       r.alive = m.alive();
-      rows.push_back(r);
-      solver.solve_ms.push_back(m.solve_ms());
-      if (m.solver_status() == 1) ++solver.max_iter_hits;
-      if (m.solver_status() == 2) ++solver.failures;
+      rows_.push_back(r);
+      now.push_back(r);
+      solver_.solve_ms.push_back(m.solve_ms());
+      if (m.solver_status() == 1) ++solver_.max_iter_hits;
+      if (m.solver_status() == 2) ++solver_.failures;
+      last_[uav.id] = m;
     }
-    completed = step + 1;
+    inbox_.reports_.erase(inbox_.reports_.begin(), inbox_.reports_.lower_bound(step));
     // Connectivity of this step, for anyone who listens.
-    std::vector<model::TrajectoryRow> now(rows.end() - std::min<size_t>(rows.size(), reports.size()), rows.end());
     const auto series = model::connectivity_series(s, now);
-    if (!series.empty()) {
-      msg::ConnectivityReport c;
-      c.step(step);
-      c.sim_time(t);
-      for (const auto& [a, b] : series.back().links) {
-        msg::Edge e;
-        e.a(a);
-        e.b(b);
-        c.edges().push_back(e);
-      }
-      c.components(series.back().components);
-      c.lambda2(series.back().lambda2);
-      connectivity->write(c);
+    if (series.empty()) return;
+    msg::ConnectivityReport c;
+    c.step(step);
+    c.sim_time(t);
+    for (const auto& [a, b] : series.back().links) {
+      msg::Edge e;
+      e.a(a);
+      e.b(b);
+      c.edges().push_back(e);
     }
-    if (static_cast<int>(dead.size()) == n) break;
+    c.components(series.back().components);
+    c.lambda2(series.back().lambda2);
+    c.link_breaks(series.back().link_breaks);
+    connectivity_->write(c);
   }
-  command("stop", -1);
-  const double wall = std::chrono::duration<double>(Clock::now() - start).count();
 
-  // Last reports carry each agent's message counters.
-  unsigned long long sent = 0, received = 0, dropped = rejected;
-  double age = 0;
-  int counted = 0;
-  {
-    std::lock_guard lock(inbox.mutex_);
-    std::map<int, msg::UavState> last;
-    for (const auto& [step, reports] : inbox.reports_)
-      for (const auto& [id, m] : reports) last[id] = m;
-    for (const auto& [id, m] : last) {
+  void write_results(int completed, double wall) {
+    // The last reports carry each agent's cumulative counters.
+    unsigned long long sent = 0, received = 0, dropped = rejected_, misses = 0, bytes = 0;
+    double age = 0, solve = 0, wait = 0, publish = 0;
+    for (const auto& [id, m] : last_) {
       sent += m.sent();
       received += m.received();
       dropped += m.dropped();
+      misses += m.misses();
+      bytes += m.bytes_sent();
       age += m.mean_age_s();
-      ++counted;
+      solve += m.solve_s();
+      wait += m.wait_s();
+      publish += m.publish_s();
     }
+    const double agents = last_.empty() ? 1.0 : static_cast<double>(last_.size());
+    const double steps = std::max(1, completed);
+    const model::Scenario& s0 = timeline_.initial();
+    const model::MissionResults results = model::compute_results(timeline_, rows_, solver_, wall, "distributed");
+    nlohmann::json json = results.to_json();
+    json["comms"] = {{"messages_sent", sent},
+                     {"messages_received", received},
+                     {"messages_dropped", dropped},
+                     {"neighbour_misses", misses},
+                     {"mean_age_s", last_.empty() ? 0.0 : age / agents},
+                     {"payload_bytes_sent", bytes},
+                     {"payload_bytes_per_step", bytes / steps}};
+    // Mean per agent and step [ms]: local solving, waiting for neighbours
+    // and the clock, writing samples.
+    json["step_time_ms"] = {{"solving", 1e3 * solve / agents / steps},
+                            {"waiting", 1e3 * wait / agents / steps},
+                            {"messaging", 1e3 * publish / agents / steps}};
+    json["real_time_factor"] = wall > 0 ? completed * s0.time.dt / wall : 0.0;
+    json["mode"] = opt_.realtime ? "realtime" : "lockstep";
+    json["lost_uavs"] = std::vector<int>(lost_.begin(), lost_.end());
+    json["killed_uavs"] = std::vector<int>(killed_.begin(), killed_.end());
+    json["threat_map_changes"] = timeline_.changes();
+    json["events"] = static_cast<int>(events_.size());
+    const std::filesystem::path out(opt_.out);
+    model::write_trajectory_csv((out / "trajectory.csv").string(), rows_);
+    model::write_connectivity_csv((out / "connectivity.csv").string(), model::connectivity_series(s0, rows_));
+    write_events_csv(out / "events.csv", events_);
+    model::write_text_atomically((out / "results.json").string(), json.dump(2) + "\n");
+    std::printf("%s (distributed, %s): %d steps in %.2f s wall (%.0fx real time); P_r %.3f, P_m %.3f, energy %.4g J, "
+                "min separation %.1f m, connected %.3f\nresults: %s\n",
+                s0.name.c_str(), opt_.realtime ? "realtime" : "lockstep", completed, wall,
+                json["real_time_factor"].get<double>(), results.p_r.overall, results.p_m.overall, results.energy_j,
+                results.min_separation_m, results.connected_fraction, (out / "results.json").string().c_str());
   }
-  model::MissionResults results = model::compute_results(s, rows, solver, wall, "distributed");
-  nlohmann::json json = results.to_json();
-  json["comms"] = {{"messages_sent", sent},
-                   {"messages_received", received},
-                   {"messages_dropped", dropped},
-                   {"mean_age_s", counted ? age / counted : 0.0}};
-  json["mode"] = opt.realtime ? "realtime" : "lockstep";
-  json["lost_uavs"] = std::vector<int>(dead.begin(), dead.end());
-  const std::filesystem::path out(opt.out);
-  model::write_trajectory_csv((out / "trajectory.csv").string(), rows);
-  model::write_connectivity_csv((out / "connectivity.csv").string(), model::connectivity_series(s, rows));
-  model::write_text_atomically((out / "results.json").string(), json.dump(2) + "\n");
-  std::printf("%s (distributed, %s): %d steps in %.2f s wall; P_r %.3f, P_m %.3f, energy %.4g J, "
-              "min separation %.1f m, connected %.3f\nresults: %s\n",
-              s.name.c_str(), opt.realtime ? "realtime" : "lockstep", completed, wall, results.p_r.overall,
-              results.p_m.overall, results.energy_j, results.min_separation_m, results.connected_fraction,
-              (out / "results.json").string().c_str());
-  if (g_interrupted) return 130;
-  return completed == steps && dead.empty() ? 0 : 1;
-}
+
+  Options opt_;
+  model::ScenarioTimeline timeline_;
+  // The inbox outlives the node: DDS threads write into it until the node is gone.
+  Inbox inbox_;
+  std::atomic<unsigned long long> rejected_{0};
+  std::shared_ptr<CommandQueue> queue_ = std::make_shared<CommandQueue>();
+  formation::dds::Node node_;
+  std::unique_ptr<formation::dds::Writer<msg::Command>> commands_;
+  std::unique_ptr<formation::dds::Writer<msg::Threat>> threats_;
+  std::unique_ptr<formation::dds::Writer<msg::ConnectivityReport>> connectivity_;
+  std::map<int, formation::dds::Reader<msg::UavState>*> readers_;
+  std::vector<OperatorCommand> scheduled_;
+  std::vector<Event> events_;
+  std::map<std::string, bool> was_active_;
+  std::vector<model::TrajectoryRow> rows_;
+  std::map<int, msg::UavState> last_;
+  model::SolverStats solver_;
+  std::set<int> lost_, killed_;
+  std::set<std::pair<int, int>> cut_;
+  std::chrono::system_clock::time_point epoch_;
+  int seq_ = 0, revision_ = -1;
+};
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Ground station: threats, lockstep clock, connectivity and trajectory logs"};
+  CLI::App app{"Ground station: threats, operator commands, lockstep clock, connectivity and trajectory logs"};
   Options opt;
   bool lockstep = false;
   app.add_option("--scenario", opt.scenario, "scenario YAML file")->required();
@@ -239,7 +442,10 @@ int main(int argc, char** argv) {
   app.add_flag("--realtime", opt.realtime, "agents run on the wall clock; only observe")->excludes(ls);
   app.add_option("--domain", opt.domain, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--qos", opt.qos, "QoS profiles XML")->check(CLI::ExistingFile);
-  app.add_option("--timeout-ms", opt.timeout_ms, "wait per step for the agents' reports")->check(CLI::Range(1, 600000));
+  app.add_option("--timeout-ms", opt.timeout_ms, "lockstep: wait per step for the agents' reports")
+      ->check(CLI::Range(1, 600000));
+  app.add_option("--commands", opt.commands,
+                 "operator commands, one per line: '-' stdin (default), a file, or '' for none");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -252,11 +458,22 @@ int main(int argc, char** argv) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;
   }
+  std::ifstream command_file;
+  if (!opt.commands.empty() && opt.commands != "-") {
+    command_file.open(opt.commands);
+    if (!command_file) {
+      std::cerr << "error: --commands " << opt.commands << ": cannot open file\n";
+      return 2;
+    }
+  }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
     std::filesystem::create_directories(opt.out);
-    return run(scenario, opt);
+    GroundStation station(scenario, opt);
+    if (opt.commands == "-") station.read_commands_from(std::cin, true);
+    else if (!opt.commands.empty()) station.read_commands_from(command_file, false);
+    return station.run();
   } catch (const std::exception& e) {
     std::cerr << "ground_station: error: " << e.what() << "\n";
     return 1;

@@ -119,22 +119,30 @@ std::vector<ConnectivitySample> connectivity_series(const Scenario& s,
 
 MissionResults compute_results(const Scenario& s, const std::vector<TrajectoryRow>& rows,
                                const SolverStats& solver, double wall_s, const std::string& policy) {
+  return compute_results(ScenarioTimeline(s), rows, solver, wall_s, policy);
+}
+
+MissionResults compute_results(const ScenarioTimeline& timeline, const std::vector<TrajectoryRow>& rows,
+                               const SolverStats& solver, double wall_s, const std::string& policy) {
+  // Time grid, UAVs, weights and margins never change at run time; threats may.
+  const Scenario& s0 = timeline.initial();
   MissionResults res;
-  res.scenario = s.name;
+  res.scenario = s0.name;
   res.policy = policy;
   res.wall_s = wall_s;
   res.solver = solver;
   const auto steps = group_by_step(rows);
   res.steps = static_cast<int>(steps.size());
-  res.sim_time_s = res.steps * s.time.dt;
+  res.sim_time_s = res.steps * s0.time.dt;
   res.min_separation_m = std::numeric_limits<double>::infinity();
   res.terrain_clearance_min_m = std::numeric_limits<double>::infinity();
   std::map<int, int> alive_steps, detected, exposed;
-  for (const auto& uav : s.uavs) alive_steps[uav.id] = detected[uav.id] = exposed[uav.id] = 0;
+  for (const auto& uav : s0.uavs) alive_steps[uav.id] = detected[uav.id] = exposed[uav.id] = 0;
   double tracking_sq = 0;
   int tracking_n = 0;
   for (const auto& step : steps) {
     const double t = step.front().t;
+    const Scenario& s = timeline.at(t);
     const auto jammers = jammers_of(s, step);
     for (size_t a = 0; a < step.size(); ++a) {
       const TrajectoryRow& r = step[a];
@@ -178,7 +186,7 @@ MissionResults compute_results(const Scenario& s, const std::vector<TrajectoryRo
   res.p_r.overall = total_alive ? total_detected / total_alive : 0.0;
   res.p_m.overall = total_alive ? total_exposed / total_alive : 0.0;
   res.tracking_rms_m = tracking_n ? std::sqrt(tracking_sq / tracking_n) : 0.0;
-  const auto series = connectivity_series(s, rows);
+  const auto series = connectivity_series(s0, rows);
   int connected = 0;
   res.lambda2_min = series.empty() ? 0.0 : std::numeric_limits<double>::infinity();
   for (const auto& c : series) {

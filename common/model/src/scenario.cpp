@@ -266,6 +266,23 @@ Threat parse_threat(const Reader& r, const YAML::Node& node, const std::string& 
 
 }  // namespace
 
+Threat parse_threat(const std::string& yaml_text, const std::string& source_name,
+                    std::vector<std::string>* warnings) {
+  Reader r(source_name, warnings);
+  YAML::Node node;
+  try {
+    node = YAML::Load(yaml_text);
+  } catch (const YAML::ParserException& e) {
+    r.fail("", std::string("not valid YAML: ") + e.what());
+  }
+  if (!node || node.IsNull()) r.fail("", "empty threat");
+  try {
+    return parse_threat(r, node, "threat");
+  } catch (const YAML::Exception& e) {
+    r.fail("", std::string("malformed YAML: ") + e.what());
+  }
+}
+
 Scenario parse_scenario(const std::string& yaml_text, const std::string& source_name,
                         std::vector<std::string>* warnings) {
   Reader r(source_name, warnings);

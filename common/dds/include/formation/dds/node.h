@@ -44,8 +44,14 @@ class Writer {
  public:
   explicit Writer(fdds::DataWriter* writer) : writer_(writer) {}
   bool write(const T& sample) {
-    return writer_->write(const_cast<T*>(&sample));
+    T* data = const_cast<T*>(&sample);
+    if (!writer_->write(data)) return false;
+    // The CDR payload this sample puts on the wire (RTPS headers, heartbeats
+    // and acknowledgements come on top and are not counted).
+    bytes_ += writer_->get_type()->getSerializedSizeProvider(data)();
+    return true;
   }
+  unsigned long long bytes_written() const { return bytes_; }
   int matched() const {
     fdds::PublicationMatchedStatus status;
     writer_->get_publication_matched_status(status);
@@ -54,6 +60,7 @@ class Writer {
 
  private:
   fdds::DataWriter* writer_;
+  unsigned long long bytes_ = 0;
 };
 
 // Calls `on_sample` from the DDS thread for every valid sample taken.
@@ -70,12 +77,16 @@ class Reader : public fdds::DataReaderListener {
   }
   void on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& status) override {
     alive_writers_ = status.alive_count;
+    if (status.alive_count > 0) ever_alive_ = true;
   }
   int alive_writers() const { return alive_writers_; }
+  // A writer was alive once: a count of 0 now means it went silent.
+  bool ever_alive() const { return ever_alive_; }
 
  private:
   Callback on_sample_;
   std::atomic<int> alive_writers_{0};
+  std::atomic<bool> ever_alive_{false};
 };
 
 class Node {

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "formation/model/scenario.h"
+#include "formation/model/scenario_timeline.h"
 
 namespace formation::model {
 
@@ -75,6 +76,9 @@ std::vector<ConnectivitySample> connectivity_series(const Scenario& scenario,
                                                     const std::vector<TrajectoryRow>& rows);
 
 MissionResults compute_results(const Scenario& scenario, const std::vector<TrajectoryRow>& rows,
+                               const SolverStats& solver, double wall_s, const std::string& policy);
+// Threats changed while flying: each step is judged against the version in force.
+MissionResults compute_results(const ScenarioTimeline& timeline, const std::vector<TrajectoryRow>& rows,
                                const SolverStats& solver, double wall_s, const std::string& policy);
 
 // Files are written to a temporary name and renamed, so a reader never sees

@@ -152,6 +152,11 @@ class ScenarioError : public std::runtime_error {
 Scenario load_scenario(const std::string& path, std::vector<std::string>* warnings = nullptr);
 Scenario parse_scenario(const std::string& yaml_text, const std::string& source_name,
                         std::vector<std::string>* warnings = nullptr);
+// One threat in the schema of a `threats:` entry, e.g. the YAML flow map
+// "{id: R9, type: radar, position: [0, 0, 0], range: 5000}"; key paths in
+// errors start at "threat".
+Threat parse_threat(const std::string& yaml_text, const std::string& source_name,
+                    std::vector<std::string>* warnings = nullptr);
 // The checks load_scenario runs after parsing (physics, ids, start state).
 void validate_scenario(const Scenario& scenario);
 
