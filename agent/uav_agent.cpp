@@ -105,8 +105,11 @@ class UavAgent {
         formation::dds::kThreatTopic, "latched_reader", [this](const msg::Threat& m) {
           const auto parsed = formation::dds::from_msg(m);
           if (!parsed.threat) {
+            // Said a few times, then only counted: a flood must not flood the log.
+            if (++rejected_threats_ <= 3)
+              std::fprintf(stderr, "uav %d: threat sample refused: %s%s\n", opt_.id, parsed.error.c_str(),
+                           rejected_threats_ == 3 ? " (further refusals only counted)" : "");
             ++rejected_;
-            std::fprintf(stderr, "uav %d: threat sample refused: %s\n", opt_.id, parsed.error.c_str());
             return;
           }
           mail_.put_threat(m);
@@ -357,7 +360,7 @@ class UavAgent {
 
     // The radio: only UAVs within comm range over links not cut are heard;
     // the rest of their samples of this step are discarded.
-    std::vector<int> neighbours;
+    std::vector<int> neighbours, unheard;
     link_table_.clear();
     const Eigen::Vector3d here = states_[self_].position();
     mail_.with_heard([&](const std::map<int, Heard>& heard) {
@@ -368,7 +371,7 @@ class UavAgent {
         const Eigen::Vector3d there = from_msg(st->position());
         const double d = (there - here).norm();
         if (d > s_.safety.comm_range || !st->alive() || cut_.count(id)) {
-          dropped_ += h.states.count_step(step) + h.plans.count_step(step) + h.prices.count_step(step);
+          unheard.push_back(id);
           continue;
         }
         if (st->step() != step || st->round() != 0) ++misses_;
@@ -436,6 +439,14 @@ class UavAgent {
         wait_round(step, round, who, round_deadline(step, round));
       }
     }
+    // What the radio lost this step (the samples that arrived by now).
+    mail_.with_heard([&](const std::map<int, Heard>& heard) {
+      for (int id : unheard) {
+        const Heard& h = heard.at(id);
+        dropped_ += h.states.count_step(step) + h.plans.count_step(step) + h.prices.count_step(step);
+      }
+      return 0;
+    });
     // Fly the first control of the plan; report what was flown.
     const model::Control c = model::saturate(own.controls.front(), states_[self_], s_.limits);
     publish_state(step, -1, c);
@@ -448,7 +459,7 @@ class UavAgent {
   model::Scenario s_;  // the threats are the ground station's map, not the file's
   Options opt_;
   int self_;
-  std::atomic<unsigned long long> rejected_{0};
+  std::atomic<unsigned long long> rejected_{0}, rejected_threats_{0};
   // Declared before the node: DDS threads write into it until the node is gone.
   agent::Mailbox mail_;
   formation::dds::Node node_;

@@ -2,20 +2,26 @@
 # Runs a scenario as one ground station plus one uav_agent per UAV on this
 # host (lockstep). Forwards Ctrl-C, leaves no orphan process and no stale
 # /dev/shm file of its own, exits non-zero if any process failed.
-# Usage: deploy/run-local.sh SCENARIO OUTDIR [--domain N] [--realtime]
+# The ground station reads operator commands from this script's stdin
+# (ground_station/operator_commands.h), or from --commands FILE.
+# Usage: deploy/run-local.sh SCENARIO OUTDIR [--domain N] [--realtime] [--commands FILE]
 set -uo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bin="${FORMATION_BIN_DIR:-$root/build}"
 if [ $# -lt 2 ]; then
-  echo "usage: $0 SCENARIO OUTDIR [--domain N] [--realtime]" >&2
+  echo "usage: $0 SCENARIO OUTDIR [--domain N] [--realtime] [--commands FILE]" >&2
   exit 2
 fi
 scenario="$1"; out="$2"; shift 2
-domain=$(( (RANDOM % 200) + 1 )); mode=--lockstep
+domain=$(( (RANDOM % 200) + 1 )); mode=--lockstep; commands=-
 while [ $# -gt 0 ]; do
   case "$1" in
-    --domain) domain="$2"; shift 2 ;;
+    --domain) [ $# -ge 2 ] || { echo "--domain needs a value" >&2; exit 2; }; domain="$2"; shift 2 ;;
     --realtime) mode=--realtime; shift ;;
+    --commands)
+      [ $# -ge 2 ] || { echo "--commands needs a file" >&2; exit 2; }
+      [ -f "$2" ] || { echo "error: --commands $2: cannot open file" >&2; exit 2; }
+      commands="$2"; shift 2 ;;
     *) echo "unknown option: $1" >&2; exit 2 ;;
   esac
 done
@@ -43,10 +49,12 @@ cleanup() {
 trap 'echo "interrupted: stopping all processes" >&2; cleanup; exit 130' INT TERM
 
 mkdir -p "$out"
-"$bin/ground_station/ground_station" --scenario "$scenario" --out "$out" $mode --domain "$domain" &
+# Explicit stdin: a background job would otherwise read /dev/null.
+"$bin/ground_station/ground_station" --scenario "$scenario" --out "$out" $mode --domain "$domain" \
+  --commands "$commands" 0<&0 &
 gs=$!; pids+=("$gs")
 for id in $ids; do
-  "$bin/agent/uav_agent" --scenario "$scenario" --id "$id" $mode --domain "$domain" &
+  "$bin/agent/uav_agent" --scenario "$scenario" --id "$id" $mode --domain "$domain" </dev/null &
   pids+=("$!")
 done
 status=0

@@ -5,7 +5,9 @@
 // move or remove threats; kill a UAV; cut or restore a link) on stdin or
 // from a file, logs every UAV's reported state and the connectivity of the
 // formation, and writes DIR/trajectory.csv, DIR/connectivity.csv,
-// DIR/events.csv and DIR/results.json with the metrics module of
+// DIR/events.csv (operator and scenario commands with their outcome),
+// DIR/links.csv (whose data each agent used at each step) and
+// DIR/results.json with the metrics module of
 // formation_reference. Exit codes: 0 done, 2 bad input, 1 failure (agents
 // never appeared or a UAV was lost without a kill command), 130 interrupted.
 
@@ -225,6 +227,7 @@ class GroundStation {
         auto c = ground_station::parse_operator_command(line);
         if (!c) continue;
         c->text = line;
+        c->where = "line " + std::to_string(number);
         if (c->at && *c->at + 1e-9 < t) throw ground_station::OperatorCommandError(
             "at " + std::to_string(*c->at) + ": that time has passed (now t = " + std::to_string(t) + ")");
         scheduled_.push_back(*c);
@@ -240,7 +243,7 @@ class GroundStation {
         later.push_back(c);
         continue;
       }
-      const std::string source = c.text.find("(scenario faults)") != std::string::npos ? "scenario" : "operator";
+      const std::string source = c.where == "scenario faults" ? "scenario" : "operator";
       try {
         ground_station::apply_operator_command(c, t, next);
         switch (c.verb) {
@@ -267,7 +270,7 @@ class GroundStation {
         events_.push_back({t, step, source, c.text, "applied"});
         std::fprintf(stderr, "ground_station: t = %g s: %s\n", t, c.text.c_str());
       } catch (const ground_station::OperatorCommandError& e) {
-        refuse(step, t, source, c.text, e.what());
+        refuse(step, t, source, c.text, c.where + ": " + e.what());
       }
     }
     scheduled_ = std::move(later);
@@ -337,6 +340,7 @@ class GroundStation {
       if (m.solver_status() == 1) ++solver_.max_iter_hits;
       if (m.solver_status() == 2) ++solver_.failures;
       last_[uav.id] = m;
+      for (const auto& l : m.links()) links_.push_back({t, uav.id, l.neighbour(), l.distance()});
     }
     inbox_.reports_.erase(inbox_.reports_.begin(), inbox_.reports_.lower_bound(step));
     // Connectivity of this step, for anyone who listens.
@@ -399,6 +403,10 @@ class GroundStation {
     model::write_trajectory_csv((out / "trajectory.csv").string(), rows_);
     model::write_connectivity_csv((out / "connectivity.csv").string(), model::connectivity_series(s0, rows_));
     write_events_csv(out / "events.csv", events_);
+    std::ostringstream links;
+    links << "t,id,neighbour,distance\n";
+    for (const auto& l : links_) links << l.t << "," << l.id << "," << l.neighbour << "," << l.distance << "\n";
+    model::write_text_atomically((out / "links.csv").string(), links.str());
     model::write_text_atomically((out / "results.json").string(), json.dump(2) + "\n");
     std::printf("%s (distributed, %s): %d steps in %.2f s wall (%.0fx real time); P_r %.3f, P_m %.3f, energy %.4g J, "
                 "min separation %.1f m, connected %.3f\nresults: %s\n",
@@ -423,6 +431,12 @@ class GroundStation {
   std::map<std::string, bool> was_active_;
   std::vector<model::TrajectoryRow> rows_;
   std::map<int, msg::UavState> last_;
+  struct LinkUse {
+    double t;
+    int id, neighbour;
+    double distance;
+  };
+  std::vector<LinkUse> links_;  // whose data each agent used, per step
   model::SolverStats solver_;
   std::set<int> lost_, killed_;
   std::set<std::pair<int, int>> cut_;

@@ -126,7 +126,8 @@ OperatorCommand command_of(const model::Fault& fault) {
   std::ostringstream text;
   text << "at " << fault.at << " " << to_string(c.verb);
   for (int id : fault.uavs) text << " " << id;
-  c.text = text.str() + "  (scenario faults)";
+  c.text = text.str();
+  c.where = "scenario faults";
   return c;
 }
 
@@ -167,11 +168,9 @@ void apply_operator_command(const OperatorCommand& c, double t, model::Scenario&
       for (int id : c.uavs) expect_uav(s, id, verb);
       return;
   }
-  try {
-    model::validate_scenario(next);
-  } catch (const model::ScenarioError& e) {
-    fail(verb + ": " + e.what());
-  }
+  // parse_threat checked the threat itself; ids stay unique and no kind
+  // changes, so jammer targets stay valid. (validate_scenario is not run:
+  // its start-state checks are about t = 0, not now.)
   s = std::move(next);
 }
 

@@ -39,6 +39,7 @@ struct OperatorCommand {
   bool has_z = false;          // move: Z given
   std::vector<int> uavs;       // kill (one), cut and restore (two)
   std::string text;            // the line as given, for the event log
+  std::string where;           // "line 3" or "scenario faults[0]", for messages
 };
 
 const char* to_string(OperatorCommand::Verb verb);

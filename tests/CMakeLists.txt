@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
+find_package(CLI11 REQUIRED)
 include(GoogleTest)
 
 # Test problems defined once, shared by the tests and the benchmark.
@@ -45,15 +46,27 @@ if(FORMATION_BUILD_TESTS)
 endif()
 
 if(FORMATION_BUILD_TESTS)
+  add_executable(ground_station_tests ground_station/operator_commands_test.cpp)
+  target_compile_definitions(ground_station_tests PRIVATE
+    FORMATION_PAPER_SCENARIO="${PROJECT_SOURCE_DIR}/deploy/scenarios/paper-six-uav.yaml")
+  target_link_libraries(ground_station_tests PRIVATE
+    formation_operator_commands formation::model GTest::gtest_main formation::compiler_options)
+  gtest_discover_tests(ground_station_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
+endif()
+
+if(FORMATION_BUILD_TESTS)
+  add_executable(rogue_publisher distributed/rogue_publisher.cpp)
+  target_link_libraries(rogue_publisher PRIVATE formation::dds CLI11::CLI11 formation::compiler_options)
   add_executable(distributed_tests distributed/distributed_mission_test.cpp)
   target_compile_definitions(distributed_tests PRIVATE
+    FORMATION_ROGUE_BIN="$<TARGET_FILE:rogue_publisher>"
     FORMATION_BUILD_DIR="${PROJECT_BINARY_DIR}"
     FORMATION_RUN_LOCAL="${PROJECT_SOURCE_DIR}/deploy/run-local.sh"
     FORMATION_REFERENCE_BIN="$<TARGET_FILE:formation_reference>"
     FORMATION_PAPER_SCENARIO="${PROJECT_SOURCE_DIR}/deploy/scenarios/paper-six-uav.yaml")
   target_link_libraries(distributed_tests PRIVATE
     nlohmann_json::nlohmann_json GTest::gtest_main formation::compiler_options)
-  add_dependencies(distributed_tests uav_agent ground_station formation_reference)
+  add_dependencies(distributed_tests uav_agent ground_station formation_reference rogue_publisher)
   # Real processes over DDS: run these one at a time, never beside each other.
   gtest_discover_tests(distributed_tests DISCOVERY_TIMEOUT 60
     PROPERTIES LABELS "integration" RUN_SERIAL TRUE TIMEOUT 300)

@@ -1,11 +1,20 @@
 // The seven processes (ground station + six agents) on a shortened paper
 // scenario, launched by deploy/run-local.sh: completion, safety invariants,
-// connectivity, determinism of lockstep, and the gap to formation_reference.
+// connectivity, determinism of lockstep, the gap to formation_reference,
+// the simulated radio (range and cut links), operator commands (injected
+// threats, a killed UAV), refusal of bad DDS samples, and real time.
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <unistd.h>
+
+#include <array>
+#include <chrono>
+#include <cmath>
 #include <cstdlib>
+#include <functional>
+#include <map>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -23,13 +32,58 @@ int shell(const std::string& command) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-fs::path short_scenario() {
-  fs::create_directories(kWork);
+std::string paper_text() {
   std::ifstream in(FORMATION_PAPER_SCENARIO);
   std::stringstream text;
   text << in.rdbuf();
-  const fs::path out = kWork / "paper-short.yaml";
-  std::ofstream(out) << std::regex_replace(text.str(), std::regex("duration: 200"), "duration: 40");
+  return text.str();
+}
+
+// The paper scenario, `seconds` long, with `edit` applied to its text.
+fs::path scenario(const std::string& name, int seconds, const std::function<std::string(std::string)>& edit = {}) {
+  fs::create_directories(kWork);
+  std::string text = std::regex_replace(paper_text(), std::regex("duration: 200"), "duration: " + std::to_string(seconds));
+  if (edit) text = edit(text);
+  const fs::path out = kWork / (name + ".yaml");
+  std::ofstream(out) << text;
+  return out;
+}
+fs::path short_scenario() { return scenario("paper-short", 40); }
+
+struct Csv {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  int column(const std::string& name) const {
+    for (size_t i = 0; i < header.size(); ++i)
+      if (header[i] == name) return static_cast<int>(i);
+    ADD_FAILURE() << "no column " << name;
+    return 0;
+  }
+};
+Csv read_csv(const fs::path& path) {
+  Csv csv;
+  std::ifstream in(path);
+  std::string line;
+  const auto split = [](const std::string& l) {
+    std::vector<std::string> out;
+    std::stringstream ss(l);
+    for (std::string f; std::getline(ss, f, ',');) out.push_back(f);
+    return out;
+  };
+  if (std::getline(in, line)) csv.header = split(line);
+  while (std::getline(in, line))
+    if (!line.empty()) csv.rows.push_back(split(line));
+  return csv;
+}
+
+// Positions per (t, id) from trajectory.csv.
+std::map<std::pair<double, int>, std::array<double, 3>> positions(const fs::path& dir) {
+  const Csv csv = read_csv(dir / "trajectory.csv");
+  const int t = csv.column("t"), id = csv.column("id"), x = csv.column("px"), y = csv.column("py"),
+            z = csv.column("pz");
+  std::map<std::pair<double, int>, std::array<double, 3>> out;
+  for (const auto& r : csv.rows)
+    out[{std::stod(r[t]), std::stoi(r[id])}] = {std::stod(r[x]), std::stod(r[y]), std::stod(r[z])};
   return out;
 }
 
@@ -38,13 +92,24 @@ nlohmann::json results(const fs::path& dir) {
   return nlohmann::json::parse(in);
 }
 
-nlohmann::json run_distributed(const std::string& name) {
-  const fs::path out = kWork / name;
+std::string run_local(const fs::path& scenario_file, const fs::path& out, const std::string& options = "") {
   fs::remove_all(out);
-  const std::string cmd = "FORMATION_BIN_DIR=" + std::string(FORMATION_BUILD_DIR) + " " +
-                          FORMATION_RUN_LOCAL + " " + short_scenario().string() + " " + out.string();
+  return "FORMATION_BIN_DIR=" + std::string(FORMATION_BUILD_DIR) + " " + FORMATION_RUN_LOCAL + " " +
+         scenario_file.string() + " " + out.string() + " " + options + " < /dev/null";
+}
+
+nlohmann::json run_distributed(const std::string& name, const fs::path& scenario_file = short_scenario(),
+                               const std::string& options = "") {
+  const fs::path out = kWork / name;
+  const std::string cmd = run_local(scenario_file, out, options);
   EXPECT_EQ(shell(cmd), 0) << cmd;
   return results(out);
+}
+
+fs::path commands_file(const std::string& name, const std::string& text) {
+  const fs::path path = kWork / (name + ".commands");
+  std::ofstream(path) << text;
+  return path;
 }
 
 TEST(DistributedMission, CompletesSafelyAndConnected) {
@@ -61,17 +126,133 @@ TEST(DistributedMission, CompletesSafelyAndConnected) {
 }
 
 TEST(DistributedMission, TwoLockstepRunsGiveIdenticalResults) {
-  GTEST_SKIP() << "known gap: the agent's mailbox keeps only the newest plan per neighbour, and a "
-                  "neighbour may already be one round ahead, so runs differ in the 4th digit; "
-                  "fix: keep plans and prices per (step, round)";
   auto a = run_distributed("run-b");
   auto b = run_distributed("run-c");
-  for (auto* r : {&a, &b}) {
-    r->erase("wall_s");
-    r->erase("solver");
-    r->erase("comms");
-  }
+  // Wall-clock figures aside, everything is equal, and so is every byte flown.
+  for (auto* r : {&a, &b})
+    for (const char* key : {"wall_s", "solver", "comms", "step_time_ms", "real_time_factor"}) r->erase(key);
   EXPECT_EQ(a.dump(), b.dump());
+  std::ifstream ta(kWork / "run-b" / "trajectory.csv"), tb(kWork / "run-c" / "trajectory.csv");
+  std::stringstream sa, sb;
+  sa << ta.rdbuf();
+  sb << tb.rdbuf();
+  EXPECT_GT(sa.str().size(), 1000u);
+  EXPECT_TRUE(sa.str() == sb.str()) << "trajectory.csv differs between two lockstep runs";
+}
+
+// A seventh UAV 30 km behind the formation, beyond R_comm = 10 km for the
+// whole run: no agent may use its data, and it uses nobody's.
+TEST(DistributedMission, AUavBeyondCommRangeIsNeverUsed) {
+  const auto file = scenario("far-uav", 20, [](std::string text) {
+    return std::regex_replace(
+        text, std::regex("threats:"),
+        "  - {id: 7, role: reconnaissance, position: [-30000, 0, 2000], heading_deg: 0, speed: 40, "
+        "slot: [-30000, 0, 0], weight: 0.1}\nthreats:");
+  });
+  const fs::path out = kWork / "run-far";
+  ASSERT_EQ(shell(run_local(file, out)), 0);
+  const auto r = results(out);
+  EXPECT_EQ(r["steps"], 20);
+  EXPECT_GT(r["comms"]["messages_dropped"].get<double>(), 0) << "the far UAV's samples were not discarded";
+  const auto pos = positions(out);
+  const Csv links = read_csv(out / "links.csv");
+  ASSERT_GT(links.rows.size(), 100u);
+  const int t = links.column("t"), id = links.column("id"), nb = links.column("neighbour");
+  for (const auto& row : links.rows) {
+    const int a = std::stoi(row[id]), b = std::stoi(row[nb]);
+    EXPECT_NE(a, 7) << "UAV 7 used data of UAV " << b;
+    EXPECT_NE(b, 7) << "UAV " << a << " used data of UAV 7";
+    // Recomputed from what was flown: every link used was within range.
+    const auto pa = pos.at({std::stod(row[t]), a}), pb = pos.at({std::stod(row[t]), b});
+    const double d = std::hypot(pa[0] - pb[0], pa[1] - pb[1], pa[2] - pb[2]);
+    EXPECT_LE(d, 10000.0) << "t " << row[t] << ": " << a << " used " << b << " at " << d << " m";
+  }
+}
+
+TEST(DistributedMission, ACutLinkIsNotUsedUntilRestored) {
+  const auto cmds = commands_file("cut", "at 5 cut 1 2\nat 10 restore 1 2\n");
+  const auto r = run_distributed("run-cut", scenario("paper-20", 20), "--commands " + cmds.string());
+  const Csv links = read_csv(kWork / "run-cut" / "links.csv");
+  const int t = links.column("t"), id = links.column("id"), nb = links.column("neighbour");
+  int before = 0, during = 0, after = 0;
+  for (const auto& row : links.rows) {
+    const int a = std::stoi(row[id]), b = std::stoi(row[nb]);
+    if (!((a == 1 && b == 2) || (a == 2 && b == 1))) continue;
+    const double time = std::stod(row[t]);
+    (time < 5 ? before : time < 10 ? during : after)++;
+  }
+  EXPECT_EQ(before, 2 * 5);
+  EXPECT_EQ(during, 0);
+  EXPECT_EQ(after, 2 * 10);
+  EXPECT_GT(r["comms"]["messages_dropped"].get<double>(), 0);
+}
+
+// A mountain injected at t = 2 s across UAV 2's path (it flies at 1000 m,
+// the mountain's top is 1000 m): the agents must climb over it, which they
+// can only do if they received and used the injected threat.
+TEST(DistributedMission, AnInjectedThreatIsAvoided) {
+  const auto cmds = commands_file(
+      "inject", "at 2 add {id: injected-hill, type: mountain, center: [800, -1500], radius: 300, height: 1000}\n"
+                "at 3 add {id: typo, type: mountain, center: [0, 0], radius: 300, height: 5000}\n");
+  const auto r = run_distributed("run-inject", short_scenario(), "--commands " + cmds.string());
+  EXPECT_EQ(r["threat_map_changes"], 1);
+  EXPECT_GE(r["terrain_clearance_min_m"].get<double>(), 50.0);
+  EXPECT_EQ(r["collisions"], 0);
+  // The bad line was refused with its reason, and the good one applied.
+  std::ifstream in(kWork / "run-inject" / "events.csv");
+  std::stringstream events;
+  events << in.rdbuf();
+  EXPECT_NE(events.str().find("applied"), std::string::npos) << events.str();
+  EXPECT_NE(events.str().find("line 2: add: threat.height: must be at most 1000 m"), std::string::npos)
+      << events.str();
+  // UAV 2 is over the footprint (with the 200 m buffer) at some point, above 1100 m.
+  double highest_over = 0;
+  for (const auto& [key, p] : positions(kWork / "run-inject"))
+    if (key.second == 2 && std::hypot(p[0] - 800, p[1] + 1500) < 300) highest_over = std::max(highest_over, p[2]);
+  EXPECT_GE(highest_over, 1050.0) << "UAV 2 never crossed the injected mountain high enough";
+}
+
+TEST(DistributedMission, AKilledUavLeavesAndTheOthersFlyOn) {
+  const auto cmds = commands_file("kill", "at 8 kill 6\n");
+  const auto r = run_distributed("run-kill", scenario("paper-20", 20), "--commands " + cmds.string());
+  EXPECT_EQ(r["steps"], 20);
+  EXPECT_EQ(r["killed_uavs"], nlohmann::json::array({6}));
+  EXPECT_TRUE(r["lost_uavs"].empty());
+  EXPECT_EQ(r["collisions"], 0);
+  int rows_of_6 = 0, rows_of_5 = 0;
+  for (const auto& [key, p] : positions(kWork / "run-kill")) {
+    rows_of_6 += key.second == 6;
+    rows_of_5 += key.second == 5;
+  }
+  EXPECT_EQ(rows_of_6, 8);  // t = 0 .. 7
+  EXPECT_EQ(rows_of_5, 20);
+}
+
+TEST(DistributedMission, BadDdsSamplesAreRefused) {
+  const int domain = 150 + (static_cast<int>(::getpid()) % 50);
+  const fs::path out = kWork / "run-rogue";
+  const std::string rogue = std::string(FORMATION_ROGUE_BIN) + " --domain " + std::to_string(domain) +
+                            " --seconds 4 > " + (kWork / "rogue.log").string() + " 2>&1 &";
+  ASSERT_EQ(shell(rogue), 0);
+  ASSERT_EQ(shell(run_local(scenario("paper-20", 20), out, "--domain " + std::to_string(domain))), 0);
+  const auto r = results(out);
+  EXPECT_EQ(r["steps"], 20);
+  EXPECT_TRUE(r["lost_uavs"].empty());
+  EXPECT_GT(r["comms"]["messages_dropped"].get<double>(), 0) << "no rogue sample was counted as refused";
+  EXPECT_EQ(r["threat_map_changes"], 0);
+  EXPECT_EQ(r["collisions"], 0);
+}
+
+TEST(DistributedMission, RealTimeModeFlysOnTheWallClock) {
+  const auto start = std::chrono::steady_clock::now();
+  const auto r = run_distributed("run-realtime", scenario("paper-6", 6), "--realtime");
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_EQ(r["mode"], "realtime");
+  EXPECT_EQ(r["steps"], 6);
+  EXPECT_TRUE(r["lost_uavs"].empty());
+  EXPECT_EQ(r["collisions"], 0);
+  // Six 1 s periods cannot pass in less than five seconds of wall time.
+  EXPECT_GE(wall, 5.0);
 }
 
 TEST(DistributedMission, WithinTwoPercentOfTheCentralizedReference) {

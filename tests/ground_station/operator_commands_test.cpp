@@ -1,0 +1,142 @@
+// The operator protocol of the ground station: every verb parses and
+// applies, and every kind of bad line is refused with a message naming the
+// problem, leaving the scenario unchanged.
+
+#include "operator_commands.h"
+
+#include <gtest/gtest.h>
+
+#include "formation/model/scenario_timeline.h"
+
+namespace {
+
+using formation::ground_station::apply_operator_command;
+using formation::ground_station::OperatorCommand;
+using formation::ground_station::OperatorCommandError;
+using formation::ground_station::parse_operator_command;
+namespace model = formation::model;
+
+model::Scenario scenario() { return model::load_scenario(FORMATION_PAPER_SCENARIO); }
+
+std::string refusal(const std::string& line, double t = 10.0) {
+  auto s = scenario();
+  const auto before = s.threats.size();
+  try {
+    const auto c = parse_operator_command(line);
+    if (!c) return "(blank)";
+    apply_operator_command(*c, t, s);
+  } catch (const OperatorCommandError& e) {
+    EXPECT_EQ(s.threats.size(), before) << line;
+    return e.what();
+  }
+  return "";
+}
+
+TEST(OperatorCommands, BlankAndCommentLinesAreNotCommands) {
+  EXPECT_FALSE(parse_operator_command(""));
+  EXPECT_FALSE(parse_operator_command("   \t"));
+  EXPECT_FALSE(parse_operator_command("# a comment"));
+}
+
+TEST(OperatorCommands, AddInjectsAThreatFromNowOn) {
+  auto s = scenario();
+  const auto c = parse_operator_command("at 12.5 add {id: r9, type: radar, position: [1, 2, 3], range: 4000}");
+  ASSERT_TRUE(c);
+  EXPECT_EQ(c->verb, OperatorCommand::Verb::kAdd);
+  ASSERT_TRUE(c->at);
+  EXPECT_DOUBLE_EQ(*c->at, 12.5);
+  apply_operator_command(*c, 12.5, s);
+  const int i = s.threat_index("r9");
+  ASSERT_GE(i, 0);
+  EXPECT_EQ(s.threats[i].kind, model::ThreatKind::kRadar);
+  EXPECT_DOUBLE_EQ(s.threats[i].range, 4000);
+  EXPECT_DOUBLE_EQ(s.threats[i].jammed_range, 1200);  // the schema's default, 0.3 range
+  EXPECT_DOUBLE_EQ(s.threats[i].appear_at, 12.5);     // not before it was announced
+  EXPECT_FALSE(s.threats[i].active_at(12.0));
+  EXPECT_TRUE(s.threats[i].active_at(13.0));
+}
+
+TEST(OperatorCommands, MoveAndRemoveChangeTheMap) {
+  auto s = scenario();
+  apply_operator_command(*parse_operator_command("move radar-1 100 200"), 5, s);
+  const auto& r = s.threats[s.threat_index("radar-1")];
+  EXPECT_DOUBLE_EQ(r.position.x(), 100);
+  EXPECT_DOUBLE_EQ(r.position.y(), 200);
+  apply_operator_command(*parse_operator_command("move ridge-1 10 20"), 5, s);
+  EXPECT_DOUBLE_EQ(s.threats[s.threat_index("ridge-1")].center.x(), 10);
+  apply_operator_command(*parse_operator_command("remove radar-1"), 7, s);
+  // Kept (a jammer targets it), inactive from t = 7 on.
+  const auto& gone = s.threats[s.threat_index("radar-1")];
+  EXPECT_TRUE(gone.active_at(6.9));
+  EXPECT_FALSE(gone.active_at(7.0));
+}
+
+TEST(OperatorCommands, UavCommandsCheckTheirIds) {
+  auto s = scenario();
+  const auto kill = parse_operator_command("kill 3");
+  ASSERT_TRUE(kill);
+  EXPECT_EQ(kill->verb, OperatorCommand::Verb::kKill);
+  EXPECT_EQ(kill->uavs, std::vector<int>{3});
+  EXPECT_NO_THROW(apply_operator_command(*kill, 0, s));
+  const auto cut = parse_operator_command("at 4 cut 1 2");
+  ASSERT_TRUE(cut);
+  EXPECT_EQ(cut->verb, OperatorCommand::Verb::kCut);
+  EXPECT_EQ(cut->uavs, (std::vector<int>{1, 2}));
+  EXPECT_EQ(parse_operator_command("restore 2 1")->verb, OperatorCommand::Verb::kRestore);
+}
+
+TEST(OperatorCommands, BadLinesAreRefusedWithTheReason) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"fly 1", "unknown command 'fly'"},
+      {"at", "at: expected a time"},
+      {"at soon add {}", "at: expected a finite number, got 'soon'"},
+      {"at -3 remove radar-1", "must not be negative"},
+      {"at 5", "no command follows"},
+      {"add", "add: usage"},
+      {"add {id: x, type: laser, position: [0, 0, 0], range: 1}", "unknown threat type 'laser'"},
+      {"add {id: x, type: radar, position: [0, 0], range: 1}", "threat.position: expected a list of 3 numbers"},
+      {"add {id: x, type: radar, position: [0, 0, 0]}", "threat.range: missing key"},
+      {"add {id: x, type: radar, position: [0, 0, .nan], range: 5}", "must be finite"},
+      {"add {id: x, type: radar, position: [0, 0, 0], range: -5}", "threat.range: must be positive"},
+      {"add {id: x, type: mountain, center: [0, 0], radius: 5, height: 2000}", "at most 1000 m"},
+      {"add {id: radar-1, type: radar, position: [0, 0, 0], range: 5}", "'radar-1' exists"},
+      {"add {id: x, type: radar, position: [0, 0, 0], range: 5", "not valid YAML"},
+      {"add {id: x, type: radar, position: [0, 0, 0], range: 5, disappear_at: 3}", "disappear_at"},
+      {"move radar-1 1", "move: usage: move ID X Y [Z]"},
+      {"move radar-1 1 nan", "expected a finite number"},
+      {"move nowhere 1 2", "no threat with id 'nowhere'"},
+      {"move ridge-1 1 2 3", "a mountain moves its centre"},
+      {"remove", "remove: usage"},
+      {"remove nowhere", "no threat with id 'nowhere'"},
+      {"kill", "kill: usage"},
+      {"kill 1.5", "expected a UAV id"},
+      {"kill 42", "no UAV with id 42"},
+      {"cut 1", "cut: usage"},
+      {"cut 2 2", "two different UAVs"},
+      {"restore 1 77", "no UAV with id 77"},
+  };
+  for (const auto& [line, expected] : cases) {
+    const std::string message = refusal(line);
+    EXPECT_NE(message.find(expected), std::string::npos) << "'" << line << "' gave: '" << message << "'";
+  }
+}
+
+TEST(OperatorCommands, RemovingTwiceIsRefused) {
+  auto s = scenario();
+  apply_operator_command(*parse_operator_command("remove radar-1"), 5, s);
+  EXPECT_THROW(apply_operator_command(*parse_operator_command("remove radar-1"), 6, s), OperatorCommandError);
+}
+
+TEST(ScenarioTimeline, EachTimeSeesTheVersionInForce) {
+  auto s = scenario();
+  model::ScenarioTimeline timeline(s);
+  auto moved = s;
+  apply_operator_command(*parse_operator_command("move radar-1 7 7"), 10, moved);
+  timeline.change_at(10, moved);
+  EXPECT_DOUBLE_EQ(timeline.at(9.5).threats[timeline.at(9.5).threat_index("radar-1")].position.x(), 500);
+  EXPECT_DOUBLE_EQ(timeline.at(10).threats[timeline.at(10).threat_index("radar-1")].position.x(), 7);
+  EXPECT_EQ(timeline.changes(), 1);
+  EXPECT_THROW(timeline.change_at(5, s), std::invalid_argument);
+}
+
+}  // namespace
