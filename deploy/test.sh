@@ -1,17 +1,22 @@
 #!/usr/bin/env bash
 # Installs missing Debian packages, builds, and runs the test suite.
 # Usage: deploy/test.sh [--sanitize]
-#   --sanitize  runs the unit tests under AddressSanitizer + UBSan instead
+#   --sanitize  runs the tests under AddressSanitizer + UBSan instead
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/deploy/build.sh" "$@"
 
-build_dir="$root/build"
-label_args=()
-if [ "${1:-}" = "--sanitize" ]; then
-  build_dir="$root/build-asan"
-  label_args=(-L unit)
-  export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
-  export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+if [ "${1:-}" != "--sanitize" ]; then
+  ctest --test-dir "$root/build" --output-on-failure -j "$(nproc)"
+  exit 0
 fi
-ctest --test-dir "$build_dir" --output-on-failure -j "$(nproc)" "${label_args[@]}"
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+# Unit tests with every check on.
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
+  ctest --test-dir "$root/build-asan" --output-on-failure -j "$(nproc)" -L unit
+# The real processes (agents, ground station) too. Fast DDS 2.9.1 itself
+# deletes its StatisticsReaderImpl through a pointer of another size
+# (new-delete-type-mismatch inside libfastrtps at participant deletion),
+# so that one check is off here; leaks and every other check stay on.
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:new_delete_type_mismatch=0 \
+  ctest --test-dir "$root/build-asan" --output-on-failure -j "$(nproc)" -L integration

@@ -6,6 +6,7 @@ add_library(formation_model
   src/metrics.cpp
   src/problem_builder.cpp
   src/scenario.cpp
+  src/scenario_generator.cpp
   src/scenario_timeline.cpp
   src/threat_geometry.cpp)
 add_library(formation::model ALIAS formation_model)
