@@ -180,8 +180,13 @@ bool SolveRun::initialize(const PrimalDualPoint* warm, std::string* error) {
   it_.zu.resize(nu_);
   if (warm != nullptr) {
     it_.w = warm->eq_multipliers;
+    // Slacks from the constraints at the warm x, as Ipopt does, not the
+    // warm point's own: after a receding-horizon shift the slacks of the new
+    // last stage (and any row whose data moved) no longer match g(x), and a
+    // mismatch of that size blocks the first steps at the fraction-to-boundary
+    // rule. Only rows g_i(x) >= 0 start infeasible (s = push).
     for (int i = 0; i < mi_; ++i) {
-      it_.s[i] = std::max(warm->slacks[i], push);
+      it_.s[i] = std::max(-g_[i], push);
       it_.lambda[i] = std::max(warm->ineq_multipliers[i], push);
     }
     for (int k = 0; k < nl_; ++k) it_.zl[k] = std::max(warm->lower_bound_multipliers[li[k]], push);
