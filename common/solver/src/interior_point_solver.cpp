@@ -197,7 +197,13 @@ bool SolveRun::initialize(const PrimalDualPoint* warm, std::string* error) {
       return false;
     }
     // Start the barrier where the warm point is: its average complementarity.
+    // Then no inequality pair starts below it (s_i λ_i >= μ, by raising s_i):
+    // an active row of the previous solve has s_i ≈ 0 with a large λ_i, and
+    // such a pair far off the central path holds the first steps at the
+    // fraction-to-boundary rule (the warm MPC benchmarks: docs/solver.md).
     mu_ = std::max(complementarity_average(), st_.tolerance / 10.0);
+    for (int i = 0; i < mi_; ++i)
+      if (it_.s[i] * it_.lambda[i] < mu_) it_.s[i] = mu_ / it_.lambda[i];
   } else {
     it_.w.setZero(me_);
     for (int i = 0; i < mi_; ++i) it_.s[i] = std::max(-g_[i], st_.bound_push);
