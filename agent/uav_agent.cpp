@@ -82,6 +82,7 @@ class UavAgent {
     for (const auto& uav : s_.uavs) states_.push_back(model::initial_state(uav));
     for (int u = 0; u < n; ++u) plans_.push_back(model::extrapolate(states_[u], 0, s_.time.horizon, s_.time.dt));
     const int id = options.id;
+    node_.set_minimum_deadline(3.0 * s_.time.dt);
     state_w_ = node_.make_writer<msg::UavState, msg::UavStatePubSubType>(formation::dds::state_topic(id), "stream_writer");
     plan_w_ = node_.make_writer<msg::PredictedPlan, msg::PredictedPlanPubSubType>(formation::dds::plan_topic(id), "stream_writer");
     prices_w_ = node_.make_writer<msg::DualPrices, msg::DualPricesPubSubType>(formation::dds::prices_topic(id), "stream_writer");

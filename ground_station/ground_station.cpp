@@ -118,6 +118,7 @@ class GroundStation {
  public:
   GroundStation(const model::Scenario& s, const Options& opt)
       : opt_(opt), timeline_(s), node_("ground_station", opt.qos, opt.domain) {
+    node_.set_minimum_deadline(3.0 * s.time.dt);
     commands_ = node_.make_writer<msg::Command, msg::CommandPubSubType>(formation::dds::kCommandTopic, "latched_writer");
     threats_ = node_.make_writer<msg::Threat, msg::ThreatPubSubType>(formation::dds::kThreatTopic, "latched_writer");
     connectivity_ = node_.make_writer<msg::ConnectivityReport, msg::ConnectivityReportPubSubType>(
@@ -377,6 +378,8 @@ class GroundStation {
       publish += m.publish_s();
     }
     const double agents = last_.empty() ? 1.0 : static_cast<double>(last_.size());
+    int deadline_misses = 0;
+    for (const auto& [id, reader] : readers_) deadline_misses += reader->deadline_misses();
     const double steps = std::max(1, completed);
     const model::Scenario& s0 = timeline_.initial();
     const model::MissionResults results = model::compute_results(timeline_, rows_, solver_, wall, "distributed");
@@ -385,6 +388,7 @@ class GroundStation {
                      {"messages_received", received},
                      {"messages_dropped", dropped},
                      {"neighbour_misses", misses},
+                     {"state_deadline_misses", deadline_misses},
                      {"mean_age_s", last_.empty() ? 0.0 : age / agents},
                      {"payload_bytes_sent", bytes},
                      {"payload_bytes_per_step", bytes / steps}};

@@ -3,7 +3,9 @@
      explicitly by formation::dds::Node; see docs/distributed.md.
      Liveliness: a writer that stops asserting itself for 1 s is noticed
      (Fast DDS's default lease is 20 s); participants announce every 0.5 s
-     with a 2 s lease. -->
+     with a 2 s lease. Deadline: every UAV publishes its state, plan and
+     prices at least every 2 s (Node raises it to 3 dt for long periods);
+     a miss is counted by the readers. -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <participant profile_name="formation_participant">
@@ -31,6 +33,7 @@
           <lease_duration><sec>1</sec></lease_duration>
           <announcement_period><nanosec>250000000</nanosec></announcement_period>
         </liveliness>
+        <deadline><period><sec>2</sec></period></deadline>
       </qos>
     </data_writer>
     <data_reader profile_name="stream_reader">
@@ -44,6 +47,7 @@
           <kind>AUTOMATIC</kind>
           <lease_duration><sec>1</sec></lease_duration>
         </liveliness>
+        <deadline><period><sec>2</sec></period></deadline>
       </qos>
     </data_reader>
 

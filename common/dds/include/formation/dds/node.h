@@ -75,6 +75,9 @@ class Reader : public fdds::DataReaderListener {
     while (reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
       if (info.valid_data) on_sample_(sample);
   }
+  void on_requested_deadline_missed(fdds::DataReader*, const fdds::RequestedDeadlineMissedStatus& status) override {
+    deadline_misses_ = status.total_count;
+  }
   void on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& status) override {
     alive_writers_ = status.alive_count;
     if (status.alive_count > 0) ever_alive_ = true;
@@ -82,11 +85,14 @@ class Reader : public fdds::DataReaderListener {
   int alive_writers() const { return alive_writers_; }
   // A writer was alive once: a count of 0 now means it went silent.
   bool ever_alive() const { return ever_alive_; }
+  // Deadline periods (per instance) in which no sample arrived.
+  int deadline_misses() const { return deadline_misses_; }
 
  private:
   Callback on_sample_;
   std::atomic<int> alive_writers_{0};
   std::atomic<bool> ever_alive_{false};
+  std::atomic<int> deadline_misses_{0};
 };
 
 class Node {
@@ -97,10 +103,17 @@ class Node {
   Node(const Node&) = delete;
   Node& operator=(const Node&) = delete;
 
+  // Profiles that set a deadline get at least this period [s]: a mission
+  // with a long control period publishes less often than the XML's default.
+  void set_minimum_deadline(double seconds) { minimum_deadline_s_ = seconds; }
+
   template <class T, class PubSubType>
   std::unique_ptr<Writer<T>> make_writer(const std::string& topic, const std::string& profile) {
-    fdds::DataWriter* w =
-        publisher_->create_datawriter_with_profile(topic_for<PubSubType>(topic), profile);
+    fdds::DataWriterQos qos;
+    if (publisher_->get_datawriter_qos_from_profile(profile, qos) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
+      throw DdsError("no data_writer profile " + profile + " in the QoS file");
+    raise_deadline(qos.deadline());
+    fdds::DataWriter* w = publisher_->create_datawriter(topic_for<PubSubType>(topic), qos);
     if (!w) throw DdsError("cannot create a writer on " + topic + " with profile " + profile);
     return std::make_unique<Writer<T>>(w);
   }
@@ -109,8 +122,11 @@ class Node {
   Reader<T>* make_reader(const std::string& topic, const std::string& profile,
                          typename Reader<T>::Callback on_sample) {
     auto listener = std::make_unique<Reader<T>>(std::move(on_sample));
-    fdds::DataReader* r = subscriber_->create_datareader_with_profile(
-        topic_for<PubSubType>(topic), profile, listener.get());
+    fdds::DataReaderQos qos;
+    if (subscriber_->get_datareader_qos_from_profile(profile, qos) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
+      throw DdsError("no data_reader profile " + profile + " in the QoS file");
+    raise_deadline(qos.deadline());
+    fdds::DataReader* r = subscriber_->create_datareader(topic_for<PubSubType>(topic), qos, listener.get());
     if (!r) throw DdsError("cannot create a reader on " + topic + " with profile " + profile);
     Reader<T>* raw = listener.get();
     listeners_.push_back(std::move(listener));
@@ -118,6 +134,12 @@ class Node {
   }
 
  private:
+  void raise_deadline(fdds::DeadlineQosPolicy& deadline) const {
+    if (minimum_deadline_s_ <= 0 || deadline.period == eprosima::fastrtps::c_TimeInfinite) return;
+    if (deadline.period.to_ns() < static_cast<int64_t>(minimum_deadline_s_ * 1e9))
+      deadline.period = eprosima::fastrtps::Duration_t(minimum_deadline_s_);
+  }
+
   template <class PubSubType>
   fdds::Topic* topic_for(const std::string& name) {
     auto it = topics_.find(name);
@@ -136,6 +158,7 @@ class Node {
   fdds::Subscriber* subscriber_ = nullptr;
   std::map<std::string, fdds::Topic*> topics_;
   std::vector<std::unique_ptr<fdds::DataReaderListener>> listeners_;
+  double minimum_deadline_s_ = 0;
 };
 
 }  // namespace formation::dds
