@@ -26,6 +26,8 @@ while [ $# -gt 0 ]; do
   esac
 done
 [ -f "$scenario" ] || { echo "error: $scenario: cannot open file" >&2; exit 2; }
+# Refuse a bad scenario before anything starts or is written.
+"$bin/ground_station/ground_station" --scenario "$scenario" --out "$out" --check || exit $?
 # The UAV ids, from the scenario (the ground station validates the file).
 ids=$(sed -n 's/^[[:space:]]*-[[:space:]]*{[[:space:]]*id:[[:space:]]*\([0-9][0-9]*\).*role:.*/\1/p' "$scenario")
 if [ -z "$ids" ]; then
@@ -60,8 +62,10 @@ done
 status=0
 wait "$gs" || status=$?
 for p in "${pids[@]:1}"; do
-  # Agents end on the ground station's stop command; give them a moment.
+  # Agents end on the ground station's stop command; give them a moment,
+  # then stop the ones left (the ground station failed before its stop).
   for _ in $(seq 50); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done
+  kill -0 "$p" 2>/dev/null && kill -TERM "$p" 2>/dev/null
   wait "$p" || { rc=$?; [ $status -eq 0 ] && status=$rc; }
 done
 trap - INT TERM

@@ -462,6 +462,8 @@ int main(int argc, char** argv) {
   app.add_option("--qos", opt.qos, "QoS profiles XML")->check(CLI::ExistingFile);
   app.add_option("--timeout-ms", opt.timeout_ms, "lockstep: wait per step for the agents' reports")
       ->check(CLI::Range(1, 600000));
+  bool check_only = false;
+  app.add_flag("--check", check_only, "only check the scenario and the options, start nothing");
   app.add_option("--commands", opt.commands,
                  "operator commands, one per line: '-' stdin (default), a file, or '' for none");
   try {
@@ -484,6 +486,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  if (check_only) return 0;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {

@@ -112,6 +112,30 @@ fs::path commands_file(const std::string& name, const std::string& text) {
   return path;
 }
 
+// Bad input to the launcher and the two programs: exit code 2, a message,
+// and nothing written.
+TEST(DistributedMission, BadCommandLinesAreRefusedWithoutOutput) {
+  const std::string bin = FORMATION_BUILD_DIR;
+  const fs::path out = kWork / "never-written";
+  fs::remove_all(out);
+  const fs::path broken = kWork / "broken.yaml";
+  std::ofstream(broken) << "name: x\ntime: {dt: -1, duration: 10}\n";
+  const std::string quiet = " > " + (kWork / "bad.log").string() + " 2>&1";
+  EXPECT_EQ(shell(bin + "/ground_station/ground_station --scenario " + broken.string() + " --out " +
+                  out.string() + quiet),
+            2);
+  EXPECT_EQ(shell(bin + "/ground_station/ground_station --scenario " + short_scenario().string() + " --out " +
+                  out.string() + " --commands /nonexistent/commands" + quiet),
+            2);
+  EXPECT_EQ(shell(bin + "/agent/uav_agent --scenario " + short_scenario().string() + " --id 99" + quiet), 2);
+  EXPECT_EQ(shell(bin + "/agent/uav_agent --scenario " + broken.string() + " --id 1" + quiet), 2);
+  EXPECT_EQ(shell(bin + "/agent/uav_agent --scenario " + short_scenario().string() + " --id 1 --rounds 0" + quiet), 2);
+  EXPECT_EQ(shell(run_local(short_scenario(), out, "--commands /nonexistent/commands") + quiet), 2);
+  EXPECT_EQ(shell(run_local(broken, out) + quiet), 2);
+  EXPECT_FALSE(fs::exists(out / "results.json"));
+  EXPECT_FALSE(fs::exists(out / "trajectory.csv"));
+}
+
 TEST(DistributedMission, CompletesSafelyAndConnected) {
   const auto r = run_distributed("run-a");
   EXPECT_EQ(r["steps"], 40);
