@@ -115,7 +115,7 @@ class UavAgent {
           }
           mail_.put_threat(m);
         });
-    node_.make_reader<msg::Command, msg::CommandPubSubType>(
+    command_reader_ = node_.make_reader<msg::Command, msg::CommandPubSubType>(
         formation::dds::kCommandTopic, "latched_reader", [this](const msg::Command& c) { mail_.put_command(c); });
   }
 
@@ -129,9 +129,17 @@ class UavAgent {
         std::this_thread::sleep_until(step_start(step));
         if (mail_.stopped()) return 0;
       } else {
-        // The ground station drives time; it may have stopped (end or Ctrl-C).
+        // The ground station drives time; it may have stopped (end or
+        // Ctrl-C), or be gone: its writer's liveliness lapses within 1 s.
+        const auto silent_since = Clock::now();
         while (!mail_.wait_for_step(step, Clock::now() + std::chrono::milliseconds(200))) {
           if (mail_.stopped() || g_interrupted) return mail_.stopped() ? 0 : 130;
+          const bool gone = command_reader_->ever_alive() && command_reader_->alive_writers() == 0;
+          if (gone || Clock::now() - silent_since > std::chrono::seconds(60)) {
+            std::fprintf(stderr, "uav %d: ground station %s before step %d; stopping\n", opt_.id,
+                         gone ? "lost" : "silent for 60 s", step);
+            return 1;
+          }
         }
       }
       wait_s_ += seconds_since(wait_start);
@@ -469,6 +477,7 @@ class UavAgent {
   std::unique_ptr<formation::dds::Writer<msg::PredictedPlan>> plan_w_;
   std::unique_ptr<formation::dds::Writer<msg::DualPrices>> prices_w_;
   std::map<int, formation::dds::Reader<msg::UavState>*> state_readers_;
+  formation::dds::Reader<msg::Command>* command_reader_ = nullptr;
   std::vector<model::VehicleState> states_;
   std::vector<model::Plan> plans_;
   model::CouplingShares shares_;

@@ -4,20 +4,24 @@
 # /dev/shm file of its own, exits non-zero if any process failed.
 # The ground station reads operator commands from this script's stdin
 # (ground_station/operator_commands.h), or from --commands FILE.
-# Usage: deploy/run-local.sh SCENARIO OUTDIR [--domain N] [--realtime] [--commands FILE]
+# Usage: deploy/run-local.sh SCENARIO OUTDIR [--domain N] [--realtime] [--commands FILE] [--rounds R]
 set -uo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bin="${FORMATION_BIN_DIR:-$root/build}"
 if [ $# -lt 2 ]; then
-  echo "usage: $0 SCENARIO OUTDIR [--domain N] [--realtime] [--commands FILE]" >&2
+  echo "usage: $0 SCENARIO OUTDIR [--domain N] [--realtime] [--commands FILE] [--rounds R]" >&2
   exit 2
 fi
 scenario="$1"; out="$2"; shift 2
-domain=$(( (RANDOM % 200) + 1 )); mode=--lockstep; commands=-
+domain=$(( (RANDOM % 200) + 1 )); mode=--lockstep; commands=-; rounds=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --domain) [ $# -ge 2 ] || { echo "--domain needs a value" >&2; exit 2; }; domain="$2"; shift 2 ;;
     --realtime) mode=--realtime; shift ;;
+    --rounds)
+      [[ $# -ge 2 && "$2" =~ ^[0-9]+$ && "$2" -ge 1 && "$2" -le 50 ]] ||
+        { echo "error: --rounds needs an integer in [1, 50]" >&2; exit 2; }
+      rounds=(--rounds "$2"); shift 2 ;;
     --commands)
       [ $# -ge 2 ] || { echo "--commands needs a file" >&2; exit 2; }
       [ -f "$2" ] || { echo "error: --commands $2: cannot open file" >&2; exit 2; }
@@ -56,7 +60,7 @@ mkdir -p "$out"
   --commands "$commands" 0<&0 &
 gs=$!; pids+=("$gs")
 for id in $ids; do
-  "$bin/agent/uav_agent" --scenario "$scenario" --id "$id" $mode --domain "$domain" </dev/null &
+  "$bin/agent/uav_agent" --scenario "$scenario" --id "$id" $mode --domain "$domain" "${rounds[@]}" </dev/null &
   pids+=("$!")
 done
 status=0

@@ -69,7 +69,7 @@ if(FORMATION_BUILD_TESTS)
   add_dependencies(distributed_tests uav_agent ground_station formation_reference rogue_publisher)
   # Real processes over DDS: run these one at a time, never beside each other.
   gtest_discover_tests(distributed_tests DISCOVERY_TIMEOUT 60
-    PROPERTIES LABELS "integration" RUN_SERIAL TRUE TIMEOUT 300)
+    PROPERTIES LABELS "integration" RUN_SERIAL TRUE TIMEOUT 180)
 endif()
 
 if(FORMATION_BUILD_BENCHMARKS)

@@ -66,6 +66,12 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <!-- Agents notice a lost ground station within 1 s. -->
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>1</sec></lease_duration>
+          <announcement_period><nanosec>250000000</nanosec></announcement_period>
+        </liveliness>
       </qos>
     </data_writer>
     <data_reader profile_name="latched_reader">
@@ -81,6 +87,10 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>1</sec></lease_duration>
+        </liveliness>
       </qos>
     </data_reader>
   </profiles>

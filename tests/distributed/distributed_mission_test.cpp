@@ -21,6 +21,7 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include <thread>
 
 namespace {
 namespace fs = std::filesystem;
@@ -265,6 +266,40 @@ TEST(DistributedMission, BadDdsSamplesAreRefused) {
   EXPECT_GT(r["comms"]["messages_dropped"].get<double>(), 0) << "no rogue sample was counted as refused";
   EXPECT_EQ(r["threat_map_changes"], 0);
   EXPECT_EQ(r["collisions"], 0);
+}
+
+// The ground station dies (SIGKILL) mid-mission: every agent notices its
+// lost liveliness and stops, the launcher exits non-zero, no process is left.
+// (Patterns are written "[g]round_station" so that pgrep and pkill never
+// match the shell that runs them.)
+TEST(DistributedMission, AgentsStopWhenTheGroundStationIsLost) {
+  const auto file = scenario("gs-lost", 2000);
+  const fs::path out = kWork / "run-gs-lost";
+  const fs::path log = kWork / "gs-lost.log";
+  const fs::path rc = kWork / "gs-lost.rc";
+  fs::remove(rc);
+  ASSERT_EQ(shell("(" + run_local(file, out) + " > " + log.string() + " 2>&1; echo $? > " + rc.string() + ") &"), 0);
+  // Kill it once the mission is flying.
+  bool flying = false;
+  for (int i = 0; i < 600 && !flying; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    flying = shell("pgrep -f '[g]round_station --scenario " + file.string() + " ' > /dev/null") == 0 &&
+             shell("pgrep -f '[u]av_agent --scenario " + file.string() + " ' > /dev/null") == 0;
+  }
+  ASSERT_TRUE(flying);
+  std::this_thread::sleep_for(std::chrono::seconds(3));
+  ASSERT_EQ(shell("pkill -KILL -f '[g]round_station --scenario " + file.string() + " '"), 0);
+  for (int i = 0; i < 300 && !fs::exists(rc); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  ASSERT_TRUE(fs::exists(rc)) << "run-local.sh did not return within 30 s of the ground station's death";
+  std::ifstream in(rc);
+  int code = 0;
+  in >> code;
+  EXPECT_NE(code, 0);
+  EXPECT_NE(shell("pgrep -f '[u]av_agent --scenario " + file.string() + " ' > /dev/null"), 0) << "an agent was left";
+  std::ifstream lin(log);
+  std::stringstream text;
+  text << lin.rdbuf();
+  EXPECT_NE(text.str().find("ground station lost"), std::string::npos) << text.str();
 }
 
 TEST(DistributedMission, RealTimeModeFlysOnTheWallClock) {

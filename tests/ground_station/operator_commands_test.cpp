@@ -139,4 +139,12 @@ TEST(ScenarioTimeline, EachTimeSeesTheVersionInForce) {
   EXPECT_THROW(timeline.change_at(5, s), std::invalid_argument);
 }
 
+TEST(ScenarioTimeline, ReferencesSurviveLaterChanges) {
+  model::ScenarioTimeline timeline(scenario());
+  const model::Scenario& first = timeline.initial();
+  for (int k = 1; k <= 50; ++k) timeline.change_at(k, scenario());  // many reallocations for a vector
+  EXPECT_EQ(first.name, "paper-six-uav");  // ASan flags a dangling reference here
+  EXPECT_EQ(timeline.changes(), 50);
+}
+
 }  // namespace

@@ -4,8 +4,8 @@
 // removed by the operator). Metrics of a step are computed against the
 // version in force at that step, so they describe what was actually flown.
 
+#include <deque>
 #include <utility>
-#include <vector>
 
 #include "formation/model/scenario.h"
 
@@ -19,13 +19,15 @@ class ScenarioTimeline {
   // latest change (std::invalid_argument otherwise).
   void change_at(double t, Scenario version);
 
+  // References stay valid while versions are added (a deque never moves
+  // its elements on push_back).
   const Scenario& at(double t) const;  // the version in force at t
   const Scenario& initial() const { return versions_.front().second; }
   const Scenario& current() const { return versions_.back().second; }
   int changes() const { return static_cast<int>(versions_.size()) - 1; }
 
  private:
-  std::vector<std::pair<double, Scenario>> versions_;
+  std::deque<std::pair<double, Scenario>> versions_;
 };
 
 }  // namespace formation::model
