@@ -134,7 +134,7 @@ class UavAgent {
         const auto silent_since = Clock::now();
         while (!mail_.wait_for_step(step, Clock::now() + std::chrono::milliseconds(200))) {
           if (mail_.stopped() || g_interrupted) return mail_.stopped() ? 0 : 130;
-          const bool gone = command_reader_->ever_alive() && command_reader_->alive_writers() == 0;
+          const bool gone = ground_station_lost();
           if (gone || Clock::now() - silent_since > std::chrono::seconds(60)) {
             std::fprintf(stderr, "uav %d: ground station %s before step %d; stopping\n", opt_.id,
                          gone ? "lost" : "silent for 60 s", step);
@@ -210,6 +210,10 @@ class UavAgent {
     }
     while (true) {
       if (Clock::now() > deadline || g_interrupted || mail_.stopped()) return false;
+      if (ground_station_lost()) {
+        std::fprintf(stderr, "uav %d: ground station lost before the start; stopping\n", opt_.id);
+        return false;
+      }
       publish_state(-1, 0, {});
       const auto poll = Clock::now() + std::chrono::milliseconds(100);
       if (opt_.realtime) {
@@ -321,6 +325,11 @@ class UavAgent {
       prices.couplings().push_back(c);
     }
     publish(prices_w_, prices);
+  }
+
+  // The ground station's command writer was alive and is not any more.
+  bool ground_station_lost() const {
+    return command_reader_->ever_alive() && command_reader_->alive_writers() == 0;
   }
 
   // A UAV whose DDS writer lost liveliness (process gone, radio silent for

@@ -287,7 +287,7 @@ TEST(DistributedMission, AgentsStopWhenTheGroundStationIsLost) {
              shell("pgrep -f '[u]av_agent --scenario " + file.string() + " ' > /dev/null") == 0;
   }
   ASSERT_TRUE(flying);
-  std::this_thread::sleep_for(std::chrono::seconds(3));
+  std::this_thread::sleep_for(std::chrono::seconds(5));  // discovery done, even under ASan
   ASSERT_EQ(shell("pkill -KILL -f '[g]round_station --scenario " + file.string() + " '"), 0);
   for (int i = 0; i < 300 && !fs::exists(rc); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
   ASSERT_TRUE(fs::exists(rc)) << "run-local.sh did not return within 30 s of the ground station's death";
