@@ -46,6 +46,13 @@ if(FORMATION_BUILD_TESTS)
 endif()
 
 if(FORMATION_BUILD_TESTS)
+  add_executable(agent_tests agent/mailbox_test.cpp)
+  target_include_directories(agent_tests PRIVATE ${PROJECT_SOURCE_DIR}/agent)
+  target_link_libraries(agent_tests PRIVATE formation::dds GTest::gtest_main formation::compiler_options)
+  gtest_discover_tests(agent_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
+endif()
+
+if(FORMATION_BUILD_TESTS)
   add_executable(ground_station_tests ground_station/operator_commands_test.cpp)
   target_compile_definitions(ground_station_tests PRIVATE
     FORMATION_PAPER_SCENARIO="${PROJECT_SOURCE_DIR}/deploy/scenarios/paper-six-uav.yaml")

@@ -1,0 +1,100 @@
+// The agent's mailbox: samples kept per (step, round), so a round always
+// reads exactly the neighbour round it asks for; the threat map only once a
+// revision is complete; commands due at their step.
+
+#include "mailbox.h"
+
+#include <gtest/gtest.h>
+
+namespace {
+
+using formation::agent::History;
+using formation::agent::Mailbox;
+using formation::agent::Stamp;
+namespace msg = formation::msg;
+
+msg::PredictedPlan plan(int id, int step, int round) {
+  msg::PredictedPlan p;
+  p.id(id);
+  p.step(step);
+  p.round(round);
+  return p;
+}
+
+TEST(Mailbox, ARoundReadsExactlyTheRoundItAsksFor) {
+  History<msg::PredictedPlan> h;
+  for (int round = 0; round < 3; ++round) h.put(plan(2, 5, round));
+  // A faster neighbour has already published round 2: round 1 is still there.
+  const auto* p = h.at_or_before(Stamp::of(5, 1));
+  ASSERT_NE(p, nullptr);
+  EXPECT_EQ(p->round(), 1);
+  EXPECT_TRUE(h.reached(Stamp::of(5, 2)));
+  EXPECT_FALSE(h.reached(Stamp::of(6, 0)));
+}
+
+TEST(Mailbox, ALateNeighbourFallsBackToItsNewestOlderSample) {
+  History<msg::PredictedPlan> h;
+  h.put(plan(2, 4, 1));
+  const auto* p = h.at_or_before(Stamp::of(5, 2));
+  ASSERT_NE(p, nullptr);
+  EXPECT_EQ(p->step(), 4);
+  EXPECT_EQ(h.at_or_before(Stamp::of(3, 0)), nullptr);
+}
+
+TEST(Mailbox, TheReportEndsItsStep) {
+  History<msg::PredictedPlan> h;
+  h.put(plan(2, 5, -1));  // round −1: after every exchange round of step 5
+  h.put(plan(2, 5, 2));
+  EXPECT_EQ(h.at_or_before(Stamp::of(5, 2))->round(), 2);
+  EXPECT_EQ(h.at_or_before(Stamp::of(6, 0))->round(), -1);
+}
+
+TEST(Mailbox, OldStepsAreForgotten) {
+  History<msg::PredictedPlan> h;
+  for (int step = 0; step < 10; ++step) h.put(plan(2, step, 0));
+  EXPECT_EQ(h.count_step(9), 1);
+  EXPECT_EQ(h.count_step(2), 0);  // more than kSteps behind the newest
+  EXPECT_EQ(h.at_or_before(Stamp::of(2, 0)), nullptr);
+}
+
+TEST(Mailbox, AThreatRevisionCountsOnlyWhenComplete) {
+  Mailbox box;
+  msg::Command step0;
+  step0.kind("step");
+  step0.step(0);
+  step0.threat_revision(0);
+  box.put_command(step0);
+  const auto soon = std::chrono::steady_clock::now() + std::chrono::milliseconds(10);
+  EXPECT_FALSE(box.wait_for_step(0, soon)) << "step 0 needs revision 0 of the threat map";
+  msg::Threat a, b;
+  a.id("a");
+  a.revision(0);
+  a.map_size(2);
+  b = a;
+  b.id("b");
+  box.put_threat(a);
+  EXPECT_FALSE(box.threats_if_changed()) << "half a map is not a map";
+  box.put_threat(b);
+  EXPECT_TRUE(box.wait_for_step(0, std::chrono::steady_clock::now() + std::chrono::milliseconds(10)));
+  const auto map = box.threats_if_changed();
+  ASSERT_TRUE(map);
+  EXPECT_EQ(map->size(), 2u);
+  EXPECT_FALSE(box.threats_if_changed());  // reported once
+}
+
+TEST(Mailbox, CommandsComeDueAtTheirStep) {
+  Mailbox box;
+  msg::Command kill;
+  kill.kind("kill");
+  kill.step(7);
+  kill.uavs({3});
+  box.put_command(kill);
+  EXPECT_TRUE(box.take_commands(6).empty());
+  const auto due = box.take_commands(7);
+  ASSERT_EQ(due.size(), 1u);
+  EXPECT_EQ(due[0].kind, "kill");
+  EXPECT_EQ(due[0].uavs, std::vector<int>{3});
+  EXPECT_TRUE(box.take_commands(8).empty());
+}
+
+}  // namespace
