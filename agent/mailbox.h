@@ -24,8 +24,6 @@ struct Stamp {
   int step = 0, round = 0;
   static Stamp of(int step, int round) { return {step, round}; }
   long long order() const { return static_cast<long long>(step) * (1 << 20) + (round < 0 ? (1 << 20) - 1 : round); }
-  bool operator<(const Stamp& o) const { return order() < o.order(); }
-  bool operator<=(const Stamp& o) const { return order() <= o.order(); }
 };
 
 // The samples of one kind from one UAV, oldest first.
@@ -45,7 +43,6 @@ class History {
     if (it == samples_.begin()) return nullptr;
     return &std::prev(it)->second;
   }
-  const M* newest() const { return samples_.empty() ? nullptr : &samples_.rbegin()->second; }
   int count_step(int step) const {
     return static_cast<int>(std::count_if(samples_.begin(), samples_.end(),
                                           [&](const auto& kv) { return kv.second.step() == step; }));

@@ -65,13 +65,6 @@ model::Plan plan_at(const msg::PredictedPlan& m, int step, double dt) {
   return plan;
 }
 
-// What the agent uses of one neighbour in one round.
-struct Selected {
-  const msg::UavState* state = nullptr;
-  const msg::PredictedPlan* plan = nullptr;
-  const msg::DualPrices* prices = nullptr;
-};
-
 class UavAgent {
  public:
   UavAgent(const model::Scenario& scenario, const Options& options)

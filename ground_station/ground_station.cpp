@@ -259,12 +259,11 @@ class GroundStation {
             killed_.insert(c.uavs[0]);
             command("kill", step, c.uavs);
             break;
+          // The agents own the radio: they drop each other's samples.
           case OperatorCommand::Verb::kCut:
-            cut_.insert({std::min(c.uavs[0], c.uavs[1]), std::max(c.uavs[0], c.uavs[1])});
             command("cut", step, c.uavs);
             break;
           case OperatorCommand::Verb::kRestore:
-            cut_.erase({std::min(c.uavs[0], c.uavs[1]), std::max(c.uavs[0], c.uavs[1])});
             command("restore", step, c.uavs);
             break;
         }
@@ -443,7 +442,6 @@ class GroundStation {
   std::vector<LinkUse> links_;  // whose data each agent used, per step
   model::SolverStats solver_;
   std::set<int> lost_, killed_;
-  std::set<std::pair<int, int>> cut_;
   std::chrono::system_clock::time_point epoch_;
   int seq_ = 0, revision_ = -1;
 };

@@ -38,6 +38,12 @@ constexpr int kInfeasibleStreak = 5;
 constexpr int kMaxConsecutiveLineSearchFailures = 5;
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 
+// θ = ‖h‖₁ + ‖g + s‖₁: the constraint violation the filter and the ℓ1
+// merit measure (at the iterate or at a trial point).
+double theta_of(const Eigen::VectorXd& h, const Eigen::VectorXd& g, const Eigen::VectorXd& s) {
+  return h.lpNorm<1>() + (g + s).lpNorm<1>();
+}
+
 double log_sum(const Eigen::VectorXd& v) { return v.array().log().sum(); }
 
 class SolveRun {
@@ -446,7 +452,7 @@ SolveRun::LineSearchOutcome SolveRun::line_search_filter() {
   last_alpha_max_ = alpha_max;
   if (tiny_step(d, alpha_max, alpha_d)) return LineSearchOutcome::kAccepted;
 
-  const double theta = h_.lpNorm<1>() + (g_ + it_.s).lpNorm<1>();
+  const double theta = theta_of(h_, g_, it_.s);
   const double phi = barrier_value(f_, it_.s, sl_, su_);
   if (theta_max_ < 0.0) {
     theta_max_ = 1e4 * std::max(1.0, theta);
@@ -493,7 +499,7 @@ SolveRun::LineSearchOutcome SolveRun::line_search_filter() {
     x_trial_ = it_.x + alpha * d.dx;
     s_trial_ = it_.s + alpha * d.ds;
     if (!evaluate_trial(x_trial_)) continue;
-    const double th = h_trial_.lpNorm<1>() + (g_trial_ + s_trial_).lpNorm<1>();
+    const double th = theta_of(h_trial_, g_trial_, s_trial_);
     const double ph = barrier_value(f_trial_, s_trial_, sl_trial_, su_trial_);
     if (const int kind = acceptable(th, ph, alpha)) {
       finish_step(kind);
@@ -511,7 +517,7 @@ SolveRun::LineSearchOutcome SolveRun::line_search_filter() {
         x_trial_ = it_.x + alpha_soc * dir_aux_.dx;
         s_trial_ = it_.s + alpha_soc * dir_aux_.ds;
         if (!evaluate_trial(x_trial_)) break;
-        const double th_soc = h_trial_.lpNorm<1>() + (g_trial_ + s_trial_).lpNorm<1>();
+        const double th_soc = theta_of(h_trial_, g_trial_, s_trial_);
         const double ph_soc = barrier_value(f_trial_, s_trial_, sl_trial_, su_trial_);
         if (const int kind = acceptable(th_soc, ph_soc, alpha)) {
           finish_step(kind);
@@ -536,7 +542,7 @@ SolveRun::LineSearchOutcome SolveRun::line_search_l1() {
 
   if (tiny_step(d, alpha_max, alpha_d)) return LineSearchOutcome::kAccepted;
 
-  const double theta = h_.lpNorm<1>() + (g_ + it_.s).lpNorm<1>();
+  const double theta = theta_of(h_, g_, it_.s);
   const double dphi = barrier_directional_derivative(d);
   if (theta > 0.0) {
     // ν >= (∇φᵀΔ + ½ ΔᵀWΔ) / ((1 − ρ) θ) makes Δ a descent direction of the
@@ -556,7 +562,7 @@ SolveRun::LineSearchOutcome SolveRun::line_search_l1() {
   const double merit0 = barrier_value(f_, it_.s, sl_, su_) + penalty_ * theta;
   auto merit_at_trial = [&](const Eigen::VectorXd& s_trial) {
     return barrier_value(f_trial_, s_trial, sl_trial_, su_trial_) +
-           penalty_ * (h_trial_.lpNorm<1>() + (g_trial_ + s_trial).lpNorm<1>());
+           penalty_ * theta_of(h_trial_, g_trial_, s_trial);
   };
   auto armijo = [&](double merit, double alpha) {
     return merit <= merit0 + st_.armijo_factor * alpha * std::min(slope, 0.0) +
@@ -573,7 +579,7 @@ SolveRun::LineSearchOutcome SolveRun::line_search_l1() {
       accept(d, alpha, alpha, alpha_d);
       return LineSearchOutcome::kAccepted;
     }
-    const double theta_trial = h_trial_.lpNorm<1>() + (g_trial_ + s_trial_).lpNorm<1>();
+    const double theta_trial = theta_of(h_trial_, g_trial_, s_trial_);
     if (trial == 0 && st_.second_order_correction && theta_trial >= theta && theta > 0.0) {
       // Second-order correction against the Maratos effect: re-solve with the
       // constraint residual at the trial point, same factorization.

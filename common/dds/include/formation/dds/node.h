@@ -42,13 +42,13 @@ class DdsError : public std::runtime_error {
 template <class T>
 class Writer {
  public:
-  explicit Writer(fdds::DataWriter* writer) : writer_(writer) {}
+  explicit Writer(fdds::DataWriter* writer) : writer_(writer), type_(writer->get_type()) {}
   bool write(const T& sample) {
     T* data = const_cast<T*>(&sample);
     if (!writer_->write(data)) return false;
     // The CDR payload this sample puts on the wire (RTPS headers, heartbeats
     // and acknowledgements come on top and are not counted).
-    bytes_ += writer_->get_type()->getSerializedSizeProvider(data)();
+    bytes_ += type_->getSerializedSizeProvider(data)();
     return true;
   }
   unsigned long long bytes_written() const { return bytes_; }
@@ -60,6 +60,7 @@ class Writer {
 
  private:
   fdds::DataWriter* writer_;
+  fdds::TypeSupport type_;  // held once: get_type() copies it
   unsigned long long bytes_ = 0;
 };
 
