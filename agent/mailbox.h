@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "formation.h"
+#include "formation/dds/conversions.h"
 
 namespace formation::agent {
 
@@ -62,7 +63,7 @@ struct Heard {
 
 // Commands for the agent loop, applied at the start of the step they name.
 struct PendingCommand {
-  std::string kind;
+  dds::CommandKind kind = dds::CommandKind::kStep;
   int step = 0;
   std::vector<int> uavs;
 };
@@ -104,15 +105,22 @@ class Mailbox {
   }
   void put_command(const msg::Command& c) {
     std::lock_guard lock(mutex_);
-    if (c.kind() == "step") {
+    // The commands topic is checked like every other: a malformed command
+    // is refused and counted, never half-applied.
+    if (!dds::check_command(c).empty()) {
+      ++refused_commands_;
+      return;
+    }
+    const dds::CommandKind kind = *dds::command_kind_from_wire(c.kind().to_string());
+    if (kind == dds::CommandKind::kStep) {
       latest_step_ = std::max(latest_step_, c.step());
       required_revision_[c.step()] = c.threat_revision();
-    } else if (c.kind() == "stop") {
+    } else if (kind == dds::CommandKind::kStop) {
       stop_ = true;
-    } else if (c.kind() == "start") {
+    } else if (kind == dds::CommandKind::kStart) {
       epoch_ns_ = c.epoch_ns();
-    } else if (c.kind() == "kill" || c.kind() == "cut" || c.kind() == "restore") {
-      commands_.push_back({c.kind().to_string(), c.step(), std::vector<int>(c.uavs().begin(), c.uavs().end())});
+    } else {
+      commands_.push_back({kind, c.step(), std::vector<int>(c.uavs().begin(), c.uavs().end())});
     }
     changed_.notify_all();
   }
@@ -180,6 +188,10 @@ class Mailbox {
     std::lock_guard lock(mutex_);
     return received_;
   }
+  unsigned long long refused_commands() {
+    std::lock_guard lock(mutex_);
+    return refused_commands_;
+  }
 
  private:
   std::mutex mutex_;
@@ -187,6 +199,7 @@ class Mailbox {
   std::map<int, Heard> heard_;
   std::map<std::string, msg::Threat> threats_;
   int threat_revision_ = -1;
+  unsigned long long refused_commands_ = 0;
   unsigned long long threat_updates_ = 0, threat_updates_seen_ = 0;
   std::map<int, int> required_revision_;
   std::deque<PendingCommand> commands_;

@@ -1,10 +1,10 @@
 // uav_agent --scenario FILE --id K [--lockstep | --realtime]
 //
-// One UAV of the formation as its own process: owns its simulated vehicle,
-// solves its local subproblem with the interior-point solver every round,
-// and exchanges state, plan and dual prices with the UAVs it can hear over
-// Fast DDS (docs/distributed.md). The threat map comes from the ground
-// station over DDS, like the commands (step, stop, kill, cut, restore).
+// One UAV of the formation as its own process. The distributed method is
+// the transport-free LocalPlanner (common/planning/): this node only moves
+// its messages over Fast DDS, keeps the clock (lockstep or real time) and
+// applies the ground station's threat map and commands (step, stop, kill,
+// cut, restore). docs/distributed.md describes the protocol.
 // Exit codes: 0 done (or killed by command), 2 bad input, 1 failure.
 
 #include <CLI/CLI.hpp>
@@ -20,13 +20,11 @@
 
 #include "formation/dds/conversions.h"
 #include "formation/dds/node.h"
-#include "formation/model/formation_problem.h"
-#include "formation/model/problem_builder.h"
 #include "formation/model/scenario.h"
 #include "formation/model/vehicle.h"
-#include "formation/solver/interior_point_solver.h"
+#include "formation/planning/local_planner.h"
+#include "formation/planning/radio.h"
 #include "mailbox.h"
-#include "reference_mission.h"
 
 namespace {
 
@@ -53,63 +51,48 @@ struct Options {
   int timeout_ms = 2000;
 };
 
-// A neighbour's plan as of `step`: a plan computed `lag` steps ago loses its
-// first `lag` stages and is extrapolated at the end.
-model::Plan plan_at(const msg::PredictedPlan& m, int step, double dt) {
-  model::Plan received, plan;
-  for (const auto& v : m.positions()) received.positions.push_back(from_msg(v));
-  const int lag = std::max(0, step - m.step());
-  model::VehicleState unused;
-  for (size_t k = 0; k < received.positions.size(); ++k)
-    plan.positions.push_back(model::planned_position(received, static_cast<int>(k) + lag, unused, dt));
-  return plan;
-}
-
 class UavAgent {
  public:
   UavAgent(const model::Scenario& scenario, const Options& options)
-      : s_(scenario), opt_(options), self_(scenario.uav_index(options.id)),
+      : s_(scenario), opt_(options), radio_(scenario.safety.comm_range),
         node_("uav" + std::to_string(options.id), options.qos, options.domain),
-        solver_(reference::solver_settings_for(scenario)) {
-    const int n = static_cast<int>(s_.uavs.size());
-    for (const auto& uav : s_.uavs) states_.push_back(model::initial_state(uav));
-    for (int u = 0; u < n; ++u) plans_.push_back(model::extrapolate(states_[u], 0, s_.time.horizon, s_.time.dt));
+        planner_(scenario, options.id, planner_settings(scenario)) {
     const int id = options.id;
     node_.set_minimum_deadline(3.0 * s_.time.dt);
-    state_w_ = node_.make_writer<msg::UavState, msg::UavStatePubSubType>(formation::dds::state_topic(id), "stream_writer");
-    plan_w_ = node_.make_writer<msg::PredictedPlan, msg::PredictedPlanPubSubType>(formation::dds::plan_topic(id), "stream_writer");
-    prices_w_ = node_.make_writer<msg::DualPrices, msg::DualPricesPubSubType>(formation::dds::prices_topic(id), "stream_writer");
+    state_w_ = node_.writer(formation::dds::state_topic(id));
+    plan_w_ = node_.writer(formation::dds::plan_topic(id));
+    prices_w_ = node_.writer(formation::dds::prices_topic(id));
+    // Every sample is checked on arrival by its one contract (conversions.h,
+    // planning/messages.h); a refused sample is counted and never stored.
+    const int K = s_.time.horizon;
     for (const auto& uav : s_.uavs) {
       if (uav.id == id) continue;
       const int other = uav.id;
-      state_readers_[other] = node_.make_reader<msg::UavState, msg::UavStatePubSubType>(
-          formation::dds::state_topic(other), "stream_reader", [this, other](const msg::UavState& m) {
-            if (valid(m, other)) mail_.put_state(m);
-          });
-      node_.make_reader<msg::PredictedPlan, msg::PredictedPlanPubSubType>(
-          formation::dds::plan_topic(other), "stream_reader", [this, other](const msg::PredictedPlan& m) {
-            if (valid(m, other)) mail_.put_plan(m);
-          });
-      node_.make_reader<msg::DualPrices, msg::DualPricesPubSubType>(
-          formation::dds::prices_topic(other), "stream_reader", [this, other](const msg::DualPrices& m) {
-            if (valid(m, other)) mail_.put_prices(m);
-          });
+      state_readers_[other] = node_.reader(formation::dds::state_topic(other), [this, other](const msg::UavState& m) {
+        if (accept(formation::dds::check_uav_state(m, other))) mail_.put_state(m);
+      });
+      node_.reader(formation::dds::plan_topic(other), [this, other, K](const msg::PredictedPlan& m) {
+        if (accept(planning::check_plan(from_msg(m), other, K))) mail_.put_plan(m);
+      });
+      node_.reader(formation::dds::prices_topic(other), [this, other, K](const msg::DualPrices& m) {
+        const auto p = from_msg(m);
+        if (accept(p.prices ? planning::check_prices(*p.prices, other, K) : p.error)) mail_.put_prices(m);
+      });
     }
-    node_.make_reader<msg::Threat, msg::ThreatPubSubType>(
-        formation::dds::kThreatTopic, "latched_reader", [this](const msg::Threat& m) {
-          const auto parsed = formation::dds::from_msg(m);
-          if (!parsed.threat) {
-            // Said a few times, then only counted: a flood must not flood the log.
-            if (++rejected_threats_ <= 3)
-              std::fprintf(stderr, "uav %d: threat sample refused: %s%s\n", opt_.id, parsed.error.c_str(),
-                           rejected_threats_ == 3 ? " (further refusals only counted)" : "");
-            ++rejected_;
-            return;
-          }
-          mail_.put_threat(m);
-        });
-    command_reader_ = node_.make_reader<msg::Command, msg::CommandPubSubType>(
-        formation::dds::kCommandTopic, "latched_reader", [this](const msg::Command& c) { mail_.put_command(c); });
+    node_.reader(formation::dds::threat_topic(), [this](const msg::Threat& m) {
+      const auto parsed = formation::dds::from_msg(m);
+      if (!parsed.threat) {
+        // Said a few times, then only counted: a flood must not flood the log.
+        if (++rejected_threats_ <= 3)
+          std::fprintf(stderr, "uav %d: threat sample refused: %s%s\n", opt_.id, parsed.error.c_str(),
+                       rejected_threats_ == 3 ? " (further refusals only counted)" : "");
+        ++rejected_;
+        return;
+      }
+      mail_.put_threat(m);
+    });
+    command_reader_ =
+        node_.reader(formation::dds::command_topic(), [this](const msg::Command& c) { mail_.put_command(c); });
   }
 
   int run() {
@@ -149,33 +132,16 @@ class UavAgent {
   }
 
  private:
-  template <class M>
-  bool valid(const M& m, int sender) {
-    if (m.id() != sender) return ++rejected_, false;  // a sample claiming another id is dropped
-    return true;
+  static planning::PlannerSettings planner_settings(const model::Scenario& s) {
+    planning::PlannerSettings settings;
+    settings.solver = planning::solver_settings_for(s);
+    return settings;
   }
-  bool valid(const msg::UavState& m, int sender) {
-    if (m.id() != sender || !finite(m.position()) || !std::isfinite(m.heading()) || !std::isfinite(m.speed()) ||
-        !std::isfinite(m.omega()) || !std::isfinite(m.vz()))
-      return ++rejected_, false;
-    return true;
-  }
-  bool valid(const msg::PredictedPlan& m, int sender) {
-    if (m.id() != sender || static_cast<int>(m.positions().size()) != s_.time.horizon) return ++rejected_, false;
-    for (const auto& p : m.positions())
-      if (!finite(p)) return ++rejected_, false;
-    return true;
-  }
-  bool valid(const msg::DualPrices& m, int sender) {
-    if (m.id() != sender) return ++rejected_, false;
-    for (const auto& c : m.couplings()) {
-      if (c.price().size() != c.share().size() || c.kind() > 1) return ++rejected_, false;
-      for (double v : c.price())
-        if (!std::isfinite(v) || v < 0) return ++rejected_, false;
-      for (double v : c.share())
-        if (!std::isfinite(v) || v <= 0 || v >= 1) return ++rejected_, false;
-    }
-    return true;
+
+  bool accept(const std::string& refusal) {
+    if (refusal.empty()) return true;
+    ++rejected_;
+    return false;
   }
 
   // Real time: step k starts at the ground station's epoch + k dt of the
@@ -207,7 +173,13 @@ class UavAgent {
         std::fprintf(stderr, "uav %d: ground station lost before the start; stopping\n", opt_.id);
         return false;
       }
-      publish_state(-1, 0, {});
+      planning::StateMessage hello;
+      hello.id = opt_.id;
+      hello.step = -1;
+      hello.position = planner_.state().position();
+      hello.heading = planner_.state().pose[3];
+      hello.speed = planner_.state().speed;
+      publish_state(hello, {});
       const auto poll = Clock::now() + std::chrono::milliseconds(100);
       if (opt_.realtime) {
         if (const auto epoch = mail_.wait_for_epoch(poll)) {
@@ -220,17 +192,19 @@ class UavAgent {
     }
   }
 
+  // Every agent keeps the whole radio picture (all cuts, all kills): the
+  // couplings two UAVs derive from it must agree (planning/radio.h).
   void apply_commands(int step) {
+    using formation::dds::CommandKind;
     for (const auto& c : mail_.take_commands(step)) {
-      if (c.kind == "kill" && !c.uavs.empty()) {
+      if (c.kind == CommandKind::kKill) {
         if (c.uavs[0] == opt_.id) killed_ = true;
-        else dead_.insert(c.uavs[0]);
-      } else if ((c.kind == "cut" || c.kind == "restore") && c.uavs.size() == 2) {
-        const int a = c.uavs[0], b = c.uavs[1];
-        const int other = a == opt_.id ? b : b == opt_.id ? a : -1;
-        if (other < 0) continue;
-        if (c.kind == "cut") cut_.insert(other);
-        else cut_.erase(other);
+        dead_.insert(c.uavs[0]);
+        radio_.kill(c.uavs[0]);
+      } else if (c.kind == CommandKind::kCut) {
+        radio_.cut(c.uavs[0], c.uavs[1]);
+      } else if (c.kind == CommandKind::kRestore) {
+        radio_.restore(c.uavs[0], c.uavs[1]);
       }
     }
   }
@@ -245,9 +219,9 @@ class UavAgent {
       if (parsed.threat) ordered.emplace_back(m.order(), *parsed.threat);
     }
     std::sort(ordered.begin(), ordered.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-    s_.threats.clear();
-    for (auto& [order, threat] : ordered) s_.threats.push_back(std::move(threat));
-    previous_.reset();  // the rows changed: a cold start is cheaper than mapping
+    std::vector<model::Threat> threats;
+    for (auto& [order, threat] : ordered) threats.push_back(std::move(threat));
+    planner_.set_threats(std::move(threats));
   }
 
   bool publish(auto& writer, const auto& sample) {
@@ -258,20 +232,16 @@ class UavAgent {
     return ok;
   }
 
-  void publish_state(int step, int round, const model::Control& applied) {
-    msg::UavState m;
-    const model::VehicleState& v = states_[self_];
-    m.id(opt_.id);
-    m.step(step);
-    m.round(round);
-    m.sim_time(std::max(0, step) * s_.time.dt);
-    m.position(to_msg(v.position()));
-    m.heading(v.pose[3]);
-    m.speed(round < 0 ? applied.v : v.speed);
+  // A state sample: round 0 (the state at the step's start), or the report
+  // (round −1) with the control applied over the step and the counters.
+  void publish_state(const planning::StateMessage& state, const model::Control& applied) {
+    msg::UavState m = formation::dds::to_msg(state);
+    const bool report = state.round < 0;
+    m.sim_time(std::max(0, state.step) * s_.time.dt);
+    if (report) m.speed(applied.v);
     m.omega(applied.omega);
     m.vz(applied.vz);
-    m.role(model::to_string(s_.uavs[self_].role));
-    m.alive(v.alive);
+    m.role(model::to_string(s_.uavs[planner_.index()].role));
     for (const auto& [other, d] : link_table_) {
       msg::LinkEntry e;
       e.neighbour(other);
@@ -281,8 +251,9 @@ class UavAgent {
     }
     m.sent(sent_ + 1);
     m.received(mail_.received());
-    m.dropped(dropped_ + rejected_);
+    m.dropped(dropped_ + rejected_ + mail_.refused_commands());
     m.misses(misses_);
+    m.holds(holds_);
     m.mean_age_s(age_n_ ? age_sum_ / age_n_ : 0.0);
     m.solve_ms(last_solve_ms_);
     m.solver_status(last_status_);
@@ -297,27 +268,9 @@ class UavAgent {
     return state_w_->bytes_written() + plan_w_->bytes_written() + prices_w_->bytes_written();
   }
 
-  void publish_plan_and_prices(int step, int round) {
-    msg::PredictedPlan plan;
-    plan.id(opt_.id);
-    plan.step(step);
-    plan.round(round);
-    for (const auto& p : plans_[self_].positions) plan.positions().push_back(to_msg(p));
-    publish(plan_w_, plan);
-    msg::DualPrices prices;
-    prices.id(opt_.id);
-    prices.step(step);
-    prices.round(round);
-    for (const auto& [key, sigma] : shares_) {
-      msg::CouplingPrice c;
-      c.other(key.other_id);
-      c.kind(key.kind == model::RowKind::kHalfSpace ? 0 : 1);
-      const auto it = own_prices_.find(key);
-      c.price(it != own_prices_.end() ? it->second : std::vector<double>(sigma.size(), 0.0));
-      c.share(sigma);
-      prices.couplings().push_back(c);
-    }
-    publish(prices_w_, prices);
+  void publish_plan_and_prices(const planning::PlanMessage& plan, const planning::PriceMessage& prices) {
+    publish(plan_w_, formation::dds::to_msg(plan));
+    publish(prices_w_, formation::dds::to_msg(prices));
   }
 
   // The ground station's command writer was alive and is not any more.
@@ -359,94 +312,65 @@ class UavAgent {
                                   0.8 * s_.time.dt * (round + 1) / opt_.rounds));
   }
 
+  // One control step through the planner's round protocol
+  // (planning/local_planner.h): round 0, the radio, rounds 1..R, fly.
   bool fly_step(int step) {
-    const double dt = s_.time.dt;
-    const double t = step * dt;
     std::set<int> expected;
     for (const auto& uav : s_.uavs)
       if (uav.id != opt_.id && !dead_.count(uav.id)) expected.insert(uav.id);
-    publish_state(step, 0, {});
-    publish_plan_and_prices(step, 0);
+    const planning::LocalPlanner::Round0 r0 = planner_.open_step(step);
+    publish_state(r0.state, {});
+    publish_plan_and_prices(r0.plan, r0.prices);
     wait_round(step, 0, expected, round_deadline(step, 0));
 
-    // The radio: only UAVs within comm range over links not cut are heard;
-    // the rest of their samples of this step are discarded.
-    std::vector<int> neighbours, unheard;
-    link_table_.clear();
-    const Eigen::Vector3d here = states_[self_].position();
+    // The newest state of everyone at or before round 0; the radio inside
+    // the planner decides who is heard, the rest of their samples of this
+    // step are discarded as a radio would lose them.
+    std::map<int, planning::StateMessage> states;
     mail_.with_heard([&](const std::map<int, Heard>& heard) {
       for (const auto& [id, h] : heard) {
-        const int u = s_.uav_index(id);
         const msg::UavState* st = h.states.at_or_before(Stamp::of(step, 0));
-        if (u < 0 || u == self_ || !st || dead_.count(id) || silent(id)) continue;
-        const Eigen::Vector3d there = from_msg(st->position());
-        const double d = (there - here).norm();
-        if (d > s_.safety.comm_range || !st->alive() || cut_.count(id)) {
-          unheard.push_back(id);
-          continue;
-        }
-        if (st->step() != step || st->round() != 0) ++misses_;
-        states_[u].pose << there, st->heading();
-        states_[u].speed = st->speed();
-        states_[u].alive = st->alive();
-        link_table_[id] = d;
-        neighbours.push_back(u);
+        if (!st || dead_.count(id) || silent(id)) continue;
+        states[id] = from_msg(*st);
       }
       return 0;
     });
-    std::sort(neighbours.begin(), neighbours.end());
+    const std::vector<int> unheard = planner_.begin_step(states, radio_);
+    link_table_ = planner_.heard();
+    for (const auto& [id, d] : link_table_)
+      if (states.at(id).step != step || states.at(id).round != 0) ++misses_;
 
-    model::Plan own = plans_[self_];
     for (int round = 1; round <= opt_.rounds; ++round) {
       // Exactly the neighbours' round − 1 (or, if late, their newest older data).
       const Stamp want = Stamp::of(step, round - 1);
-      std::map<model::CouplingKey, std::vector<double>> theirs;
+      std::map<int, planning::NeighbourRound> inputs;
       mail_.with_heard([&](const std::map<int, Heard>& heard) {
-        for (int u : neighbours) {
-          const auto it = heard.find(s_.uavs[u].id);
+        for (const auto& [id, d] : link_table_) {
+          const auto it = heard.find(id);
           if (it == heard.end()) continue;
           const Heard& h = it->second;
-          const msg::PredictedPlan* plan = h.plans.at_or_before(want);
-          if (plan) plans_[u] = plan_at(*plan, step, dt);
-          if (!plan || plan->step() != step || plan->round() != round - 1) ++misses_;
+          planning::NeighbourRound& in = inputs[id];
+          if (const msg::PredictedPlan* plan = h.plans.at_or_before(want)) in.plan = from_msg(*plan);
+          if (const msg::DualPrices* prices = h.prices.at_or_before(want)) in.prices = from_msg(*prices).prices;
           age_sum_ += std::chrono::duration<double>(Clock::now() - h.received).count();
           ++age_n_;
-          const msg::DualPrices* prices = h.prices.at_or_before(want);
-          if (round > 1 && prices)
-            for (const auto& c : prices->couplings())
-              if (c.other() == opt_.id)
-                theirs[model::CouplingKey{s_.uavs[u].id, c.kind() == 0 ? model::RowKind::kHalfSpace
-                                                                       : model::RowKind::kBall}] = c.price();
         }
         return 0;
       });
-      // Price update with the prices both sides published after round − 1.
-      if (round > 1) model::update_shares(shares_, own_prices_, theirs);
-
       const auto solve_start = Clock::now();
-      model::WorldSnapshot world{&s_, t, states_, plans_};
-      auto problem = std::make_unique<model::FormationProblem>(
-          model::build_local(world, self_, neighbours, own, shares_, model::Policy::kFormation));
-      solver::PrimalDualPoint warm;
-      if (previous_) warm = model::map_warm_start(*previous_, previous_solution_, *problem, round == 1 ? 1 : 0);
-      const auto result = solver_.solve(*problem, previous_ ? &warm : nullptr);
-      last_solve_ms_ = result.timings.total_s * 1e3;
-      const bool ok = reference::plan_usable(result);
-      last_status_ = solver::succeeded(result.status) ? 0 : ok ? 1 : 2;
-      if (ok) {
-        own = model::plan_of(*problem, result.solution.x, 0, t);
-        own_prices_ = model::coupling_prices(*problem, result.solution);
-        previous_ = std::move(problem);
-        previous_solution_ = result.solution;
-      } else {
-        previous_.reset();
-      }
-      plans_[self_] = own;
+      const planning::RoundReport report = planner_.plan_round(round, inputs);
       solve_s_ += seconds_since(solve_start);
+      misses_ += report.stale;
+      rejected_ += report.refused;
+      holds_ += report.held;
+      for (const auto& why : report.refusals)
+        if (++logged_refusals_ <= 3) std::fprintf(stderr, "uav %d: input refused: %s\n", opt_.id, why.c_str());
+      last_solve_ms_ = report.solve_ms;
+      last_status_ = !report.solved || solver::succeeded(report.status) ? 0 : report.usable ? 1 : 2;
       if (round < opt_.rounds) {
         std::set<int> who;
-        for (int u : neighbours) who.insert(s_.uavs[u].id);
-        publish_plan_and_prices(step, round);
+        for (const auto& [id, d] : link_table_) who.insert(id);
+        publish_plan_and_prices(planner_.plan_message(), planner_.price_message());
         wait_round(step, round, who, round_deadline(step, round));
       }
     }
@@ -459,38 +383,36 @@ class UavAgent {
       return 0;
     });
     // Fly the first control of the plan; report what was flown.
-    const model::Control c = model::saturate(own.controls.front(), states_[self_], s_.limits);
-    publish_state(step, -1, c);
-    states_[self_] = model::step(states_[self_], c, dt);
-    plans_[self_] = model::shift_plan(own, dt);
-    model::shift_shares(shares_);
+    planning::StateMessage report;
+    report.id = opt_.id;
+    report.step = step;
+    report.round = -1;
+    report.position = planner_.state().position();
+    report.heading = planner_.state().pose[3];
+    report.alive = planner_.state().alive;
+    const model::Control c = planner_.fly();
+    publish_state(report, c);
     return true;
   }
 
-  model::Scenario s_;  // the threats are the ground station's map, not the file's
+  model::Scenario s_;
   Options opt_;
-  int self_;
   std::atomic<unsigned long long> rejected_{0}, rejected_threats_{0};
+  planning::Radio radio_;
   // Declared before the node: DDS threads write into it until the node is gone.
   agent::Mailbox mail_;
   formation::dds::Node node_;
-  solver::InteriorPointSolver solver_;
+  planning::LocalPlanner planner_;
   std::unique_ptr<formation::dds::Writer<msg::UavState>> state_w_;
   std::unique_ptr<formation::dds::Writer<msg::PredictedPlan>> plan_w_;
   std::unique_ptr<formation::dds::Writer<msg::DualPrices>> prices_w_;
   std::map<int, formation::dds::Reader<msg::UavState>*> state_readers_;
   formation::dds::Reader<msg::Command>* command_reader_ = nullptr;
-  std::vector<model::VehicleState> states_;
-  std::vector<model::Plan> plans_;
-  model::CouplingShares shares_;
-  std::map<model::CouplingKey, std::vector<double>> own_prices_;
-  std::unique_ptr<model::FormationProblem> previous_;
-  solver::PrimalDualPoint previous_solution_;
   std::map<int, double> link_table_;
-  std::set<int> dead_, cut_;
+  std::set<int> dead_;
   bool killed_ = false;
   long long epoch_ns_ = 0;
-  unsigned long long sent_ = 0, dropped_ = 0, misses_ = 0;
+  unsigned long long sent_ = 0, dropped_ = 0, misses_ = 0, holds_ = 0, logged_refusals_ = 0;
   double solve_s_ = 0, wait_s_ = 0, publish_s_ = 0;
   double age_sum_ = 0, last_solve_ms_ = 0;
   long age_n_ = 0;

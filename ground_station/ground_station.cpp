@@ -114,19 +114,19 @@ void write_events_csv(const std::filesystem::path& path, const std::vector<Event
   model::write_text_atomically(path.string(), text.str());
 }
 
+using formation::dds::CommandKind;
+
 class GroundStation {
  public:
   GroundStation(const model::Scenario& s, const Options& opt)
       : opt_(opt), timeline_(s), node_("ground_station", opt.qos, opt.domain) {
     node_.set_minimum_deadline(3.0 * s.time.dt);
-    commands_ = node_.make_writer<msg::Command, msg::CommandPubSubType>(formation::dds::kCommandTopic, "latched_writer");
-    threats_ = node_.make_writer<msg::Threat, msg::ThreatPubSubType>(formation::dds::kThreatTopic, "latched_writer");
-    connectivity_ = node_.make_writer<msg::ConnectivityReport, msg::ConnectivityReportPubSubType>(
-        formation::dds::kConnectivityTopic, "stream_writer");
+    commands_ = node_.writer(formation::dds::command_topic());
+    threats_ = node_.writer(formation::dds::threat_topic());
+    connectivity_ = node_.writer(formation::dds::connectivity_topic());
     for (const auto& uav : s.uavs) {
       const int id = uav.id;
-      readers_[id] = node_.make_reader<msg::UavState, msg::UavStatePubSubType>(
-          formation::dds::state_topic(id), "stream_reader", [this, id](const msg::UavState& m) {
+      readers_[id] = node_.reader(formation::dds::state_topic(id), [this, id](const msg::UavState& m) {
             if (valid(m, id)) inbox_.put(m);
             else ++rejected_;
           });
@@ -156,14 +156,14 @@ class GroundStation {
     if (!inbox_.wait(Clock::now() + std::chrono::seconds(60),
                      [&] { return static_cast<int>(inbox_.hello_.size()) == n; })) {
       std::cerr << "ground_station: only " << inbox_.hello_.size() << " of " << n << " agents appeared within 60 s\n";
-      command("stop", -1);
+      command(CommandKind::kStop, -1);
       return g_interrupted ? 130 : 1;
     }
     const auto start = Clock::now();
     if (opt_.realtime) {
       // Step 0 starts half a second from now on everyone's system clock.
       epoch_ = std::chrono::system_clock::now() + std::chrono::milliseconds(500);
-      command("start", 0, {}, std::chrono::duration_cast<std::chrono::nanoseconds>(epoch_.time_since_epoch()).count());
+      command(CommandKind::kStart, 0, {}, std::chrono::duration_cast<std::chrono::nanoseconds>(epoch_.time_since_epoch()).count());
     }
     const int steps = s0.time.steps();
     int completed = 0;
@@ -173,12 +173,12 @@ class GroundStation {
                                                                       std::chrono::duration<double>(t)));
       apply_due_commands(step, t);
       publish_threat_changes(t);
-      if (!opt_.realtime) command("step", step);
+      if (!opt_.realtime) command(CommandKind::kStep, step);
       collect_step(step, t);
       completed = step + 1;
       if (static_cast<int>(lost_.size() + killed_.size()) == n) break;
     }
-    command("stop", -1);
+    command(CommandKind::kStop, -1);
     const double wall = std::chrono::duration<double>(Clock::now() - start).count();
     write_results(completed, wall);
     if (g_interrupted) return 130;
@@ -186,15 +186,12 @@ class GroundStation {
   }
 
  private:
-  static bool valid(const msg::UavState& m, int id) {
-    return m.id() == id && formation::dds::finite(m.position()) && std::isfinite(m.heading()) &&
-           std::isfinite(m.speed()) && m.speed() > 0 && std::isfinite(m.omega()) && std::isfinite(m.vz());
-  }
+  static bool valid(const msg::UavState& m, int id) { return formation::dds::check_uav_state(m, id).empty(); }
 
-  void command(const std::string& kind, int step, std::vector<int> uavs = {}, long long epoch_ns = 0) {
+  void command(formation::dds::CommandKind kind, int step, std::vector<int> uavs = {}, long long epoch_ns = 0) {
     msg::Command c;
     c.seq(seq_++);
-    c.kind(kind);
+    c.kind(formation::dds::to_wire(kind));
     c.step(step);
     c.uavs(uavs);
     c.threat_revision(revision_);
@@ -257,14 +254,14 @@ class GroundStation {
             if (killed_.count(c.uavs[0]) || lost_.count(c.uavs[0]))
               throw ground_station::OperatorCommandError("kill: UAV " + std::to_string(c.uavs[0]) + " is already gone");
             killed_.insert(c.uavs[0]);
-            command("kill", step, c.uavs);
+            command(CommandKind::kKill, step, c.uavs);
             break;
           // The agents own the radio: they drop each other's samples.
           case OperatorCommand::Verb::kCut:
-            command("cut", step, c.uavs);
+            command(CommandKind::kCut, step, c.uavs);
             break;
           case OperatorCommand::Verb::kRestore:
-            command("restore", step, c.uavs);
+            command(CommandKind::kRestore, step, c.uavs);
             break;
         }
         events_.push_back({t, step, source, c.text, "applied"});
@@ -363,13 +360,14 @@ class GroundStation {
 
   void write_results(int completed, double wall) {
     // The last reports carry each agent's cumulative counters.
-    unsigned long long sent = 0, received = 0, dropped = rejected_, misses = 0, bytes = 0;
+    unsigned long long sent = 0, received = 0, dropped = rejected_, misses = 0, holds = 0, bytes = 0;
     double age = 0, solve = 0, wait = 0, publish = 0;
     for (const auto& [id, m] : last_) {
       sent += m.sent();
       received += m.received();
       dropped += m.dropped();
       misses += m.misses();
+      holds += m.holds();
       bytes += m.bytes_sent();
       age += m.mean_age_s();
       solve += m.solve_s();
@@ -387,6 +385,7 @@ class GroundStation {
                      {"messages_received", received},
                      {"messages_dropped", dropped},
                      {"neighbour_misses", misses},
+                     {"holds", holds},
                      {"state_deadline_misses", deadline_misses},
                      {"mean_age_s", last_.empty() ? 0.0 : age / agents},
                      {"payload_bytes_sent", bytes},

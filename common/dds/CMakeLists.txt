@@ -21,7 +21,7 @@ add_library(formation::dds ALIAS formation_dds)
 target_include_directories(formation_dds PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${_gen}>)
-target_link_libraries(formation_dds PUBLIC formation::model fastrtps fastcdr PRIVATE formation::compiler_options)
+target_link_libraries(formation_dds PUBLIC formation::model formation::planning fastrtps fastcdr PRIVATE formation::compiler_options)
 # The generated code is not ours: no extra warnings on it.
 set_source_files_properties(${_gen}/formation.cxx ${_gen}/formationPubSubTypes.cxx
   PROPERTIES COMPILE_OPTIONS "-w")

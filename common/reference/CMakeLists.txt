@@ -2,7 +2,7 @@
 add_library(formation_reference_mission STATIC reference_mission.cpp)
 target_include_directories(formation_reference_mission PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(formation_reference_mission
-  PUBLIC formation::model formation::solver
+  PUBLIC formation::model formation::planning formation::solver
   PRIVATE formation::compiler_options)
 
 add_executable(formation_reference formation_reference_main.cpp)

@@ -1,25 +1,37 @@
-// formation_reference --scenario FILE --out DIR [--policy formation|naive]
-// The centralized reference run: writes DIR/trajectory.csv and DIR/results.json.
+// formation_reference --scenario FILE --out DIR [--policy formation|naive|distributed]
+// The centralized reference run (formation, naive), or the in-process swarm
+// of local planners (distributed: the agents' method without processes or
+// DDS, common/planning/swarm.h): writes DIR/trajectory.csv and
+// DIR/results.json (and DIR/links.csv for the swarm).
 // Exit codes: 0 done, 2 bad command line or scenario (nothing written), 1 failure.
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <algorithm>
 
 #include "formation/model/metrics.h"
 #include "formation/model/scenario.h"
+#include "formation/planning/swarm.h"
 #include "reference_mission.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"Centralized receding-horizon reference for a formation scenario"};
   std::string scenario_path, out_dir, policy = "formation";
-  int max_steps = -1;
-  bool verbose = false;
+  int max_steps = -1, rounds = 3;
+  bool verbose = false, no_price_terms = false;
   app.add_option("--scenario", scenario_path, "scenario YAML file")->required();
   app.add_option("--out", out_dir, "output directory")->required();
-  app.add_option("--policy", policy, "formation (the paper's model) or naive (fly the slots)")
-      ->check(CLI::IsMember({"formation", "naive"}));
+  app.add_option("--policy", policy,
+                 "formation (the paper's model, solved jointly), naive (fly the slots) or distributed "
+                 "(the agents' local planners, in process)")
+      ->check(CLI::IsMember({"formation", "naive", "distributed"}));
+  app.add_option("--rounds", rounds, "distributed: exchange rounds per control step")->check(CLI::Range(1, 50));
+  app.add_flag("--no-price-terms", no_price_terms,
+               "distributed: leave the neighbours' prices out of the local costs (ablation)");
   app.add_option("--steps", max_steps, "stop after this many control steps (default: whole mission)")
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--verbose", verbose, "one solver line per step on stderr");
@@ -42,16 +54,51 @@ int main(int argc, char** argv) {
   }
   try {
     std::filesystem::create_directories(out_dir);
-    reference::MissionOptions options;
-    options.policy = policy == "naive" ? model::Policy::kNaive : model::Policy::kFormation;
-    options.max_steps = max_steps;
-    options.verbose = verbose;
-    const reference::MissionLog log = reference::run_reference_mission(scenario, options);
-    const model::MissionResults results =
-        model::compute_results(scenario, log.trajectory, log.solver, log.wall_s, policy);
     const std::filesystem::path out(out_dir);
-    model::write_trajectory_csv((out / "trajectory.csv").string(), log.trajectory);
-    model::write_text_atomically((out / "results.json").string(), results.to_json().dump(2) + "\n");
+    model::MissionResults results;
+    nlohmann::json extra;
+    if (policy == "distributed") {
+      planning::SwarmOptions options;
+      options.rounds = rounds;
+      options.max_steps = max_steps;
+      options.price_terms = !no_price_terms;
+      options.verbose = verbose;
+      const planning::SwarmLog log = planning::run_swarm_mission(scenario, options);
+      results = model::compute_results(scenario, log.trajectory, log.solver, log.wall_s, policy);
+      std::vector<double> per_step = log.step_solve_ms;
+      std::sort(per_step.begin(), per_step.end());
+      const auto quantile = [&](double q) {
+        return per_step.empty() ? 0.0 : per_step[static_cast<size_t>(q * (per_step.size() - 1))];
+      };
+      double total = 0;
+      for (double v : per_step) total += v;
+      extra = {{"rounds", rounds},
+               {"price_terms", !no_price_terms},
+               {"holds", log.holds},
+               {"stale_inputs", log.stale},
+               {"refused_inputs", log.refused},
+               {"local_solves", log.rounds_solved},
+               {"solve_ms_per_agent_step",
+                {{"mean", per_step.empty() ? 0.0 : total / per_step.size()},
+                 {"median", quantile(0.5)},
+                 {"p99", quantile(0.99)}}}};
+      model::write_trajectory_csv((out / "trajectory.csv").string(), log.trajectory);
+      std::ostringstream links;
+      links << "t,id,neighbour,distance\n";
+      for (const auto& l : log.links) links << l.t << "," << l.id << "," << l.neighbour << "," << l.distance << "\n";
+      model::write_text_atomically((out / "links.csv").string(), links.str());
+    } else {
+      reference::MissionOptions options;
+      options.policy = policy == "naive" ? model::Policy::kNaive : model::Policy::kFormation;
+      options.max_steps = max_steps;
+      options.verbose = verbose;
+      const reference::MissionLog log = reference::run_reference_mission(scenario, options);
+      results = model::compute_results(scenario, log.trajectory, log.solver, log.wall_s, policy);
+      model::write_trajectory_csv((out / "trajectory.csv").string(), log.trajectory);
+    }
+    nlohmann::json json = results.to_json();
+    if (!extra.is_null()) json["swarm"] = extra;
+    model::write_text_atomically((out / "results.json").string(), json.dump(2) + "\n");
     std::printf("%s (%s): %d steps in %.2f s wall; P_r %.3f, P_m %.3f, energy %.4g J, "
                 "min separation %.1f m, terrain clearance %.1f m, connected %.3f\n",
                 scenario.name.c_str(), policy.c_str(), results.steps, results.wall_s,

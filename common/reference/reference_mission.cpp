@@ -6,28 +6,13 @@
 
 #include "formation/model/formation_problem.h"
 #include "formation/model/vehicle.h"
+#include "formation/planning/local_planner.h"
 #include "formation/solver/interior_point_solver.h"
 
 namespace formation::reference {
 
 using model::Plan;
 using model::VehicleState;
-
-solver::SolverSettings solver_settings_for(const model::Scenario& scenario) {
-  solver::SolverSettings settings = solver::SolverSettings::paper();
-  settings.max_iterations = scenario.solver.max_iter;
-  settings.tolerance = scenario.solver.tol;
-  settings.acceptable_tolerance = std::max(settings.acceptable_tolerance, scenario.solver.tol);
-  return settings;
-}
-
-bool plan_usable(const solver::SolverResult& r) {
-  if (solver::succeeded(r.status)) return true;
-  return (r.status == solver::SolverStatus::kMaxIterations ||
-          r.status == solver::SolverStatus::kTimeLimit ||
-          r.status == solver::SolverStatus::kNumericalError) &&
-         r.primal_residual < 1e-2;
-}
 
 namespace {
 // Lists the constraints a plan violates (verbose mode): what kept a solve
@@ -63,7 +48,7 @@ MissionLog run_reference_mission(const model::Scenario& s, const MissionOptions&
     states.push_back(model::initial_state(uav));
     plans.push_back(model::extrapolate(states.back(), 0.0, s.time.horizon, dt));
   }
-  solver::InteriorPointSolver solver(solver_settings_for(s));
+  solver::InteriorPointSolver solver(planning::solver_settings_for(s));
   std::unique_ptr<model::FormationProblem> previous;
   solver::PrimalDualPoint previous_solution;
 
@@ -76,7 +61,7 @@ MissionLog run_reference_mission(const model::Scenario& s, const MissionOptions&
     const solver::SolverResult result = solver.solve(*problem, previous ? &warm : nullptr);
     log.solver.solve_ms.push_back(result.timings.total_s * 1e3);
     if (result.status == solver::SolverStatus::kMaxIterations) ++log.solver.max_iter_hits;
-    const bool ok = plan_usable(result);
+    const bool ok = planning::plan_usable(result);
     if (!ok) ++log.solver.failures;
     if (options.verbose) {
       std::fprintf(stderr, "t=%6.1f %s\n", t, result.brief_report().c_str());

@@ -26,16 +26,6 @@ struct MissionLog {
   double wall_s = 0;
 };
 
-// The solver settings a scenario asks for: the paper preset with the
-// scenario's C and ξ.
-solver::SolverSettings solver_settings_for(const model::Scenario& scenario);
-
-// A plan is flown if the solve converged, or stopped (iteration or time
-// limit, stalled line search) with the dynamics and constraints nearly
-// satisfied: the feasible mode keeps inequalities satisfied, so such a plan
-// is safe if not optimal. Shared by the reference and the agents.
-bool plan_usable(const solver::SolverResult& result);
-
 MissionLog run_reference_mission(const model::Scenario& scenario, const MissionOptions& options);
 
 }  // namespace formation::reference

@@ -92,7 +92,7 @@ TEST(Mailbox, CommandsComeDueAtTheirStep) {
   EXPECT_TRUE(box.take_commands(6).empty());
   const auto due = box.take_commands(7);
   ASSERT_EQ(due.size(), 1u);
-  EXPECT_EQ(due[0].kind, "kill");
+  EXPECT_EQ(due[0].kind, formation::dds::CommandKind::kKill);
   EXPECT_EQ(due[0].uavs, std::vector<int>{3});
   EXPECT_TRUE(box.take_commands(8).empty());
 }

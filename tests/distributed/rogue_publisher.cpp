@@ -24,10 +24,10 @@ int main(int argc, char** argv) {
   namespace dds = formation::dds;
   try {
     dds::Node node("rogue", qos, domain);
-    auto state = node.make_writer<msg::UavState, msg::UavStatePubSubType>(dds::state_topic(victim), "stream_writer");
-    auto plan = node.make_writer<msg::PredictedPlan, msg::PredictedPlanPubSubType>(dds::plan_topic(victim), "stream_writer");
-    auto prices = node.make_writer<msg::DualPrices, msg::DualPricesPubSubType>(dds::prices_topic(victim), "stream_writer");
-    auto threats = node.make_writer<msg::Threat, msg::ThreatPubSubType>(dds::kThreatTopic, "latched_writer");
+    auto state = node.writer(dds::state_topic(victim));
+    auto plan = node.writer(dds::plan_topic(victim));
+    auto prices = node.writer(dds::prices_topic(victim));
+    auto threats = node.writer(dds::threat_topic());
     const double nan = std::nan("");
     const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(seconds);
     int sent = 0;

@@ -80,8 +80,16 @@ TEST(ModelDerivatives, CentralizedProblemMatchesFiniteDifferences) {
 TEST(ModelDerivatives, LocalProblemMatchesFiniteDifferences) {
   const Scenario s = test_scenario();
   const WorldSnapshot w = world_of(s);
-  CouplingShares shares;
-  FormationProblem problem(build_local(w, 0, {1, 2}, w.plans[0], shares, Policy::kFormation));
+  FormationProblemData data = build_local(w, 0, {1, 2}, Policy::kFormation);
+  // The planner's coupling rows and a price term (common/planning/), one of each per stage.
+  for (int k = 0; k < data.horizon; ++k) {
+    data.rows.push_back({RowKind::kHalfSpace, k, 0, -1, Eigen::Vector3d(0.6, 0.8, 0), 300.0 + 40 * k, 40, -1,
+                         row_tag(RowKind::kHalfSpace, s.uavs[0].id, s.uavs[1].id)});
+    data.rows.push_back({RowKind::kBall, k, 0, -1, w.plans[0].positions[k] + Eigen::Vector3d(100, 0, 0), 900, 1,
+                         -1, row_tag(RowKind::kBall, s.uavs[0].id, s.uavs[2].id)});
+    data.linear_costs.push_back({k, 0, Eigen::Vector3d(0.01, -0.02, 0.005)});
+  }
+  FormationProblem problem(std::move(data));
   const auto present = kinds(problem);
   EXPECT_TRUE(present.count(RowKind::kHalfSpace));
   EXPECT_TRUE(present.count(RowKind::kBall));

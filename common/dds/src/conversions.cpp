@@ -20,7 +20,7 @@ msg::Threat to_msg(const model::Threat& t, double time, int order, int revision,
   msg::Threat m;
   m.id(t.id);
   m.kind(model::to_string(t.kind));
-  if (t.kind == model::ThreatKind::kMountain) m.position(to_msg({t.center.x(), t.center.y(), 0.0}));
+  if (t.kind == model::ThreatKind::kMountain) m.position(to_msg(Eigen::Vector3d(t.center.x(), t.center.y(), 0.0)));
   else m.position(to_msg(t.position));
   m.range(t.range);
   m.jammed_range(t.jammed_range);
@@ -86,6 +86,123 @@ ThreatOrError from_msg(const msg::Threat& m) {
   }
   out.threat = t;
   return out;
+}
+
+}  // namespace formation::dds
+
+namespace formation::dds {
+
+msg::UavState to_msg(const planning::StateMessage& s) {
+  msg::UavState m;
+  m.id(s.id);
+  m.step(s.step);
+  m.round(s.round);
+  m.position(to_msg(s.position));
+  m.heading(s.heading);
+  m.speed(s.speed);
+  m.alive(s.alive);
+  return m;
+}
+
+planning::StateMessage from_msg(const msg::UavState& m) {
+  planning::StateMessage s;
+  s.id = m.id();
+  s.step = m.step();
+  s.round = m.round();
+  s.position = from_msg(m.position());
+  s.heading = m.heading();
+  s.speed = m.speed();
+  s.alive = m.alive();
+  return s;
+}
+
+std::string check_uav_state(const msg::UavState& m, int sender) {
+  if (auto e = planning::check_state(from_msg(m), sender); !e.empty()) return e;
+  if (!std::isfinite(m.omega()) || !std::isfinite(m.vz()) || !std::isfinite(m.sim_time()))
+    return "state of UAV " + std::to_string(sender) + ": applied control is not finite";
+  return {};
+}
+
+msg::PredictedPlan to_msg(const planning::PlanMessage& p) {
+  msg::PredictedPlan m;
+  m.id(p.id);
+  m.step(p.step);
+  m.round(p.round);
+  for (const auto& v : p.positions) m.positions().push_back(to_msg(v));
+  return m;
+}
+
+planning::PlanMessage from_msg(const msg::PredictedPlan& m) {
+  planning::PlanMessage p;
+  p.id = m.id();
+  p.step = m.step();
+  p.round = m.round();
+  for (const auto& v : m.positions()) p.positions.push_back(from_msg(v));
+  return p;
+}
+
+msg::DualPrices to_msg(const planning::PriceMessage& p) {
+  msg::DualPrices m;
+  m.id(p.id);
+  m.step(p.step);
+  m.round(p.round);
+  for (const auto& c : p.couplings) {
+    msg::CouplingPrice w;
+    w.other(c.other);
+    w.kind(static_cast<uint8_t>(c.kind));
+    w.price(c.price);
+    w.share(c.share);
+    m.couplings().push_back(w);
+  }
+  return m;
+}
+
+PricesOrError from_msg(const msg::DualPrices& m) {
+  PricesOrError out;
+  planning::PriceMessage p;
+  p.id = m.id();
+  p.step = m.step();
+  p.round = m.round();
+  for (const auto& w : m.couplings()) {
+    const auto kind = planning::coupling_kind_from_wire(w.kind());
+    if (!kind) {
+      out.error = "prices of UAV " + std::to_string(m.id()) + ": unknown coupling kind " + std::to_string(w.kind());
+      return out;
+    }
+    p.couplings.push_back({w.other(), *kind, w.price(), w.share()});
+  }
+  out.prices = std::move(p);
+  return out;
+}
+
+const char* to_wire(CommandKind kind) {
+  switch (kind) {
+    case CommandKind::kStep: return "step";
+    case CommandKind::kStop: return "stop";
+    case CommandKind::kStart: return "start";
+    case CommandKind::kKill: return "kill";
+    case CommandKind::kCut: return "cut";
+    case CommandKind::kRestore: return "restore";
+  }
+  return "?";
+}
+
+std::optional<CommandKind> command_kind_from_wire(const std::string& text) {
+  for (CommandKind k : {CommandKind::kStep, CommandKind::kStop, CommandKind::kStart, CommandKind::kKill,
+                        CommandKind::kCut, CommandKind::kRestore})
+    if (text == to_wire(k)) return k;
+  return std::nullopt;
+}
+
+std::string check_command(const msg::Command& c) {
+  const std::string kind = c.kind().to_string();
+  const auto k = command_kind_from_wire(kind);
+  if (!k) return "command " + std::to_string(c.seq()) + ": unknown kind '" + kind + "'";
+  const size_t need = *k == CommandKind::kKill ? 1 : (*k == CommandKind::kCut || *k == CommandKind::kRestore) ? 2 : 0;
+  if (c.uavs().size() != need)
+    return "command " + std::to_string(c.seq()) + " (" + kind + "): needs " + std::to_string(need) + " UAV ids";
+  if (*k == CommandKind::kStep && c.step() < 0) return "command " + std::to_string(c.seq()) + ": step before 0";
+  return {};
 }
 
 }  // namespace formation::dds

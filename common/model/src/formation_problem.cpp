@@ -288,6 +288,8 @@ double FormationProblem::vehicle_objective(const Eigen::VectorXd& x, int i) cons
 bool FormationProblem::objective(const Eigen::VectorXd& x, double& value) {
   value = 0;
   for (int i = 0; i < n_; ++i) value += vehicle_objective(x, i);
+  for (const auto& term : data_.linear_costs)
+    value += term.gradient.dot(x.segment<3>(var(term.stage, term.vehicle) + kPx));
   return std::isfinite(value);
 }
 
@@ -310,6 +312,7 @@ bool FormationProblem::gradient(const Eigen::VectorXd& x, Eigen::Ref<Eigen::Vect
     const double scale = data_.vehicles[term.vehicle].weight * w.missile_exposure;
     grad.segment<3>(o + kPx) += scale * exposure(term, x.segment<3>(o + kPx)).gradient;
   }
+  for (const auto& term : data_.linear_costs) grad.segment<3>(var(term.stage, term.vehicle) + kPx) += term.gradient;
   return grad.allFinite();
 }
 

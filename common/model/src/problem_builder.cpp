@@ -17,12 +17,6 @@ namespace {
 // moves sideways like that (v ω k² Δt² / 2 ≈ 0.7 k² m at 40 m/s, 2°/s).
 constexpr double kRecoveryPerStage2 = 0.25;  // [m]
 double recovery(int k) { return kRecoveryPerStage2 * k * k; }
-constexpr double kShareMin = 0.1, kShareMax = 0.9, kShareStep = 0.2;
-
-std::int64_t make_tag(RowKind kind, int a, int b) {
-  return (static_cast<std::int64_t>(kind) << 42) | (static_cast<std::int64_t>(a & 0x1FFFFF) << 21) |
-         static_cast<std::int64_t>(b & 0x1FFFFF);
-}
 
 double reach(const Scenario& s) {
   return s.limits.v_max * s.time.horizon * s.time.dt + 500.0;
@@ -65,9 +59,9 @@ void add_own_rows(FormationProblemData& data, const WorldSnapshot& w, int vehicl
   const Eigen::Vector3d here = w.states[u].position();
   for (int k = 1; k < K; ++k) {
     data.rows.push_back({RowKind::kSpeedIncrease, k, vehicle, -1, Eigen::Vector3d::Zero(), 1, 1, -1,
-                         make_tag(RowKind::kSpeedIncrease, uav.id, 0)});
+                         row_tag(RowKind::kSpeedIncrease, uav.id, 0)});
     data.rows.push_back({RowKind::kSpeedDecrease, k, vehicle, -1, Eigen::Vector3d::Zero(), 1, 1, -1,
-                         make_tag(RowKind::kSpeedDecrease, uav.id, 0)});
+                         row_tag(RowKind::kSpeedDecrease, uav.id, 0)});
   }
   for (size_t m = 0; m < data.mountains.size(); ++m) {
     const Threat& mt = data.mountains[m];
@@ -77,7 +71,7 @@ void add_own_rows(FormationProblemData& data, const WorldSnapshot& w, int vehicl
     for (int k = 0; k < K; ++k) {
       if (!mt.active_at(w.t + (k + 1) * dt)) continue;
       data.rows.push_back({RowKind::kTerrain, k, vehicle, -1, Eigen::Vector3d::Zero(), mt.height + s.safety.terrain_clearance,
-                           1, static_cast<int>(m), make_tag(RowKind::kTerrain, uav.id, ti)});
+                           1, static_cast<int>(m), row_tag(RowKind::kTerrain, uav.id, ti)});
     }
   }
   if (policy == Policy::kNaive) return;
@@ -97,7 +91,7 @@ void add_own_rows(FormationProblemData& data, const WorldSnapshot& w, int vehicl
         if (range <= 0) continue;
         if ((here - threat.position).norm() - range > reach(s)) continue;
         data.rows.push_back({RowKind::kKeepOut, k, vehicle, -1, threat.position, range, 1, -1,
-                             make_tag(RowKind::kKeepOut, uav.id, static_cast<int>(r))});
+                             row_tag(RowKind::kKeepOut, uav.id, static_cast<int>(r))});
       }
     } else if (threat.kind == ThreatKind::kMissile) {
       if (uav.role == Role::kMissileJammer && uav.target == threat.id) continue;
@@ -142,20 +136,28 @@ FormationProblemData base_data(const Scenario& s) {
   return data;
 }
 
-double link_bound(const Scenario& s, double d_prev, int k) {
-  const double target = s.safety.comm_range - s.safety.link_margin;
-  if (d_prev <= target) return target;
-  return std::min(s.safety.comm_range, std::max(target, d_prev - recovery(k)));
-}
-
-double collision_bound(const Scenario& s, double d_prev, int k) {
-  return std::min(s.safety.d_min, std::max(1.0, d_prev + recovery(k)));
-}
 
 // Complementarity a warm start is pushed back to: restarting at the end of
 // the central path (μ → 0) stalled the next solve; 1e-3 keeps it near it.
 constexpr double kWarmMu = 1e-3;
 }  // namespace
+
+std::int64_t row_tag(RowKind kind, int a, int b) {
+  return (static_cast<std::int64_t>(kind) << 42) | (static_cast<std::int64_t>(a & 0x1FFFFF) << 21) |
+         static_cast<std::int64_t>(b & 0x1FFFFF);
+}
+
+double link_requirement(const Scenario& s, double d_prev, int k) {
+  const double target = s.safety.comm_range - s.safety.link_margin;
+  if (d_prev <= target) return target;
+  return std::min(s.safety.comm_range, std::max(target, d_prev - recovery(k)));
+}
+
+double collision_requirement(const Scenario& s, double d_prev, int k) {
+  return std::min(s.safety.d_min, std::max(1.0, d_prev + recovery(k)));
+}
+
+double collision_coupling_range(const Scenario& s) { return s.safety.d_min + 2.0 * reach(s); }
 
 Plan shift_plan(const Plan& plan, double dt) {
   if (plan.empty()) return plan;
@@ -211,7 +213,7 @@ FormationProblemData build_centralized(const WorldSnapshot& w, Policy policy) {
   const double dt = s.time.dt;
   std::vector<Eigen::Vector3d> here;
   for (int u : alive) here.push_back(w.states[u].position());
-  const double near = s.safety.d_min + 2.0 * reach(s);
+  const double near = collision_coupling_range(s);
   for (size_t a = 0; a < alive.size(); ++a)
     for (size_t b = a + 1; b < alive.size(); ++b) {
       if ((here[a] - here[b]).norm() > near) continue;
@@ -220,8 +222,8 @@ FormationProblemData build_centralized(const WorldSnapshot& w, Policy policy) {
         const double d_prev = (planned_position(w.plans[ua], k, w.states[ua], dt) -
                                planned_position(w.plans[ub], k, w.states[ub], dt)).norm();
         data.rows.push_back({RowKind::kPairCollision, k, static_cast<int>(a), static_cast<int>(b), Eigen::Vector3d::Zero(),
-                             collision_bound(s, d_prev, k), 1, -1,
-                             make_tag(RowKind::kPairCollision, s.uavs[ua].id, s.uavs[ub].id)});
+                             collision_requirement(s, d_prev, k), 1, -1,
+                             row_tag(RowKind::kPairCollision, s.uavs[ua].id, s.uavs[ub].id)});
       }
     }
   if (policy == Policy::kFormation) {
@@ -232,8 +234,8 @@ FormationProblemData build_centralized(const WorldSnapshot& w, Policy policy) {
       for (int k = 0; k < K; ++k) {
         const double d_prev = (planned_position(w.plans[ua], k, w.states[ua], dt) -
                                planned_position(w.plans[ub], k, w.states[ub], dt)).norm();
-        data.rows.push_back({RowKind::kPairLink, k, l.a, l.b, Eigen::Vector3d::Zero(), link_bound(s, d_prev, k), 1, -1,
-                             make_tag(RowKind::kPairLink, s.uavs[ua].id, s.uavs[ub].id)});
+        data.rows.push_back({RowKind::kPairLink, k, l.a, l.b, Eigen::Vector3d::Zero(), link_requirement(s, d_prev, k), 1, -1,
+                             row_tag(RowKind::kPairLink, s.uavs[ua].id, s.uavs[ub].id)});
       }
     }
   }
@@ -241,105 +243,13 @@ FormationProblemData build_centralized(const WorldSnapshot& w, Policy policy) {
 }
 
 FormationProblemData build_local(const WorldSnapshot& w, int self, const std::vector<int>& neighbours,
-                                 const Plan& base, CouplingShares& shares, Policy policy) {
-  const Scenario& s = *w.scenario;
-  FormationProblemData data = base_data(s);
+                                 Policy policy) {
+  FormationProblemData data = base_data(*w.scenario);
   data.vehicles.push_back(make_vehicle(w, self, policy));
   std::vector<int> visible{self};
   visible.insert(visible.end(), neighbours.begin(), neighbours.end());
   add_own_rows(data, w, 0, self, visible, policy);
-
-  const int K = s.time.horizon;
-  const double dt = s.time.dt;
-  const int self_id = s.uavs[self].id;
-  const auto q_self = [&](int k) { return planned_position(base, k, w.states[self], dt); };
-  const Eigen::Vector3d here = w.states[self].position();
-
-  // The backbone among self and its neighbours, from one-hop positions.
-  std::vector<Eigen::Vector3d> pos{here};
-  for (int j : neighbours) pos.push_back(w.states[j].position());
-  const std::vector<bool> all_alive(pos.size(), true);
-  const auto backbone = backbone_links(pos, links_in_range(pos, all_alive, s.safety.comm_range));
-
-  const double near = s.safety.d_min + 2.0 * reach(s);
-  for (size_t n = 0; n < neighbours.size(); ++n) {
-    const int j = neighbours[n];
-    const int other_id = s.uavs[j].id;
-    const auto share_of = [&](RowKind kind) -> std::vector<double>& {
-      auto& v = shares[{other_id, kind}];
-      if (static_cast<int>(v.size()) != K) v.assign(K, 0.5);
-      return v;
-    };
-    if ((here - w.states[j].position()).norm() <= near) {
-      std::vector<double>& sigma = share_of(RowKind::kHalfSpace);
-      for (int k = 0; k < K; ++k) {
-        const Eigen::Vector3d qi = q_self(k), qj = planned_position(w.plans[j], k, w.states[j], dt);
-        const double D = std::max((qj - qi).norm(), 1e-3);
-        const Eigen::Vector3d normal = (qj - qi) / D;
-        // Plane between the two plans; self keeps (1−σ)·d_min on its side.
-        const double d_req = collision_bound(s, D, k);
-        const double bound = normal.dot(qi) + (1.0 - sigma[k]) * (D - d_req);
-        data.rows.push_back({RowKind::kHalfSpace, k, 0, -1, normal, bound, s.safety.d_min, -1,
-                             make_tag(RowKind::kHalfSpace, self_id, other_id)});
-      }
-    }
-    const bool on_backbone = std::any_of(backbone.begin(), backbone.end(), [&](const Link& l) {
-      return l.a == 0 && l.b == static_cast<int>(n) + 1;
-    });
-    if (policy == Policy::kFormation && on_backbone) {
-      std::vector<double>& sigma = share_of(RowKind::kBall);
-      for (int k = 0; k < K; ++k) {
-        const Eigen::Vector3d qi = q_self(k), qj = planned_position(w.plans[j], k, w.states[j], dt);
-        const double r = link_bound(s, (qj - qi).norm(), k);
-        const Eigen::Vector3d centre = qi + sigma[k] * (qj - qi);
-        data.rows.push_back({RowKind::kBall, k, 0, -1, centre, sigma[k] * r, 1, -1,
-                             make_tag(RowKind::kBall, self_id, other_id)});
-      }
-    }
-  }
   return data;
-}
-
-std::map<CouplingKey, std::vector<double>> coupling_prices(const FormationProblem& problem,
-                                                           const solver::PrimalDualPoint& solution) {
-  std::map<CouplingKey, std::vector<double>> out;
-  const auto& rows = problem.data().rows;
-  const int K = problem.horizon();
-  for (size_t r = 0; r < rows.size(); ++r) {
-    const InequalityRow& row = rows[r];
-    if (row.kind != RowKind::kHalfSpace && row.kind != RowKind::kBall) continue;
-    const int other_id = static_cast<int>(row.tag & 0x1FFFFF);
-    auto& v = out[{other_id, row.kind}];
-    if (static_cast<int>(v.size()) != K) v.assign(K, 0.0);
-    const double lambda = solution.ineq_multipliers[static_cast<int>(r)];
-    // Per metre of the unscaled constraint: the half-space row is divided
-    // by its scale, the ball row is ‖p−c‖²/r² − 1 with gradient 2/r there.
-    v[row.stage] = row.kind == RowKind::kHalfSpace ? lambda / row.scale : 2.0 * lambda / row.bound;
-  }
-  return out;
-}
-
-void update_shares(CouplingShares& shares, const std::map<CouplingKey, std::vector<double>>& own,
-                   const std::map<CouplingKey, std::vector<double>>& theirs) {
-  for (auto& [key, sigma] : shares) {
-    const auto a = own.find(key);
-    const auto b = theirs.find(key);
-    if (a == own.end() || b == theirs.end()) continue;
-    for (size_t k = 0; k < sigma.size() && k < a->second.size() && k < b->second.size(); ++k) {
-      const double la = a->second[k], lb = b->second[k];
-      if (!(la + lb > 1e-9) || !std::isfinite(la + lb)) continue;
-      // The side whose share binds harder (higher price) gets more room.
-      sigma[k] = std::clamp(sigma[k] + kShareStep * (la - lb) / (la + lb), kShareMin, kShareMax);
-    }
-  }
-}
-
-void shift_shares(CouplingShares& shares) {
-  for (auto& [key, sigma] : shares) {
-    if (sigma.empty()) continue;
-    std::rotate(sigma.begin(), sigma.begin() + 1, sigma.end());
-    sigma.back() = sigma[sigma.size() >= 2 ? sigma.size() - 2 : 0];
-  }
 }
 
 Plan plan_of(const FormationProblem& problem, const Eigen::VectorXd& x, int vehicle, double t0) {

@@ -9,6 +9,7 @@
 
 #include "formation.h"
 #include "formation/model/scenario.h"
+#include "formation/planning/messages.h"
 
 namespace formation::dds {
 
@@ -25,5 +26,33 @@ struct ThreatOrError {
   std::string error;
 };
 ThreatOrError from_msg(const msg::Threat& sample);
+
+// The planner's messages (common/planning/messages.h) on the wire, field by
+// field: doubles are copied, never rounded, so a planner fed over DDS sees
+// the same bits as one fed in process. The report fields of msg::UavState
+// (counters, applied control) are the agent's and are left at zero here.
+msg::UavState to_msg(const planning::StateMessage& m);
+msg::PredictedPlan to_msg(const planning::PlanMessage& m);
+msg::DualPrices to_msg(const planning::PriceMessage& m);
+planning::StateMessage from_msg(const msg::UavState& m);
+planning::PlanMessage from_msg(const msg::PredictedPlan& m);
+// A coupling kind the planner does not know makes the sample unusable.
+struct PricesOrError {
+  std::optional<planning::PriceMessage> prices;
+  std::string error;
+};
+PricesOrError from_msg(const msg::DualPrices& m);
+
+// The one check of a UavState sample, for the agents and the ground
+// station: the planner's state contract plus the report's applied control.
+std::string check_uav_state(const msg::UavState& m, int sender);
+
+// The ground station's commands to the agents (msg::Command::kind).
+enum class CommandKind { kStep, kStop, kStart, kKill, kCut, kRestore };
+const char* to_wire(CommandKind kind);
+std::optional<CommandKind> command_kind_from_wire(const std::string& text);
+// The reason a command sample cannot be used (wrong number of UAVs for its
+// kind, unknown kind), or empty.
+std::string check_command(const msg::Command& c);
 
 }  // namespace formation::dds

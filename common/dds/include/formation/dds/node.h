@@ -27,12 +27,31 @@ namespace formation::dds {
 
 namespace fdds = eprosima::fastdds::dds;
 
-inline std::string state_topic(int id) { return "uav" + std::to_string(id) + "/state"; }
-inline std::string plan_topic(int id) { return "uav" + std::to_string(id) + "/plan"; }
-inline std::string prices_topic(int id) { return "uav" + std::to_string(id) + "/prices"; }
-inline const char* kThreatTopic = "formation/threats";
-inline const char* kCommandTopic = "formation/commands";
-inline const char* kConnectivityTopic = "formation/connectivity";
+// Every topic of the mission, declared once: its name, its type and the QoS
+// profiles (deploy/dds/formation_qos.xml) of its writers and readers. Per-UAV
+// topics so that a DDS Security permissions file can let UAV k write only
+// its own; the formation/* topics are the ground station's.
+template <class T, class PubSubType>
+struct TopicSpec {
+  std::string name;
+  const char* writer_profile;
+  const char* reader_profile;
+};
+using StateTopic = TopicSpec<msg::UavState, msg::UavStatePubSubType>;
+using PlanTopic = TopicSpec<msg::PredictedPlan, msg::PredictedPlanPubSubType>;
+using PricesTopic = TopicSpec<msg::DualPrices, msg::DualPricesPubSubType>;
+using ThreatTopic = TopicSpec<msg::Threat, msg::ThreatPubSubType>;
+using CommandTopic = TopicSpec<msg::Command, msg::CommandPubSubType>;
+using ConnectivityTopic = TopicSpec<msg::ConnectivityReport, msg::ConnectivityReportPubSubType>;
+
+inline StateTopic state_topic(int uav) { return {"uav" + std::to_string(uav) + "/state", "stream_writer", "stream_reader"}; }
+inline PlanTopic plan_topic(int uav) { return {"uav" + std::to_string(uav) + "/plan", "stream_writer", "stream_reader"}; }
+inline PricesTopic prices_topic(int uav) {
+  return {"uav" + std::to_string(uav) + "/prices", "stream_writer", "stream_reader"};
+}
+inline ThreatTopic threat_topic() { return {"formation/threats", "latched_writer", "latched_reader"}; }
+inline CommandTopic command_topic() { return {"formation/commands", "latched_writer", "latched_reader"}; }
+inline ConnectivityTopic connectivity_topic() { return {"formation/connectivity", "stream_writer", "stream_reader"}; }
 
 class DdsError : public std::runtime_error {
  public:
@@ -117,6 +136,15 @@ class Node {
     fdds::DataWriter* w = publisher_->create_datawriter(topic_for<PubSubType>(topic), qos);
     if (!w) throw DdsError("cannot create a writer on " + topic + " with profile " + profile);
     return std::make_unique<Writer<T>>(w);
+  }
+
+  template <class T, class PubSubType>
+  std::unique_ptr<Writer<T>> writer(const TopicSpec<T, PubSubType>& topic) {
+    return make_writer<T, PubSubType>(topic.name, topic.writer_profile);
+  }
+  template <class T, class PubSubType>
+  Reader<T>* reader(const TopicSpec<T, PubSubType>& topic, typename Reader<T>::Callback on_sample) {
+    return make_reader<T, PubSubType>(topic.name, topic.reader_profile, std::move(on_sample));
   }
 
   template <class T, class PubSubType>

@@ -76,6 +76,15 @@ struct ExposureTerm {
   double cos_aperture = 1;
 };
 
+// A linear cost gradient·p on vehicle i's position at stage k: a
+// neighbour's price on a coupling, priced into a local problem
+// (common/planning/coupling.h). Already in cost units: not weighted by ω_i.
+struct LinearCost {
+  int stage = 0;
+  int vehicle = 0;
+  Eigen::Vector3d gradient = Eigen::Vector3d::Zero();
+};
+
 struct FormationProblemData {
   int horizon = 20;
   double dt = 1;
@@ -85,6 +94,7 @@ struct FormationProblemData {
   std::vector<PlanVehicle> vehicles;
   std::vector<InequalityRow> rows;
   std::vector<ExposureTerm> exposure;
+  std::vector<LinearCost> linear_costs;
   std::vector<Threat> mountains;
   Eigen::VectorXd initial_guess;  // optional; else a constant-control rollout
 };
@@ -126,7 +136,8 @@ class FormationProblem final : public solver::NlpProblem {
                const Eigen::VectorXd& eq_multipliers, const Eigen::VectorXd& ineq_multipliers,
                Eigen::Ref<Eigen::VectorXd> values) override;
 
-  // The objective split per vehicle (tracking + effort + exposure, weighted).
+  // The objective split per vehicle (tracking + effort + exposure, weighted),
+  // without the linear price terms: the formation's own cost.
   double vehicle_objective(const Eigen::VectorXd& x, int vehicle) const;
 
  private:

@@ -51,34 +51,24 @@ struct WorldSnapshot {
 
 FormationProblemData build_centralized(const WorldSnapshot& world, Policy policy);
 
-// Share of a coupling constraint owned by this UAV, per stage: σ in (0, 1)
-// of the distance budget (collision) or of the link radius (link range).
-// The owner is the UAV with the lower id; both sides keep σ_self + σ_other = 1.
-struct CouplingKey {
-  int other_id = 0;
-  RowKind kind = RowKind::kHalfSpace;  // kHalfSpace (collision) or kBall (link)
-  bool operator<(const CouplingKey& o) const {
-    return std::tie(other_id, kind) < std::tie(o.other_id, o.kind);
-  }
-};
-using CouplingShares = std::map<CouplingKey, std::vector<double>>;
+// One UAV's own part of the problem: its vehicle, its terrain, keep-out and
+// |Δv| rows and its missile exposure, with the neighbours' plans (the
+// scenario indices in `neighbours`, whose data it received this round)
+// frozen where they shape a threat (jamming, shielding). The coupling rows
+// with those neighbours are the planner's (common/planning/).
+FormationProblemData build_local(const WorldSnapshot& world, int self, const std::vector<int>& neighbours,
+                                 Policy policy);
 
-// `neighbours`: scenario indices of the UAVs whose data this UAV received
-// over a live link this step (the radio filter is the caller's job).
-// `base` is this UAV's own plan the split is computed around (its latest).
-FormationProblemData build_local(const WorldSnapshot& world, int self,
-                                 const std::vector<int>& neighbours, const Plan& base,
-                                 CouplingShares& shares, Policy policy);
-
-// The dual price of every coupling row of a local problem's solution, per
-// (neighbour, kind), per stage: the multiplier of the unscaled constraint
-// (cost per metre). Absent stages are 0.
-std::map<CouplingKey, std::vector<double>> coupling_prices(const FormationProblem& problem,
-                                                           const solver::PrimalDualPoint& solution);
-// Moves this UAV's share toward equal prices (the price update of docs/distributed.md).
-void update_shares(CouplingShares& shares, const std::map<CouplingKey, std::vector<double>>& own,
-                   const std::map<CouplingKey, std::vector<double>>& theirs_by_other_id);
-void shift_shares(CouplingShares& shares);
+// The distance a pair must keep at stage k, given the distance d_prev its
+// previous plans reach there: d_min, relaxed while recovering from a
+// violation (docs/model.md). Used by both builders and the planner.
+double collision_requirement(const Scenario& s, double d_prev, int k);
+// The longest distance a backbone link may reach at stage k.
+double link_requirement(const Scenario& s, double d_prev, int k);
+// Two UAVs farther apart than this now cannot come within d_min over the horizon.
+double collision_coupling_range(const Scenario& s);
+// The tag of a row between UAV ids a and b (or a and threat b), for warm starts.
+std::int64_t row_tag(RowKind kind, int a, int b);
 
 // Plan of vehicle i of a solved problem.
 Plan plan_of(const FormationProblem& problem, const Eigen::VectorXd& x, int vehicle, double t0);

@@ -1,0 +1,14 @@
+# The distributed method without a transport (docs/distributed.md): the
+# messages a planner exchanges, the pair split of the couplings, the radio,
+# one UAV's local planner, and the in-process swarm that runs N of them.
+add_library(formation_planning STATIC
+  src/coupling.cpp
+  src/local_planner.cpp
+  src/messages.cpp
+  src/swarm.cpp)
+add_library(formation::planning ALIAS formation_planning)
+target_include_directories(formation_planning
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(formation_planning
+  PUBLIC formation::model formation::solver
+  PRIVATE formation::compiler_options)

@@ -1,0 +1,149 @@
+#pragma once
+// One UAV's part of the distributed method, free of any transport: typed
+// messages in (its neighbours' states, plans and prices of a round), its
+// own plan and prices out. The DDS agent (agent/) and the in-process swarm
+// (swarm.h) drive the same planner through the same round protocol:
+//
+//   open_step(k)          → round-0 messages: state, the shifted plan, prices
+//   begin_step(heard)     ← the neighbours' round-0 states; the radio decides
+//                           who is heard and which couplings exist this step
+//   plan_round(r, heard)  ← the neighbours' messages of round r − 1
+//                         → own plan and prices of round r (r = 1..R)
+//   fly()                 → the first control of the plan, applied
+//
+// The coordination scheme (docs/distributed.md): each coupling is split
+// into two local rows from the two plans of round r − 1 (coupling.h), the
+// split moves toward equal prices, and each side prices the other's
+// multiplier into its own cost. A side that lacks a coupled neighbour's
+// round r − 1 data keeps its previous plan for the round ("holds"), which is
+// safe whatever the neighbour does.
+
+#include <map>
+#include <set>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "formation/model/formation_problem.h"
+#include "formation/model/problem_builder.h"
+#include "formation/model/scenario.h"
+#include "formation/model/vehicle.h"
+#include "formation/planning/messages.h"
+#include "formation/planning/radio.h"
+#include "formation/solver/interior_point_solver.h"
+#include "formation/solver/settings.h"
+
+namespace formation::planning {
+
+struct PlannerSettings {
+  solver::SolverSettings solver;
+  model::Policy policy = model::Policy::kFormation;
+  // The neighbours' prices as linear terms in the local cost (the scheme);
+  // false leaves only the split update (the ablation of docs/distributed.md).
+  bool price_terms = true;
+};
+
+// The paper preset with the scenario's C and ξ (shared with the reference).
+solver::SolverSettings solver_settings_for(const model::Scenario& scenario);
+// A plan is flown if the solve converged, or stopped (iteration or time
+// limit, stalled line search) with the dynamics and constraints nearly met.
+bool plan_usable(const solver::SolverResult& result);
+
+// One coupling of this UAV with a neighbour.
+struct CouplingKey {
+  int other = 0;
+  CouplingKind kind = CouplingKind::kCollision;
+  bool operator<(const CouplingKey& o) const {
+    return other != o.other ? other < o.other : static_cast<int>(kind) < static_cast<int>(o.kind);
+  }
+};
+
+// A neighbour's messages of the round asked for: the newest the transport
+// has at or before it (absent when it has none).
+struct NeighbourRound {
+  std::optional<PlanMessage> plan;
+  std::optional<PriceMessage> prices;
+};
+
+struct RoundReport {
+  bool held = false;   // a coupled neighbour's round r − 1 data was missing: the plan was kept
+  bool solved = false;
+  bool usable = false; // the solve's plan was taken (else the previous plan was kept)
+  solver::SolverStatus status = solver::SolverStatus::kSolved;
+  int iterations = 0;
+  double solve_ms = 0;
+  int stale = 0;       // neighbours whose newest data was older than round r − 1
+  int refused = 0;     // inputs refused as inconsistent (never used)
+  std::vector<std::string> refusals;  // their reasons
+};
+
+class LocalPlanner {
+ public:
+  LocalPlanner(const model::Scenario& scenario, int id, PlannerSettings settings);
+
+  int id() const { return id_; }
+  int index() const { return self_; }
+  const model::Scenario& scenario() const { return s_; }
+  const model::VehicleState& state() const { return states_[self_]; }
+  const model::Plan& plan() const { return plans_[self_]; }
+  // Scenario ids heard this step and the distance to each.
+  const std::map<int, double>& heard() const { return heard_; }
+  const std::map<CouplingKey, std::vector<double>>& prices() const { return prices_; }
+
+  // The threat map in force (the ground station's, in its order); the
+  // rows change, so the next solve starts cold.
+  void set_threats(std::vector<model::Threat> threats);
+
+  // Round 0 of `step`: what this UAV publishes before hearing anyone.
+  struct Round0 {
+    StateMessage state;
+    PlanMessage plan;
+    PriceMessage prices;
+  };
+  Round0 open_step(int step);
+  // The neighbours' newest states at or before (step, 0), by id; returns
+  // the ids the radio does not let through (their data is dropped).
+  std::vector<int> begin_step(const std::map<int, StateMessage>& states, const Radio& radio);
+  RoundReport plan_round(int round, const std::map<int, NeighbourRound>& heard);
+  // The messages of the last round planned.
+  const PlanMessage& plan_message() const { return plan_msg_; }
+  const PriceMessage& price_message() const { return price_msg_; }
+  // Flies the first control of the plan (saturated) and returns it.
+  model::Control fly();
+
+  // The last solved local problem (open-loop analysis, tests).
+  const model::FormationProblem* last_problem() const { return previous_.get(); }
+  const solver::PrimalDualPoint& last_solution() const { return previous_solution_; }
+
+ private:
+  struct Coupling {
+    int neighbour = 0;  // scenario index
+    bool self_is_lo = true;
+  };
+  PriceMessage make_price_message(int round) const;
+  // The pair's share σ_lo for this round, from lo's and hi's round r − 1
+  // messages (the same bits on both sides).
+  std::vector<double> pair_share(const CouplingKey& key, const PriceMessage* lo, const PriceMessage* hi) const;
+
+  model::Scenario s_;
+  int id_;
+  int self_;
+  PlannerSettings settings_;
+  solver::InteriorPointSolver solver_;
+  std::vector<model::VehicleState> states_;
+  std::vector<model::Plan> plans_;
+  int step_ = -1;
+  std::vector<int> neighbours_;  // scenario indices heard this step, ascending
+  std::map<int, double> heard_;
+  std::map<CouplingKey, Coupling> couplings_;
+  // What this UAV published for the current round: the share σ_self it
+  // used and the multipliers of its rows, per coupling and stage.
+  std::map<CouplingKey, std::vector<double>> shares_, prices_;
+  PlanMessage plan_msg_;
+  PriceMessage price_msg_;
+  std::unique_ptr<model::FormationProblem> previous_;
+  solver::PrimalDualPoint previous_solution_;
+  int previous_step_ = -1;
+};
+
+}  // namespace formation::planning

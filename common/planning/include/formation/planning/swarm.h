@@ -1,0 +1,62 @@
+#pragma once
+// The in-process swarm: N local planners in one process, exchanging the
+// same messages through an in-memory exchange with the DDS agents' round
+// protocol and radio (range, cut links, killed UAVs). In lockstep the DDS
+// run and this one feed every planner the same bits, so they write the same
+// trajectory.csv (tested); this one needs no processes, so the method can be
+// studied at 100+ UAVs and round by round.
+
+#include <vector>
+
+#include "formation/model/metrics.h"
+#include "formation/model/scenario.h"
+#include "formation/planning/local_planner.h"
+
+namespace formation::planning {
+
+struct SwarmOptions {
+  int rounds = 3;         // exchange rounds per control step
+  int max_steps = -1;     // < 0: the scenario's duration
+  bool price_terms = true;
+  bool verbose = false;   // one line per step on stderr
+};
+
+struct LinkUse {
+  double t = 0;
+  int id = 0, neighbour = 0;
+  double distance = 0;
+};
+
+struct SwarmLog {
+  std::vector<model::TrajectoryRow> trajectory;
+  model::SolverStats solver;        // the last round's solve of every agent-step (as the ground station counts)
+  std::vector<double> step_solve_ms; // all rounds' solves of every agent-step
+  std::vector<LinkUse> links;        // whose data each UAV used at each step
+  long long holds = 0, stale = 0, refused = 0, rounds_solved = 0;
+  double wall_s = 0;
+};
+
+SwarmLog run_swarm_mission(const model::Scenario& scenario, const SwarmOptions& options);
+
+// The coordination itself, open loop: fly the swarm (closed loop, `options`)
+// up to `step`, then run rounds 1..`rounds` at that step from the same
+// states and compare each round's plans with the joint solve of the same
+// snapshot (build_centralized from the same states and round-0 plans).
+struct OpenLoopRound {
+  int round = 0;
+  double objective = 0;      // the formation's cost of the joint plan the rounds reached
+  double gap = 0;            // (objective − joint) / |joint|
+  double max_violation_m = 0;  // largest violation of the true pair rows (collision, link) [m]
+  int holds = 0;
+};
+struct OpenLoopStudy {
+  int step = 0;
+  double joint_objective = 0;
+  bool joint_converged = false;
+  int collision_rows = 0, link_rows = 0;       // pair rows of the joint problem
+  int binding_collision = 0, binding_link = 0; // of them, active at the joint solution (< 1 m slack)
+  std::vector<OpenLoopRound> rounds;
+};
+OpenLoopStudy study_rounds(const model::Scenario& scenario, int step, int rounds, const SwarmOptions& options);
+
+}  // namespace formation::planning

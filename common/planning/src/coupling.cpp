@@ -1,0 +1,55 @@
+#include "formation/planning/coupling.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace formation::planning {
+
+namespace {
+// Two plans on top of each other have no direction; any fixed one keeps
+// both sides' rows consistent (they compute the same).
+Eigen::Vector3d direction(const Eigen::Vector3d& q_lo, const Eigen::Vector3d& q_hi, double& distance) {
+  const Eigen::Vector3d d = q_hi - q_lo;
+  distance = d.norm();
+  if (distance < 1e-6) {
+    distance = 0;
+    return Eigen::Vector3d::UnitX();
+  }
+  return d / distance;
+}
+}  // namespace
+
+CollisionSplit split_collision(const Eigen::Vector3d& q_lo, const Eigen::Vector3d& q_hi, double separation,
+                               double share_lo) {
+  CollisionSplit out;
+  double D = 0;
+  out.normal = direction(q_lo, q_hi, D);
+  out.plane = out.normal.dot(q_lo) + share_lo * (D - separation);
+  out.separation = separation;
+  return out;
+}
+
+LinkSplit split_link(const Eigen::Vector3d& q_lo, const Eigen::Vector3d& q_hi, double range, double share_lo) {
+  LinkSplit out;
+  out.centre = q_lo + share_lo * (q_hi - q_lo);
+  out.radius_lo = share_lo * range;
+  out.radius_hi = (1.0 - share_lo) * range;
+  return out;
+}
+
+double updated_share(double share_lo, double price_lo, double price_hi) {
+  const double total = price_lo + price_hi;
+  if (!(total > 1e-12) || !std::isfinite(total)) return std::clamp(share_lo, kShareMin, kShareMax);
+  return std::clamp(share_lo + kShareStep * (price_lo - price_hi) / total, kShareMin, kShareMax);
+}
+
+Eigen::Vector3d coupling_gradient(CouplingKind kind, bool self_is_lo, const Eigen::Vector3d& q_lo,
+                                  const Eigen::Vector3d& q_hi) {
+  double D = 0;
+  const Eigen::Vector3d n = direction(q_lo, q_hi, D);
+  // ∂‖p_hi − p_lo‖/∂p_lo = −n, /∂p_hi = +n.
+  const Eigen::Vector3d d_distance = self_is_lo ? Eigen::Vector3d(-n) : n;
+  return kind == CouplingKind::kCollision ? Eigen::Vector3d(-d_distance) : d_distance;
+}
+
+}  // namespace formation::planning

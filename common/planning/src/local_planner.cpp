@@ -1,0 +1,334 @@
+#include "formation/planning/local_planner.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "formation/model/communication_graph.h"
+#include "formation/planning/coupling.h"
+
+namespace formation::planning {
+
+solver::SolverSettings solver_settings_for(const model::Scenario& scenario) {
+  solver::SolverSettings settings = solver::SolverSettings::paper();
+  settings.max_iterations = scenario.solver.max_iter;
+  settings.tolerance = scenario.solver.tol;
+  settings.acceptable_tolerance = std::max(settings.acceptable_tolerance, scenario.solver.tol);
+  return settings;
+}
+
+bool plan_usable(const solver::SolverResult& r) {
+  if (solver::succeeded(r.status)) return true;
+  return (r.status == solver::SolverStatus::kMaxIterations || r.status == solver::SolverStatus::kTimeLimit ||
+          r.status == solver::SolverStatus::kNumericalError) &&
+         r.primal_residual < 1e-2;
+}
+
+namespace {
+
+// A neighbour's plan as of `step`: a plan made `lag` steps ago loses its
+// first `lag` stages and is extrapolated at the end.
+model::Plan plan_as_of(const PlanMessage& m, int step, double dt) {
+  model::Plan received, plan;
+  received.positions = m.positions;
+  const int lag = std::max(0, step - m.step);
+  const model::VehicleState unused;
+  for (size_t k = 0; k < received.positions.size(); ++k)
+    plan.positions.push_back(model::planned_position(received, static_cast<int>(k) + lag, unused, dt));
+  return plan;
+}
+
+bool is_round(int step, int round, int want_step, int want_round) { return step == want_step && round == want_round; }
+bool after(int step, int round, int want_step, int want_round) {
+  return step > want_step || (step == want_step && round > want_round);
+}
+
+const CouplingPrice* find_coupling(const PriceMessage* m, int other, CouplingKind kind) {
+  if (!m) return nullptr;
+  for (const auto& c : m->couplings)
+    if (c.other == other && c.kind == kind) return &c;
+  return nullptr;
+}
+
+void shift_stages(std::vector<double>& v) {
+  if (v.size() < 2) return;
+  std::rotate(v.begin(), v.begin() + 1, v.end());
+  v.back() = v[v.size() - 2];
+}
+
+model::RowKind row_kind(CouplingKind kind) {
+  return kind == CouplingKind::kCollision ? model::RowKind::kHalfSpace : model::RowKind::kBall;
+}
+
+}  // namespace
+
+LocalPlanner::LocalPlanner(const model::Scenario& scenario, int id, PlannerSettings settings)
+    : s_(scenario), id_(id), self_(scenario.uav_index(id)), settings_(std::move(settings)),
+      solver_(settings_.solver) {
+  if (self_ < 0) throw std::invalid_argument("no UAV with id " + std::to_string(id) + " in the scenario");
+  for (const auto& uav : s_.uavs) states_.push_back(model::initial_state(uav));
+  for (const auto& st : states_) plans_.push_back(model::extrapolate(st, 0, s_.time.horizon, s_.time.dt));
+}
+
+void LocalPlanner::set_threats(std::vector<model::Threat> threats) {
+  s_.threats = std::move(threats);
+  previous_.reset();  // the rows changed: a cold start is cheaper than mapping
+}
+
+PriceMessage LocalPlanner::make_price_message(int round) const {
+  PriceMessage m;
+  m.id = id_;
+  m.step = step_;
+  m.round = round;
+  const int K = s_.time.horizon;
+  for (const auto& [key, share] : shares_) {
+    CouplingPrice c;
+    c.other = key.other;
+    c.kind = key.kind;
+    c.share = share;
+    const auto it = prices_.find(key);
+    c.price = it != prices_.end() ? it->second : std::vector<double>(K, 0.0);
+    m.couplings.push_back(std::move(c));
+  }
+  return m;
+}
+
+LocalPlanner::Round0 LocalPlanner::open_step(int step) {
+  step_ = step;
+  Round0 out;
+  const model::VehicleState& v = states_[self_];
+  out.state.id = id_;
+  out.state.step = step;
+  out.state.round = 0;
+  out.state.position = v.position();
+  out.state.heading = v.pose[3];
+  out.state.speed = v.speed;
+  out.state.alive = v.alive;
+  plan_msg_ = {id_, step, 0, plans_[self_].positions};
+  price_msg_ = make_price_message(0);
+  out.plan = plan_msg_;
+  out.prices = price_msg_;
+  return out;
+}
+
+std::vector<int> LocalPlanner::begin_step(const std::map<int, StateMessage>& states, const Radio& radio) {
+  std::vector<int> unheard;
+  heard_.clear();
+  neighbours_.clear();
+  const Eigen::Vector3d here = states_[self_].position();
+  for (const auto& [id, st] : states) {
+    const int u = s_.uav_index(id);
+    if (u < 0 || u == self_ || !check_state(st, id).empty()) continue;
+    if (!radio.hears(id_, here, st)) {
+      unheard.push_back(id);
+      continue;
+    }
+    states_[u].pose << st.position, st.heading;
+    states_[u].speed = st.speed;
+    states_[u].alive = st.alive;
+    heard_[id] = (st.position - here).norm();
+    neighbours_.push_back(u);
+  }
+  std::sort(neighbours_.begin(), neighbours_.end());
+
+  // Which couplings exist this step: both sides decide from the same two
+  // round-0 states (and the same cut set), so they agree.
+  couplings_.clear();
+  std::vector<Eigen::Vector3d> pos{here};
+  std::vector<int> ids{id_};
+  for (int u : neighbours_) {
+    pos.push_back(states_[u].position());
+    ids.push_back(s_.uavs[u].id);
+  }
+  const double near = model::collision_coupling_range(s_);
+  for (size_t n = 0; n < neighbours_.size(); ++n)
+    if ((here - pos[n + 1]).norm() <= near)
+      couplings_[{ids[n + 1], CouplingKind::kCollision}] = {neighbours_[n], id_ < ids[n + 1]};
+  if (settings_.policy == model::Policy::kFormation) {
+    const std::vector<bool> all_alive(pos.size(), true);
+    const auto links = model::links_in_range(pos, all_alive, s_.safety.comm_range,
+                                             [&](int a, int b) { return !radio.is_cut(ids[a], ids[b]); });
+    for (const model::Link& l : model::backbone_links(pos, links))
+      if (l.a == 0) couplings_[{ids[l.b], CouplingKind::kLink}] = {neighbours_[l.b - 1], id_ < ids[l.b]};
+  }
+  // Shares and prices follow the couplings: new ones start even.
+  const int K = s_.time.horizon;
+  for (auto it = shares_.begin(); it != shares_.end();)
+    it = couplings_.count(it->first) ? std::next(it) : shares_.erase(it);
+  for (auto it = prices_.begin(); it != prices_.end();)
+    it = couplings_.count(it->first) ? std::next(it) : prices_.erase(it);
+  for (const auto& [key, c] : couplings_) {
+    if (!shares_.count(key)) shares_[key].assign(K, 0.5);
+    if (!prices_.count(key)) prices_[key].assign(K, 0.0);
+  }
+  return unheard;
+}
+
+std::vector<double> LocalPlanner::pair_share(const CouplingKey& key, const PriceMessage* lo,
+                                             const PriceMessage* hi) const {
+  const int K = s_.time.horizon;
+  const bool self_is_lo = couplings_.at(key).self_is_lo;
+  const int lo_id = self_is_lo ? id_ : key.other, hi_id = self_is_lo ? key.other : id_;
+  const CouplingPrice* from_lo = find_coupling(lo, hi_id, key.kind);
+  const CouplingPrice* from_hi = find_coupling(hi, lo_id, key.kind);
+  std::vector<double> share(K);
+  for (int k = 0; k < K; ++k)
+    share[k] = updated_share(from_lo ? from_lo->share[k] : 0.5, from_lo ? from_lo->price[k] : 0.0,
+                             from_hi ? from_hi->price[k] : 0.0);
+  return share;
+}
+
+RoundReport LocalPlanner::plan_round(int round, const std::map<int, NeighbourRound>& heard) {
+  RoundReport report;
+  const int K = s_.time.horizon;
+  const double dt = s_.time.dt;
+  const int want_step = step_, want_round = round - 1;
+  std::map<int, const PriceMessage*> exact_prices;  // by scenario index
+  std::set<int> exact_plans;
+  const auto refuse = [&](std::string why) {
+    ++report.refused;
+    report.refusals.push_back(std::move(why));
+  };
+  for (int u : neighbours_) {
+    const int id = s_.uavs[u].id;
+    const auto it = heard.find(id);
+    const NeighbourRound* n = it != heard.end() ? &it->second : nullptr;
+    bool fresh = false;
+    if (n && n->plan) {
+      const PlanMessage& p = *n->plan;
+      std::string why = check_plan(p, id, K);
+      if (why.empty() && after(p.step, p.round, want_step, want_round))
+        why = "plan of UAV " + std::to_string(id) + " is for step " + std::to_string(p.step) + " round " +
+              std::to_string(p.round) + ", after the round asked for";
+      if (!why.empty()) {
+        refuse(why);
+      } else {
+        plans_[u] = plan_as_of(p, step_, dt);
+        fresh = is_round(p.step, p.round, want_step, want_round);
+        if (fresh) exact_plans.insert(u);
+      }
+    }
+    if (n && n->prices) {
+      const PriceMessage& m = *n->prices;
+      std::string why = check_prices(m, id, K);
+      if (why.empty() && after(m.step, m.round, want_step, want_round))
+        why = "prices of UAV " + std::to_string(id) + " are for a round after the one asked for";
+      // Within a step both sides know the same couplings: prices for one the
+      // receiver does not have are inconsistent.
+      if (why.empty() && m.step == step_ && m.round >= 1)
+        for (const auto& c : m.couplings)
+          if (c.other == id_ && !couplings_.count({id, c.kind}))
+            why = "prices of UAV " + std::to_string(id) + " name a " + to_string(c.kind) +
+                  " coupling this UAV does not have";
+      if (!why.empty()) refuse(why);
+      else if (is_round(m.step, m.round, want_step, want_round)) exact_prices[u] = &m;
+      else fresh = false;
+    } else {
+      fresh = false;
+    }
+    if (!fresh || !exact_prices.count(u)) ++report.stale;
+  }
+
+  // Hold when any coupled neighbour's round r − 1 is missing: the pair's
+  // split cannot be derived, and the previous plan is safe against the
+  // neighbour's rows whatever they are (coupling.h).
+  for (const auto& [key, c] : couplings_)
+    if (!exact_plans.count(c.neighbour) || !exact_prices.count(c.neighbour)) report.held = true;
+  if (report.held) {
+    plan_msg_ = {id_, step_, round, plans_[self_].positions};
+    price_msg_ = make_price_message(round);
+    return report;
+  }
+
+  const double t = step_ * dt;
+  model::WorldSnapshot world{&s_, t, states_, plans_};
+  model::FormationProblemData data = model::build_local(world, self_, neighbours_, settings_.policy);
+  // Coupling rows from the two round r − 1 plans, and the neighbour's price on its side.
+  struct RowOf {
+    CouplingKey key;
+    int stage;
+  };
+  std::map<int, RowOf> coupling_rows;
+  const PriceMessage own_previous = price_msg_;
+  const std::vector<Eigen::Vector3d>& q_self = plan_msg_.positions;
+  std::map<CouplingKey, std::vector<double>> new_shares;
+  for (const auto& [key, c] : couplings_) {
+    const PriceMessage* theirs = exact_prices.at(c.neighbour);
+    const std::vector<double> share_lo =
+        pair_share(key, c.self_is_lo ? &own_previous : theirs, c.self_is_lo ? theirs : &own_previous);
+    const CouplingPrice* their_price = find_coupling(theirs, id_, key.kind);
+    std::vector<double>& own_share = new_shares[key];
+    own_share.resize(K);
+    for (int k = 0; k < K; ++k) {
+      const Eigen::Vector3d& qj = plans_[c.neighbour].positions[k];
+      const Eigen::Vector3d& q_lo = c.self_is_lo ? q_self[k] : qj;
+      const Eigen::Vector3d& q_hi = c.self_is_lo ? qj : q_self[k];
+      const double d_prev = (q_hi - q_lo).norm();
+      own_share[k] = c.self_is_lo ? share_lo[k] : 1.0 - share_lo[k];
+      model::InequalityRow row;
+      row.kind = row_kind(key.kind);
+      row.stage = k;
+      row.vehicle = 0;
+      row.tag = model::row_tag(row.kind, id_, key.other);
+      if (key.kind == CouplingKind::kCollision) {
+        const CollisionSplit sp = split_collision(q_lo, q_hi, model::collision_requirement(s_, d_prev, k), share_lo[k]);
+        row.point = c.self_is_lo ? sp.normal : Eigen::Vector3d(-sp.normal);
+        row.bound = c.self_is_lo ? sp.plane : -(sp.plane + sp.separation);
+        row.scale = s_.safety.d_min;
+      } else {
+        const LinkSplit sp = split_link(q_lo, q_hi, model::link_requirement(s_, d_prev, k), share_lo[k]);
+        row.point = sp.centre;
+        row.bound = c.self_is_lo ? sp.radius_lo : sp.radius_hi;
+      }
+      coupling_rows[static_cast<int>(data.rows.size())] = {key, k};
+      data.rows.push_back(row);
+      const double lambda = their_price ? their_price->price[k] : 0.0;
+      if (settings_.price_terms && lambda > 0)
+        data.linear_costs.push_back({k, 0, lambda * coupling_gradient(key.kind, c.self_is_lo, q_lo, q_hi)});
+    }
+  }
+
+  auto problem = std::make_unique<model::FormationProblem>(std::move(data));
+  solver::PrimalDualPoint warm;
+  const int shift = step_ - previous_step_;
+  const bool warm_ok = previous_ && (shift == 0 || shift == 1);
+  if (warm_ok) warm = model::map_warm_start(*previous_, previous_solution_, *problem, shift);
+  const solver::SolverResult result = solver_.solve(*problem, warm_ok ? &warm : nullptr);
+  report.solved = true;
+  report.status = result.status;
+  report.iterations = result.iterations;
+  report.solve_ms = result.timings.total_s * 1e3;
+  report.usable = plan_usable(result);
+  if (report.usable) {
+    plans_[self_] = model::plan_of(*problem, result.solution.x, 0, t);
+    shares_ = std::move(new_shares);
+    for (auto& [key, v] : prices_) v.assign(K, 0.0);
+    const auto& rows = problem->data().rows;
+    for (const auto& [r, of] : coupling_rows) {
+      const model::InequalityRow& row = rows[r];
+      const double lambda = result.solution.ineq_multipliers[r];
+      // Per metre of the unscaled constraint: the half-space row is divided
+      // by its scale, the ball row is ‖p−c‖²/r² − 1 with gradient 2/r there.
+      prices_[of.key][of.stage] = row.kind == model::RowKind::kHalfSpace ? lambda / row.scale : 2.0 * lambda / row.bound;
+    }
+    previous_ = std::move(problem);
+    previous_solution_ = result.solution;
+    previous_step_ = step_;
+  } else {
+    previous_.reset();  // the plan of round r − 1 is kept: it met its rows
+  }
+  plan_msg_ = {id_, step_, round, plans_[self_].positions};
+  price_msg_ = make_price_message(round);
+  return report;
+}
+
+model::Control LocalPlanner::fly() {
+  const double dt = s_.time.dt;
+  const model::Control c = model::saturate(plans_[self_].controls.front(), states_[self_], s_.limits);
+  states_[self_] = model::step(states_[self_], c, dt);
+  plans_[self_] = model::shift_plan(plans_[self_], dt);
+  for (auto& [key, v] : shares_) shift_stages(v);
+  for (auto& [key, v] : prices_) shift_stages(v);
+  return c;
+}
+
+}  // namespace formation::planning

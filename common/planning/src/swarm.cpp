@@ -1,0 +1,272 @@
+#include "formation/planning/swarm.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <memory>
+
+#include "formation/model/formation_problem.h"
+
+namespace formation::planning {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// The swarm's state between steps: planners by scenario index (null once
+// killed), the radio and the faults still to come.
+class Swarm {
+ public:
+  Swarm(const model::Scenario& s, const SwarmOptions& options) : s_(s), options_(options), radio_(s.safety.comm_range) {
+    PlannerSettings settings;
+    settings.solver = solver_settings_for(s);
+    settings.price_terms = options.price_terms;
+    for (const auto& uav : s.uavs) planners_.push_back(std::make_unique<LocalPlanner>(s, uav.id, settings));
+    for (const auto& t : s.threats) was_active_.push_back(t.active_at(0));
+  }
+
+  // Faults fall due as the ground station applies them: at the first step
+  // whose time is not before theirs.
+  void apply_faults(int step) {
+    const double t = step * s_.time.dt;
+    for (size_t f = 0; f < s_.faults.size(); ++f) {
+      const model::Fault& fault = s_.faults[f];
+      if (applied_.count(f) || fault.at > t + 1e-9) continue;
+      applied_.insert(f);
+      if (fault.kind == "kill_uav") {
+        const int u = s_.uav_index(fault.uavs[0]);
+        if (u >= 0 && planners_[u]) {
+          planners_[u].reset();
+          radio_.kill(fault.uavs[0]);
+        }
+      } else if (fault.kind == "cut_link") {
+        radio_.cut(fault.uavs[0], fault.uavs[1]);
+      } else if (fault.kind == "restore_link") {
+        radio_.restore(fault.uavs[0], fault.uavs[1]);
+      }
+    }
+  }
+
+  // The agents restart their solves cold whenever the ground station
+  // publishes a new threat-map revision: at step 0 and whenever a threat's
+  // window opens or closes.
+  void refresh_threats(int step) {
+    const double t = step * s_.time.dt;
+    bool changed = step == 0;
+    for (size_t i = 0; i < s_.threats.size(); ++i) {
+      const bool active = s_.threats[i].active_at(t);
+      changed = changed || active != was_active_[i];
+      was_active_[i] = active;
+    }
+    if (!changed || s_.threats.empty()) return;
+    for (auto& p : planners_)
+      if (p) p->set_threats(s_.threats);
+  }
+
+  // Round 0 and the radio: everyone publishes, everyone hears.
+  void open_step(int step, SwarmLog* log) {
+    states_.clear();
+    plans_.clear();
+    prices_.clear();
+    for (auto& p : planners_) {
+      if (!p) continue;
+      auto r0 = p->open_step(step);
+      states_[p->id()] = r0.state;
+      plans_[p->id()] = std::move(r0.plan);
+      prices_[p->id()] = std::move(r0.prices);
+    }
+    for (auto& p : planners_) {
+      if (!p) continue;
+      std::map<int, StateMessage> others = states_;
+      others.erase(p->id());
+      p->begin_step(others, radio_);
+      if (log)
+        for (const auto& [id, d] : p->heard()) log->links.push_back({step * s_.time.dt, p->id(), id, d});
+    }
+  }
+
+  // One exchange round: every planner reads its neighbours' previous round
+  // (the exchange holds exactly that), then all publish together (Jacobi).
+  void round(int r, SwarmLog* log, std::vector<double>* solve_ms, std::vector<RoundReport>* last) {
+    std::map<int, NeighbourRound> all;
+    for (const auto& [id, plan] : plans_) all[id] = {plan, prices_.at(id)};
+    if (last) last->clear();
+    for (auto& p : planners_) {
+      if (!p) continue;
+      std::map<int, NeighbourRound> heard;
+      for (const auto& [id, d] : p->heard()) heard[id] = all.at(id);
+      const RoundReport rep = p->plan_round(r, heard);
+      if (log) {
+        log->holds += rep.held;
+        log->stale += rep.stale;
+        log->refused += rep.refused;
+        log->rounds_solved += rep.solved;
+      }
+      if (solve_ms) (*solve_ms)[s_.uav_index(p->id())] += rep.solve_ms;
+      if (last) last->push_back(rep);
+    }
+    for (auto& p : planners_) {
+      if (!p) continue;
+      plans_[p->id()] = p->plan_message();
+      prices_[p->id()] = p->price_message();
+    }
+  }
+
+  // Flies every live UAV and logs what was flown, as the ground station does.
+  void fly(int step, SwarmLog& log) {
+    for (auto& p : planners_) {
+      if (!p) continue;
+      model::TrajectoryRow row;
+      const model::VehicleState before = p->state();
+      row.t = step * s_.time.dt;
+      row.id = p->id();
+      row.p = before.position();
+      row.psi = before.pose[3];
+      row.role = s_.uavs[p->index()].role;
+      row.alive = before.alive;
+      const model::Control c = p->fly();
+      row.v = c.v;
+      row.omega = c.omega;
+      row.vz = c.vz;
+      log.trajectory.push_back(row);
+    }
+  }
+
+  bool any_alive() const {
+    for (const auto& p : planners_)
+      if (p) return true;
+    return false;
+  }
+  std::vector<std::unique_ptr<LocalPlanner>>& planners() { return planners_; }
+
+ private:
+  const model::Scenario& s_;
+  SwarmOptions options_;
+  Radio radio_;
+  std::vector<std::unique_ptr<LocalPlanner>> planners_;
+  std::set<size_t> applied_;
+  std::vector<bool> was_active_;
+  std::map<int, StateMessage> states_;
+  std::map<int, PlanMessage> plans_;
+  std::map<int, PriceMessage> prices_;
+};
+
+int steps_of(const model::Scenario& s, int max_steps) {
+  return max_steps >= 0 ? std::min(max_steps, s.time.steps()) : s.time.steps();
+}
+
+}  // namespace
+
+SwarmLog run_swarm_mission(const model::Scenario& s, const SwarmOptions& options) {
+  const auto start = Clock::now();
+  SwarmLog log;
+  Swarm swarm(s, options);
+  const int steps = steps_of(s, options.max_steps);
+  std::vector<RoundReport> last;
+  for (int step = 0; step < steps; ++step) {
+    swarm.apply_faults(step);
+    if (!swarm.any_alive()) break;
+    swarm.refresh_threats(step);
+    swarm.open_step(step, &log);
+    std::vector<double> solve_ms(s.uavs.size(), 0.0);
+    for (int r = 1; r <= options.rounds; ++r) swarm.round(r, &log, &solve_ms, &last);
+    // The ground station's solver figures: the last round's solve per agent-step.
+    for (const RoundReport& rep : last) {
+      log.solver.solve_ms.push_back(rep.solve_ms);
+      if (rep.solved && !solver::succeeded(rep.status) && rep.usable) ++log.solver.max_iter_hits;
+      if (rep.solved && !rep.usable) ++log.solver.failures;
+    }
+    int live = 0;
+    for (const auto& p : swarm.planners())
+      if (p) log.step_solve_ms.push_back(solve_ms[p->index()]), ++live;
+    if (options.verbose) std::fprintf(stderr, "step %d: %d UAVs, holds so far %lld\n", step, live, log.holds);
+    swarm.fly(step, log);
+  }
+  log.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
+  return log;
+}
+
+OpenLoopStudy study_rounds(const model::Scenario& s, int step, int rounds, const SwarmOptions& options) {
+  OpenLoopStudy study;
+  study.step = step;
+  Swarm swarm(s, options);
+  SwarmLog log;
+  for (int k = 0; k < step; ++k) {
+    swarm.apply_faults(k);
+    swarm.refresh_threats(k);
+    swarm.open_step(k, nullptr);
+    for (int r = 1; r <= options.rounds; ++r) swarm.round(r, nullptr, nullptr, nullptr);
+    swarm.fly(k, log);
+  }
+  swarm.apply_faults(step);
+  swarm.refresh_threats(step);
+  // The snapshot: every live UAV's state and round-0 (shifted) plan.
+  model::WorldSnapshot world;
+  world.scenario = &s;
+  world.t = step * s.time.dt;
+  for (const auto& uav : s.uavs) {
+    world.states.push_back(model::initial_state(uav));
+    world.states.back().alive = false;
+    world.plans.emplace_back();
+  }
+  for (const auto& p : swarm.planners()) {
+    if (!p) continue;
+    world.states[p->index()] = p->state();
+    world.plans[p->index()] = p->plan();
+  }
+  swarm.open_step(step, nullptr);
+  model::FormationProblem joint(model::build_centralized(world, model::Policy::kFormation));
+  solver::InteriorPointSolver solver(solver_settings_for(s));
+  const solver::SolverResult joint_result = solver.solve(joint, nullptr);
+  study.joint_converged = solver::succeeded(joint_result.status);
+  joint.objective(joint_result.solution.x, study.joint_objective);
+
+  const auto& rows = joint.data().rows;
+  Eigen::VectorXd g(joint.dimensions().num_inequalities);
+  joint.inequalities(joint_result.solution.x, g);
+  // How far a pair row is from its bound at x, in metres (> 0: violated).
+  const auto pair_excess = [&](const Eigen::VectorXd& x, const model::InequalityRow& row) {
+    const double d = (joint.position(x, row.stage, row.vehicle) - joint.position(x, row.stage, row.other)).norm();
+    return row.kind == model::RowKind::kPairCollision ? row.bound - d : d - row.bound;
+  };
+  for (const auto& row : rows) {
+    if (row.kind == model::RowKind::kPairCollision) {
+      ++study.collision_rows;
+      study.binding_collision += pair_excess(joint_result.solution.x, row) > -1.0;
+    } else if (row.kind == model::RowKind::kPairLink) {
+      ++study.link_rows;
+      study.binding_link += pair_excess(joint_result.solution.x, row) > -1.0;
+    }
+  }
+
+  std::map<int, int> joint_vehicle;  // UAV id → vehicle of the joint problem
+  for (int i = 0; i < joint.num_vehicles(); ++i) joint_vehicle[joint.data().vehicles[i].id] = i;
+  std::vector<RoundReport> last;
+  for (int r = 1; r <= rounds; ++r) {
+    swarm.round(r, nullptr, nullptr, &last);
+    OpenLoopRound out;
+    out.round = r;
+    for (const auto& rep : last) out.holds += rep.held;
+    // The joint plan the rounds reached, from each planner's last solution.
+    Eigen::VectorXd x = joint_result.solution.x;
+    for (const auto& p : swarm.planners()) {
+      if (!p || !p->last_problem()) continue;
+      const model::FormationProblem& local = *p->last_problem();
+      const int i = joint_vehicle.at(p->id());
+      for (int k = 0; k < joint.horizon(); ++k)
+        x.segment<model::FormationProblem::kVarsPerStage>(joint.var(k, i)) =
+            p->last_solution().x.segment<model::FormationProblem::kVarsPerStage>(local.var(k, 0));
+    }
+    joint.fit_elastic(x);
+    joint.objective(x, out.objective);
+    out.gap = (out.objective - study.joint_objective) / std::max(1e-12, std::abs(study.joint_objective));
+    for (const auto& row : rows)
+      if (row.kind == model::RowKind::kPairCollision || row.kind == model::RowKind::kPairLink)
+        out.max_violation_m = std::max(out.max_violation_m, pair_excess(x, row));
+    study.rounds.push_back(out);
+  }
+  return study;
+}
+
+}  // namespace formation::planning
