@@ -254,6 +254,8 @@ class UavAgent {
     m.dropped(dropped_ + rejected_ + mail_.refused_commands());
     m.misses(misses_);
     m.holds(holds_);
+    m.split_shortfalls(split_shortfalls_);
+    m.max_split_shortfall_m(max_split_shortfall_m_);
     m.mean_age_s(age_n_ ? age_sum_ / age_n_ : 0.0);
     m.solve_ms(last_solve_ms_);
     m.solver_status(last_status_);
@@ -363,6 +365,12 @@ class UavAgent {
       misses_ += report.stale;
       rejected_ += report.refused;
       holds_ += report.held;
+      if (report.split_shortfall_m > 1e-3) {
+        ++split_shortfalls_;
+        max_split_shortfall_m_ = std::max(max_split_shortfall_m_, report.split_shortfall_m);
+        std::fprintf(stderr, "uav %d: step %d round %d: plan misses a collision split row by %.2f m\n", opt_.id,
+                     step, round, report.split_shortfall_m);
+      }
       for (const auto& why : report.refusals)
         if (++logged_refusals_ <= 3) std::fprintf(stderr, "uav %d: input refused: %s\n", opt_.id, why.c_str());
       last_solve_ms_ = report.solve_ms;
@@ -412,7 +420,8 @@ class UavAgent {
   std::set<int> dead_;
   bool killed_ = false;
   long long epoch_ns_ = 0;
-  unsigned long long sent_ = 0, dropped_ = 0, misses_ = 0, holds_ = 0, logged_refusals_ = 0;
+  unsigned long long sent_ = 0, dropped_ = 0, misses_ = 0, holds_ = 0, logged_refusals_ = 0, split_shortfalls_ = 0;
+  double max_split_shortfall_m_ = 0;
   double solve_s_ = 0, wait_s_ = 0, publish_s_ = 0;
   double age_sum_ = 0, last_solve_ms_ = 0;
   long age_n_ = 0;

@@ -360,7 +360,8 @@ class GroundStation {
 
   void write_results(int completed, double wall) {
     // The last reports carry each agent's cumulative counters.
-    unsigned long long sent = 0, received = 0, dropped = rejected_, misses = 0, holds = 0, bytes = 0;
+    unsigned long long sent = 0, received = 0, dropped = rejected_, misses = 0, holds = 0, shortfalls = 0, bytes = 0;
+    double max_shortfall = 0;
     double age = 0, solve = 0, wait = 0, publish = 0;
     for (const auto& [id, m] : last_) {
       sent += m.sent();
@@ -368,6 +369,8 @@ class GroundStation {
       dropped += m.dropped();
       misses += m.misses();
       holds += m.holds();
+      shortfalls += m.split_shortfalls();
+      max_shortfall = std::max(max_shortfall, m.max_split_shortfall_m());
       bytes += m.bytes_sent();
       age += m.mean_age_s();
       solve += m.solve_s();
@@ -386,6 +389,8 @@ class GroundStation {
                      {"messages_dropped", dropped},
                      {"neighbour_misses", misses},
                      {"holds", holds},
+                     {"split_shortfalls", shortfalls},
+                     {"max_split_shortfall_m", max_shortfall},
                      {"state_deadline_misses", deadline_misses},
                      {"mean_age_s", last_.empty() ? 0.0 : age / agents},
                      {"payload_bytes_sent", bytes},

@@ -22,7 +22,8 @@ int main(int argc, char** argv) {
   CLI::App app{"Centralized receding-horizon reference for a formation scenario"};
   std::string scenario_path, out_dir, policy = "formation";
   int max_steps = -1, rounds = 3;
-  bool verbose = false, no_price_terms = false;
+  bool verbose = false;
+  double price_weight = 0.5;
   app.add_option("--scenario", scenario_path, "scenario YAML file")->required();
   app.add_option("--out", out_dir, "output directory")->required();
   app.add_option("--policy", policy,
@@ -30,8 +31,9 @@ int main(int argc, char** argv) {
                  "(the agents' local planners, in process)")
       ->check(CLI::IsMember({"formation", "naive", "distributed"}));
   app.add_option("--rounds", rounds, "distributed: exchange rounds per control step")->check(CLI::Range(1, 50));
-  app.add_flag("--no-price-terms", no_price_terms,
-               "distributed: leave the neighbours' prices out of the local costs (ablation)");
+  app.add_option("--price-weight", price_weight,
+                 "distributed: β, the weight of the neighbours' prices in the local costs (0 = split update only)")
+      ->check(CLI::Range(0.0, 2.0));
   app.add_option("--steps", max_steps, "stop after this many control steps (default: whole mission)")
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--verbose", verbose, "one solver line per step on stderr");
@@ -61,7 +63,7 @@ int main(int argc, char** argv) {
       planning::SwarmOptions options;
       options.rounds = rounds;
       options.max_steps = max_steps;
-      options.price_terms = !no_price_terms;
+      options.price_weight = price_weight;
       options.verbose = verbose;
       const planning::SwarmLog log = planning::run_swarm_mission(scenario, options);
       results = model::compute_results(scenario, log.trajectory, log.solver, log.wall_s, policy);
@@ -73,7 +75,10 @@ int main(int argc, char** argv) {
       double total = 0;
       for (double v : per_step) total += v;
       extra = {{"rounds", rounds},
-               {"price_terms", !no_price_terms},
+               {"price_weight", price_weight},
+               {"elastic_fallbacks", log.elastic_fallbacks},
+               {"split_shortfalls", log.split_shortfalls},
+               {"max_split_shortfall_m", log.max_split_shortfall_m},
                {"holds", log.holds},
                {"stale_inputs", log.stale},
                {"refused_inputs", log.refused},

@@ -32,6 +32,7 @@ bool is_pair(RowKind kind) {
   return kind == RowKind::kPairCollision || kind == RowKind::kPairLink;
 }
 bool is_elastic(RowKind kind) { return kind == RowKind::kTerrain || kind == RowKind::kKeepOut; }
+bool is_elastic(const InequalityRow& row) { return is_elastic(row.kind) || (row.elastic && row.kind == RowKind::kHalfSpace); }
 bool is_speed(RowKind kind) {
   return kind == RowKind::kSpeedIncrease || kind == RowKind::kSpeedDecrease;
 }
@@ -127,18 +128,18 @@ Eigen::VectorXd FormationProblem::rollout(const std::vector<double>& speeds) con
   return x;
 }
 
-void FormationProblem::fit_elastic(Eigen::VectorXd& x) const {
+void FormationProblem::fit_elastic(Eigen::VectorXd& x, double margin) const {
   for (int k = 0; k < data_.horizon; ++k)
     for (int i = 0; i < n_; ++i) x[var(k, i) + kE] = 0;
   Eigen::VectorXd g(data_.rows.size());
   const_cast<FormationProblem*>(this)->inequalities(x, g);
   for (int k = 0; k < data_.horizon; ++k)
-    for (int i = 0; i < n_; ++i) x[var(k, i) + kE] = 1e-3;
+    for (int i = 0; i < n_; ++i) x[var(k, i) + kE] = margin;
   for (size_t r = 0; r < data_.rows.size(); ++r) {
     const InequalityRow& row = data_.rows[r];
-    if (!is_elastic(row.kind)) continue;
+    if (!is_elastic(row)) continue;
     double& e = x[var(row.stage, row.vehicle) + kE];
-    e = std::max(e, g[static_cast<int>(r)] + 1e-3);
+    e = std::max(e, g[static_cast<int>(r)] + margin);
   }
 }
 
@@ -219,7 +220,7 @@ void FormationProblem::build_patterns() {
       jac_ineq_.add(static_cast<int>(r), var(row.stage - 1, row.vehicle) + kV);
     } else {
       for (int c = 0; c < 3; ++c) jac_ineq_.add(static_cast<int>(r), o + kPx + c);
-      if (is_elastic(row.kind)) jac_ineq_.add(static_cast<int>(r), o + kE);
+      if (is_elastic(row)) jac_ineq_.add(static_cast<int>(r), o + kE);
       if (is_pair(row.kind))
         for (int c = 0; c < 3; ++c)
           jac_ineq_.add(static_cast<int>(r), var(row.stage, row.other) + kPx + c);
@@ -399,6 +400,7 @@ bool FormationProblem::inequalities(const Eigen::VectorXd& x, Eigen::Ref<Eigen::
                 1;
         break;
     }
+    if (row.elastic && row.kind == RowKind::kHalfSpace) value -= x[var(row.stage, row.vehicle) + kE];
     g[static_cast<int>(r)] = value;
   }
   return g.allFinite();
@@ -446,7 +448,7 @@ bool FormationProblem::inequality_jacobian(const Eigen::VectorXd& x,
       }
     }
     for (int c = 0; c < 3; ++c) v[c] = d[c];
-    if (is_elastic(row.kind)) v[3] = -1;
+    if (is_elastic(row)) v[3] = -1;
   }
   return values.allFinite();
 }

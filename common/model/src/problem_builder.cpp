@@ -330,4 +330,21 @@ solver::PrimalDualPoint map_warm_start(const FormationProblem& from,
   return ws;
 }
 
+solver::PrimalDualPoint primal_warm_start(FormationProblem& to, Eigen::VectorXd x) {
+  const auto dims = to.dimensions();
+  solver::PrimalDualPoint ws;
+  Eigen::VectorXd lo(dims.num_variables), hi(dims.num_variables);
+  to.variable_bounds(lo, hi);
+  ws.x = x.cwiseMax(lo).cwiseMin(hi);
+  to.fit_elastic(ws.x);
+  ws.eq_multipliers.setZero(dims.num_equalities);
+  ws.lower_bound_multipliers.setConstant(dims.num_variables, 1e-3);
+  ws.upper_bound_multipliers.setConstant(dims.num_variables, 1e-3);
+  Eigen::VectorXd g(dims.num_inequalities);
+  to.inequalities(ws.x, g);
+  ws.slacks = (-g).cwiseMax(1e-4);
+  ws.ineq_multipliers = (kWarmMu * ws.slacks.cwiseInverse()).eval();
+  return ws;
+}
+
 }  // namespace formation::model

@@ -19,20 +19,26 @@ Eigen::Vector3d direction(const Eigen::Vector3d& q_lo, const Eigen::Vector3d& q_
 }
 }  // namespace
 
+double allowance_lo(double share_lo, double room) {
+  return room >= 0 ? share_lo * room : (1.0 - share_lo) * room;
+}
+
 CollisionSplit split_collision(const Eigen::Vector3d& q_lo, const Eigen::Vector3d& q_hi, double separation,
                                double share_lo) {
   CollisionSplit out;
   double D = 0;
   out.normal = direction(q_lo, q_hi, D);
-  out.plane = out.normal.dot(q_lo) + share_lo * (D - separation);
+  out.plane = out.normal.dot(q_lo) + allowance_lo(share_lo, D - separation);
   out.separation = separation;
   return out;
 }
 
 LinkSplit split_link(const Eigen::Vector3d& q_lo, const Eigen::Vector3d& q_hi, double range, double share_lo) {
   LinkSplit out;
-  out.centre = q_lo + share_lo * (q_hi - q_lo);
+  double D = 0;
+  const Eigen::Vector3d n = direction(q_lo, q_hi, D);
   out.radius_lo = share_lo * range;
+  out.centre = q_lo + (out.radius_lo - allowance_lo(share_lo, range - D)) * n;
   out.radius_hi = (1.0 - share_lo) * range;
   return out;
 }

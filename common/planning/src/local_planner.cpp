@@ -243,11 +243,8 @@ RoundReport LocalPlanner::plan_round(int round, const std::map<int, NeighbourRou
   model::WorldSnapshot world{&s_, t, states_, plans_};
   model::FormationProblemData data = model::build_local(world, self_, neighbours_, settings_.policy);
   // Coupling rows from the two round r − 1 plans, and the neighbour's price on its side.
-  struct RowOf {
-    CouplingKey key;
-    int stage;
-  };
-  std::map<int, RowOf> coupling_rows;
+  std::map<std::pair<std::int64_t, int>, CouplingKey> coupling_row;  // (tag, stage) → coupling
+  std::set<size_t> link_costs;  // linear costs that price a link
   const PriceMessage own_previous = price_msg_;
   const std::vector<Eigen::Vector3d>& q_self = plan_msg_.positions;
   std::map<CouplingKey, std::vector<double>> new_shares;
@@ -279,36 +276,85 @@ RoundReport LocalPlanner::plan_round(int round, const std::map<int, NeighbourRou
         row.point = sp.centre;
         row.bound = c.self_is_lo ? sp.radius_lo : sp.radius_hi;
       }
-      coupling_rows[static_cast<int>(data.rows.size())] = {key, k};
+      coupling_row[{row.tag, k}] = key;
       data.rows.push_back(row);
-      const double lambda = their_price ? their_price->price[k] : 0.0;
-      if (settings_.price_terms && lambda > 0)
+      const double lambda = settings_.price_weight * (their_price ? their_price->price[k] : 0.0);
+      if (lambda > 0) {
+        if (key.kind == CouplingKind::kLink) link_costs.insert(data.linear_costs.size());
         data.linear_costs.push_back({k, 0, lambda * coupling_gradient(key.kind, c.self_is_lo, q_lo, q_hi)});
+      }
     }
   }
 
-  auto problem = std::make_unique<model::FormationProblem>(std::move(data));
-  solver::PrimalDualPoint warm;
+  // The solve, with three fallbacks before holding: a cold start (a warm
+  // start from a problem with other rows can stall); then without the link
+  // rows (safety before connectivity: a UAV squeezed between a collision
+  // and a link row that cannot both be met keeps the collision rows); then
+  // with the collision rows elastic as well (an exact ℓ1 penalty: a UAV
+  // that cannot meet its share of every separation, say two neighbours
+  // converging on it from both sides, gives up as little of it as it can
+  // rather than flying its old plan into them). The last one is reported.
+  const bool has_links = std::any_of(data.rows.begin(), data.rows.end(),
+                                     [](const auto& r) { return r.kind == model::RowKind::kBall; });
+  const auto attempt_data = [&](int attempt) {
+    if (attempt < 2) return data;
+    model::FormationProblemData d = data;
+    std::vector<model::InequalityRow> rows;
+    for (auto row : d.rows) {
+      if (row.kind == model::RowKind::kBall) continue;
+      row.elastic = attempt == 3 && row.kind == model::RowKind::kHalfSpace;
+      rows.push_back(row);
+    }
+    d.rows = std::move(rows);
+    std::vector<model::LinearCost> costs;
+    for (size_t i = 0; i < d.linear_costs.size(); ++i)
+      if (!link_costs.count(i)) costs.push_back(d.linear_costs[i]);
+    d.linear_costs = std::move(costs);
+    return d;
+  };
+  std::unique_ptr<model::FormationProblem> problem;
+  solver::SolverResult result;
   const int shift = step_ - previous_step_;
-  const bool warm_ok = previous_ && (shift == 0 || shift == 1);
-  if (warm_ok) warm = model::map_warm_start(*previous_, previous_solution_, *problem, shift);
-  const solver::SolverResult result = solver_.solve(*problem, warm_ok ? &warm : nullptr);
-  report.solved = true;
-  report.status = result.status;
-  report.iterations = result.iterations;
-  report.solve_ms = result.timings.total_s * 1e3;
-  report.usable = plan_usable(result);
+  const bool can_warm = previous_ && (shift == 0 || shift == 1);
+  for (int attempt = 0; attempt < 4 && !report.usable; ++attempt) {
+    if (attempt == 1 && !can_warm) continue;  // the first one was cold already
+    if (attempt == 2 && !has_links) continue;
+    problem = std::make_unique<model::FormationProblem>(attempt_data(attempt));
+    solver::PrimalDualPoint warm;
+    const bool warm_ok = attempt == 0 && can_warm;
+    if (warm_ok) warm = model::map_warm_start(*previous_, previous_solution_, *problem, shift);
+    result = solver_.solve(*problem, warm_ok ? &warm : nullptr);
+    report.solved = true;
+    report.status = result.status;
+    report.iterations += result.iterations;
+    report.solve_ms += result.timings.total_s * 1e3;
+    report.usable = plan_usable(result);
+    report.fallback = attempt;
+  }
+  if (report.usable && report.fallback == 3) {
+    // How far the plan falls short of its split rows [m]: never silent.
+    Eigen::VectorXd g(problem->dimensions().num_inequalities);
+    Eigen::VectorXd x = result.solution.x;
+    for (int k = 0; k < K; ++k) x[problem->var(k, 0) + model::FormationProblem::kE] = 0;
+    problem->inequalities(x, g);
+    const auto& rows = problem->data().rows;
+    for (size_t r = 0; r < rows.size(); ++r)
+      if (rows[r].kind == model::RowKind::kHalfSpace)
+        report.split_shortfall_m = std::max(report.split_shortfall_m, g[static_cast<int>(r)] * rows[r].scale);
+  }
   if (report.usable) {
     plans_[self_] = model::plan_of(*problem, result.solution.x, 0, t);
     shares_ = std::move(new_shares);
     for (auto& [key, v] : prices_) v.assign(K, 0.0);
     const auto& rows = problem->data().rows;
-    for (const auto& [r, of] : coupling_rows) {
-      const model::InequalityRow& row = rows[r];
-      const double lambda = result.solution.ineq_multipliers[r];
+    for (size_t r = 0; r < rows.size(); ++r) {
+      const auto of = coupling_row.find({rows[r].tag, rows[r].stage});
+      if (of == coupling_row.end()) continue;
+      const double lambda = result.solution.ineq_multipliers[static_cast<int>(r)];
       // Per metre of the unscaled constraint: the half-space row is divided
       // by its scale, the ball row is ‖p−c‖²/r² − 1 with gradient 2/r there.
-      prices_[of.key][of.stage] = row.kind == model::RowKind::kHalfSpace ? lambda / row.scale : 2.0 * lambda / row.bound;
+      prices_[of->second][rows[r].stage] =
+          rows[r].kind == model::RowKind::kHalfSpace ? lambda / rows[r].scale : 2.0 * lambda / rows[r].bound;
     }
     previous_ = std::move(problem);
     previous_solution_ = result.solution;

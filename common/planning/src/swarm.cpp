@@ -3,6 +3,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <cstdlib>
 #include <map>
 #include <memory>
 
@@ -21,7 +23,7 @@ class Swarm {
   Swarm(const model::Scenario& s, const SwarmOptions& options) : s_(s), options_(options), radio_(s.safety.comm_range) {
     PlannerSettings settings;
     settings.solver = solver_settings_for(s);
-    settings.price_terms = options.price_terms;
+    settings.price_weight = options.price_weight;
     for (const auto& uav : s.uavs) planners_.push_back(std::make_unique<LocalPlanner>(s, uav.id, settings));
     for (const auto& t : s.threats) was_active_.push_back(t.active_at(0));
   }
@@ -102,6 +104,9 @@ class Swarm {
         log->stale += rep.stale;
         log->refused += rep.refused;
         log->rounds_solved += rep.solved;
+        log->elastic_fallbacks += rep.solved && rep.usable && rep.fallback == 3;
+        if (rep.split_shortfall_m > 1e-3) ++log->split_shortfalls;
+        log->max_split_shortfall_m = std::max(log->max_split_shortfall_m, rep.split_shortfall_m);
       }
       if (solve_ms) (*solve_ms)[s_.uav_index(p->id())] += rep.solve_ms;
       if (last) last->push_back(rep);
@@ -216,11 +221,41 @@ OpenLoopStudy study_rounds(const model::Scenario& s, int step, int rounds, const
     world.plans[p->index()] = p->plan();
   }
   swarm.open_step(step, nullptr);
+  // The joint problem of the snapshot, solved twice: cold, and from the
+  // planners' own starting point (each one's previous-step solution,
+  // shifted, as its first round starts); the better answer is the
+  // reference, so a bad cold start of the nonconvex joint problem does not
+  // flatter the rounds.
   model::FormationProblem joint(model::build_centralized(world, model::Policy::kFormation));
+  std::map<int, int> joint_vehicle;  // UAV id → vehicle of the joint problem
+  for (int i = 0; i < joint.num_vehicles(); ++i) joint_vehicle[joint.data().vehicles[i].id] = i;
   solver::InteriorPointSolver solver(solver_settings_for(s));
-  const solver::SolverResult joint_result = solver.solve(joint, nullptr);
+  Eigen::VectorXd start(joint.dimensions().num_variables);
+  joint.initial_point(start);
+  for (const auto& p : swarm.planners()) {
+    if (!p || !p->last_problem()) continue;
+    const solver::PrimalDualPoint mapped =
+        model::map_warm_start(*p->last_problem(), p->last_solution(), joint, 1);
+    const int i = joint_vehicle.at(p->id());
+    for (int k = 0; k < joint.horizon(); ++k)
+      start.segment<model::FormationProblem::kVarsPerStage>(joint.var(k, i)) =
+          mapped.x.segment<model::FormationProblem::kVarsPerStage>(joint.var(k, i));
+  }
+  solver::PrimalDualPoint warm = model::primal_warm_start(joint, start);
+  solver::SolverResult joint_result = solver.solve(joint, nullptr);
+  const solver::SolverResult from_plans = solver.solve(joint, &warm);
+  const auto judged = [&](const solver::SolverResult& r) {
+    // Both answers are judged alike: the formation's cost with the exact ℓ1
+    // penalty of the elastic rows (an interior point carries e slightly above it).
+    Eigen::VectorXd x = r.solution.x;
+    joint.fit_elastic(x, 0.0);
+    double f = 0;
+    joint.objective(x, f);
+    return plan_usable(r) ? f : std::numeric_limits<double>::infinity();
+  };
+  if (judged(from_plans) < judged(joint_result)) joint_result = from_plans;
   study.joint_converged = solver::succeeded(joint_result.status);
-  joint.objective(joint_result.solution.x, study.joint_objective);
+  study.joint_objective = judged(joint_result);
 
   const auto& rows = joint.data().rows;
   Eigen::VectorXd g(joint.dimensions().num_inequalities);
@@ -240,8 +275,6 @@ OpenLoopStudy study_rounds(const model::Scenario& s, int step, int rounds, const
     }
   }
 
-  std::map<int, int> joint_vehicle;  // UAV id → vehicle of the joint problem
-  for (int i = 0; i < joint.num_vehicles(); ++i) joint_vehicle[joint.data().vehicles[i].id] = i;
   std::vector<RoundReport> last;
   for (int r = 1; r <= rounds; ++r) {
     swarm.round(r, nullptr, nullptr, &last);
@@ -258,7 +291,7 @@ OpenLoopStudy study_rounds(const model::Scenario& s, int step, int rounds, const
         x.segment<model::FormationProblem::kVarsPerStage>(joint.var(k, i)) =
             p->last_solution().x.segment<model::FormationProblem::kVarsPerStage>(local.var(k, 0));
     }
-    joint.fit_elastic(x);
+    joint.fit_elastic(x, 0.0);
     joint.objective(x, out.objective);
     out.gap = (out.objective - study.joint_objective) / std::max(1e-12, std::abs(study.joint_objective));
     for (const auto& row : rows)

@@ -63,6 +63,10 @@ struct InequalityRow {
   // Identifies the row across solves (warm start): kind, the UAV ids or
   // threat index involved; the stage is kept separately.
   std::int64_t tag = 0;
+  // A half-space row made elastic (g <= e, as terrain and keep-out rows
+  // always are): the planner's last fallback when its split rows cannot
+  // all be met (common/planning/local_planner.cpp).
+  bool elastic = false;
 };
 
 // Missile exposure cost of vehicle i at stage k (docs/model.md, g3).
@@ -116,8 +120,10 @@ class FormationProblem final : public solver::NlpProblem {
   Eigen::Vector3d control(const Eigen::VectorXd& x, int stage, int vehicle) const;
   // A dynamically consistent rollout of constant control (v0, 0, 0).
   Eigen::VectorXd rollout(const std::vector<double>& speeds) const;
-  // Sets every elastic variable just above the violation of its rows at x.
-  void fit_elastic(Eigen::VectorXd& x) const;
+  // Sets every elastic variable `margin` above the violation of its rows at
+  // x (a warm start wants it strictly inside; margin 0 gives the exact
+  // ℓ1 penalty of the plan, for evaluating it).
+  void fit_elastic(Eigen::VectorXd& x, double margin = 1e-3) const;
 
   solver::ProblemDimensions dimensions() const override;
   void variable_bounds(Eigen::Ref<Eigen::VectorXd> lower,

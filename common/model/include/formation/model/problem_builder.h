@@ -80,4 +80,9 @@ solver::PrimalDualPoint map_warm_start(const FormationProblem& from,
                                        const solver::PrimalDualPoint& solution,
                                        FormationProblem& to, int stage_shift);
 
+// A warm start from primal values only (a plan assembled elsewhere): x
+// clipped into its bounds, elastic variables fitted, slacks from g(x),
+// multipliers small and centred (complementarity kept off zero).
+solver::PrimalDualPoint primal_warm_start(FormationProblem& to, Eigen::VectorXd x);
+
 }  // namespace formation::model

@@ -6,14 +6,21 @@
 // stamped plans, so they derive bit-identical rows without talking again.
 //
 //  - collision (g4), at each stage: the plane with normal n = (q_hi − q_lo)/D
-//    through c = n·q_lo + σ (D − d): lo keeps n·p_lo ≤ c, hi keeps
+//    through c = n·q_lo + a_lo: lo keeps n·p_lo ≤ c, hi keeps
 //    n·p_hi ≥ c + d. Any two positions that meet their rows satisfy
 //    n·(p_hi − p_lo) ≥ d, hence ‖p_hi − p_lo‖ ≥ d.
-//  - link (g5), at each stage: the point m = q_lo + σ (q_hi − q_lo): lo keeps
-//    ‖p_lo − m‖ ≤ σ r, hi keeps ‖p_hi − m‖ ≤ (1 − σ) r; by the triangle
-//    inequality ‖p_hi − p_lo‖ ≤ r.
-// σ is lo's share of the room; hi's is 1 − σ. With D ≥ d (collision) or
-// D ≤ r (link) each side's region contains its own previous plan, for every
+//  - link (g5), at each stage: lo keeps ‖p_lo − m‖ ≤ σ r, hi keeps
+//    ‖p_hi − m‖ ≤ (1 − σ) r, m on the segment q_lo → q_hi at σ r − a_lo from
+//    q_lo; by the triangle inequality ‖p_hi − p_lo‖ ≤ r.
+// The room is D − d (collision) or r − D (link): how far the two previous
+// plans are inside the coupling. σ is lo's share of it and hi's is 1 − σ;
+// a side's allowance is how far it may move toward the other (negative: how
+// far it must move away). With room ≥ 0, lo's allowance is σ·room; with
+// room < 0 (previous plans in violation, a pair that just came into radio
+// range) it is −(1 − σ)|room|, so a larger σ is always the better deal for lo
+// and the update below means the same in both cases. The two allowances add
+// up to the room, exactly.
+// With room ≥ 0 each side's region contains its own previous plan, for every
 // σ in [0, 1]: a side that keeps its previous plan is safe against whatever
 // the other side does with the same two plans.
 
@@ -29,6 +36,9 @@ namespace formation::planning {
 constexpr double kShareMin = 0.02, kShareMax = 0.98;
 // Step of the normalised subgradient update of the share (below).
 constexpr double kShareStep = 0.25;
+
+// lo's allowance for a share σ of `room` (above); hi's is room − it.
+double allowance_lo(double share_lo, double room);
 
 struct CollisionSplit {
   Eigen::Vector3d normal;  // from lo toward hi

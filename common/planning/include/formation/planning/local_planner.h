@@ -38,9 +38,13 @@ namespace formation::planning {
 struct PlannerSettings {
   solver::SolverSettings solver;
   model::Policy policy = model::Policy::kFormation;
-  // The neighbours' prices as linear terms in the local cost (the scheme);
-  // false leaves only the split update (the ablation of docs/distributed.md).
-  bool price_terms = true;
+  // β: each side adds β times the neighbour's price of the coupling, as a
+  // linear term, to its local cost (docs/distributed.md, "The scheme").
+  // 1 makes every fixed point a KKT point of the joint problem, also for a
+  // pair where only one side's row binds; 0 leaves only the split update.
+  // 0.5 damps the Jacobi exchange: measured best across the binding cases
+  // (docs/distributed.md, "Ablation").
+  double price_weight = 0.5;
 };
 
 // The paper preset with the scenario's C and ξ (shared with the reference).
@@ -70,8 +74,15 @@ struct RoundReport {
   bool solved = false;
   bool usable = false; // the solve's plan was taken (else the previous plan was kept)
   solver::SolverStatus status = solver::SolverStatus::kSolved;
-  int iterations = 0;
-  double solve_ms = 0;
+  // 0: the warm-started solve; 1: retried cold; 2: retried without the
+  // link rows (collision rows kept: safety before connectivity); 3: with
+  // the collision rows elastic too.
+  int fallback = 0;
+  // Fallback 3 only: the largest amount by which the flown plan misses one
+  // of its collision split rows [m] (0: it met them all).
+  double split_shortfall_m = 0;
+  int iterations = 0;   // over every attempt
+  double solve_ms = 0;  // over every attempt
   int stale = 0;       // neighbours whose newest data was older than round r − 1
   int refused = 0;     // inputs refused as inconsistent (never used)
   std::vector<std::string> refusals;  // their reasons

@@ -17,7 +17,7 @@ namespace formation::planning {
 struct SwarmOptions {
   int rounds = 3;         // exchange rounds per control step
   int max_steps = -1;     // < 0: the scenario's duration
-  bool price_terms = true;
+  double price_weight = 0.5;  // PlannerSettings::price_weight
   bool verbose = false;   // one line per step on stderr
 };
 
@@ -33,6 +33,10 @@ struct SwarmLog {
   std::vector<double> step_solve_ms; // all rounds' solves of every agent-step
   std::vector<LinkUse> links;        // whose data each UAV used at each step
   long long holds = 0, stale = 0, refused = 0, rounds_solved = 0;
+  // Rounds flown on the elastic fallback, those of them that missed a
+  // collision split row, and by how much at most [m] (local_planner.h).
+  long long elastic_fallbacks = 0, split_shortfalls = 0;
+  double max_split_shortfall_m = 0;
   double wall_s = 0;
 };
 

@@ -1,0 +1,79 @@
+// formation_rounds --scenario FILE --steps 10,40,80 [--rounds 20] [--out FILE.csv]
+// The coordination itself, open loop (docs/distributed.md, "Measured: the
+// rounds"): fly the in-process swarm to each step, then run exchange rounds
+// 1..R there from the same states, and after each round compare the joint
+// plan the local planners reached with the joint solve of the same
+// snapshot: objective gap and the largest violation of the true pair rows
+// (collision, backbone link). Exit codes: 0 done, 2 bad input.
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "formation/model/metrics.h"
+#include "formation/model/scenario.h"
+#include "formation/planning/swarm.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"Open-loop study of the exchange rounds against the joint solve"};
+  std::string scenario_path, out_path;
+  std::vector<int> steps;
+  int rounds = 20, closed_loop_rounds = 3;
+  double price_weight = 0.5;
+  app.add_option("--scenario", scenario_path, "scenario YAML file")->required();
+  app.add_option("--steps", steps, "control steps to study (comma separated)")
+      ->required()->delimiter(',')->check(CLI::NonNegativeNumber);
+  app.add_option("--rounds", rounds, "rounds to run at each studied step")->check(CLI::Range(1, 100));
+  app.add_option("--closed-loop-rounds", closed_loop_rounds, "rounds per step while flying to it")
+      ->check(CLI::Range(1, 50));
+  app.add_option("--out", out_path, "CSV file: scenario,step,round,objective,joint_objective,gap,max_violation_m,holds");
+  app.add_option("--price-weight", price_weight,
+                 "β, the weight of the neighbours' prices in the local costs (0 = split update only)")
+      ->check(CLI::Range(0.0, 2.0));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  using namespace formation;
+  model::Scenario s;
+  try {
+    s = model::load_scenario(scenario_path);
+  } catch (const model::ScenarioError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  }
+  for (int step : steps)
+    if (step >= s.time.steps()) {
+      std::cerr << "error: --steps " << step << ": the mission has " << s.time.steps() << " steps\n";
+      return 2;
+    }
+  planning::SwarmOptions options;
+  options.rounds = closed_loop_rounds;
+  options.price_weight = price_weight;
+  std::ostringstream csv;
+  csv << "scenario,step,round,objective,joint_objective,gap,max_violation_m,holds\n";
+  for (int step : steps) {
+    const planning::OpenLoopStudy st = planning::study_rounds(s, step, rounds, options);
+    std::printf("%s step %d: joint objective %.6g (%s), pair rows %d collision (%d active) / %d link (%d active)\n",
+                s.name.c_str(), step, st.joint_objective, st.joint_converged ? "converged" : "NOT converged",
+                st.collision_rows, st.binding_collision, st.link_rows, st.binding_link);
+    std::printf("  round   gap [%%]   max violation [m]\n");
+    for (const auto& r : st.rounds) {
+      std::printf("  %5d  %8.3f  %10.3g\n", r.round, 100.0 * r.gap, r.max_violation_m);
+      csv << s.name << "," << step << "," << r.round << "," << r.objective << "," << st.joint_objective << ","
+          << r.gap << "," << r.max_violation_m << "," << r.holds << "\n";
+    }
+  }
+  if (!out_path.empty()) {
+    try {
+      model::write_text_atomically(out_path, csv.str());
+    } catch (const std::exception& e) {
+      std::cerr << "error: " << e.what() << "\n";
+      return 1;
+    }
+  }
+  return 0;
+}

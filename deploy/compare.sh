@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Flies one scenario twice, centralized (formation_reference) and distributed
+# (the agents over DDS, deploy/run-local.sh; or with --in-process the same
+# planners in one process, which writes the same trajectory in lockstep),
+# and prints the figures side by side with the gaps and the per-UAV largest
+# track deviation (formation_compare, recomputed from trajectory.csv).
+# Usage: deploy/compare.sh SCENARIO OUTDIR [--in-process] [--rounds R]
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+bin="${FORMATION_BIN_DIR:-$root/build}"
+if [ $# -lt 2 ]; then
+  echo "usage: $0 SCENARIO OUTDIR [--in-process] [--rounds R]" >&2
+  exit 2
+fi
+scenario="$1"; out="$2"; shift 2
+in_process=0; rounds=3
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --in-process) in_process=1; shift ;;
+    --rounds)
+      [[ $# -ge 2 && "$2" =~ ^[0-9]+$ && "$2" -ge 1 && "$2" -le 50 ]] ||
+        { echo "error: --rounds needs an integer in [1, 50]" >&2; exit 2; }
+      rounds="$2"; shift 2 ;;
+    *) echo "error: unknown option $1" >&2; exit 2 ;;
+  esac
+done
+[ -f "$scenario" ] || { echo "error: $scenario: cannot open file" >&2; exit 2; }
+[ -x "$bin/common/reference/formation_compare" ] || "$root/deploy/build.sh"
+mkdir -p "$out"
+"$bin/common/reference/formation_reference" --scenario "$scenario" --out "$out/reference" >/dev/null
+if [ "$in_process" = 1 ]; then
+  "$bin/common/reference/formation_reference" --scenario "$scenario" --policy distributed --rounds "$rounds" \
+    --out "$out/distributed" >/dev/null
+else
+  "$root/deploy/run-local.sh" "$scenario" "$out/distributed" --rounds "$rounds" </dev/null >/dev/null
+fi
+"$bin/common/reference/formation_compare" --scenario "$scenario" "$out/reference" "$out/distributed"
