@@ -93,3 +93,16 @@ if(FORMATION_BUILD_TESTS)
            COMMAND receding_horizon_demo --steps 5 --out ${CMAKE_CURRENT_BINARY_DIR}/demo-out)
   set_tests_properties(receding_horizon_demo_runs PROPERTIES LABELS "integration")
 endif()
+
+if(FORMATION_BUILD_TESTS)
+  # The distributed method without a transport (common/planning/).
+  add_executable(planning_tests
+    planning/coupling_test.cpp
+    planning/local_planner_test.cpp
+    planning/messages_test.cpp
+    planning/swarm_test.cpp)
+  target_compile_definitions(planning_tests PRIVATE
+    FORMATION_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
+  target_link_libraries(planning_tests PRIVATE formation::planning GTest::gtest_main formation::compiler_options)
+  gtest_discover_tests(planning_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
+endif()

@@ -1,0 +1,221 @@
+// One UAV's planner on its own, and two of them wired by hand: the round
+// protocol, the hold rule when a message is missed, refusals of
+// inconsistent inputs, and the prices as sensitivities of the local optimum.
+#include "formation/planning/local_planner.h"
+
+#include <gtest/gtest.h>
+
+#include "formation/model/formation_problem.h"
+#include "formation/planning/coupling.h"
+
+namespace formation::planning {
+namespace {
+
+// Two UAVs whose slots coincide: they converge, and the separation binds.
+const char* kConverging = R"(
+name: converging-pair
+time:    {dt: 1.0, duration: 60, horizon: 20}
+limits:  {v_min: 15, v_max: 80, dv_max: 5, yaw_rate_max_deg: 2, climb_rate_max: 10}
+safety:  {d_min: 80, comm_range: 10000, link_margin: 500, terrain_clearance: 100}
+solver:  {max_iter: 100, tol: 0.01}
+leader:  {position: [0, 0, 1500], velocity: [40, 0, 0]}
+uavs:
+  - {id: 1, role: reconnaissance, position: [0, -150, 1500], heading_deg: 0, speed: 40, slot: [0, 0, 0], weight: 0.5}
+  - {id: 2, role: reconnaissance, position: [0, 150, 1500],  heading_deg: 0, speed: 40, slot: [0, 0, 0], weight: 0.5}
+threats: []
+faults: []
+)";
+
+struct Pair {
+  model::Scenario s = model::parse_scenario(kConverging, "converging-pair");
+  Radio radio{s.safety.comm_range};
+  LocalPlanner a{s, 1, settings()}, b{s, 2, settings()};
+  PlanMessage plan_a, plan_b;
+  PriceMessage prices_a, prices_b;
+
+  static PlannerSettings settings() {
+    PlannerSettings p;
+    p.solver = solver_settings_for(model::parse_scenario(kConverging, "converging-pair"));
+    return p;
+  }
+  void open(int step) {
+    const auto ra = a.open_step(step), rb = b.open_step(step);
+    a.begin_step({{2, rb.state}}, radio);
+    b.begin_step({{1, ra.state}}, radio);
+    plan_a = ra.plan, plan_b = rb.plan, prices_a = ra.prices, prices_b = rb.prices;
+  }
+  // One round; `b_hears_a` false drops A's messages of the previous round for B.
+  std::pair<RoundReport, RoundReport> round(int r, bool b_hears_a = true) {
+    std::map<int, NeighbourRound> for_a{{2, {plan_b, prices_b}}}, for_b;
+    if (b_hears_a) for_b[1] = {plan_a, prices_a};
+    const RoundReport ra = a.plan_round(r, for_a), rb = b.plan_round(r, for_b);
+    plan_a = a.plan_message(), plan_b = b.plan_message();
+    prices_a = a.price_message(), prices_b = b.price_message();
+    return {ra, rb};
+  }
+  double closest_approach() const {
+    double d = 1e300;
+    for (size_t k = 0; k < plan_a.positions.size(); ++k)
+      d = std::min(d, (plan_a.positions[k] - plan_b.positions[k]).norm());
+    return d;
+  }
+  // Flies a few steps with every message delivered, so the couplings bind.
+  void fly_to(int steps) {
+    for (int k = 0; k < steps; ++k) {
+      open(k);
+      for (int r = 1; r <= 3; ++r) round(r);
+      a.fly();
+      b.fly();
+    }
+  }
+};
+
+TEST(LocalPlanner, ConvergingPairKeepsItsSeparationRoundAfterRound) {
+  Pair p;
+  for (int k = 0; k < 12; ++k) {
+    p.open(k);
+    for (int r = 1; r <= 3; ++r) {
+      const auto [ra, rb] = p.round(r);
+      EXPECT_TRUE(ra.usable && rb.usable) << "step " << k << " round " << r;
+      EXPECT_FALSE(ra.held || rb.held);
+      EXPECT_GE(p.closest_approach(), p.s.safety.d_min - 0.5) << "step " << k << " round " << r;
+    }
+    p.a.fly();
+    p.b.fly();
+    EXPECT_GE((p.a.state().position() - p.b.state().position()).norm(), p.s.safety.d_min - 0.5);
+  }
+  // They do converge: the plans' closest approach sits on d_min, so the
+  // checks above were not slack.
+  EXPECT_LT(p.closest_approach(), p.s.safety.d_min + 1.0);
+  const auto& prices = p.a.prices();
+  const auto it = prices.find({2, CouplingKind::kCollision});
+  ASSERT_NE(it, prices.end());
+  EXPECT_GT(*std::max_element(it->second.begin(), it->second.end()), 0.0) << "a binding split row has a price";
+}
+
+TEST(LocalPlanner, MissingANeighboursRoundHoldsThePlanAndStaysSafe) {
+  Pair p;
+  p.fly_to(10);
+  p.open(10);
+  p.round(1);
+  const PlanMessage b_before = p.plan_b;
+  const auto [ra, rb] = p.round(2, /*b_hears_a=*/false);
+  EXPECT_FALSE(ra.held);
+  EXPECT_TRUE(ra.solved);
+  EXPECT_TRUE(rb.held) << "B lacks A's round 1: it must keep its plan";
+  EXPECT_FALSE(rb.solved);
+  EXPECT_EQ(p.plan_b.positions, b_before.positions);
+  EXPECT_EQ(p.plan_b.round, 2);
+  // A moved against B's round-1 plan, which B kept: still apart.
+  EXPECT_GE(p.closest_approach(), p.s.safety.d_min - 0.5);
+  // The next full round: both derive the split from the same two round-2
+  // messages again (A's share wins where B's published one is stale).
+  const auto [ra3, rb3] = p.round(3);
+  EXPECT_FALSE(ra3.held || rb3.held);
+  EXPECT_GE(p.closest_approach(), p.s.safety.d_min - 0.5);
+  const auto& sa = p.prices_a.couplings, &sb = p.prices_b.couplings;
+  ASSERT_EQ(sa.size(), 2u) << "a collision and a link coupling";
+  ASSERT_EQ(sb.size(), 2u);
+  for (size_t c = 0; c < sa.size(); ++c) {
+    ASSERT_EQ(sa[c].kind, sb[c].kind);
+    for (size_t k = 0; k < sa[c].share.size(); ++k)
+      EXPECT_DOUBLE_EQ(sa[c].share[k], 1.0 - sb[c].share[k])
+          << to_string(sa[c].kind) << ": the two shares of stage " << k << " add up to one";
+  }
+}
+
+TEST(LocalPlanner, InconsistentInputsAreRefusedNeverUsed) {
+  Pair p;
+  p.fly_to(3);
+  p.open(3);
+  p.round(1);
+  // A plan from a later round than the one asked for, and prices with a
+  // share outside (0, 1): each is refused, and the coupled side holds.
+  PlanMessage future = p.plan_b;
+  future.round = 5;
+  PriceMessage bad_share = p.prices_b;
+  bad_share.couplings.front().share[3] = 1.0;
+  for (const auto& [plan, prices] : {std::pair{future, p.prices_b}, std::pair{p.plan_b, bad_share}}) {
+    const RoundReport r = p.a.plan_round(2, {{2, {plan, prices}}});
+    EXPECT_EQ(r.refused, 1);
+    ASSERT_EQ(r.refusals.size(), 1u);
+    EXPECT_TRUE(r.held) << "a refused input is a missing input: the coupled side holds";
+    EXPECT_FALSE(r.solved);
+  }
+  EXPECT_NE(check_prices(bad_share, 2, 20).find("outside (0, 1)"), std::string::npos);
+  EXPECT_TRUE(check_plan(future, 2, 20).empty()) << "well-formed on its own; refused for its round";
+}
+
+TEST(LocalPlanner, PricesForACouplingTheReceiverDoesNotHaveAreRefused) {
+  // 5 km apart: in radio range (a backbone link) but beyond the collision
+  // coupling range, so A has a link coupling with B and no collision one.
+  std::string yaml = kConverging;
+  yaml.replace(yaml.find("[0, 150, 1500]"), 14, "[0, 5000, 1500]");
+  const model::Scenario s = model::parse_scenario(yaml, "far-pair");
+  const Radio radio(s.safety.comm_range);
+  LocalPlanner a(s, 1, Pair::settings()), b(s, 2, Pair::settings());
+  const auto ra = a.open_step(0), rb = b.open_step(0);
+  a.begin_step({{2, rb.state}}, radio);
+  b.begin_step({{1, ra.state}}, radio);
+  b.plan_round(1, {{1, {ra.plan, ra.prices}}});
+  PriceMessage claim = b.price_message();
+  ASSERT_EQ(claim.couplings.size(), 1u);
+  EXPECT_EQ(claim.couplings[0].kind, CouplingKind::kLink);
+  claim.couplings.push_back(claim.couplings[0]);
+  claim.couplings.back().kind = CouplingKind::kCollision;
+  a.plan_round(1, {{2, {rb.plan, rb.prices}}});
+  const RoundReport r = a.plan_round(2, {{2, {b.plan_message(), claim}}});
+  EXPECT_EQ(r.refused, 1);
+  ASSERT_EQ(r.refusals.size(), 1u);
+  EXPECT_NE(r.refusals[0].find("collision coupling this UAV does not have"), std::string::npos) << r.refusals[0];
+}
+
+TEST(LocalPlanner, PricesAreTheSensitivityOfTheLocalOptimumToItsRoom) {
+  Pair p;
+  p.fly_to(12);
+  p.open(12);
+  p.round(1);
+  p.round(2);
+  ASSERT_TRUE(p.a.last_problem());
+  // The binding collision row of A's last problem with the largest price.
+  const model::FormationProblemData data = p.a.last_problem()->data();
+  const auto& lambda = p.a.last_solution().ineq_multipliers;
+  int best = -1;
+  for (size_t r = 0; r < data.rows.size(); ++r)
+    if (data.rows[r].kind == model::RowKind::kHalfSpace && (best < 0 || lambda[r] > lambda[best])) best = static_cast<int>(r);
+  ASSERT_GE(best, 0);
+  const double price_per_metre = lambda[best] / data.rows[best].scale;
+  ASSERT_GT(price_per_metre, 1e-6) << "the test needs a binding row";
+  // Re-solve tightly with the row's bound moved by ±δ metres: the optimal
+  // value changes by −price·δ to first order (the multiplier is dv*/dbound).
+  const double delta = 0.05;
+  const auto optimum = [&](double shift) {
+    model::FormationProblemData d = data;
+    d.rows[best].bound += shift;
+    model::FormationProblem problem(d);
+    solver::SolverSettings tight = solver_settings_for(p.s);
+    tight.tolerance = 1e-9;
+    tight.acceptable_tolerance = 1e-9;
+    tight.max_iterations = 300;
+    solver::InteriorPointSolver solver(tight);
+    const auto result = solver.solve(problem, nullptr);
+    EXPECT_TRUE(solver::succeeded(result.status)) << solver::to_string(result.status);
+    double f = 0;
+    problem.objective(result.solution.x, f);
+    return std::pair{f, result.solution.ineq_multipliers[best] / d.rows[best].scale};
+  };
+  const auto [f_minus, price_minus] = optimum(-delta);
+  const auto [f_plus, price_plus] = optimum(+delta);
+  const auto [f0, price0] = optimum(0.0);
+  const double slope = (f_plus - f_minus) / (2 * delta);
+  EXPECT_NEAR(-slope, price0, 0.05 * price0 + 1e-9) << "f(-δ) " << f_minus << " f(0) " << f0 << " f(+δ) " << f_plus;
+  // The planner publishes the multiplier of its loose (ξ = 0.01) solve: of
+  // the right sign and order, not to the digit (docs/distributed.md).
+  EXPECT_GT(price_per_metre, 0.2 * price0);
+  EXPECT_LT(price_per_metre, 5.0 * price0);
+  (void)price_minus;
+  (void)price_plus;
+}
+
+}  // namespace
+}  // namespace formation::planning
