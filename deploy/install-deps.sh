@@ -17,6 +17,7 @@ packages=(
   libfmt-dev libspdlog-dev    # logs
   nlohmann-json3-dev     # results.json
   iproute2 nftables      # network-namespace fault-injection tests
+  gnuplot-nox            # the plots in docs/ (deploy/coordination-study.sh)
 )
 
 missing=()

@@ -76,6 +76,9 @@ int main(int argc, char** argv) {
       for (double v : per_step) total += v;
       extra = {{"rounds", rounds},
                {"price_weight", price_weight},
+               {"link_fallbacks", log.link_fallbacks},
+               {"link_shortfalls", log.link_shortfalls},
+               {"max_link_shortfall_m", log.max_link_shortfall_m},
                {"elastic_fallbacks", log.elastic_fallbacks},
                {"split_shortfalls", log.split_shortfalls},
                {"max_split_shortfall_m", log.max_split_shortfall_m},

@@ -329,4 +329,63 @@ TEST(DistributedMission, WithinTwoPercentOfTheCentralizedReference) {
   EXPECT_GE(d["min_separation_m"].get<double>(), 40.0);
 }
 
+std::string file_text(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// The transport is faithful: seven processes over DDS in lockstep and the
+// same planners in one process (formation_reference --policy distributed)
+// write the same bytes, on the paper mission, a generated 12-UAV mission and
+// the crossing mission with a 600 m radio (fallback solves, binding rows).
+TEST(DistributedMission, DdsRunMatchesTheInProcessSwarmByteForByte) {
+  const std::string bin = FORMATION_BUILD_DIR;
+  const fs::path generated = kWork / "generated-12.yaml";
+  ASSERT_EQ(shell(bin + "/common/reference/formation_scenario --uavs 12 --duration 25 --out " + generated.string() +
+                  " > /dev/null"),
+            0);
+  const fs::path crossing = kWork / "crossing-600.yaml";
+  std::ofstream(crossing) << std::regex_replace(
+      file_text(fs::path(FORMATION_PAPER_SCENARIO).parent_path() / "crossing-radio-600.yaml"),
+      std::regex("duration: 120"), "duration: 40");
+  for (const fs::path& file : {short_scenario(), generated, crossing}) {
+    const std::string name = file.stem().string();
+    const fs::path dds = kWork / ("dds-" + name), swarm = kWork / ("swarm-" + name);
+    ASSERT_EQ(shell(run_local(file, dds) + " > /dev/null 2>&1"), 0) << name;
+    fs::remove_all(swarm);
+    ASSERT_EQ(shell(std::string(FORMATION_REFERENCE_BIN) + " --policy distributed --scenario " + file.string() +
+                    " --out " + swarm.string() + " > /dev/null"),
+              0)
+        << name;
+    const std::string a = file_text(dds / "trajectory.csv"), b = file_text(swarm / "trajectory.csv");
+    EXPECT_GT(a.size(), 1000u) << name;
+    EXPECT_TRUE(a == b) << name << ": trajectory.csv of the DDS run and of the in-process swarm differ";
+    // The planners' own counters agree too.
+    const auto d = results(dds), w = results(swarm);
+    EXPECT_EQ(d["comms"]["holds"], w["swarm"]["holds"]) << name;
+    EXPECT_EQ(d["comms"]["split_shortfalls"], w["swarm"]["split_shortfalls"]) << name;
+  }
+}
+
+// Links bind: a 2 km radio (200 m margin) on the paper mission.
+TEST(DistributedMission, ShortRadioWithinTwoPercentOfTheReference) {
+  const fs::path file = scenario("paper-radio-2000", 60, [](std::string t) {
+    return std::regex_replace(t, std::regex("comm_range: 10000, link_margin: 500"), "comm_range: 2000, link_margin: 200");
+  });
+  const auto d = run_distributed("radio-2000", file);
+  const fs::path ref = kWork / "reference-radio-2000";
+  ASSERT_EQ(shell(std::string(FORMATION_REFERENCE_BIN) + " --scenario " + file.string() + " --out " + ref.string() +
+                  " > /dev/null"),
+            0);
+  const auto c = results(ref);
+  for (const char* key : {"energy_j", "objective"}) {
+    const double dv = d[key].get<double>(), cv = c[key].get<double>();
+    EXPECT_LE(std::abs(dv - cv), 0.02 * std::abs(cv)) << key << ": distributed " << dv << ", reference " << cv;
+  }
+  EXPECT_EQ(d["collisions"], 0);
+  EXPECT_DOUBLE_EQ(d["connected_fraction"].get<double>(), 1.0);
+}
+
 }  // namespace

@@ -22,12 +22,6 @@ Eigen::Vector3d into_half_space(Eigen::Vector3d p, const Eigen::Vector3d& n, dou
   return p;
 }
 
-Eigen::Vector3d into_ball(Eigen::Vector3d p, const Eigen::Vector3d& centre, double radius) {
-  const Eigen::Vector3d d = p - centre;
-  if (d.norm() > radius) p = centre + d * (radius / d.norm());
-  return p;
-}
-
 TEST(CouplingSplit, AnyTwoPositionsMeetingTheirCollisionRowsAreFarEnoughApart) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> share(kShareMin, kShareMax), sep(1.0, 300.0);
@@ -43,21 +37,44 @@ TEST(CouplingSplit, AnyTwoPositionsMeetingTheirCollisionRowsAreFarEnoughApart) {
   }
 }
 
+// The point of the cylinder ‖(I − nnᵀ)(p − q)‖ ≤ ρ nearest to p.
+Eigen::Vector3d into_cylinder(Eigen::Vector3d p, const Eigen::Vector3d& q, const Eigen::Vector3d& n, double rho) {
+  const Eigen::Vector3d d = p - q;
+  const Eigen::Vector3d across = d - n.dot(d) * n;
+  if (across.norm() > rho) p -= across * (1.0 - rho / across.norm());
+  return p;
+}
+
 TEST(CouplingSplit, AnyTwoPositionsMeetingTheirLinkRowsAreInRange) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> share(kShareMin, kShareMax), range(100.0, 3000.0);
+  int checked = 0;
   for (int trial = 0; trial < 20000; ++trial) {
     const double r = range(rng), s = share(rng);
     // Previous plans inside, at and beyond the range (a link being recovered).
     const Eigen::Vector3d q_lo = random_point(rng, 1000), q_hi = q_lo + random_point(rng, r * 0.8);
     const LinkSplit split = split_link(q_lo, q_hi, r, s);
-    ASSERT_GT(split.radius_lo, 0);
-    ASSERT_GT(split.radius_hi, 0);
-    ASSERT_NEAR(split.radius_lo + split.radius_hi, r, 1e-9 * r);
-    const Eigen::Vector3d p_lo = into_ball(q_lo + random_point(rng, r), split.centre, split.radius_lo);
-    const Eigen::Vector3d p_hi = into_ball(q_hi + random_point(rng, r), split.centre, split.radius_hi);
+    const Eigen::Vector3d& n = split.normal;
+    EXPECT_LE(split.lateral, kLateralTrust * r + 1e-9);
+    EXPECT_GE(split.lateral, kLateralTrustMin);
+    // Never forced closer while within range: the along-n reach covers D.
+    const double D = (q_hi - q_lo).norm();
+    if (D <= r - 1.0) {
+      EXPECT_GE(split.hi_max - split.lo_min, D - 1e-6 * r);
+    }
+    Eigen::Vector3d p_lo = into_half_space(q_lo + random_point(rng, r), -n, -split.lo_min, false);
+    Eigen::Vector3d p_hi = into_half_space(q_hi + random_point(rng, r), n, split.hi_max, false);
+    p_lo = into_cylinder(p_lo, q_lo, n, split.lateral);
+    p_hi = into_cylinder(p_hi, q_hi, n, split.lateral);
+    // The cylinder keeps the along-n coordinate, so both rows still hold.
+    ASSERT_GE(n.dot(p_lo), split.lo_min - 1e-9);
+    ASSERT_LE(n.dot(p_hi), split.hi_max + 1e-9);
+    // The pair has not crossed (the collision split of the same pair sees to it).
+    if (n.dot(p_hi - p_lo) < 0) continue;
+    ++checked;
     ASSERT_LE((p_hi - p_lo).norm(), r * (1 + 1e-12)) << "trial " << trial;
   }
+  EXPECT_GT(checked, 10000);
 }
 
 TEST(CouplingSplit, AllowancesAddUpToTheRoomAndGrowWithTheShare) {
@@ -78,9 +95,9 @@ TEST(CouplingSplit, EachSideKeepsItsPreviousPlanWhileThereIsRoom) {
       const CollisionSplit c = split_collision(q_lo, q_hi, std::min(D, 40.0), s);
       EXPECT_LE(c.normal.dot(q_lo), c.plane + 1e-9);
       EXPECT_GE(c.normal.dot(q_hi), c.plane + c.separation - 1e-9);
-      const LinkSplit l = split_link(q_lo, q_hi, D + 50, s);
-      EXPECT_LE((q_lo - l.centre).norm(), l.radius_lo + 1e-9);
-      EXPECT_LE((q_hi - l.centre).norm(), l.radius_hi + 1e-9);
+      const LinkSplit l = split_link(q_lo, q_hi, D + 1.0, s);
+      EXPECT_GE(l.normal.dot(q_lo), l.lo_min - 1e-9);
+      EXPECT_LE(l.normal.dot(q_hi), l.hi_max + 1e-9);
     }
   }
 }
@@ -100,14 +117,11 @@ TEST(CouplingUpdate, TheSideWithTheHigherPriceGetsMoreRoom) {
       return c.plane + c.separation;
     };
     EXPECT_GT(hi_bound(after), hi_bound(before));
-    // The link: lo's ball reaches further toward hi.
+    // The link: lo may fall back further from hi (or must close in less),
+    // and hi gets less room to run ahead.
     const double range = room_sign > 0 ? 150.0 : 80.0;
-    const auto reach_lo = [&](double s) {
-      const LinkSplit l = split_link(q_lo, q_hi, range, s);
-      return l.centre.x() + l.radius_lo;
-    };
-    EXPECT_GT(reach_lo(after), reach_lo(before));
-    EXPECT_GT(split_link(q_lo, q_hi, range, after).radius_lo, split_link(q_lo, q_hi, range, before).radius_lo);
+    EXPECT_LT(split_link(q_lo, q_hi, range, after).lo_min, split_link(q_lo, q_hi, range, before).lo_min);
+    EXPECT_LT(split_link(q_lo, q_hi, range, after).hi_max, split_link(q_lo, q_hi, range, before).hi_max);
     // The other way round when hi's price is the higher.
     EXPECT_LT(updated_share(0.5, 0.1, 3.0), 0.5);
   }

@@ -44,7 +44,7 @@ TEST(Swarm, ShortRadioCrossingStaysSafe) {
   // The case needs the fallback; each time its plan missed a split row
   // somewhere in the horizon it was counted (the flown steps stayed apart).
   EXPECT_GT(log.elastic_fallbacks, 0);
-  EXPECT_LE(log.split_shortfalls, log.elastic_fallbacks);
+  EXPECT_LE(log.split_shortfalls, log.elastic_fallbacks + log.link_fallbacks);
 }
 
 TEST(Swarm, TwoRunsAreIdentical) {

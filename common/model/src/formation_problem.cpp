@@ -16,6 +16,7 @@ const char* to_string(RowKind kind) {
     case RowKind::kKeepOut: return "keep_out";
     case RowKind::kHalfSpace: return "half_space";
     case RowKind::kBall: return "ball";
+    case RowKind::kLateral: return "lateral";
     case RowKind::kPairCollision: return "pair_collision";
     case RowKind::kPairLink: return "pair_link";
   }
@@ -30,6 +31,11 @@ constexpr double kConeWidth = 0.02;        // cos 10° − cos 15°
 
 bool is_pair(RowKind kind) {
   return kind == RowKind::kPairCollision || kind == RowKind::kPairLink;
+}
+// The part of p − point across the row's axis.
+Eigen::Vector3d lateral(const InequalityRow& row, const Eigen::Vector3d& p) {
+  const Eigen::Vector3d d = p - row.point;
+  return d - row.axis.dot(d) * row.axis;
 }
 bool is_elastic(RowKind kind) { return kind == RowKind::kTerrain || kind == RowKind::kKeepOut; }
 bool is_elastic(const InequalityRow& row) { return is_elastic(row.kind) || (row.elastic && row.kind == RowKind::kHalfSpace); }
@@ -390,6 +396,9 @@ bool FormationProblem::inequalities(const Eigen::VectorXd& x, Eigen::Ref<Eigen::
       case RowKind::kBall:
         value = (p - row.point).squaredNorm() / (row.bound * row.bound) - 1;
         break;
+      case RowKind::kLateral:
+        value = lateral(row, p).squaredNorm() / (row.bound * row.bound) - 1;
+        break;
       case RowKind::kPairCollision:
         value = 1 - (p - x.segment<3>(var(row.stage, row.other) + kPx)).squaredNorm() /
                         (row.bound * row.bound);
@@ -437,6 +446,9 @@ bool FormationProblem::inequality_jacobian(const Eigen::VectorXd& x,
         break;
       case RowKind::kBall:
         d = 2 * (p - row.point) / (row.bound * row.bound);
+        break;
+      case RowKind::kLateral:
+        d = 2 * lateral(row, p) / (row.bound * row.bound);  // (I − aaᵀ) is a projector
         break;
       case RowKind::kPairCollision:
       case RowKind::kPairLink: {
@@ -510,6 +522,10 @@ bool FormationProblem::hessian(const Eigen::VectorXd& x, double objective_factor
         break;
       case RowKind::kBall:
         add_p(row.stage, row.vehicle, 2 * lam * inv_b2 * Eigen::Matrix3d::Identity());
+        break;
+      case RowKind::kLateral:
+        add_p(row.stage, row.vehicle,
+              2 * lam * inv_b2 * (Eigen::Matrix3d::Identity() - row.axis * row.axis.transpose()));
         break;
       case RowKind::kPairCollision:
       case RowKind::kPairLink: {

@@ -36,10 +36,15 @@ CollisionSplit split_collision(const Eigen::Vector3d& q_lo, const Eigen::Vector3
 LinkSplit split_link(const Eigen::Vector3d& q_lo, const Eigen::Vector3d& q_hi, double range, double share_lo) {
   LinkSplit out;
   double D = 0;
-  const Eigen::Vector3d n = direction(q_lo, q_hi, D);
-  out.radius_lo = share_lo * range;
-  out.centre = q_lo + (out.radius_lo - allowance_lo(share_lo, range - D)) * n;
-  out.radius_hi = (1.0 - share_lo) * range;
+  out.normal = direction(q_lo, q_hi, D);
+  // As much lateral room as the link has to spare, so that two previous
+  // plans within range are never forced closer: r' = √(r² − 4ρ²) ≥ D.
+  out.lateral = std::max(kLateralTrustMin, std::min(kLateralTrust * range, 0.5 * std::sqrt(std::max(0.0, range * range - D * D))));
+  const double reach = std::sqrt(std::max(0.0, range * range - 4.0 * out.lateral * out.lateral));
+  const double room = reach - D;
+  const double a_lo = allowance_lo(share_lo, room);
+  out.lo_min = out.normal.dot(q_lo) - a_lo;
+  out.hi_max = out.normal.dot(q_hi) + (room - a_lo);
   return out;
 }
 

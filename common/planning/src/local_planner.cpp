@@ -55,8 +55,11 @@ void shift_stages(std::vector<double>& v) {
   v.back() = v[v.size() - 2];
 }
 
-model::RowKind row_kind(CouplingKind kind) {
-  return kind == CouplingKind::kCollision ? model::RowKind::kHalfSpace : model::RowKind::kBall;
+// Tags of the rows a coupling puts in a local problem (warm starts match
+// rows by tag and stage): the link's half-space row borrows kBall's code.
+std::int64_t split_tag(CouplingKind kind, int self, int other) {
+  return model::row_tag(kind == CouplingKind::kCollision ? model::RowKind::kHalfSpace : model::RowKind::kBall, self,
+                        other);
 }
 
 }  // namespace
@@ -245,6 +248,7 @@ RoundReport LocalPlanner::plan_round(int round, const std::map<int, NeighbourRou
   // Coupling rows from the two round r − 1 plans, and the neighbour's price on its side.
   std::map<std::pair<std::int64_t, int>, CouplingKey> coupling_row;  // (tag, stage) → coupling
   std::set<size_t> link_costs;  // linear costs that price a link
+  std::set<size_t> link_rows;   // rows of the link splits
   const PriceMessage own_previous = price_msg_;
   const std::vector<Eigen::Vector3d>& q_self = plan_msg_.positions;
   std::map<CouplingKey, std::vector<double>> new_shares;
@@ -262,22 +266,38 @@ RoundReport LocalPlanner::plan_round(int round, const std::map<int, NeighbourRou
       const double d_prev = (q_hi - q_lo).norm();
       own_share[k] = c.self_is_lo ? share_lo[k] : 1.0 - share_lo[k];
       model::InequalityRow row;
-      row.kind = row_kind(key.kind);
+      row.kind = model::RowKind::kHalfSpace;
       row.stage = k;
       row.vehicle = 0;
-      row.tag = model::row_tag(row.kind, id_, key.other);
+      row.tag = split_tag(key.kind, id_, key.other);
       if (key.kind == CouplingKind::kCollision) {
         const CollisionSplit sp = split_collision(q_lo, q_hi, model::collision_requirement(s_, d_prev, k), share_lo[k]);
         row.point = c.self_is_lo ? sp.normal : Eigen::Vector3d(-sp.normal);
         row.bound = c.self_is_lo ? sp.plane : -(sp.plane + sp.separation);
         row.scale = s_.safety.d_min;
+        coupling_row[{row.tag, k}] = key;
+        data.rows.push_back(row);
       } else {
         const LinkSplit sp = split_link(q_lo, q_hi, model::link_requirement(s_, d_prev, k), share_lo[k]);
-        row.point = sp.centre;
-        row.bound = c.self_is_lo ? sp.radius_lo : sp.radius_hi;
+        // Along the link: lo may not fall back, hi may not run ahead, beyond its allowance.
+        row.point = c.self_is_lo ? Eigen::Vector3d(-sp.normal) : sp.normal;
+        row.bound = c.self_is_lo ? -sp.lo_min : sp.hi_max;
+        row.scale = s_.safety.d_min;
+        coupling_row[{row.tag, k}] = key;
+        link_rows.insert(data.rows.size());
+        data.rows.push_back(row);
+        // Across it: a trust region around its own previous plan.
+        model::InequalityRow across;
+        across.kind = model::RowKind::kLateral;
+        across.stage = k;
+        across.vehicle = 0;
+        across.point = c.self_is_lo ? q_lo : q_hi;
+        across.axis = sp.normal;
+        across.bound = sp.lateral;
+        across.tag = model::row_tag(model::RowKind::kLateral, id_, key.other);
+        link_rows.insert(data.rows.size());
+        data.rows.push_back(across);
       }
-      coupling_row[{row.tag, k}] = key;
-      data.rows.push_back(row);
       const double lambda = settings_.price_weight * (their_price ? their_price->price[k] : 0.0);
       if (lambda > 0) {
         if (key.kind == CouplingKind::kLink) link_costs.insert(data.linear_costs.size());
@@ -287,29 +307,27 @@ RoundReport LocalPlanner::plan_round(int round, const std::map<int, NeighbourRou
   }
 
   // The solve, with three fallbacks before holding: a cold start (a warm
-  // start from a problem with other rows can stall); then without the link
-  // rows (safety before connectivity: a UAV squeezed between a collision
-  // and a link row that cannot both be met keeps the collision rows); then
-  // with the collision rows elastic as well (an exact ℓ1 penalty: a UAV
-  // that cannot meet its share of every separation, say two neighbours
-  // converging on it from both sides, gives up as little of it as it can
-  // rather than flying its old plan into them). The last one is reported.
-  const bool has_links = std::any_of(data.rows.begin(), data.rows.end(),
-                                     [](const auto& r) { return r.kind == model::RowKind::kBall; });
+  // start from a problem with other rows can stall); then with the link
+  // rows elastic (an exact ℓ1 penalty: connectivity yields to feasibility,
+  // say a UAV in the middle of a chain whose two links both need
+  // shortening, which only the chain's ends can do); then with the
+  // collision rows elastic as well (a UAV that cannot meet its share of
+  // every separation, say two neighbours converging on it from both sides,
+  // gives up as little of it as it can rather than flying its old plan into
+  // them). What the plan then misses is measured and reported.
+  const bool has_links = !link_rows.empty();
+  // (The link's lateral trust rows go in the fallbacks: once the link is
+  // soft they guarantee nothing, and at a link's limit they pin hard.)
   const auto attempt_data = [&](int attempt) {
     if (attempt < 2) return data;
     model::FormationProblemData d = data;
-    std::vector<model::InequalityRow> rows;
-    for (auto row : d.rows) {
-      if (row.kind == model::RowKind::kBall) continue;
-      row.elastic = attempt == 3 && row.kind == model::RowKind::kHalfSpace;
-      rows.push_back(row);
+    d.rows.clear();
+    for (size_t r = 0; r < data.rows.size(); ++r) {
+      model::InequalityRow row = data.rows[r];
+      if (row.kind == model::RowKind::kLateral) continue;
+      if (row.kind == model::RowKind::kHalfSpace) row.elastic = link_rows.count(r) > 0 || attempt == 3;
+      d.rows.push_back(row);
     }
-    d.rows = std::move(rows);
-    std::vector<model::LinearCost> costs;
-    for (size_t i = 0; i < d.linear_costs.size(); ++i)
-      if (!link_costs.count(i)) costs.push_back(d.linear_costs[i]);
-    d.linear_costs = std::move(costs);
     return d;
   };
   std::unique_ptr<model::FormationProblem> problem;
@@ -331,16 +349,19 @@ RoundReport LocalPlanner::plan_round(int round, const std::map<int, NeighbourRou
     report.usable = plan_usable(result);
     report.fallback = attempt;
   }
-  if (report.usable && report.fallback == 3) {
+  if (report.usable && report.fallback >= 2) {
     // How far the plan falls short of its split rows [m]: never silent.
     Eigen::VectorXd g(problem->dimensions().num_inequalities);
     Eigen::VectorXd x = result.solution.x;
     for (int k = 0; k < K; ++k) x[problem->var(k, 0) + model::FormationProblem::kE] = 0;
     problem->inequalities(x, g);
     const auto& rows = problem->data().rows;
-    for (size_t r = 0; r < rows.size(); ++r)
-      if (rows[r].kind == model::RowKind::kHalfSpace)
-        report.split_shortfall_m = std::max(report.split_shortfall_m, g[static_cast<int>(r)] * rows[r].scale);
+    for (size_t r = 0; r < rows.size(); ++r) {
+      if (rows[r].kind != model::RowKind::kHalfSpace) continue;
+      const bool link = (rows[r].tag >> 42) == static_cast<std::int64_t>(model::RowKind::kBall);
+      double& worst = link ? report.link_shortfall_m : report.split_shortfall_m;
+      worst = std::max(worst, g[static_cast<int>(r)] * rows[r].scale);
+    }
   }
   if (report.usable) {
     plans_[self_] = model::plan_of(*problem, result.solution.x, 0, t);
@@ -351,10 +372,8 @@ RoundReport LocalPlanner::plan_round(int round, const std::map<int, NeighbourRou
       const auto of = coupling_row.find({rows[r].tag, rows[r].stage});
       if (of == coupling_row.end()) continue;
       const double lambda = result.solution.ineq_multipliers[static_cast<int>(r)];
-      // Per metre of the unscaled constraint: the half-space row is divided
-      // by its scale, the ball row is ‖p−c‖²/r² − 1 with gradient 2/r there.
-      prices_[of->second][rows[r].stage] =
-          rows[r].kind == model::RowKind::kHalfSpace ? lambda / rows[r].scale : 2.0 * lambda / rows[r].bound;
+      // Per metre of the unscaled constraint: the half-space row is divided by its scale.
+      prices_[of->second][rows[r].stage] = lambda / rows[r].scale;
     }
     previous_ = std::move(problem);
     previous_solution_ = result.solution;

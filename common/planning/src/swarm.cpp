@@ -105,8 +105,11 @@ class Swarm {
         log->refused += rep.refused;
         log->rounds_solved += rep.solved;
         log->elastic_fallbacks += rep.solved && rep.usable && rep.fallback == 3;
+        log->link_fallbacks += rep.solved && rep.usable && rep.fallback == 2;
         if (rep.split_shortfall_m > 1e-3) ++log->split_shortfalls;
         log->max_split_shortfall_m = std::max(log->max_split_shortfall_m, rep.split_shortfall_m);
+        if (rep.link_shortfall_m > 1e-3) ++log->link_shortfalls;
+        log->max_link_shortfall_m = std::max(log->max_link_shortfall_m, rep.link_shortfall_m);
       }
       if (solve_ms) (*solve_ms)[s_.uav_index(p->id())] += rep.solve_ms;
       if (last) last->push_back(rep);

@@ -45,7 +45,8 @@ enum class RowKind : std::uint8_t {
   kTerrain,        // S(p_x, p_y) − p_z / bound − e            <= 0  (g1, bound = h + clearance)
   kKeepOut,        // 1 − ‖p − point‖² / bound² − e            <= 0  (g2)
   kHalfSpace,      // (point·p − bound) / scale                <= 0  (local split of g4)
-  kBall,           // ‖p − point‖² / bound² − 1                <= 0  (local split of g5)
+  kBall,           // ‖p − point‖² / bound² − 1                <= 0  (a ball; not used by the planner now)
+  kLateral,        // ‖(I − a aᵀ)(p − point)‖² / bound² − 1    <= 0  (lateral trust region of a g5 split, a = axis)
   kPairCollision,  // 1 − ‖p_a − p_b‖² / bound²                <= 0  (g4)
   kPairLink,       // ‖p_a − p_b‖² / bound² − 1                <= 0  (g5)
 };
@@ -67,6 +68,7 @@ struct InequalityRow {
   // always are): the planner's last fallback when its split rows cannot
   // all be met (common/planning/local_planner.cpp).
   bool elastic = false;
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitX();  // kLateral only: the unit link direction
 };
 
 // Missile exposure cost of vehicle i at stage k (docs/model.md, g3).

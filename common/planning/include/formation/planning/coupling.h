@@ -9,9 +9,19 @@
 //    through c = n·q_lo + a_lo: lo keeps n·p_lo ≤ c, hi keeps
 //    n·p_hi ≥ c + d. Any two positions that meet their rows satisfy
 //    n·(p_hi − p_lo) ≥ d, hence ‖p_hi − p_lo‖ ≥ d.
-//  - link (g5), at each stage: lo keeps ‖p_lo − m‖ ≤ σ r, hi keeps
-//    ‖p_hi − m‖ ≤ (1 − σ) r, m on the segment q_lo → q_hi at σ r − a_lo from
-//    q_lo; by the triangle inequality ‖p_hi − p_lo‖ ≤ r.
+//  - link (g5), at each stage: with a lateral trust radius
+//    ρ = min(0.1 r, ½√(r² − D²)) (at least 0.5 m), the reach along n is
+//    r' = √(r² − 4ρ²) ≥ D; lo keeps n·p_lo ≥ n·q_lo − a_lo and
+//    hi keeps n·p_hi ≤ n·q_hi + a_hi (the room r' − D split as above), and
+//    each keeps ‖(I − nnᵀ)(p − q)‖ ≤ ρ around its own previous plan. Then
+//    n·(p_hi − p_lo) ≤ r' and the lateral difference is at most 2ρ, so
+//    ‖p_hi − p_lo‖ ≤ r whenever n·(p_hi − p_lo) ≥ −r' (the pair has not
+//    crossed: the collision split of the same pair, with the same n, keeps
+//    n·(p_hi − p_lo) ≥ d > 0; beyond the collision coupling range the two
+//    cannot reach each other within the horizon). Unlike two balls around
+//    one point, this lets a chain of UAVs at its range limit still move
+//    sideways together while it has range to spare (the balls pinned it to a
+//    point at the limit; this pins it only sideways, and only at the limit).
 // The room is D − d (collision) or r − D (link): how far the two previous
 // plans are inside the coupling. σ is lo's share of it and hi's is 1 − σ;
 // a side's allowance is how far it may move toward the other (negative: how
@@ -50,9 +60,17 @@ struct CollisionSplit {
 CollisionSplit split_collision(const Eigen::Vector3d& q_lo, const Eigen::Vector3d& q_hi, double separation,
                                double share_lo);
 
+// The lateral trust radius of a link split: at most this fraction of its
+// range, and never below kLateralTrustMin [m] (a link at its limit pins
+// its two ends sideways to within that).
+constexpr double kLateralTrust = 0.1;
+constexpr double kLateralTrustMin = 0.5;
+
 struct LinkSplit {
-  Eigen::Vector3d centre;
-  double radius_lo = 0, radius_hi = 0;
+  Eigen::Vector3d normal;  // from lo toward hi
+  double lo_min = 0;       // lo keeps normal·p_lo ≥ lo_min
+  double hi_max = 0;       // hi keeps normal·p_hi ≤ hi_max
+  double lateral = 0;      // each keeps ‖(I − nnᵀ)(p − q)‖ ≤ lateral
 };
 LinkSplit split_link(const Eigen::Vector3d& q_lo, const Eigen::Vector3d& q_hi, double range, double share_lo);
 

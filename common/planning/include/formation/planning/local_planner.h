@@ -74,13 +74,14 @@ struct RoundReport {
   bool solved = false;
   bool usable = false; // the solve's plan was taken (else the previous plan was kept)
   solver::SolverStatus status = solver::SolverStatus::kSolved;
-  // 0: the warm-started solve; 1: retried cold; 2: retried without the
-  // link rows (collision rows kept: safety before connectivity); 3: with
+  // 0: the warm-started solve; 1: retried cold; 2: retried with the link
+  // rows elastic (collision rows hard: safety before connectivity); 3: with
   // the collision rows elastic too.
   int fallback = 0;
-  // Fallback 3 only: the largest amount by which the flown plan misses one
-  // of its collision split rows [m] (0: it met them all).
+  // Fallbacks 2 and 3: the largest amount by which the plan misses one of
+  // its collision split rows, or one of its link split rows [m] (0: met).
   double split_shortfall_m = 0;
+  double link_shortfall_m = 0;
   int iterations = 0;   // over every attempt
   double solve_ms = 0;  // over every attempt
   int stale = 0;       // neighbours whose newest data was older than round r − 1

@@ -36,6 +36,9 @@ struct SwarmLog {
   // Rounds flown on the elastic fallback, those of them that missed a
   // collision split row, and by how much at most [m] (local_planner.h).
   long long elastic_fallbacks = 0, split_shortfalls = 0;
+  long long link_fallbacks = 0;  // rounds flown on a plan solved with its link rows elastic
+  long long link_shortfalls = 0;  // of them, those that missed a link split row
+  double max_link_shortfall_m = 0;
   double max_split_shortfall_m = 0;
   double wall_s = 0;
 };
