@@ -345,20 +345,24 @@ class UavAgent {
     for (int round = 1; round <= opt_.rounds; ++round) {
       // Exactly the neighbours' round − 1 (or, if late, their newest older data).
       const Stamp want = Stamp::of(step, round - 1);
-      std::map<int, planning::NeighbourRound> inputs;
+      std::map<int, planning::PlanMessage> plans;
+      std::map<int, planning::PriceMessage> prices;
       mail_.with_heard([&](const std::map<int, Heard>& heard) {
         for (const auto& [id, d] : link_table_) {
           const auto it = heard.find(id);
           if (it == heard.end()) continue;
           const Heard& h = it->second;
-          planning::NeighbourRound& in = inputs[id];
-          if (const msg::PredictedPlan* plan = h.plans.at_or_before(want)) in.plan = from_msg(*plan);
-          if (const msg::DualPrices* prices = h.prices.at_or_before(want)) in.prices = from_msg(*prices).prices;
+          if (const msg::PredictedPlan* plan = h.plans.at_or_before(want)) plans[id] = from_msg(*plan);
+          if (const msg::DualPrices* price = h.prices.at_or_before(want))
+            if (auto p = from_msg(*price).prices) prices[id] = std::move(*p);
           age_sum_ += std::chrono::duration<double>(Clock::now() - h.received).count();
           ++age_n_;
         }
         return 0;
       });
+      std::map<int, planning::NeighbourRound> inputs;
+      for (const auto& [id, plan] : plans) inputs[id].plan = &plan;
+      for (const auto& [id, price] : prices) inputs[id].prices = &price;
       const auto solve_start = Clock::now();
       const planning::RoundReport report = planner_.plan_round(round, inputs);
       solve_s_ += seconds_since(solve_start);

@@ -353,7 +353,8 @@ TEST(DistributedMission, DdsRunMatchesTheInProcessSwarmByteForByte) {
   for (const fs::path& file : {short_scenario(), generated, crossing}) {
     const std::string name = file.stem().string();
     const fs::path dds = kWork / ("dds-" + name), swarm = kWork / ("swarm-" + name);
-    ASSERT_EQ(shell(run_local(file, dds) + " > /dev/null 2>&1"), 0) << name;
+    const fs::path log = kWork / ("dds-" + name + ".log");
+    ASSERT_EQ(shell(run_local(file, dds) + " > " + log.string() + " 2>&1"), 0) << name << ":\n" << file_text(log);
     fs::remove_all(swarm);
     ASSERT_EQ(shell(std::string(FORMATION_REFERENCE_BIN) + " --policy distributed --scenario " + file.string() +
                     " --out " + swarm.string() + " > /dev/null"),

@@ -46,8 +46,8 @@ struct Pair {
   }
   // One round; `b_hears_a` false drops A's messages of the previous round for B.
   std::pair<RoundReport, RoundReport> round(int r, bool b_hears_a = true) {
-    std::map<int, NeighbourRound> for_a{{2, {plan_b, prices_b}}}, for_b;
-    if (b_hears_a) for_b[1] = {plan_a, prices_a};
+    std::map<int, NeighbourRound> for_a{{2, {&plan_b, &prices_b}}}, for_b;
+    if (b_hears_a) for_b[1] = {&plan_a, &prices_a};
     const RoundReport ra = a.plan_round(r, for_a), rb = b.plan_round(r, for_b);
     plan_a = a.plan_message(), plan_b = b.plan_message();
     prices_a = a.price_message(), prices_b = b.price_message();
@@ -136,7 +136,7 @@ TEST(LocalPlanner, InconsistentInputsAreRefusedNeverUsed) {
   PriceMessage bad_share = p.prices_b;
   bad_share.couplings.front().share[3] = 1.0;
   for (const auto& [plan, prices] : {std::pair{future, p.prices_b}, std::pair{p.plan_b, bad_share}}) {
-    const RoundReport r = p.a.plan_round(2, {{2, {plan, prices}}});
+    const RoundReport r = p.a.plan_round(2, {{2, {&plan, &prices}}});
     EXPECT_EQ(r.refused, 1);
     ASSERT_EQ(r.refusals.size(), 1u);
     EXPECT_TRUE(r.held) << "a refused input is a missing input: the coupled side holds";
@@ -157,14 +157,15 @@ TEST(LocalPlanner, PricesForACouplingTheReceiverDoesNotHaveAreRefused) {
   const auto ra = a.open_step(0), rb = b.open_step(0);
   a.begin_step({{2, rb.state}}, radio);
   b.begin_step({{1, ra.state}}, radio);
-  b.plan_round(1, {{1, {ra.plan, ra.prices}}});
+  b.plan_round(1, {{1, {&ra.plan, &ra.prices}}});
   PriceMessage claim = b.price_message();
   ASSERT_EQ(claim.couplings.size(), 1u);
   EXPECT_EQ(claim.couplings[0].kind, CouplingKind::kLink);
   claim.couplings.push_back(claim.couplings[0]);
   claim.couplings.back().kind = CouplingKind::kCollision;
-  a.plan_round(1, {{2, {rb.plan, rb.prices}}});
-  const RoundReport r = a.plan_round(2, {{2, {b.plan_message(), claim}}});
+  a.plan_round(1, {{2, {&rb.plan, &rb.prices}}});
+  const PlanMessage b_plan = b.plan_message();
+  const RoundReport r = a.plan_round(2, {{2, {&b_plan, &claim}}});
   EXPECT_EQ(r.refused, 1);
   ASSERT_EQ(r.refusals.size(), 1u);
   EXPECT_NE(r.refusals[0].find("collision coupling this UAV does not have"), std::string::npos) << r.refusals[0];

@@ -91,13 +91,11 @@ class Swarm {
   // One exchange round: every planner reads its neighbours' previous round
   // (the exchange holds exactly that), then all publish together (Jacobi).
   void round(int r, SwarmLog* log, std::vector<double>* solve_ms, std::vector<RoundReport>* last) {
-    std::map<int, NeighbourRound> all;
-    for (const auto& [id, plan] : plans_) all[id] = {plan, prices_.at(id)};
     if (last) last->clear();
     for (auto& p : planners_) {
       if (!p) continue;
       std::map<int, NeighbourRound> heard;
-      for (const auto& [id, d] : p->heard()) heard[id] = all.at(id);
+      for (const auto& [id, d] : p->heard()) heard[id] = {&plans_.at(id), &prices_.at(id)};
       const RoundReport rep = p->plan_round(r, heard);
       if (log) {
         log->holds += rep.held;
@@ -114,6 +112,7 @@ class Swarm {
       if (solve_ms) (*solve_ms)[s_.uav_index(p->id())] += rep.solve_ms;
       if (last) last->push_back(rep);
     }
+    // Published together once everyone has read: the exchange holds round r now.
     for (auto& p : planners_) {
       if (!p) continue;
       plans_[p->id()] = p->plan_message();

@@ -63,10 +63,10 @@ struct CouplingKey {
 };
 
 // A neighbour's messages of the round asked for: the newest the transport
-// has at or before it (absent when it has none).
+// has at or before it (null when it has none). Borrowed for the call.
 struct NeighbourRound {
-  std::optional<PlanMessage> plan;
-  std::optional<PriceMessage> prices;
+  const PlanMessage* plan = nullptr;
+  const PriceMessage* prices = nullptr;
 };
 
 struct RoundReport {
