@@ -316,15 +316,16 @@ RoundReport LocalPlanner::plan_round(int round, const std::map<int, NeighbourRou
   // gives up as little of it as it can rather than flying its old plan into
   // them). What the plan then misses is measured and reported.
   const bool has_links = !link_rows.empty();
-  // (The link's lateral trust rows go in the fallbacks: once the link is
-  // soft they guarantee nothing, and at a link's limit they pin hard.)
+  // The link's lateral trust rows stay in the first elastic fallback (without
+  // them a squeezed chain drifts sideways and its next rounds start further
+  // out of range) and go in the last (at a link's limit they pin hard).
   const auto attempt_data = [&](int attempt) {
     if (attempt < 2) return data;
     model::FormationProblemData d = data;
     d.rows.clear();
     for (size_t r = 0; r < data.rows.size(); ++r) {
       model::InequalityRow row = data.rows[r];
-      if (row.kind == model::RowKind::kLateral) continue;
+      if (row.kind == model::RowKind::kLateral && attempt == 3) continue;
       if (row.kind == model::RowKind::kHalfSpace) row.elastic = link_rows.count(r) > 0 || attempt == 3;
       d.rows.push_back(row);
     }
