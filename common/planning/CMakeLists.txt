@@ -9,6 +9,7 @@ add_library(formation_planning STATIC
 add_library(formation::planning ALIAS formation_planning)
 target_include_directories(formation_planning
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+find_package(Threads REQUIRED)
 target_link_libraries(formation_planning
-  PUBLIC formation::model formation::solver
+  PUBLIC formation::model formation::solver Threads::Threads
   PRIVATE formation::compiler_options)

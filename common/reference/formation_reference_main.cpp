@@ -11,6 +11,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <thread>
 #include <algorithm>
 
 #include "formation/model/metrics.h"
@@ -22,6 +23,7 @@ int main(int argc, char** argv) {
   CLI::App app{"Centralized receding-horizon reference for a formation scenario"};
   std::string scenario_path, out_dir, policy = "formation";
   int max_steps = -1, rounds = 3;
+  int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   bool verbose = false;
   double price_weight = 0.5;
   app.add_option("--scenario", scenario_path, "scenario YAML file")->required();
@@ -31,6 +33,8 @@ int main(int argc, char** argv) {
                  "(the agents' local planners, in process)")
       ->check(CLI::IsMember({"formation", "naive", "distributed"}));
   app.add_option("--rounds", rounds, "distributed: exchange rounds per control step")->check(CLI::Range(1, 50));
+  app.add_option("--threads", threads, "distributed: threads the planners of a round run on (default: one per core)")
+      ->check(CLI::Range(1, 256));
   app.add_option("--price-weight", price_weight,
                  "distributed: β, the weight of the neighbours' prices in the local costs (0 = split update only)")
       ->check(CLI::Range(0.0, 2.0));
@@ -62,6 +66,7 @@ int main(int argc, char** argv) {
     if (policy == "distributed") {
       planning::SwarmOptions options;
       options.rounds = rounds;
+      options.threads = threads;
       options.max_steps = max_steps;
       options.price_weight = price_weight;
       options.verbose = verbose;

@@ -47,11 +47,14 @@ TEST(Swarm, ShortRadioCrossingStaysSafe) {
   EXPECT_LE(log.split_shortfalls, log.elastic_fallbacks + log.link_fallbacks);
 }
 
-TEST(Swarm, TwoRunsAreIdentical) {
+TEST(Swarm, RunsAreIdenticalWhateverTheThreadCount) {
   const model::Scenario s = scenario("paper-radio-1700");
   SwarmOptions options;
   options.max_steps = 15;
-  const SwarmLog a = run_swarm_mission(s, options), b = run_swarm_mission(s, options);
+  options.threads = 1;
+  const SwarmLog a = run_swarm_mission(s, options);
+  options.threads = 3;
+  const SwarmLog b = run_swarm_mission(s, options);
   ASSERT_EQ(a.trajectory.size(), b.trajectory.size());
   for (size_t i = 0; i < a.trajectory.size(); ++i) {
     EXPECT_EQ(a.trajectory[i].p, b.trajectory[i].p) << "row " << i;

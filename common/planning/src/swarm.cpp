@@ -1,6 +1,8 @@
 #include "formation/planning/swarm.h"
 
+#include <atomic>
 #include <chrono>
+#include <thread>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -91,30 +93,50 @@ class Swarm {
   // One exchange round: every planner reads its neighbours' previous round
   // (the exchange holds exactly that), then all publish together (Jacobi).
   void round(int r, SwarmLog* log, std::vector<double>* solve_ms, std::vector<RoundReport>* last) {
-    if (last) last->clear();
-    for (auto& p : planners_) {
-      if (!p) continue;
+    // The planners of a round are independent (each reads the exchange,
+    // which nobody writes until all have planned): they run on
+    // options_.threads threads, and the outcome does not depend on how many.
+    std::vector<LocalPlanner*> live;
+    for (auto& p : planners_)
+      if (p) live.push_back(p.get());
+    std::vector<RoundReport> reports(live.size());
+    const auto plan = [&](size_t i) {
       std::map<int, NeighbourRound> heard;
-      for (const auto& [id, d] : p->heard()) heard[id] = {&plans_.at(id), &prices_.at(id)};
-      const RoundReport rep = p->plan_round(r, heard);
+      for (const auto& [id, d] : live[i]->heard()) heard[id] = {&plans_.at(id), &prices_.at(id)};
+      reports[i] = live[i]->plan_round(r, heard);
+    };
+    const int threads = std::max(1, std::min<int>(options_.threads, static_cast<int>(live.size())));
+    if (threads == 1) {
+      for (size_t i = 0; i < live.size(); ++i) plan(i);
+    } else {
+      std::atomic<size_t> next{0};
+      std::vector<std::thread> pool;
+      for (int t = 0; t < threads; ++t)
+        pool.emplace_back([&] {
+          for (size_t i = next++; i < live.size(); i = next++) plan(i);
+        });
+      for (auto& t : pool) t.join();
+    }
+    if (last) last->clear();
+    for (size_t i = 0; i < live.size(); ++i) {
+      const RoundReport& rep = reports[i];
       if (log) {
         log->holds += rep.held;
         log->stale += rep.stale;
         log->refused += rep.refused;
         log->rounds_solved += rep.solved;
-        log->elastic_fallbacks += rep.solved && rep.usable && rep.fallback == 3;
         log->link_fallbacks += rep.solved && rep.usable && rep.fallback == 2;
+        log->elastic_fallbacks += rep.solved && rep.usable && rep.fallback == 3;
         if (rep.split_shortfall_m > 1e-3) ++log->split_shortfalls;
         log->max_split_shortfall_m = std::max(log->max_split_shortfall_m, rep.split_shortfall_m);
         if (rep.link_shortfall_m > 1e-3) ++log->link_shortfalls;
         log->max_link_shortfall_m = std::max(log->max_link_shortfall_m, rep.link_shortfall_m);
       }
-      if (solve_ms) (*solve_ms)[s_.uav_index(p->id())] += rep.solve_ms;
+      if (solve_ms) (*solve_ms)[live[i]->index()] += rep.solve_ms;
       if (last) last->push_back(rep);
     }
     // Published together once everyone has read: the exchange holds round r now.
-    for (auto& p : planners_) {
-      if (!p) continue;
+    for (LocalPlanner* p : live) {
       plans_[p->id()] = p->plan_message();
       prices_[p->id()] = p->price_message();
     }

@@ -6,6 +6,8 @@
 // trajectory.csv (tested); this one needs no processes, so the method can be
 // studied at 100+ UAVs and round by round.
 
+#include <algorithm>
+#include <thread>
 #include <vector>
 
 #include "formation/model/metrics.h"
@@ -19,6 +21,9 @@ struct SwarmOptions {
   int max_steps = -1;     // < 0: the scenario's duration
   double price_weight = 0.5;  // PlannerSettings::price_weight
   bool verbose = false;   // one line per step on stderr
+  // Planners of a round run on this many threads; the flown trajectory is
+  // the same for any number (each planner's work is its own).
+  int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 };
 
 struct LinkUse {
