@@ -378,7 +378,7 @@ class UavAgent {
       for (const auto& why : report.refusals)
         if (++logged_refusals_ <= 3) std::fprintf(stderr, "uav %d: input refused: %s\n", opt_.id, why.c_str());
       last_solve_ms_ = report.solve_ms;
-      last_status_ = !report.solved || solver::succeeded(report.status) ? 0 : report.usable ? 1 : 2;
+      last_status_ = report.solved ? static_cast<int>(report.outcome) : 0;
       if (round < opt_.rounds) {
         std::set<int> who;
         for (const auto& [id, d] : link_table_) who.insert(id);

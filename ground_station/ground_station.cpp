@@ -31,6 +31,7 @@
 #include "formation/model/communication_graph.h"
 #include "formation/model/metrics.h"
 #include "formation/model/scenario.h"
+#include "formation/planning/local_planner.h"
 #include "formation/model/scenario_timeline.h"
 #include "operator_commands.h"
 
@@ -334,8 +335,8 @@ class GroundStation {
       rows_.push_back(r);
       now.push_back(r);
       solver_.solve_ms.push_back(m.solve_ms());
-      if (m.solver_status() == 1) ++solver_.max_iter_hits;
-      if (m.solver_status() == 2) ++solver_.failures;
+      if (m.solver_status() == static_cast<int>(planning::SolveOutcome::kStoppedShort)) ++solver_.max_iter_hits;
+      if (m.solver_status() == static_cast<int>(planning::SolveOutcome::kFailed)) ++solver_.failures;
       last_[uav.id] = m;
       for (const auto& l : m.links()) links_.push_back({t, uav.id, l.neighbour(), l.distance()});
     }

@@ -60,8 +60,9 @@ MissionLog run_reference_mission(const model::Scenario& s, const MissionOptions&
     if (previous) warm = model::map_warm_start(*previous, previous_solution, *problem, 1);
     const solver::SolverResult result = solver.solve(*problem, previous ? &warm : nullptr);
     log.solver.solve_ms.push_back(result.timings.total_s * 1e3);
-    if (result.status == solver::SolverStatus::kMaxIterations) ++log.solver.max_iter_hits;
-    const bool ok = planning::plan_usable(result);
+    const planning::SolveOutcome outcome = planning::outcome_of(result);
+    if (outcome == planning::SolveOutcome::kStoppedShort) ++log.solver.max_iter_hits;
+    const bool ok = outcome != planning::SolveOutcome::kFailed;
     if (!ok) ++log.solver.failures;
     if (options.verbose) {
       std::fprintf(stderr, "t=%6.1f %s\n", t, result.brief_report().c_str());

@@ -23,6 +23,11 @@ bool plan_usable(const solver::SolverResult& r) {
          r.primal_residual < 1e-2;
 }
 
+SolveOutcome outcome_of(const solver::SolverResult& r) {
+  if (solver::succeeded(r.status)) return SolveOutcome::kConverged;
+  return plan_usable(r) ? SolveOutcome::kStoppedShort : SolveOutcome::kFailed;
+}
+
 namespace {
 
 // A neighbour's plan as of `step`: a plan made `lag` steps ago loses its
@@ -347,7 +352,8 @@ RoundReport LocalPlanner::plan_round(int round, const std::map<int, NeighbourRou
     report.status = result.status;
     report.iterations += result.iterations;
     report.solve_ms += result.timings.total_s * 1e3;
-    report.usable = plan_usable(result);
+    report.outcome = outcome_of(result);
+    report.usable = report.outcome != SolveOutcome::kFailed;
     report.fallback = attempt;
   }
   if (report.usable && report.fallback >= 2) {

@@ -203,8 +203,8 @@ SwarmLog run_swarm_mission(const model::Scenario& s, const SwarmOptions& options
     // The ground station's solver figures: the last round's solve per agent-step.
     for (const RoundReport& rep : last) {
       log.solver.solve_ms.push_back(rep.solve_ms);
-      if (rep.solved && !solver::succeeded(rep.status) && rep.usable) ++log.solver.max_iter_hits;
-      if (rep.solved && !rep.usable) ++log.solver.failures;
+      if (rep.solved && rep.outcome == SolveOutcome::kStoppedShort) ++log.solver.max_iter_hits;
+      if (rep.solved && rep.outcome == SolveOutcome::kFailed) ++log.solver.failures;
     }
     int live = 0;
     for (const auto& p : swarm.planners())

@@ -52,6 +52,13 @@ solver::SolverSettings solver_settings_for(const model::Scenario& scenario);
 // A plan is flown if the solve converged, or stopped (iteration or time
 // limit, stalled line search) with the dynamics and constraints nearly met.
 bool plan_usable(const solver::SolverResult& result);
+// The one meaning of a solve's outcome for the reference, the agents (the
+// wire's UavState::solver_status is this enum's value), the ground station
+// and the swarm: results.json's solver.max_iter_hits counts kStoppedShort
+// (an iteration or time limit or a stall, the plan flown all the same),
+// solver.failures counts kFailed (the plan not flown).
+enum class SolveOutcome : int { kConverged = 0, kStoppedShort = 1, kFailed = 2 };
+SolveOutcome outcome_of(const solver::SolverResult& result);
 
 // One coupling of this UAV with a neighbour.
 struct CouplingKey {
@@ -74,6 +81,7 @@ struct RoundReport {
   bool solved = false;
   bool usable = false; // the solve's plan was taken (else the previous plan was kept)
   solver::SolverStatus status = solver::SolverStatus::kSolved;
+  SolveOutcome outcome = SolveOutcome::kConverged;  // of the last attempt (kConverged when not solved)
   // 0: the warm-started solve; 1: retried cold; 2: retried with the link
   // rows elastic (collision rows hard: safety before connectivity); 3: with
   // the collision rows elastic too.
