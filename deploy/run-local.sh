@@ -5,15 +5,22 @@
 # The ground station reads operator commands from this script's stdin
 # (ground_station/operator_commands.h), or from --commands FILE.
 # Usage: deploy/run-local.sh SCENARIO OUTDIR [--domain N] [--realtime] [--commands FILE] [--rounds R]
+#                            [--round-timeout-ms MS]
+# --round-timeout-ms: lockstep, how long an agent waits for a neighbour's
+# round before it goes on without it (default 2000; the ground station then
+# waits up to (R + 2)·MS for a step's reports, at least 10 s). A lockstep run
+# is deterministic as long as no such wait expires: raise it on a slow host
+# (sanitizers) when the bytes must match.
 set -uo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bin="${FORMATION_BIN_DIR:-$root/build}"
 if [ $# -lt 2 ]; then
-  echo "usage: $0 SCENARIO OUTDIR [--domain N] [--realtime] [--commands FILE] [--rounds R]" >&2
+  echo "usage: $0 SCENARIO OUTDIR [--domain N] [--realtime] [--commands FILE] [--rounds R] [--round-timeout-ms MS]" >&2
   exit 2
 fi
 scenario="$1"; out="$2"; shift 2
-domain=$(( (RANDOM % 200) + 1 )); mode=--lockstep; commands=-; rounds=()
+domain=$(( (RANDOM % 200) + 1 )); mode=--lockstep; commands=-; rounds=(); round_count=3
+agent_timeout=(); station_timeout=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --domain) [ $# -ge 2 ] || { echo "--domain needs a value" >&2; exit 2; }; domain="$2"; shift 2 ;;
@@ -21,7 +28,11 @@ while [ $# -gt 0 ]; do
     --rounds)
       [[ $# -ge 2 && "$2" =~ ^[0-9]+$ && "$2" -ge 1 && "$2" -le 50 ]] ||
         { echo "error: --rounds needs an integer in [1, 50]" >&2; exit 2; }
-      rounds=(--rounds "$2"); shift 2 ;;
+      rounds=(--rounds "$2"); round_count="$2"; shift 2 ;;
+    --round-timeout-ms)
+      [[ $# -ge 2 && "$2" =~ ^[0-9]+$ && "$2" -ge 1 && "$2" -le 600000 ]] ||
+        { echo "error: --round-timeout-ms needs an integer in [1, 600000]" >&2; exit 2; }
+      agent_timeout=(--timeout-ms "$2"); round_ms="$2"; shift 2 ;;
     --commands)
       [ $# -ge 2 ] || { echo "--commands needs a file" >&2; exit 2; }
       [ -f "$2" ] || { echo "error: --commands $2: cannot open file" >&2; exit 2; }
@@ -30,6 +41,11 @@ while [ $# -gt 0 ]; do
   esac
 done
 [ -f "$scenario" ] || { echo "error: $scenario: cannot open file" >&2; exit 2; }
+if [ ${#agent_timeout[@]} -gt 0 ]; then
+  step_ms=$(( (round_count + 2) * round_ms )); [ "$step_ms" -ge 10000 ] || step_ms=10000
+  [ "$step_ms" -le 600000 ] || step_ms=600000
+  station_timeout=(--timeout-ms "$step_ms")
+fi
 # Refuse a bad scenario before anything starts or is written.
 "$bin/ground_station/ground_station" --scenario "$scenario" --out "$out" --check || exit $?
 # The UAV ids, from the scenario (the ground station validates the file).
@@ -57,10 +73,11 @@ trap 'echo "interrupted: stopping all processes" >&2; cleanup; exit 130' INT TER
 mkdir -p "$out"
 # Explicit stdin: a background job would otherwise read /dev/null.
 "$bin/ground_station/ground_station" --scenario "$scenario" --out "$out" $mode --domain "$domain" \
-  --commands "$commands" 0<&0 &
+  --commands "$commands" "${station_timeout[@]}" 0<&0 &
 gs=$!; pids+=("$gs")
 for id in $ids; do
-  "$bin/agent/uav_agent" --scenario "$scenario" --id "$id" $mode --domain "$domain" "${rounds[@]}" </dev/null &
+  "$bin/agent/uav_agent" --scenario "$scenario" --id "$id" $mode --domain "$domain" "${rounds[@]}" \
+    "${agent_timeout[@]}" </dev/null &
   pids+=("$!")
 done
 status=0

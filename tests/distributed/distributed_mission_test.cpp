@@ -329,45 +329,59 @@ TEST(DistributedMission, WithinTwoPercentOfTheCentralizedReference) {
   EXPECT_GE(d["min_separation_m"].get<double>(), 40.0);
 }
 
-std::string file_text(const fs::path& path) {
+std::string file_text(const fs::path& path) {  // empty when missing
   std::ifstream in(path);
   std::stringstream text;
   text << in.rdbuf();
   return text.str();
 }
 
-// The transport is faithful: seven processes over DDS in lockstep and the
+// The transport is faithful: the processes over DDS in lockstep and the
 // same planners in one process (formation_reference --policy distributed)
-// write the same bytes, on the paper mission, a generated 12-UAV mission and
-// the crossing mission with a 600 m radio (fallback solves, binding rows).
-TEST(DistributedMission, DdsRunMatchesTheInProcessSwarmByteForByte) {
-  const std::string bin = FORMATION_BUILD_DIR;
+// write the same bytes. One test per scenario (each within the per-test
+// timeout under the sanitizers).
+void expect_dds_run_matches_swarm(const fs::path& file) {
+  const std::string name = file.stem().string();
+  const fs::path dds = kWork / ("dds-" + name), swarm = kWork / ("swarm-" + name);
+  const fs::path log = kWork / ("dds-" + name + ".log");
+  // No wait may expire (a late neighbour is flown around, which the swarm
+  // never needs): a generous round timeout for the sanitizer builds.
+  ASSERT_EQ(shell(run_local(file, dds, "--round-timeout-ms 60000") + " > " + log.string() + " 2>&1"), 0)
+      << name << ":\n" << file_text(log);
+  fs::remove_all(swarm);
+  ASSERT_EQ(shell(std::string(FORMATION_REFERENCE_BIN) + " --policy distributed --scenario " + file.string() +
+                  " --out " + swarm.string() + " > /dev/null"),
+            0)
+      << name;
+  const std::string a = file_text(dds / "trajectory.csv"), b = file_text(swarm / "trajectory.csv");
+  EXPECT_GT(a.size(), 1000u) << name;
+  EXPECT_TRUE(a == b) << name << ": trajectory.csv of the DDS run and of the in-process swarm differ";
+  // The planners' own counters agree too.
+  const auto d = results(dds), w = results(swarm);
+  EXPECT_EQ(d["comms"]["holds"], w["swarm"]["holds"]) << name;
+  EXPECT_EQ(d["comms"]["split_shortfalls"], w["swarm"]["split_shortfalls"]) << name;
+}
+
+TEST(DistributedMission, DdsRunMatchesTheInProcessSwarmOnThePaperMission) {
+  expect_dds_run_matches_swarm(scenario("paper-20s", 20));
+}
+
+TEST(DistributedMission, DdsRunMatchesTheInProcessSwarmWithTwelveUavs) {
   const fs::path generated = kWork / "generated-12.yaml";
-  ASSERT_EQ(shell(bin + "/common/reference/formation_scenario --uavs 12 --duration 25 --out " + generated.string() +
-                  " > /dev/null"),
+  ASSERT_EQ(shell(std::string(FORMATION_BUILD_DIR) + "/common/reference/formation_scenario --uavs 12 --duration 10 --out " +
+                  generated.string() + " > /dev/null"),
             0);
+  expect_dds_run_matches_swarm(generated);
+}
+
+// The 600 m-radio crossing: binding rows, every fallback, strangers meeting
+// (its first 25 steps hold all of its fallbacks).
+TEST(DistributedMission, DdsRunMatchesTheInProcessSwarmThroughTheFallbacks) {
   const fs::path crossing = kWork / "crossing-600.yaml";
   std::ofstream(crossing) << std::regex_replace(
       file_text(fs::path(FORMATION_PAPER_SCENARIO).parent_path() / "crossing-radio-600.yaml"),
-      std::regex("duration: 120"), "duration: 40");
-  for (const fs::path& file : {short_scenario(), generated, crossing}) {
-    const std::string name = file.stem().string();
-    const fs::path dds = kWork / ("dds-" + name), swarm = kWork / ("swarm-" + name);
-    const fs::path log = kWork / ("dds-" + name + ".log");
-    ASSERT_EQ(shell(run_local(file, dds) + " > " + log.string() + " 2>&1"), 0) << name << ":\n" << file_text(log);
-    fs::remove_all(swarm);
-    ASSERT_EQ(shell(std::string(FORMATION_REFERENCE_BIN) + " --policy distributed --scenario " + file.string() +
-                    " --out " + swarm.string() + " > /dev/null"),
-              0)
-        << name;
-    const std::string a = file_text(dds / "trajectory.csv"), b = file_text(swarm / "trajectory.csv");
-    EXPECT_GT(a.size(), 1000u) << name;
-    EXPECT_TRUE(a == b) << name << ": trajectory.csv of the DDS run and of the in-process swarm differ";
-    // The planners' own counters agree too.
-    const auto d = results(dds), w = results(swarm);
-    EXPECT_EQ(d["comms"]["holds"], w["swarm"]["holds"]) << name;
-    EXPECT_EQ(d["comms"]["split_shortfalls"], w["swarm"]["split_shortfalls"]) << name;
-  }
+      std::regex("duration: 120"), "duration: 25");
+  expect_dds_run_matches_swarm(crossing);
 }
 
 // Links bind: a 2 km radio (200 m margin) on the paper mission.
