@@ -68,7 +68,18 @@ cleanup() {
     [ -n "$f" ] && rm -f "/dev/shm/$f"
   done
 }
-trap 'echo "interrupted: stopping all processes" >&2; cleanup; exit 130' INT TERM
+# Interrupted: the ground station first, and given time to write results.json
+# for the steps flown (marked "interrupted"); then the agents.
+interrupted() {
+  echo "interrupted: stopping the ground station, then the agents" >&2
+  if [ -n "${gs:-}" ]; then
+    kill -TERM "$gs" 2>/dev/null || true
+    for _ in $(seq 100); do kill -0 "$gs" 2>/dev/null || break; sleep 0.1; done
+  fi
+  cleanup
+  exit 130
+}
+trap interrupted INT TERM
 
 mkdir -p "$out"
 # Explicit stdin: a background job would otherwise read /dev/null.

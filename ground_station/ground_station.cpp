@@ -175,7 +175,7 @@ class GroundStation {
       apply_due_commands(step, t);
       publish_threat_changes(t);
       if (!opt_.realtime) command(CommandKind::kStep, step);
-      collect_step(step, t);
+      if (!collect_step(step, t)) break;
       completed = step + 1;
       if (static_cast<int>(lost_.size() + killed_.size()) == n) break;
     }
@@ -288,7 +288,9 @@ class GroundStation {
     return r->ever_alive() && r->alive_writers() == 0;
   }
 
-  void collect_step(int step, double t) {
+  // Returns false when interrupted before the step's reports were in: the
+  // step is not counted as flown, and nobody is marked lost for it.
+  bool collect_step(int step, double t) {
     const model::Scenario& s = timeline_.current();
     const int n = static_cast<int>(s.uavs.size());
     Clock::time_point deadline;
@@ -309,6 +311,7 @@ class GroundStation {
           ++have;
       return have >= n;
     });
+    if (g_interrupted) return false;
     std::lock_guard lock(inbox_.mutex_);
     const auto& reports = inbox_.reports_[step];
     std::vector<model::TrajectoryRow> now;
@@ -343,7 +346,7 @@ class GroundStation {
     inbox_.reports_.erase(inbox_.reports_.begin(), inbox_.reports_.lower_bound(step));
     // Connectivity of this step, for anyone who listens.
     const auto series = model::connectivity_series(s, now);
-    if (series.empty()) return;
+    if (series.empty()) return true;
     msg::ConnectivityReport c;
     c.step(step);
     c.sim_time(t);
@@ -357,6 +360,7 @@ class GroundStation {
     c.lambda2(series.back().lambda2);
     c.link_breaks(series.back().link_breaks);
     connectivity_->write(c);
+    return true;
   }
 
   void write_results(int completed, double wall) {
@@ -403,6 +407,8 @@ class GroundStation {
                             {"messaging", 1e3 * publish / agents / steps}};
     json["real_time_factor"] = wall > 0 ? completed * s0.time.dt / wall : 0.0;
     json["mode"] = opt_.realtime ? "realtime" : "lockstep";
+    // SIGINT/SIGTERM: the steps flown so far are kept and said to be all.
+    json["interrupted"] = g_interrupted.load();
     json["lost_uavs"] = std::vector<int>(lost_.begin(), lost_.end());
     json["killed_uavs"] = std::vector<int>(killed_.begin(), killed_.end());
     json["threat_map_changes"] = timeline_.changes();

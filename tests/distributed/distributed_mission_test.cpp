@@ -384,6 +384,28 @@ TEST(DistributedMission, DdsRunMatchesTheInProcessSwarmThroughTheFallbacks) {
   expect_dds_run_matches_swarm(crossing);
 }
 
+// SIGTERM to the launcher mid-mission: the ground station writes the steps
+// flown, says the run was interrupted, marks nobody lost, exits non-zero.
+TEST(DistributedMission, AnInterruptedRunKeepsItsData) {
+  const fs::path file = scenario("paper-long", 2000);
+  const fs::path out = kWork / "interrupted", rc = kWork / "interrupted.rc";
+  fs::remove(rc);
+  const std::string cmd = "(" + run_local(file, out) + " > " + (kWork / "interrupted.log").string() +
+                          " 2>&1 & pid=$!; sleep 6; kill -TERM $pid; wait $pid; echo $? > " + rc.string() + ")";
+  shell(cmd);
+  EXPECT_EQ(file_text(rc), "130\n") << file_text(kWork / "interrupted.log");
+  ASSERT_TRUE(fs::exists(out / "results.json")) << file_text(kWork / "interrupted.log");
+  const auto r = results(out);
+  EXPECT_TRUE(r["interrupted"].get<bool>());
+  const int steps = r["steps"].get<int>();
+  EXPECT_GE(steps, 1);
+  EXPECT_LT(steps, 2000);
+  EXPECT_TRUE(r["lost_uavs"].empty()) << r["lost_uavs"].dump();
+  // Exactly the steps flown, every UAV in each.
+  const Csv t = read_csv(out / "trajectory.csv");
+  EXPECT_EQ(static_cast<int>(t.rows.size()), 6 * steps);
+}
+
 // Links bind: a 2 km radio (200 m margin) on the paper mission.
 TEST(DistributedMission, ShortRadioWithinTwoPercentOfTheReference) {
   const fs::path file = scenario("paper-radio-2000", 60, [](std::string t) {
