@@ -46,13 +46,10 @@ if [ ${#agent_timeout[@]} -gt 0 ]; then
   [ "$step_ms" -le 600000 ] || step_ms=600000
   station_timeout=(--timeout-ms "$step_ms")
 fi
-# Refuse a bad scenario before anything starts or is written.
-"$bin/ground_station/ground_station" --scenario "$scenario" --out "$out" --check || exit $?
-# The UAV ids, from the scenario (the ground station validates the file).
-ids=$(sed -n 's/^[[:space:]]*-[[:space:]]*{[[:space:]]*id:[[:space:]]*\([0-9][0-9]*\).*role:.*/\1/p' "$scenario")
-if [ -z "$ids" ]; then
-  ids=$(awk '/^uavs:/{u=1;next} /^[a-z]/{u=0} u && /id:/{gsub(/[^0-9]/,"",$0); print}' "$scenario" | head -1000)
-fi
+# Refuse a bad scenario before anything starts or is written; the UAV ids
+# come from the scenario parser (ground_station --check), not from the text.
+check=$("$bin/ground_station/ground_station" --scenario "$scenario" --out "$out" --check) || exit $?
+ids=$(sed -n 's/^uav_ids: *//p' <<< "$check")
 [ -n "$ids" ] || { echo "error: $scenario: uavs: no UAV ids found" >&2; exit 2; }
 
 shm_before=$(ls /dev/shm 2>/dev/null | grep -E '^(sem\.)?fastrtps_' | sort || true)

@@ -495,7 +495,16 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  if (check_only) return 0;
+  if (check_only) {
+    // One summary line, then the UAV ids as the parser read them: the
+    // launcher takes them from here rather than from the YAML text.
+    std::printf("%s: %zu UAVs, %g s, %zu threats, %zu faults\n", scenario.name.c_str(), scenario.uavs.size(),
+                scenario.time.duration, scenario.threats.size(), scenario.faults.size());
+    std::printf("uav_ids:");
+    for (const auto& uav : scenario.uavs) std::printf(" %d", uav.id);
+    std::printf("\n");
+    return 0;
+  }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {

@@ -406,6 +406,26 @@ TEST(DistributedMission, AnInterruptedRunKeepsItsData) {
   EXPECT_EQ(static_cast<int>(t.rows.size()), 6 * steps);
 }
 
+// The launcher takes the UAV ids from the scenario parser (ground_station
+// --check), not from the YAML text: flow maps that span lines used to
+// start agents with ids made of every digit on the line.
+TEST(DistributedMission, UavIdsComeFromTheParser) {
+  const fs::path file = scenario("paper-multiline", 5, [](std::string t) {
+    return std::regex_replace(t, std::regex("- \\{id: "), "- {\n      id: ");
+  });
+  ASSERT_NE(file_text(file).find("- {\n      id: 1,"), std::string::npos);
+  const fs::path check = kWork / "ids.out";
+  std::ostringstream cmd;
+  cmd << FORMATION_BUILD_DIR << "/ground_station/ground_station --check --out " << (kWork / "never").string()
+      << " --scenario " << file.string() << " > " << check.string();
+  ASSERT_EQ(shell(cmd.str()), 0);
+  EXPECT_NE(file_text(check).find("uav_ids: 1 2 3 4 5 6\n"), std::string::npos) << file_text(check);
+  const auto r = run_distributed("multiline", file);
+  EXPECT_EQ(r["steps"], 5);
+  EXPECT_TRUE(r["lost_uavs"].empty());
+  EXPECT_EQ(static_cast<int>(read_csv(kWork / "multiline" / "trajectory.csv").rows.size()), 30);
+}
+
 // Links bind: a 2 km radio (200 m margin) on the paper mission.
 TEST(DistributedMission, ShortRadioWithinTwoPercentOfTheReference) {
   const fs::path file = scenario("paper-radio-2000", 60, [](std::string t) {
