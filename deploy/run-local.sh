@@ -51,6 +51,20 @@ fi
 check=$("$bin/ground_station/ground_station" --scenario "$scenario" --out "$out" --check) || exit $?
 ids=$(sed -n 's/^uav_ids: *//p' <<< "$check")
 [ -n "$ids" ] || { echo "error: $scenario: uavs: no UAV ids found" >&2; exit 2; }
+# OUTDIR must be writable before anything starts; a previous run's outputs
+# are moved aside to OUTDIR/previous-run/ so they are never taken for this
+# run's (nor lost).
+mkdir -p "$out" 2>/dev/null && [ -d "$out" ] && [ -w "$out" ] ||
+  { echo "error: $out: cannot create or write the output directory" >&2; exit 2; }
+outputs=(results.json trajectory.csv connectivity.csv events.csv links.csv)
+for f in "${outputs[@]}"; do
+  if [ -e "$out/$f" ]; then
+    mkdir -p "$out/previous-run" && rm -f "${outputs[@]/#/$out/previous-run/}" &&
+      for g in "${outputs[@]}"; do [ -e "$out/$g" ] && mv "$out/$g" "$out/previous-run/$g"; done
+    echo "run-local: the previous run's outputs moved to $out/previous-run/" >&2
+    break
+  fi
+done
 
 shm_before=$(ls /dev/shm 2>/dev/null | grep -E '^(sem\.)?fastrtps_' | sort || true)
 pids=()
@@ -78,7 +92,6 @@ interrupted() {
 }
 trap interrupted INT TERM
 
-mkdir -p "$out"
 # Explicit stdin: a background job would otherwise read /dev/null.
 "$bin/ground_station/ground_station" --scenario "$scenario" --out "$out" $mode --domain "$domain" \
   --commands "$commands" "${station_timeout[@]}" 0<&0 &

@@ -93,6 +93,13 @@ nlohmann::json results(const fs::path& dir) {
   return nlohmann::json::parse(in);
 }
 
+std::string file_text(const fs::path& path) {  // empty when missing
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
 std::string run_local(const fs::path& scenario_file, const fs::path& out, const std::string& options = "") {
   fs::remove_all(out);
   return "FORMATION_BIN_DIR=" + std::string(FORMATION_BUILD_DIR) + " " + FORMATION_RUN_LOCAL + " " +
@@ -133,6 +140,13 @@ TEST(DistributedMission, BadCommandLinesAreRefusedWithoutOutput) {
   EXPECT_EQ(shell(bin + "/agent/uav_agent --scenario " + short_scenario().string() + " --id 1 --rounds 0" + quiet), 2);
   EXPECT_EQ(shell(run_local(short_scenario(), out, "--commands /nonexistent/commands") + quiet), 2);
   EXPECT_EQ(shell(run_local(broken, out) + quiet), 2);
+  // An OUTDIR that cannot be created is refused before anything starts.
+  const fs::path a_file = kWork / "a-file";
+  std::ofstream(a_file) << "not a directory\n";
+  EXPECT_EQ(shell("FORMATION_BIN_DIR=" + std::string(FORMATION_BUILD_DIR) + " " + FORMATION_RUN_LOCAL + " " +
+                  short_scenario().string() + " " + (a_file / "out").string() + " < /dev/null" + quiet),
+            2);
+  EXPECT_NE(file_text(kWork / "bad.log").find("cannot create or write the output directory"), std::string::npos);
   EXPECT_FALSE(fs::exists(out / "results.json"));
   EXPECT_FALSE(fs::exists(out / "trajectory.csv"));
 }
@@ -329,12 +343,6 @@ TEST(DistributedMission, WithinTwoPercentOfTheCentralizedReference) {
   EXPECT_GE(d["min_separation_m"].get<double>(), 40.0);
 }
 
-std::string file_text(const fs::path& path) {  // empty when missing
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 // The transport is faithful: the processes over DDS in lockstep and the
 // same planners in one process (formation_reference --policy distributed)
@@ -424,6 +432,22 @@ TEST(DistributedMission, UavIdsComeFromTheParser) {
   EXPECT_EQ(r["steps"], 5);
   EXPECT_TRUE(r["lost_uavs"].empty());
   EXPECT_EQ(static_cast<int>(read_csv(kWork / "multiline" / "trajectory.csv").rows.size()), 30);
+}
+
+// A previous run's outputs in OUTDIR are moved aside, never taken for the new run's.
+TEST(DistributedMission, APreviousRunsOutputsAreMovedAside) {
+  const fs::path out = kWork / "second-run";
+  fs::remove_all(out);
+  fs::create_directories(out);
+  std::ofstream(out / "results.json") << "{\"from\": \"the previous run\"}\n";
+  std::ofstream(out / "trajectory.csv") << "t,id\n";
+  const fs::path file = scenario("paper-5s", 5);
+  ASSERT_EQ(shell("FORMATION_BIN_DIR=" + std::string(FORMATION_BUILD_DIR) + " " + FORMATION_RUN_LOCAL + " " +
+                  file.string() + " " + out.string() + " < /dev/null > /dev/null 2>&1"),
+            0);
+  EXPECT_EQ(results(out)["steps"], 5);
+  EXPECT_EQ(file_text(out / "previous-run" / "results.json"), "{\"from\": \"the previous run\"}\n");
+  EXPECT_EQ(file_text(out / "previous-run" / "trajectory.csv"), "t,id\n");
 }
 
 // Links bind: a 2 km radio (200 m margin) on the paper mission.
