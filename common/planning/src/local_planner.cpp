@@ -200,7 +200,6 @@ RoundReport LocalPlanner::plan_round(int round, const std::map<int, NeighbourRou
     const int id = s_.uavs[u].id;
     const auto it = heard.find(id);
     const NeighbourRound* n = it != heard.end() ? &it->second : nullptr;
-    bool fresh = false;
     if (n && n->plan) {
       const PlanMessage& p = *n->plan;
       std::string why = check_plan(p, id, K);
@@ -211,8 +210,7 @@ RoundReport LocalPlanner::plan_round(int round, const std::map<int, NeighbourRou
         refuse(why);
       } else {
         plans_[u] = plan_as_of(p, step_, dt);
-        fresh = is_round(p.step, p.round, want_step, want_round);
-        if (fresh) exact_plans.insert(u);
+        if (is_round(p.step, p.round, want_step, want_round)) exact_plans.insert(u);
       }
     }
     if (n && n->prices) {
@@ -229,11 +227,8 @@ RoundReport LocalPlanner::plan_round(int round, const std::map<int, NeighbourRou
                   " coupling this UAV does not have";
       if (!why.empty()) refuse(why);
       else if (is_round(m.step, m.round, want_step, want_round)) exact_prices[u] = &m;
-      else fresh = false;
-    } else {
-      fresh = false;
     }
-    if (!fresh || !exact_prices.count(u)) ++report.stale;
+    if (!exact_plans.count(u) || !exact_prices.count(u)) ++report.stale;
   }
 
   // Hold when any coupled neighbour's round r − 1 is missing: the pair's
@@ -254,7 +249,7 @@ RoundReport LocalPlanner::plan_round(int round, const std::map<int, NeighbourRou
   std::map<std::pair<std::int64_t, int>, CouplingKey> coupling_row;  // (tag, stage) → coupling
   std::set<size_t> link_costs;  // linear costs that price a link
   std::set<size_t> link_rows;   // rows of the link splits
-  const PriceMessage own_previous = price_msg_;
+  const PriceMessage& own_previous = price_msg_;  // round r − 1's, replaced only once this round is planned
   const std::vector<Eigen::Vector3d>& q_self = plan_msg_.positions;
   std::map<CouplingKey, std::vector<double>> new_shares;
   for (const auto& [key, c] : couplings_) {

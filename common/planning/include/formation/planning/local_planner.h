@@ -21,7 +21,6 @@
 #include <map>
 #include <set>
 #include <memory>
-#include <optional>
 #include <vector>
 
 #include "formation/model/formation_problem.h"
