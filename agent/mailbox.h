@@ -16,43 +16,19 @@
 
 #include "formation.h"
 #include "formation/dds/conversions.h"
+#include "formation/planning/history.h"
+
+namespace formation::msg {
+// The stamps planning::History orders the wire samples by.
+inline planning::Stamp stamp_of(const UavState& m) { return {m.step(), m.round()}; }
+inline planning::Stamp stamp_of(const PredictedPlan& m) { return {m.step(), m.round()}; }
+inline planning::Stamp stamp_of(const DualPrices& m) { return {m.step(), m.round()}; }
+}  // namespace formation::msg
 
 namespace formation::agent {
 
-// When a sample was made: step, then round; round −1 (the report after the
-// step) comes after every exchange round of that step.
-struct Stamp {
-  int step = 0, round = 0;
-  static Stamp of(int step, int round) { return {step, round}; }
-  long long order() const { return static_cast<long long>(step) * (1 << 20) + (round < 0 ? (1 << 20) - 1 : round); }
-};
-
-// The samples of one kind from one UAV, oldest first.
-template <class M>
-class History {
- public:
-  // Keeps samples of the last `kSteps` steps only.
-  static constexpr int kSteps = 3;
-  void put(const M& m) {
-    const Stamp s = Stamp::of(m.step(), m.round());
-    samples_[s.order()] = m;
-    while (!samples_.empty() && samples_.begin()->second.step() < m.step() - kSteps) samples_.erase(samples_.begin());
-  }
-  // The newest sample made at or before `s`; none when there is nothing that old.
-  const M* at_or_before(Stamp s) const {
-    auto it = samples_.upper_bound(s.order());
-    if (it == samples_.begin()) return nullptr;
-    return &std::prev(it)->second;
-  }
-  int count_step(int step) const {
-    return static_cast<int>(std::count_if(samples_.begin(), samples_.end(),
-                                          [&](const auto& kv) { return kv.second.step() == step; }));
-  }
-  bool reached(Stamp s) const { return !samples_.empty() && samples_.rbegin()->first >= s.order(); }
-
- private:
-  std::map<long long, M> samples_;
-};
+using planning::History;
+using planning::Stamp;
 
 struct Heard {
   History<msg::UavState> states;
@@ -66,6 +42,9 @@ struct PendingCommand {
   dds::CommandKind kind = dds::CommandKind::kStep;
   int step = 0;
   std::vector<int> uavs;
+  double value = 0;          // loss
+  int assignment_epoch = 0;  // assign
+  std::vector<int> members;  // assign
 };
 
 class Mailbox {
@@ -120,7 +99,8 @@ class Mailbox {
     } else if (kind == dds::CommandKind::kStart) {
       epoch_ns_ = c.epoch_ns();
     } else {
-      commands_.push_back({kind, c.step(), std::vector<int>(c.uavs().begin(), c.uavs().end())});
+      commands_.push_back({kind, c.step(), std::vector<int>(c.uavs().begin(), c.uavs().end()), c.value(),
+                           c.assignment_epoch(), std::vector<int>(c.members().begin(), c.members().end())});
     }
     changed_.notify_all();
   }

@@ -54,10 +54,12 @@ struct Options {
 class UavAgent {
  public:
   UavAgent(const model::Scenario& scenario, const Options& options)
-      : s_(scenario), opt_(options), radio_(scenario.safety.comm_range),
+      : s_(scenario), opt_(options), radio_(scenario.safety.comm_range, scenario.links.loss, scenario.links.seed),
         node_("uav" + std::to_string(options.id), options.qos, options.domain),
         planner_(scenario, options.id, planner_settings(scenario)) {
     const int id = options.id;
+    for (const auto& uav : s_.uavs) members_.insert(uav.id);
+    for (const auto& pair : s_.links.pairs) radio_.set_loss(pair.a, pair.b, pair.loss);
     node_.set_minimum_deadline(3.0 * s_.time.dt);
     state_w_ = node_.writer(formation::dds::state_topic(id));
     plan_w_ = node_.writer(formation::dds::plan_topic(id));
@@ -205,6 +207,13 @@ class UavAgent {
         radio_.cut(c.uavs[0], c.uavs[1]);
       } else if (c.kind == CommandKind::kRestore) {
         radio_.restore(c.uavs[0], c.uavs[1]);
+      } else if (c.kind == CommandKind::kLoss) {
+        if (c.uavs.empty()) radio_.set_loss_all(c.value);
+        else radio_.set_loss(c.uavs[0], c.uavs[1], c.value);
+      } else if (c.kind == CommandKind::kAssign && c.assignment_epoch > planner_.epoch()) {
+        // Every agent computes the same formation from the same members.
+        members_ = std::set<int>(c.members.begin(), c.members.end());
+        planner_.set_assignment(planning::assign(s_, members_, c.assignment_epoch));
       }
     }
   }
@@ -275,6 +284,12 @@ class UavAgent {
     publish(prices_w_, formation::dds::to_msg(prices));
   }
 
+  // Message loss (planning/radio.h): a sample the radio loses is passed over
+  // for the newest older one, exactly as the in-process swarm does.
+  auto kept_by_radio(int sender, planning::Channel channel) const {
+    return [this, sender, channel](Stamp at) { return !radio_.drops(opt_.id, sender, channel, at.step, at.round); };
+  }
+
   // The ground station's command writer was alive and is not any more.
   bool ground_station_lost() const {
     return command_reader_->ever_alive() && command_reader_->alive_writers() == 0;
@@ -331,7 +346,7 @@ class UavAgent {
     std::map<int, planning::StateMessage> states;
     mail_.with_heard([&](const std::map<int, Heard>& heard) {
       for (const auto& [id, h] : heard) {
-        const msg::UavState* st = h.states.at_or_before(Stamp::of(step, 0));
+        const msg::UavState* st = h.states.at_or_before(Stamp::of(step, 0), kept_by_radio(id, planning::Channel::kState));
         if (!st || dead_.count(id) || silent(id)) continue;
         states[id] = from_msg(*st);
       }
@@ -352,8 +367,9 @@ class UavAgent {
           const auto it = heard.find(id);
           if (it == heard.end()) continue;
           const Heard& h = it->second;
-          if (const msg::PredictedPlan* plan = h.plans.at_or_before(want)) plans[id] = from_msg(*plan);
-          if (const msg::DualPrices* price = h.prices.at_or_before(want))
+          if (const msg::PredictedPlan* plan = h.plans.at_or_before(want, kept_by_radio(id, planning::Channel::kPlan)))
+            plans[id] = from_msg(*plan);
+          if (const msg::DualPrices* price = h.prices.at_or_before(want, kept_by_radio(id, planning::Channel::kPrices)))
             if (auto p = from_msg(*price).prices) prices[id] = std::move(*p);
           age_sum_ += std::chrono::duration<double>(Clock::now() - h.received).count();
           ++age_n_;
@@ -402,6 +418,7 @@ class UavAgent {
     report.position = planner_.state().position();
     report.heading = planner_.state().pose[3];
     report.alive = planner_.state().alive;
+    report.epoch = planner_.epoch();
     const model::Control c = planner_.fly();
     publish_state(report, c);
     return true;
@@ -422,6 +439,7 @@ class UavAgent {
   formation::dds::Reader<msg::Command>* command_reader_ = nullptr;
   std::map<int, double> link_table_;
   std::set<int> dead_;
+  std::set<int> members_;  // of the assignment in force (every UAV of the file at first)
   bool killed_ = false;
   long long epoch_ns_ = 0;
   unsigned long long sent_ = 0, dropped_ = 0, misses_ = 0, holds_ = 0, logged_refusals_ = 0, split_shortfalls_ = 0;

@@ -31,6 +31,8 @@
 #include "formation/model/communication_graph.h"
 #include "formation/model/metrics.h"
 #include "formation/model/scenario.h"
+#include "formation/planning/assignment.h"
+#include "formation/planning/fault_state.h"
 #include "formation/planning/local_planner.h"
 #include "formation/model/scenario_timeline.h"
 #include "operator_commands.h"
@@ -50,6 +52,7 @@ struct Options {
   std::string qos = FORMATION_DEFAULT_QOS_FILE;
   int timeout_ms = 10000;
   std::string commands = "-";  // "-": stdin; "": none
+  bool reconfigure = true;
 };
 
 // Reports (round −1 states) and hellos, filled from the DDS threads.
@@ -92,35 +95,16 @@ class CommandQueue {
   std::vector<std::pair<int, std::string>> lines_;
 };
 
-// One line of events.csv: what the operator or the scenario asked, when it
-// took effect, and whether it was applied.
-struct Event {
-  double t = 0;
-  int step = 0;
-  std::string source, command, outcome;
-};
-
-std::string csv_field(const std::string& text) {
-  std::string out = "\"";
-  for (char ch : text) out += ch == '"' ? std::string("\"\"") : std::string(1, ch);
-  return out + "\"";
-}
-
-void write_events_csv(const std::filesystem::path& path, const std::vector<Event>& events) {
-  std::ostringstream text;
-  text << "t,step,source,command,outcome\n";
-  for (const auto& e : events)
-    text << e.t << "," << e.step << "," << e.source << "," << csv_field(e.command) << "," << csv_field(e.outcome)
-         << "\n";
-  model::write_text_atomically(path.string(), text.str());
-}
+using planning::MissionEvent;
 
 using formation::dds::CommandKind;
 
 class GroundStation {
  public:
   GroundStation(const model::Scenario& s, const Options& opt)
-      : opt_(opt), timeline_(s), node_("ground_station", opt.qos, opt.domain) {
+      : opt_(opt), timeline_(s), node_("ground_station", opt.qos, opt.domain),
+        faults_(timeline_.initial(), opt.reconfigure) {
+    flown_[0] = timeline_.initial();
     node_.set_minimum_deadline(3.0 * s.time.dt);
     commands_ = node_.writer(formation::dds::command_topic());
     threats_ = node_.writer(formation::dds::threat_topic());
@@ -177,19 +161,20 @@ class GroundStation {
       if (!opt_.realtime) command(CommandKind::kStep, step);
       if (!collect_step(step, t)) break;
       completed = step + 1;
-      if (static_cast<int>(lost_.size() + killed_.size()) == n) break;
+      if (static_cast<int>(faults_.lost().size() + faults_.killed().size()) == n) break;
     }
     command(CommandKind::kStop, -1);
     const double wall = std::chrono::duration<double>(Clock::now() - start).count();
     write_results(completed, wall);
     if (g_interrupted) return 130;
-    return completed == steps && lost_.empty() ? 0 : 1;
+    return completed == steps && faults_.lost().empty() ? 0 : 1;
   }
 
  private:
   static bool valid(const msg::UavState& m, int id) { return formation::dds::check_uav_state(m, id).empty(); }
 
-  void command(formation::dds::CommandKind kind, int step, std::vector<int> uavs = {}, long long epoch_ns = 0) {
+  void command(formation::dds::CommandKind kind, int step, std::vector<int> uavs = {}, long long epoch_ns = 0,
+               double value = 0) {
     msg::Command c;
     c.seq(seq_++);
     c.kind(formation::dds::to_wire(kind));
@@ -197,7 +182,31 @@ class GroundStation {
     c.uavs(uavs);
     c.threat_revision(revision_);
     c.epoch_ns(epoch_ns);
+    c.assignment_epoch(faults_.assignment().epoch);
+    c.value(value);
+    if (kind == CommandKind::kAssign) {
+      const auto& members = faults_.assignment().members;
+      c.members(std::vector<int>(members.begin(), members.end()));
+    }
     commands_->write(c);
+  }
+
+  // A change of membership (a kill, a UAV lost or back): the new epoch to
+  // every agent, from this step on, and into the logs.
+  void announce_assignment(int step, double t, const std::string& cause) {
+    const auto a = faults_.take_new_assignment();
+    if (!a) return;
+    command(CommandKind::kAssign, step);
+    model::Scenario flown = timeline_.initial();
+    planning::apply_assignment(*a, flown);
+    flown_[a->epoch] = flown;
+    model::Scenario next = timeline_.current();
+    planning::apply_assignment(*a, next);
+    timeline_.change_at(t, next);
+    events_.push_back({t, step, "reconfiguration", "epoch " + std::to_string(a->epoch) + " (" + cause + ")",
+                       planning::describe(*a)});
+    std::fprintf(stderr, "ground_station: t = %g s: epoch %d (%s): %s\n", t, a->epoch, cause.c_str(),
+                 planning::describe(*a).c_str());
   }
 
   // Every threat of the current map, as revision `revision_`.
@@ -237,6 +246,7 @@ class GroundStation {
     std::vector<OperatorCommand> later;
     model::Scenario next = timeline_.current();
     bool threats_changed = false;
+    std::string reconfigured_by;
     for (const auto& c : scheduled_) {
       if (c.at && *c.at > t + 1e-9) {
         later.push_back(c);
@@ -252,17 +262,24 @@ class GroundStation {
             threats_changed = true;
             break;
           case OperatorCommand::Verb::kKill:
-            if (killed_.count(c.uavs[0]) || lost_.count(c.uavs[0]))
-              throw ground_station::OperatorCommandError("kill: UAV " + std::to_string(c.uavs[0]) + " is already gone");
-            killed_.insert(c.uavs[0]);
+            refuse_unless(faults_.kill(c.uavs[0]));
             command(CommandKind::kKill, step, c.uavs);
+            reconfigured_by += (reconfigured_by.empty() ? "kill " : ", kill ") + std::to_string(c.uavs[0]);
             break;
-          // The agents own the radio: they drop each other's samples.
+          // The agents own the radio: they drop each other's samples. The
+          // station keeps the same radio to refuse what cannot apply.
           case OperatorCommand::Verb::kCut:
+            refuse_unless(faults_.cut(c.uavs[0], c.uavs[1]));
             command(CommandKind::kCut, step, c.uavs);
             break;
           case OperatorCommand::Verb::kRestore:
+            refuse_unless(faults_.restore(c.uavs[0], c.uavs[1]));
             command(CommandKind::kRestore, step, c.uavs);
+            break;
+          case OperatorCommand::Verb::kLoss:
+            refuse_unless(c.uavs.empty() ? faults_.set_loss_all(c.loss)
+                                         : faults_.set_loss(c.uavs[0], c.uavs[1], c.loss));
+            command(CommandKind::kLoss, step, c.uavs, 0, c.loss);
             break;
         }
         events_.push_back({t, step, source, c.text, "applied"});
@@ -276,6 +293,20 @@ class GroundStation {
       timeline_.change_at(t, next);
       publish_threat_map(t);
     }
+    // UAVs lost or back while collecting the last step, then the commands'.
+    for (const auto& [id, back] : membership_news_) {
+      const std::string refusal = back ? faults_.rejoin(id) : faults_.lose(id);
+      if (!refusal.empty()) continue;
+      events_.push_back({t, step, "ground_station", (back ? "rejoin " : "lost ") + std::to_string(id),
+                         back ? "reports again" : "no report"});
+      announce_assignment(step, t, (back ? "UAV " : "lost UAV ") + std::to_string(id) + (back ? " back" : ""));
+    }
+    membership_news_.clear();
+    if (!reconfigured_by.empty()) announce_assignment(step, t, reconfigured_by);
+  }
+
+  static void refuse_unless(const std::string& refusal) {
+    if (!refusal.empty()) throw ground_station::OperatorCommandError(refusal);
   }
 
   void refuse(int step, double t, const std::string& source, const std::string& line, const std::string& why) {
@@ -306,7 +337,7 @@ class GroundStation {
       const auto it = inbox_.reports_.find(step);
       int have = it == inbox_.reports_.end() ? 0 : static_cast<int>(it->second.size());
       for (const auto& uav : s.uavs)
-        if ((killed_.count(uav.id) || lost_.count(uav.id) || silent(uav.id)) &&
+        if ((faults_.killed().count(uav.id) || faults_.lost().count(uav.id) || silent(uav.id)) &&
             !(it != inbox_.reports_.end() && it->second.count(uav.id)))
           ++have;
       return have >= n;
@@ -316,13 +347,21 @@ class GroundStation {
     const auto& reports = inbox_.reports_[step];
     std::vector<model::TrajectoryRow> now;
     for (const auto& uav : s.uavs) {
-      if (killed_.count(uav.id)) continue;
+      if (faults_.killed().count(uav.id)) continue;
+      const bool was_lost = faults_.lost().count(uav.id) > 0;
       const auto it = reports.find(uav.id);
       if (it == reports.end()) {
-        if (!lost_.count(uav.id))
+        ++outage_steps_[uav.id];
+        if (!was_lost) {
           std::fprintf(stderr, "ground_station: UAV %d did not report step %d, marked lost\n", uav.id, step);
-        if (lost_.insert(uav.id).second) events_.push_back({t, step, "ground_station", "lost " + std::to_string(uav.id), "no report"});
+          membership_news_.emplace_back(uav.id, false);
+          ever_lost_.insert(uav.id);
+        }
         continue;
+      }
+      if (was_lost) {
+        std::fprintf(stderr, "ground_station: UAV %d reports again at step %d\n", uav.id, step);
+        membership_news_.emplace_back(uav.id, true);
       }
       const msg::UavState& m = it->second;
       model::TrajectoryRow r;
@@ -335,6 +374,11 @@ class GroundStation {
       r.vz = m.vz();
       r.role = uav.role;
       r.alive = m.alive();
+      // The formation it says it flew; an epoch the station never announced
+      // (a forged or corrupt sample) is recorded as the current one.
+      const auto flown = flown_.count(m.epoch()) ? flown_.find(m.epoch()) : std::prev(flown_.end());
+      planning::record_assignment(flown->second.uavs[timeline_.initial().uav_index(uav.id)], flown->first, r);
+      if (m.epoch() != faults_.assignment().epoch) ++old_epoch_rows_;
       rows_.push_back(r);
       now.push_back(r);
       solver_.solve_ms.push_back(m.solve_ms());
@@ -409,14 +453,22 @@ class GroundStation {
     json["mode"] = opt_.realtime ? "realtime" : "lockstep";
     // SIGINT/SIGTERM: the steps flown so far are kept and said to be all.
     json["interrupted"] = g_interrupted.load();
-    json["lost_uavs"] = std::vector<int>(lost_.begin(), lost_.end());
-    json["killed_uavs"] = std::vector<int>(killed_.begin(), killed_.end());
+    json["lost_uavs"] = std::vector<int>(faults_.lost().begin(), faults_.lost().end());
+    json["killed_uavs"] = std::vector<int>(faults_.killed().begin(), faults_.killed().end());
+    nlohmann::json outages = nlohmann::json::object();
+    for (const auto& [id, n] : outage_steps_) outages[std::to_string(id)] = n;
+    json["faults"] = {{"reconfigure", faults_.reconfigures()},
+                      {"assignment_epoch", faults_.assignment().epoch},
+                      {"ever_lost_uavs", std::vector<int>(ever_lost_.begin(), ever_lost_.end())},
+                      {"outage_steps", outages},
+                      {"rows_on_an_older_epoch", old_epoch_rows_},
+                      {"uncovered_threats", faults_.assignment().uncovered}};
     json["threat_map_changes"] = timeline_.changes();
     json["events"] = static_cast<int>(events_.size());
     const std::filesystem::path out(opt_.out);
     model::write_trajectory_csv((out / "trajectory.csv").string(), rows_);
     model::write_connectivity_csv((out / "connectivity.csv").string(), model::connectivity_series(s0, rows_));
-    write_events_csv(out / "events.csv", events_);
+    planning::write_events_csv((out / "events.csv").string(), events_);
     std::ostringstream links;
     links << "t,id,neighbour,distance\n";
     for (const auto& l : links_) links << l.t << "," << l.id << "," << l.neighbour << "," << l.distance << "\n";
@@ -441,7 +493,7 @@ class GroundStation {
   std::unique_ptr<formation::dds::Writer<msg::ConnectivityReport>> connectivity_;
   std::map<int, formation::dds::Reader<msg::UavState>*> readers_;
   std::vector<OperatorCommand> scheduled_;
-  std::vector<Event> events_;
+  std::vector<MissionEvent> events_;
   std::map<std::string, bool> was_active_;
   std::vector<model::TrajectoryRow> rows_;
   std::map<int, msg::UavState> last_;
@@ -452,7 +504,12 @@ class GroundStation {
   };
   std::vector<LinkUse> links_;  // whose data each agent used, per step
   model::SolverStats solver_;
-  std::set<int> lost_, killed_;
+  planning::FaultState faults_;
+  std::map<int, model::Scenario> flown_;  // the file's scenario under each epoch's assignment
+  std::vector<std::pair<int, bool>> membership_news_;  // (id, back) seen while collecting a step
+  std::set<int> ever_lost_;
+  std::map<int, int> outage_steps_;  // steps each UAV (not killed) did not report
+  long long old_epoch_rows_ = 0;
   std::chrono::system_clock::time_point epoch_;
   int seq_ = 0, revision_ = -1;
 };
@@ -471,6 +528,8 @@ int main(int argc, char** argv) {
   app.add_option("--qos", opt.qos, "QoS profiles XML")->check(CLI::ExistingFile);
   app.add_option("--timeout-ms", opt.timeout_ms, "lockstep: wait per step for the agents' reports")
       ->check(CLI::Range(1, 600000));
+  app.add_flag("!--no-reconfigure", opt.reconfigure,
+               "ablation: a lost UAV's slot and targets are not reassigned (docs/faults.md)");
   bool check_only = false;
   app.add_flag("--check", check_only, "only check the scenario and the options, start nothing");
   app.add_option("--commands", opt.commands,

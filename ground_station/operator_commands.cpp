@@ -47,6 +47,7 @@ const char* to_string(OperatorCommand::Verb verb) {
     case OperatorCommand::Verb::kKill: return "kill";
     case OperatorCommand::Verb::kCut: return "cut";
     case OperatorCommand::Verb::kRestore: return "restore";
+    case OperatorCommand::Verb::kLoss: return "loss";
   }
   return "?";
 }
@@ -110,8 +111,19 @@ std::optional<OperatorCommand> parse_operator_command(const std::string& line) {
     c.verb = verb == "cut" ? OperatorCommand::Verb::kCut : OperatorCommand::Verb::kRestore;
     c.uavs = {uav_id(args[0], verb), uav_id(args[1], verb)};
     if (c.uavs[0] == c.uavs[1]) fail(verb + ": a link needs two different UAVs");
+  } else if (verb == "loss") {
+    c.verb = OperatorCommand::Verb::kLoss;
+    if (args.size() == 2 && args[0] == "all") {
+      c.loss = number(args[1], "loss P");
+    } else {
+      arity(3, 3, "loss UAV UAV P | loss all P");
+      c.uavs = {uav_id(args[0], verb), uav_id(args[1], verb)};
+      if (c.uavs[0] == c.uavs[1]) fail("loss: a link needs two different UAVs");
+      c.loss = number(args[2], "loss P");
+    }
+    if (c.loss < 0 || c.loss > 1) fail("loss: the probability must be in [0, 1], got " + args.back());
   } else {
-    fail("unknown command '" + verb + "' (add, move, remove, kill, cut, restore; 'at T' schedules)");
+    fail("unknown command '" + verb + "' (add, move, remove, kill, cut, restore, loss; 'at T' schedules)");
   }
   return c;
 }
@@ -120,12 +132,16 @@ OperatorCommand command_of(const model::Fault& fault) {
   OperatorCommand c;
   c.at = fault.at;
   c.uavs = fault.uavs;
-  c.verb = fault.kind == "kill_uav"   ? OperatorCommand::Verb::kKill
-           : fault.kind == "cut_link" ? OperatorCommand::Verb::kCut
-                                      : OperatorCommand::Verb::kRestore;
+  c.verb = fault.kind == "kill_uav"       ? OperatorCommand::Verb::kKill
+           : fault.kind == "cut_link"     ? OperatorCommand::Verb::kCut
+           : fault.kind == "restore_link" ? OperatorCommand::Verb::kRestore
+                                          : OperatorCommand::Verb::kLoss;
+  c.loss = fault.loss;
   std::ostringstream text;
   text << "at " << fault.at << " " << to_string(c.verb);
+  if (c.verb == OperatorCommand::Verb::kLoss && fault.uavs.empty()) text << " all";
   for (int id : fault.uavs) text << " " << id;
+  if (c.verb == OperatorCommand::Verb::kLoss) text << " " << fault.loss;
   c.text = text.str();
   c.where = "scenario faults";
   return c;
@@ -165,6 +181,7 @@ void apply_operator_command(const OperatorCommand& c, double t, model::Scenario&
     case OperatorCommand::Verb::kKill:
     case OperatorCommand::Verb::kCut:
     case OperatorCommand::Verb::kRestore:
+    case OperatorCommand::Verb::kLoss:
       for (int id : c.uavs) expect_uav(s, id, verb);
       return;
   }

@@ -7,6 +7,8 @@
 //   [at T] kill UAV
 //   [at T] cut UAV UAV
 //   [at T] restore UAV UAV
+//   [at T] loss UAV UAV P       (the link loses each sample with probability P)
+//   [at T] loss all P           (every link)
 //   # comment
 //
 // `add` takes one threat in the scenario file's schema (docs/model.md), so
@@ -30,14 +32,15 @@ class OperatorCommandError : public std::runtime_error {
 };
 
 struct OperatorCommand {
-  enum class Verb { kAdd, kMove, kRemove, kKill, kCut, kRestore };
+  enum class Verb { kAdd, kMove, kRemove, kKill, kCut, kRestore, kLoss };
   Verb verb = Verb::kAdd;
   std::optional<double> at;    // simulated time [s]; none: the next step
   model::Threat threat;        // add
   std::string threat_id;       // move, remove
   Eigen::Vector3d position{0, 0, 0};
   bool has_z = false;          // move: Z given
-  std::vector<int> uavs;       // kill (one), cut and restore (two)
+  std::vector<int> uavs;       // kill (one), cut, restore and loss (two; loss all: none)
+  double loss = 0;             // loss: probability in [0, 1]
   std::string text;            // the line as given, for the event log
   std::string where;           // "line 3" or "scenario faults[0]", for messages
 };

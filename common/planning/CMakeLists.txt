@@ -2,9 +2,12 @@
 # messages a planner exchanges, the pair split of the couplings, the radio,
 # one UAV's local planner, and the in-process swarm that runs N of them.
 add_library(formation_planning STATIC
+  src/assignment.cpp
   src/coupling.cpp
+  src/fault_state.cpp
   src/local_planner.cpp
   src/messages.cpp
+  src/radio.cpp
   src/swarm.cpp)
 add_library(formation::planning ALIAS formation_planning)
 target_include_directories(formation_planning

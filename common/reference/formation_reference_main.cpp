@@ -2,7 +2,8 @@
 // The centralized reference run (formation, naive), or the in-process swarm
 // of local planners (distributed: the agents' method without processes or
 // DDS, common/planning/swarm.h): writes DIR/trajectory.csv and
-// DIR/results.json (and DIR/links.csv for the swarm).
+// DIR/results.json, DIR/events.csv (faults and reconfigurations; both
+// apply the scenario's faults) and DIR/links.csv for the swarm.
 // Exit codes: 0 done, 2 bad command line or scenario (nothing written), 1 failure.
 
 #include <CLI/CLI.hpp>
@@ -41,6 +42,9 @@ int main(int argc, char** argv) {
   app.add_option("--steps", max_steps, "stop after this many control steps (default: whole mission)")
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--verbose", verbose, "one solver line per step on stderr");
+  bool reconfigure = true;
+  app.add_flag("!--no-reconfigure", reconfigure,
+               "ablation: a killed UAV's slot and targets are not reassigned (docs/faults.md)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -70,7 +74,9 @@ int main(int argc, char** argv) {
       options.max_steps = max_steps;
       options.price_weight = price_weight;
       options.verbose = verbose;
+      options.reconfigure = reconfigure;
       const planning::SwarmLog log = planning::run_swarm_mission(scenario, options);
+      planning::write_events_csv((out / "events.csv").string(), log.events);
       results = model::compute_results(scenario, log.trajectory, log.solver, log.wall_s, policy);
       std::vector<double> per_step = log.step_solve_ms;
       std::sort(per_step.begin(), per_step.end());
@@ -90,6 +96,10 @@ int main(int argc, char** argv) {
                {"holds", log.holds},
                {"stale_inputs", log.stale},
                {"refused_inputs", log.refused},
+               {"one_sided_couplings", log.one_sided},
+               {"guarded_pairs", log.guarded},
+               {"reconfigurations", log.reconfigurations},
+               {"heard_on_another_epoch", log.other_epoch},
                {"local_solves", log.rounds_solved},
                {"solve_ms_per_agent_step",
                 {{"mean", per_step.empty() ? 0.0 : total / per_step.size()},
@@ -105,7 +115,9 @@ int main(int argc, char** argv) {
       options.policy = policy == "naive" ? model::Policy::kNaive : model::Policy::kFormation;
       options.max_steps = max_steps;
       options.verbose = verbose;
+      options.reconfigure = reconfigure;
       const reference::MissionLog log = reference::run_reference_mission(scenario, options);
+      planning::write_events_csv((out / "events.csv").string(), log.events);
       results = model::compute_results(scenario, log.trajectory, log.solver, log.wall_s, policy);
       model::write_trajectory_csv((out / "trajectory.csv").string(), log.trajectory);
     }

@@ -9,6 +9,7 @@
 #include "formation/model/metrics.h"
 #include "formation/model/problem_builder.h"
 #include "formation/model/scenario.h"
+#include "formation/planning/swarm.h"
 #include "formation/solver/result.h"
 #include "formation/solver/settings.h"
 
@@ -18,10 +19,16 @@ struct MissionOptions {
   model::Policy policy = model::Policy::kFormation;
   int max_steps = -1;      // < 0: the scenario's duration
   bool verbose = false;    // one line per step on stderr
+  // The scenario's faults are applied as the ground station applies them
+  // (planning/fault_state.h): a killed UAV leaves, a cut link is no
+  // backbone edge, and the formation reconfigures (false: the ablation).
+  // Message loss has no meaning for a joint solve and is ignored.
+  bool reconfigure = true;
 };
 
 struct MissionLog {
   std::vector<model::TrajectoryRow> trajectory;
+  std::vector<planning::MissionEvent> events;
   model::SolverStats solver;
   double wall_s = 0;
 };

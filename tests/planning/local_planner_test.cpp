@@ -146,7 +146,7 @@ TEST(LocalPlanner, InconsistentInputsAreRefusedNeverUsed) {
   EXPECT_TRUE(check_plan(future, 2, 20).empty()) << "well-formed on its own; refused for its round";
 }
 
-TEST(LocalPlanner, PricesForACouplingTheReceiverDoesNotHaveAreRefused) {
+TEST(LocalPlanner, PricesForACouplingOnlyTheSenderHoldsAreIgnored) {
   // 5 km apart: in radio range (a backbone link) but beyond the collision
   // coupling range, so A has a link coupling with B and no collision one.
   std::string yaml = kConverging;
@@ -166,9 +166,30 @@ TEST(LocalPlanner, PricesForACouplingTheReceiverDoesNotHaveAreRefused) {
   a.plan_round(1, {{2, {&rb.plan, &rb.prices}}});
   const PlanMessage b_plan = b.plan_message();
   const RoundReport r = a.plan_round(2, {{2, {&b_plan, &claim}}});
-  EXPECT_EQ(r.refused, 1);
-  ASSERT_EQ(r.refusals.size(), 1u);
-  EXPECT_NE(r.refusals[0].find("collision coupling this UAV does not have"), std::string::npos) << r.refusals[0];
+  // Under loss one side may couple a pair from an older state and the
+  // other not (begin_step): the entry is counted and ignored, the link's
+  // prices in the same message are used.
+  EXPECT_EQ(r.refused, 0);
+  EXPECT_EQ(r.one_sided, 1);
+  EXPECT_FALSE(r.held);
+}
+
+TEST(LocalPlanner, AStateFromAnEarlierStepCouplesThePairConservatively) {
+  // 5 km apart: beyond the collision coupling range with a fresh state, but
+  // B's state is 40 steps old (its newer ones lost): B may have flown
+  // 40 × v_max toward A since, so A couples the pair for collision.
+  std::string yaml = kConverging;
+  yaml.replace(yaml.find("[0, 150, 1500]"), 14, "[0, 5000, 1500]");
+  const model::Scenario s = model::parse_scenario(yaml, "far-pair");
+  const Radio radio(s.safety.comm_range);
+  LocalPlanner a(s, 1, Pair::settings()), b(s, 2, Pair::settings());
+  auto rb = b.open_step(0);
+  a.open_step(0);
+  a.begin_step({{2, rb.state}}, radio);
+  EXPECT_EQ(a.prices().count({2, CouplingKind::kCollision}), 0u);
+  a.open_step(40);
+  a.begin_step({{2, rb.state}}, radio);
+  EXPECT_EQ(a.prices().count({2, CouplingKind::kCollision}), 1u);
 }
 
 TEST(LocalPlanner, PricesAreTheSensitivityOfTheLocalOptimumToItsRoom) {

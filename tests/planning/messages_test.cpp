@@ -11,7 +11,7 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 TEST(MessageChecks, State) {
-  StateMessage m{4, 10, 0, {1, 2, 3}, 0.1, 40, true};
+  StateMessage m{4, 10, 0, 0, {1, 2, 3}, 0.1, 40, true};
   EXPECT_EQ(check_state(m, 4), "");
   EXPECT_NE(check_state(m, 5).find("claims id 4 on UAV 5's topic"), std::string::npos);
   m.position.y() = kNaN;
@@ -25,7 +25,7 @@ TEST(MessageChecks, State) {
 }
 
 TEST(MessageChecks, Plan) {
-  PlanMessage m{2, 3, 1, std::vector<Eigen::Vector3d>(20, Eigen::Vector3d(1, 2, 3))};
+  PlanMessage m{2, 3, 1, 0, std::vector<Eigen::Vector3d>(20, Eigen::Vector3d(1, 2, 3))};
   EXPECT_EQ(check_plan(m, 2, 20), "");
   EXPECT_NE(check_plan(m, 2, 19).find("has 20 stages, the horizon is 19"), std::string::npos);
   m.positions[7].z() = std::numeric_limits<double>::infinity();
@@ -33,7 +33,7 @@ TEST(MessageChecks, Plan) {
 }
 
 TEST(MessageChecks, Prices) {
-  PriceMessage m{2, 3, 1, {{1, CouplingKind::kCollision, std::vector<double>(4, 0.5), std::vector<double>(4, 0.5)}}};
+  PriceMessage m{2, 3, 1, 0, {{1, CouplingKind::kCollision, std::vector<double>(4, 0.5), std::vector<double>(4, 0.5)}}};
   EXPECT_EQ(check_prices(m, 2, 4), "");
   EXPECT_NE(check_prices(m, 2, 5).find("not 5 stages long"), std::string::npos);
   auto bad = m;

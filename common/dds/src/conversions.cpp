@@ -97,6 +97,7 @@ msg::UavState to_msg(const planning::StateMessage& s) {
   m.id(s.id);
   m.step(s.step);
   m.round(s.round);
+  m.epoch(s.epoch);
   m.position(to_msg(s.position));
   m.heading(s.heading);
   m.speed(s.speed);
@@ -109,6 +110,7 @@ planning::StateMessage from_msg(const msg::UavState& m) {
   s.id = m.id();
   s.step = m.step();
   s.round = m.round();
+  s.epoch = m.epoch();
   s.position = from_msg(m.position());
   s.heading = m.heading();
   s.speed = m.speed();
@@ -128,6 +130,7 @@ msg::PredictedPlan to_msg(const planning::PlanMessage& p) {
   m.id(p.id);
   m.step(p.step);
   m.round(p.round);
+  m.epoch(p.epoch);
   for (const auto& v : p.positions) m.positions().push_back(to_msg(v));
   return m;
 }
@@ -137,6 +140,7 @@ planning::PlanMessage from_msg(const msg::PredictedPlan& m) {
   p.id = m.id();
   p.step = m.step();
   p.round = m.round();
+  p.epoch = m.epoch();
   for (const auto& v : m.positions()) p.positions.push_back(from_msg(v));
   return p;
 }
@@ -146,6 +150,7 @@ msg::DualPrices to_msg(const planning::PriceMessage& p) {
   m.id(p.id);
   m.step(p.step);
   m.round(p.round);
+  m.epoch(p.epoch);
   for (const auto& c : p.couplings) {
     msg::CouplingPrice w;
     w.other(c.other);
@@ -163,6 +168,7 @@ PricesOrError from_msg(const msg::DualPrices& m) {
   p.id = m.id();
   p.step = m.step();
   p.round = m.round();
+  p.epoch = m.epoch();
   for (const auto& w : m.couplings()) {
     const auto kind = planning::coupling_kind_from_wire(w.kind());
     if (!kind) {
@@ -183,13 +189,15 @@ const char* to_wire(CommandKind kind) {
     case CommandKind::kKill: return "kill";
     case CommandKind::kCut: return "cut";
     case CommandKind::kRestore: return "restore";
+    case CommandKind::kLoss: return "loss";
+    case CommandKind::kAssign: return "assign";
   }
   return "?";
 }
 
 std::optional<CommandKind> command_kind_from_wire(const std::string& text) {
   for (CommandKind k : {CommandKind::kStep, CommandKind::kStop, CommandKind::kStart, CommandKind::kKill,
-                        CommandKind::kCut, CommandKind::kRestore})
+                        CommandKind::kCut, CommandKind::kRestore, CommandKind::kLoss, CommandKind::kAssign})
     if (text == to_wire(k)) return k;
   return std::nullopt;
 }
@@ -198,10 +206,22 @@ std::string check_command(const msg::Command& c) {
   const std::string kind = c.kind().to_string();
   const auto k = command_kind_from_wire(kind);
   if (!k) return "command " + std::to_string(c.seq()) + ": unknown kind '" + kind + "'";
-  const size_t need = *k == CommandKind::kKill ? 1 : (*k == CommandKind::kCut || *k == CommandKind::kRestore) ? 2 : 0;
-  if (c.uavs().size() != need)
-    return "command " + std::to_string(c.seq()) + " (" + kind + "): needs " + std::to_string(need) + " UAV ids";
-  if (*k == CommandKind::kStep && c.step() < 0) return "command " + std::to_string(c.seq()) + ": step before 0";
+  const std::string what = "command " + std::to_string(c.seq()) + " (" + kind + ")";
+  if (*k == CommandKind::kLoss) {
+    if (c.uavs().size() != 0 && c.uavs().size() != 2) return what + ": needs no UAV id (every link) or two";
+    if (!(c.value() >= 0.0 && c.value() <= 1.0)) return what + ": loss probability outside [0, 1]";
+  } else {
+    const size_t need = *k == CommandKind::kKill ? 1 : (*k == CommandKind::kCut || *k == CommandKind::kRestore) ? 2 : 0;
+    if (c.uavs().size() != need) return what + ": needs " + std::to_string(need) + " UAV ids";
+  }
+  if (c.uavs().size() == 2 && c.uavs()[0] == c.uavs()[1]) return what + ": a link needs two different UAVs";
+  if (*k == CommandKind::kStep && c.step() < 0) return what + ": step before 0";
+  if (c.assignment_epoch() < 0) return what + ": negative assignment epoch";
+  if (*k == CommandKind::kAssign) {
+    if (c.step() < 0) return what + ": step before 0";
+    for (size_t i = 1; i < c.members().size(); ++i)
+      if (c.members()[i] <= c.members()[i - 1]) return what + ": members not strictly ascending";
+  }
   return {};
 }
 

@@ -117,6 +117,26 @@ std::vector<ConnectivitySample> connectivity_series(const Scenario& s,
   return out;
 }
 
+Scenario as_flown(const Scenario& version, const std::vector<TrajectoryRow>& step) {
+  Scenario s = version;
+  bool recorded = false, reconfigured = false;
+  for (const auto& r : step) recorded = recorded || r.epoch >= 0, reconfigured = reconfigured || r.epoch > 0;
+  if (!recorded) return s;
+  std::set<int> present;
+  for (const auto& r : step) {
+    const int u = s.uav_index(r.id);
+    if (u < 0 || r.epoch < 0) continue;
+    present.insert(r.id);
+    s.uavs[u].member = r.member;
+    s.uavs[u].slot = r.slot;
+    s.uavs[u].targets = r.targets;
+  }
+  if (reconfigured)
+    for (auto& uav : s.uavs)
+      if (!present.count(uav.id)) uav.member = false;
+  return s;
+}
+
 MissionResults compute_results(const Scenario& s, const std::vector<TrajectoryRow>& rows,
                                const SolverStats& solver, double wall_s, const std::string& policy) {
   return compute_results(ScenarioTimeline(s), rows, solver, wall_s, policy);
@@ -142,7 +162,7 @@ MissionResults compute_results(const ScenarioTimeline& timeline, const std::vect
   int tracking_n = 0;
   for (const auto& step : steps) {
     const double t = step.front().t;
-    const Scenario& s = timeline.at(t);
+    const Scenario s = as_flown(timeline.at(t), step);
     const auto jammers = jammers_of(s, step);
     for (size_t a = 0; a < step.size(); ++a) {
       const TrajectoryRow& r = step[a];
@@ -215,14 +235,48 @@ void write_text_atomically(const std::string& path, const std::string& text) {
   }
 }
 
+namespace {
+std::string csv_quoted(const std::string& text) {
+  std::string out = "\"";
+  for (char ch : text) out += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+  return out + "\"";
+}
+// One CSV line's cells (RFC 4180 quoting: "a,b" and "" inside quotes).
+std::vector<std::string> csv_cells(const std::string& line) {
+  std::vector<std::string> cells(1);
+  bool quoted = false;
+  for (size_t i = 0; i < line.size(); ++i) {
+    const char ch = line[i];
+    if (quoted) {
+      if (ch == '"' && i + 1 < line.size() && line[i + 1] == '"') cells.back() += '"', ++i;
+      else if (ch == '"') quoted = false;
+      else cells.back() += ch;
+    } else if (ch == '"') {
+      quoted = true;
+    } else if (ch == ',') {
+      cells.emplace_back();
+    } else if (ch != '\r') {
+      cells.back() += ch;
+    }
+  }
+  return cells;
+}
+}  // namespace
+
 void write_trajectory_csv(const std::string& path, const std::vector<TrajectoryRow>& rows) {
   std::ostringstream out;
   out.precision(10);
-  out << "t,id,px,py,pz,psi,v,omega,vz,role,alive\n";
-  for (const auto& r : rows)
+  out << "t,id,px,py,pz,psi,v,omega,vz,role,alive,epoch,member,slot_x,slot_y,slot_z,targets\n";
+  for (const auto& r : rows) {
     out << r.t << ',' << r.id << ',' << r.p.x() << ',' << r.p.y() << ',' << r.p.z() << ',' << r.psi
         << ',' << r.v << ',' << r.omega << ',' << r.vz << ',' << to_string(r.role) << ','
-        << (r.alive ? 1 : 0) << '\n';
+        << (r.alive ? 1 : 0) << ',' << r.epoch << ',' << (r.member ? 1 : 0) << ',' << r.slot.x() << ','
+        << r.slot.y() << ',' << r.slot.z() << ',';
+    // Threat ids are YAML scalars: they may hold commas, so the list is quoted.
+    std::string targets;
+    for (size_t k = 0; k < r.targets.size(); ++k) targets += (k ? "+" : "") + r.targets[k];
+    out << csv_quoted(targets) << '\n';
+  }
   write_text_atomically(path, out.str());
 }
 
@@ -238,12 +292,9 @@ std::vector<TrajectoryRow> read_trajectory_csv(const std::string& path) {
   while (std::getline(in, line)) {
     ++number;
     if (line.empty()) continue;
-    std::stringstream ss(line);
-    std::string cell;
-    std::vector<std::string> cells;
-    while (std::getline(ss, cell, ',')) cells.push_back(cell);
-    if (cells.size() != 11)
-      throw std::runtime_error(path + ":" + std::to_string(number) + ": expected 11 columns");
+    const std::vector<std::string> cells = csv_cells(line);
+    if (cells.size() != 11 && cells.size() != 17)
+      throw std::runtime_error(path + ":" + std::to_string(number) + ": expected 11 or 17 columns");
     try {
       TrajectoryRow r;
       r.t = std::stod(cells[0]);
@@ -257,6 +308,14 @@ std::vector<TrajectoryRow> read_trajectory_csv(const std::string& path) {
       if (!role) throw std::invalid_argument("role");
       r.role = *role;
       r.alive = cells[10] == "1";
+      if (cells.size() == 17) {
+        r.epoch = std::stoi(cells[11]);
+        r.member = cells[12] == "1";
+        r.slot = {std::stod(cells[13]), std::stod(cells[14]), std::stod(cells[15])};
+        std::stringstream targets(cells[16]);
+        for (std::string t; std::getline(targets, t, '+');)
+          if (!t.empty()) r.targets.push_back(t);
+      }
       rows.push_back(r);
     } catch (const std::exception&) {
       throw std::runtime_error(path + ":" + std::to_string(number) + ": bad value");

@@ -78,7 +78,7 @@ void add_own_rows(FormationProblemData& data, const WorldSnapshot& w, int vehicl
   for (size_t r = 0; r < s.threats.size(); ++r) {
     const Threat& threat = s.threats[r];
     if (threat.kind == ThreatKind::kRadar) {
-      const bool own_target = uav.role == Role::kRadarJammer && uav.target == threat.id;
+      const bool own_target = uav.role == Role::kRadarJammer && works_against(uav, threat.id);
       for (int k = 0; k < K; ++k) {
         const double tk = w.t + (k + 1) * dt;
         if (!threat.active_at(tk)) continue;
@@ -94,11 +94,11 @@ void add_own_rows(FormationProblemData& data, const WorldSnapshot& w, int vehicl
                              row_tag(RowKind::kKeepOut, uav.id, static_cast<int>(r))});
       }
     } else if (threat.kind == ThreatKind::kMissile) {
-      if (uav.role == Role::kMissileJammer && uav.target == threat.id) continue;
+      if (uav.role == Role::kMissileJammer && works_against(uav, threat.id)) continue;
       // The shield: the first live jammer of this site whose plan is known.
       int shield = -1;
       for (int j : visible)
-        if (s.uavs[j].role == Role::kMissileJammer && s.uavs[j].target == threat.id &&
+        if (s.uavs[j].role == Role::kMissileJammer && works_against(s.uavs[j], threat.id) &&
             w.states[j].alive) {
           shield = j;
           break;
@@ -200,7 +200,8 @@ Eigen::Vector3d planned_position(const Plan& plan, int k, const VehicleState& fa
   return plan.positions.back() + (k - n + 1) * step;
 }
 
-FormationProblemData build_centralized(const WorldSnapshot& w, Policy policy) {
+FormationProblemData build_centralized(const WorldSnapshot& w, Policy policy,
+                                       const std::function<bool(int, int)>& linkable) {
   const Scenario& s = *w.scenario;
   FormationProblemData data = base_data(s);
   std::vector<int> alive;
@@ -228,7 +229,9 @@ FormationProblemData build_centralized(const WorldSnapshot& w, Policy policy) {
     }
   if (policy == Policy::kFormation) {
     const std::vector<bool> all_alive(alive.size(), true);
-    const auto links = links_in_range(here, all_alive, s.safety.comm_range);
+    const auto links = linkable ? links_in_range(here, all_alive, s.safety.comm_range,
+                                                 [&](int a, int b) { return linkable(s.uavs[alive[a]].id, s.uavs[alive[b]].id); })
+                                : links_in_range(here, all_alive, s.safety.comm_range);
     for (const Link& l : backbone_links(here, links)) {
       const int ua = alive[l.a], ub = alive[l.b];
       for (int k = 0; k < K; ++k) {

@@ -175,6 +175,10 @@ void positive(const Reader& r, double value, const std::string& path) {
 void non_negative(const Reader& r, double value, const std::string& path) {
   if (value < 0) r.fail(path, "must not be negative, got " + std::to_string(value));
 }
+double probability(const Reader& r, double value, const std::string& path) {
+  if (!(value >= 0 && value <= 1)) r.fail(path, "a loss probability must be in [0, 1], got " + std::to_string(value));
+  return value;
+}
 
 UavSpec parse_uav(const Reader& r, const YAML::Node& node, const std::string& path) {
   r.expect_map(node, path);
@@ -197,7 +201,7 @@ UavSpec parse_uav(const Reader& r, const YAML::Node& node, const std::string& pa
   } else {
     uav.slot = Eigen::Vector3d::Constant(std::nan(""));  // filled from the start position
   }
-  if (node["target"]) uav.target = r.text(node, path, "target");
+  if (node["target"]) uav.targets = {r.text(node, path, "target")};
   uav.weight = r.number_or(node, path, "weight", 1.0);
   positive(r, uav.weight, path + ".weight");
   uav.aperture_deg = r.number_or(node, path, "aperture_deg", uav.aperture_deg);
@@ -295,7 +299,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
   if (!root || root.IsNull()) r.fail("", "empty file");
   r.expect_map(root, "(top level)");
   r.note_unknown(root, "", {"name", "time", "limits", "safety", "solver", "energy", "weights",
-                            "leader", "uavs", "threats", "faults"});
+                            "leader", "uavs", "threats", "faults", "links"});
   try {
     Scenario s;
     s.source = source_name;
@@ -413,17 +417,59 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
         Fault fault;
         fault.at = r.number(f, p, "at");
         fault.kind = r.text(f, p, "kind");
-        if (fault.kind != "kill_uav" && fault.kind != "cut_link" && fault.kind != "restore_link")
+        non_negative(r, fault.at, p + ".at");
+        if (fault.kind != "kill_uav" && fault.kind != "cut_link" && fault.kind != "restore_link" &&
+            fault.kind != "set_loss")
           r.fail(p + ".kind", "unknown fault '" + fault.kind +
-                                  "' (kill_uav, cut_link, restore_link)");
+                                  "' (kill_uav, cut_link, restore_link, set_loss)");
+        r.note_unknown(f, p, {"at", "kind", "uavs", "loss"});
         const YAML::Node ids = f["uavs"];
-        if (!ids || !ids.IsSequence()) r.fail(p + ".uavs", "expected a list of UAV ids");
-        for (size_t k = 0; k < ids.size(); ++k)
-          fault.uavs.push_back(r.integer(ids[k], p + ".uavs[" + std::to_string(k) + "]"));
-        const size_t want = fault.kind == "kill_uav" ? 1 : 2;
-        if (fault.uavs.size() != want)
-          r.fail(p + ".uavs", "expected " + std::to_string(want) + " UAV id(s)");
+        if (fault.kind == "set_loss" && !ids) {
+          // every link
+        } else {
+          if (!ids || !ids.IsSequence()) r.fail(p + ".uavs", "expected a list of UAV ids");
+          for (size_t k = 0; k < ids.size(); ++k)
+            fault.uavs.push_back(r.integer(ids[k], p + ".uavs[" + std::to_string(k) + "]"));
+        }
+        if (fault.kind == "set_loss") {
+          if (!fault.uavs.empty() && fault.uavs.size() != 2)
+            r.fail(p + ".uavs", "expected two UAV ids (one link) or none (every link)");
+          fault.loss = probability(r, r.number(f, p, "loss"), p + ".loss");
+        } else {
+          const size_t want = fault.kind == "kill_uav" ? 1 : 2;
+          if (fault.uavs.size() != want)
+            r.fail(p + ".uavs", "expected " + std::to_string(want) + " UAV id(s)");
+          if (f["loss"]) r.fail(p + ".loss", "only a set_loss fault has a loss");
+        }
+        if (fault.uavs.size() == 2 && fault.uavs[0] == fault.uavs[1])
+          r.fail(p + ".uavs", "a link needs two different UAVs");
         s.faults.push_back(fault);
+      }
+    }
+
+    if (const YAML::Node links = root["links"]) {
+      r.expect_map(links, "links");
+      r.note_unknown(links, "links", {"loss", "seed", "pairs"});
+      s.links.loss = probability(r, r.number_or(links, "links", "loss", 0.0), "links.loss");
+      const double seed = r.number_or(links, "links", "seed", 0.0);
+      if (seed < 0 || seed != std::floor(seed) || seed > 9007199254740992.0)
+        r.fail("links.seed", "expected a non-negative integer");
+      s.links.seed = static_cast<std::uint64_t>(seed);
+      if (const YAML::Node pairs = links["pairs"]) {
+        if (!pairs.IsSequence()) r.fail("links.pairs", "expected a list");
+        for (size_t i = 0; i < pairs.size(); ++i) {
+          const std::string p = "links.pairs[" + std::to_string(i) + "]";
+          r.expect_map(pairs[i], p);
+          r.note_unknown(pairs[i], p, {"uavs", "loss"});
+          const YAML::Node ids = pairs[i]["uavs"];
+          if (!ids || !ids.IsSequence() || ids.size() != 2) r.fail(p + ".uavs", "expected two UAV ids");
+          LinkLoss::Pair pair;
+          pair.a = r.integer(ids[0], p + ".uavs[0]");
+          pair.b = r.integer(ids[1], p + ".uavs[1]");
+          if (pair.a == pair.b) r.fail(p + ".uavs", "a link needs two different UAVs");
+          pair.loss = probability(r, r.number(pairs[i], p, "loss"), p + ".loss");
+          s.links.pairs.push_back(pair);
+        }
       }
     }
 
@@ -468,18 +514,20 @@ void validate_scenario(const Scenario& s) {
     if (uav.speed < s.limits.v_min || uav.speed > s.limits.v_max)
       fail(p + ".speed", "start speed " + std::to_string(uav.speed) + " outside [v_min, v_max]");
     if (uav.role == Role::kReconnaissance) {
-      if (!uav.target.empty()) fail(p + ".target", "a reconnaissance UAV has no target");
+      if (!uav.targets.empty()) fail(p + ".target", "a reconnaissance UAV has no target");
       continue;
     }
-    if (uav.target.empty()) fail(p + ".target", std::string("missing key (a ") + to_string(uav.role) +
+    if (uav.targets.empty()) fail(p + ".target", std::string("missing key (a ") + to_string(uav.role) +
                                                     " needs a target threat)");
-    const int t = s.threat_index(uav.target);
-    if (t < 0) fail(p + ".target", "unknown threat '" + uav.target + "'");
-    const ThreatKind want =
-        uav.role == Role::kRadarJammer ? ThreatKind::kRadar : ThreatKind::kMissile;
-    if (s.threats[t].kind != want)
-      fail(p + ".target", "'" + uav.target + "' is a " + to_string(s.threats[t].kind) + ", a " +
-                              to_string(uav.role) + " needs a " + to_string(want));
+    for (const std::string& target : uav.targets) {
+      const int t = s.threat_index(target);
+      if (t < 0) fail(p + ".target", "unknown threat '" + target + "'");
+      const ThreatKind want =
+          uav.role == Role::kRadarJammer ? ThreatKind::kRadar : ThreatKind::kMissile;
+      if (s.threats[t].kind != want)
+        fail(p + ".target", "'" + target + "' is a " + to_string(s.threats[t].kind) + ", a " +
+                                to_string(uav.role) + " needs a " + to_string(want));
+    }
   }
   for (size_t i = 0; i < s.uavs.size(); ++i) {
     const UavSpec& uav = s.uavs[i];
@@ -499,6 +547,10 @@ void validate_scenario(const Scenario& s) {
     for (int id : s.faults[i].uavs)
       if (s.uav_index(id) < 0)
         fail("faults[" + std::to_string(i) + "].uavs", "unknown UAV id " + std::to_string(id));
+  for (size_t i = 0; i < s.links.pairs.size(); ++i)
+    for (int id : {s.links.pairs[i].a, s.links.pairs[i].b})
+      if (s.uav_index(id) < 0)
+        fail("links.pairs[" + std::to_string(i) + "].uavs", "unknown UAV id " + std::to_string(id));
 }
 
 Scenario load_scenario(const std::string& path, std::vector<std::string>* warnings) {

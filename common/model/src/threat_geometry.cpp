@@ -66,17 +66,37 @@ Eigen::Vector3d slot_position(const Scenario& s, const UavSpec& uav, double t) {
 
 Eigen::Vector3d formation_centre(const Scenario& s, double t) {
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const auto& uav : s.uavs) mean += slot_position(s, uav, t);
-  return mean / static_cast<double>(s.uavs.size());
+  int members = 0;
+  for (const auto& uav : s.uavs)
+    if (uav.member) mean += slot_position(s, uav, t), ++members;
+  if (members == 0) return s.leader.position_at(t);
+  return mean / static_cast<double>(members);
+}
+
+bool works_against(const UavSpec& uav, const std::string& threat_id) {
+  return std::find(uav.targets.begin(), uav.targets.end(), threat_id) != uav.targets.end();
+}
+
+int engaged_target(const Scenario& s, const UavSpec& uav, double t) {
+  if (uav.role == Role::kReconnaissance) return -1;
+  const Eigen::Vector3d centre = formation_centre(s, t);
+  int best = -1;
+  double best_depth = 0;
+  for (const std::string& id : uav.targets) {
+    const int ti = s.threat_index(id);
+    if (ti < 0 || !s.threats[ti].active_at(t)) continue;
+    // How far inside (negative: short of) the threat's range the centre is.
+    const double depth = s.threats[ti].range - (centre - s.threats[ti].position).norm();
+    if (best < 0 || depth > best_depth) best = ti, best_depth = depth;
+  }
+  return best;
 }
 
 Eigen::Vector3d reference_position(const Scenario& s, const UavSpec& uav, double t) {
   const Eigen::Vector3d slot = slot_position(s, uav, t);
-  if (uav.role == Role::kReconnaissance) return slot;
-  const int ti = s.threat_index(uav.target);
+  const int ti = engaged_target(s, uav, t);
   if (ti < 0) return slot;
   const Threat& threat = s.threats[ti];
-  if (!threat.active_at(t)) return slot;
   const Eigen::Vector3d centre = formation_centre(s, t);
   const Eigen::Vector3d offset = centre - threat.position;
   const double distance = offset.norm();
@@ -174,7 +194,7 @@ double radar_effective_range(const Scenario& s, int radar_index, const Eigen::Ve
   for (const auto& j : jammers) {
     if (!j.alive || j.uav_index < 0) continue;
     const UavSpec& uav = s.uavs[j.uav_index];
-    if (uav.role != Role::kRadarJammer || uav.target != radar.id) continue;
+    if (uav.role != Role::kRadarJammer || !works_against(uav, radar.id)) continue;
     const Eigen::Vector3d to_jammer = j.position - radar.position;
     if (to_jammer.norm() > uav.jamming_range) continue;
     if (angle_between(p - radar.position, to_jammer) <= 0.5 * uav.aperture_deg * kDegToRad)
@@ -205,7 +225,7 @@ bool missile_exposed(const Scenario& s, int missile_index, const Eigen::Vector3d
   for (const auto& j : jammers) {
     if (!j.alive || j.uav_index < 0) continue;
     const UavSpec& uav = s.uavs[j.uav_index];
-    if (uav.role != Role::kMissileJammer || uav.target != missile.id) continue;
+    if (uav.role != Role::kMissileJammer || !works_against(uav, missile.id)) continue;
     if (missile_protected(missile, p, j.position)) return false;
   }
   return true;

@@ -63,4 +63,26 @@ Eigen::Vector3d coupling_gradient(CouplingKind kind, bool self_is_lo, const Eige
   return kind == CouplingKind::kCollision ? Eigen::Vector3d(-d_distance) : d_distance;
 }
 
+double neighbour_reach(double v_max, double climb_max, double dt, int stage, int age) {
+  return 1.01 * (v_max + climb_max) * dt * (stage + 1 + std::max(0, age));
+}
+
+GuardRow guard_stage(CouplingKind kind, const Eigen::Vector3d& own_previous, const Eigen::Vector3d& neighbour,
+                     double reach, double requirement) {
+  GuardRow g;
+  const Eigen::Vector3d offset = own_previous - neighbour;
+  const double distance = offset.norm();
+  if (kind == CouplingKind::kCollision) {
+    if (distance < requirement + reach + kGuardSlack) return g;
+    g.pinned = false;
+    g.normal = offset / distance;
+    g.bound = g.normal.dot(neighbour) + requirement + reach;
+  } else {
+    if (distance > requirement - reach - kGuardSlack) return g;
+    g.pinned = false;
+    g.bound = requirement - reach;
+  }
+  return g;
+}
+
 }  // namespace formation::planning

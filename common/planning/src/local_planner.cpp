@@ -82,11 +82,17 @@ void LocalPlanner::set_threats(std::vector<model::Threat> threats) {
   previous_.reset();  // the rows changed: a cold start is cheaper than mapping
 }
 
+void LocalPlanner::set_assignment(const Assignment& assignment) {
+  apply_assignment(assignment, s_);
+  epoch_ = assignment.epoch;
+}
+
 PriceMessage LocalPlanner::make_price_message(int round) const {
   PriceMessage m;
   m.id = id_;
   m.step = step_;
   m.round = round;
+  m.epoch = epoch_;
   const int K = s_.time.horizon;
   for (const auto& [key, share] : shares_) {
     CouplingPrice c;
@@ -111,7 +117,8 @@ LocalPlanner::Round0 LocalPlanner::open_step(int step) {
   out.state.heading = v.pose[3];
   out.state.speed = v.speed;
   out.state.alive = v.alive;
-  plan_msg_ = {id_, step, 0, plans_[self_].positions};
+  out.state.epoch = epoch_;
+  plan_msg_ = {id_, step, 0, epoch_, plans_[self_].positions};
   price_msg_ = make_price_message(0);
   out.plan = plan_msg_;
   out.prices = price_msg_;
@@ -122,6 +129,8 @@ std::vector<int> LocalPlanner::begin_step(const std::map<int, StateMessage>& sta
   std::vector<int> unheard;
   heard_.clear();
   neighbours_.clear();
+  heard_other_epoch_ = 0;
+  neighbour_age_.clear();
   const Eigen::Vector3d here = states_[self_].position();
   for (const auto& [id, st] : states) {
     const int u = s_.uav_index(id);
@@ -134,6 +143,8 @@ std::vector<int> LocalPlanner::begin_step(const std::map<int, StateMessage>& sta
     states_[u].speed = st.speed;
     states_[u].alive = st.alive;
     heard_[id] = (st.position - here).norm();
+    heard_other_epoch_ += st.epoch != epoch_;
+    neighbour_age_[u] = std::max(0, step_ - st.step);
     neighbours_.push_back(u);
   }
   std::sort(neighbours_.begin(), neighbours_.end());
@@ -148,8 +159,9 @@ std::vector<int> LocalPlanner::begin_step(const std::map<int, StateMessage>& sta
     ids.push_back(s_.uavs[u].id);
   }
   const double near = model::collision_coupling_range(s_);
+  const double drift = s_.limits.v_max * s_.time.dt;  // how far a neighbour may have flown per step of age
   for (size_t n = 0; n < neighbours_.size(); ++n)
-    if ((here - pos[n + 1]).norm() <= near)
+    if ((here - pos[n + 1]).norm() - drift * neighbour_age_.at(neighbours_[n]) <= near)
       couplings_[{ids[n + 1], CouplingKind::kCollision}] = {neighbours_[n], id_ < ids[n + 1]};
   if (settings_.policy == model::Policy::kFormation) {
     const std::vector<bool> all_alive(pos.size(), true);
@@ -218,29 +230,23 @@ RoundReport LocalPlanner::plan_round(int round, const std::map<int, NeighbourRou
       std::string why = check_prices(m, id, K);
       if (why.empty() && after(m.step, m.round, want_step, want_round))
         why = "prices of UAV " + std::to_string(id) + " are for a round after the one asked for";
-      // Within a step both sides know the same couplings: prices for one the
-      // receiver does not have are inconsistent.
+      // A coupling only the neighbour holds (RoundReport::one_sided).
       if (why.empty() && m.step == step_ && m.round >= 1)
         for (const auto& c : m.couplings)
-          if (c.other == id_ && !couplings_.count({id, c.kind}))
-            why = "prices of UAV " + std::to_string(id) + " name a " + to_string(c.kind) +
-                  " coupling this UAV does not have";
+          if (c.other == id_ && !couplings_.count({id, c.kind})) ++report.one_sided;
       if (!why.empty()) refuse(why);
       else if (is_round(m.step, m.round, want_step, want_round)) exact_prices[u] = &m;
     }
     if (!exact_plans.count(u) || !exact_prices.count(u)) ++report.stale;
   }
 
-  // Hold when any coupled neighbour's round r − 1 is missing: the pair's
-  // split cannot be derived, and the previous plan is safe against the
-  // neighbour's rows whatever they are (coupling.h).
+  // A coupled neighbour without its round r − 1 plan and prices: the pair's
+  // split cannot be derived, so its stages are guarded instead, from the
+  // neighbour's reach (coupling.h, guard_stage): safe whatever it plans.
+  std::set<int> guarded;  // scenario indices
   for (const auto& [key, c] : couplings_)
-    if (!exact_plans.count(c.neighbour) || !exact_prices.count(c.neighbour)) report.held = true;
-  if (report.held) {
-    plan_msg_ = {id_, step_, round, plans_[self_].positions};
-    price_msg_ = make_price_message(round);
-    return report;
-  }
+    if (!exact_plans.count(c.neighbour) || !exact_prices.count(c.neighbour)) guarded.insert(c.neighbour);
+  report.guarded = static_cast<int>(guarded.size());
 
   const double t = step_ * dt;
   model::WorldSnapshot world{&s_, t, states_, plans_};
@@ -253,6 +259,10 @@ RoundReport LocalPlanner::plan_round(int round, const std::map<int, NeighbourRou
   const std::vector<Eigen::Vector3d>& q_self = plan_msg_.positions;
   std::map<CouplingKey, std::vector<double>> new_shares;
   for (const auto& [key, c] : couplings_) {
+    if (guarded.count(c.neighbour)) {
+      new_shares[key] = shares_.at(key);  // unchanged until the pair hears each other again
+      continue;
+    }
     const PriceMessage* theirs = exact_prices.at(c.neighbour);
     const std::vector<double> share_lo =
         pair_share(key, c.self_is_lo ? &own_previous : theirs, c.self_is_lo ? theirs : &own_previous);
@@ -302,6 +312,48 @@ RoundReport LocalPlanner::plan_round(int round, const std::map<int, NeighbourRou
       if (lambda > 0) {
         if (key.kind == CouplingKind::kLink) link_costs.insert(data.linear_costs.size());
         data.linear_costs.push_back({k, 0, lambda * coupling_gradient(key.kind, c.self_is_lo, q_lo, q_hi)});
+      }
+    }
+  }
+
+  for (int u : guarded) {
+    const int other = s_.uavs[u].id;
+    const bool collision = couplings_.count({other, CouplingKind::kCollision}) > 0;
+    const bool link = couplings_.count({other, CouplingKind::kLink}) > 0;
+    const Eigen::Vector3d& x = states_[u].position();
+    for (int k = 0; k < K; ++k) {
+      const double reach =
+          neighbour_reach(s_.limits.v_max, s_.limits.climb_rate_max, dt, k, neighbour_age_.at(u));
+      const GuardRow gc = collision ? guard_stage(CouplingKind::kCollision, q_self[k], x, reach, s_.safety.d_min)
+                                    : GuardRow{false};
+      const GuardRow gl = link ? guard_stage(CouplingKind::kLink, q_self[k], x, reach,
+                                             s_.safety.comm_range - s_.safety.link_margin)
+                               : GuardRow{false};
+      model::InequalityRow row;
+      row.stage = k;
+      row.vehicle = 0;
+      if (gc.pinned || gl.pinned) {
+        row.kind = model::RowKind::kBall;
+        row.point = q_self[k];
+        row.bound = kPinRadius;
+        row.tag = model::row_tag(model::RowKind::kBall, id_, other);
+        data.rows.push_back(row);
+        continue;
+      }
+      if (collision) {
+        row.kind = model::RowKind::kHalfSpace;
+        row.point = -gc.normal;
+        row.bound = -gc.bound;
+        row.scale = s_.safety.d_min;
+        row.tag = split_tag(CouplingKind::kCollision, id_, other);
+        data.rows.push_back(row);
+      }
+      if (link) {
+        row.kind = model::RowKind::kBall;
+        row.point = x;
+        row.bound = gl.bound;
+        row.tag = model::row_tag(model::RowKind::kBall, id_, other);
+        data.rows.push_back(row);
       }
     }
   }
@@ -382,8 +434,9 @@ RoundReport LocalPlanner::plan_round(int round, const std::map<int, NeighbourRou
     previous_step_ = step_;
   } else {
     previous_.reset();  // the plan of round r − 1 is kept: it met its rows
+    report.held = !guarded.empty();
   }
-  plan_msg_ = {id_, step_, round, plans_[self_].positions};
+  plan_msg_ = {id_, step_, round, epoch_, plans_[self_].positions};
   price_msg_ = make_price_message(round);
   return report;
 }

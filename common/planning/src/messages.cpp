@@ -13,7 +13,8 @@ std::optional<CouplingKind> coupling_kind_from_wire(int code) {
 }
 
 namespace {
-std::string stamp_error(int id, int sender, int step, int round) {
+std::string stamp_error(int id, int sender, int step, int round, int epoch) {
+  if (epoch < 0) return "of UAV " + std::to_string(sender) + " has the negative epoch " + std::to_string(epoch);
   if (id != sender) return "claims id " + std::to_string(id) + " on UAV " + std::to_string(sender) + "'s topic";
   if (step < -1) return "step " + std::to_string(step) + " is before the mission";
   if (round < -1) return "round " + std::to_string(round) + " is not a round";
@@ -22,7 +23,7 @@ std::string stamp_error(int id, int sender, int step, int round) {
 }  // namespace
 
 std::string check_state(const StateMessage& m, int sender) {
-  if (auto e = stamp_error(m.id, sender, m.step, m.round); !e.empty()) return "state " + e;
+  if (auto e = stamp_error(m.id, sender, m.step, m.round, m.epoch); !e.empty()) return "state " + e;
   if (!m.position.allFinite() || !std::isfinite(m.heading) || !std::isfinite(m.speed))
     return "state of UAV " + std::to_string(sender) + " is not finite";
   if (!(m.speed > 0)) return "state of UAV " + std::to_string(sender) + " has speed " + std::to_string(m.speed);
@@ -30,7 +31,7 @@ std::string check_state(const StateMessage& m, int sender) {
 }
 
 std::string check_plan(const PlanMessage& m, int sender, int horizon) {
-  if (auto e = stamp_error(m.id, sender, m.step, m.round); !e.empty()) return "plan " + e;
+  if (auto e = stamp_error(m.id, sender, m.step, m.round, m.epoch); !e.empty()) return "plan " + e;
   if (static_cast<int>(m.positions.size()) != horizon)
     return "plan of UAV " + std::to_string(sender) + " has " + std::to_string(m.positions.size()) +
            " stages, the horizon is " + std::to_string(horizon);
@@ -40,7 +41,7 @@ std::string check_plan(const PlanMessage& m, int sender, int horizon) {
 }
 
 std::string check_prices(const PriceMessage& m, int sender, int horizon) {
-  if (auto e = stamp_error(m.id, sender, m.step, m.round); !e.empty()) return "prices " + e;
+  if (auto e = stamp_error(m.id, sender, m.step, m.round, m.epoch); !e.empty()) return "prices " + e;
   const std::string who = "prices of UAV " + std::to_string(sender);
   for (const auto& c : m.couplings) {
     if (c.other == sender) return who + " name a coupling with itself";

@@ -9,8 +9,11 @@
 #include <cstdlib>
 #include <map>
 #include <memory>
+#include <sstream>
 
 #include "formation/model/formation_problem.h"
+#include "formation/planning/fault_state.h"
+#include "formation/planning/history.h"
 
 namespace formation::planning {
 
@@ -18,36 +21,57 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+
+// What a receiver keeps of one sender (history.h), as the agents' mailbox does.
+struct Heard {
+  History<StateMessage> states;
+  History<PlanMessage> plans;
+  History<PriceMessage> prices;
+};
+
 // The swarm's state between steps: planners by scenario index (null once
-// killed), the radio and the faults still to come.
+// killed), the faults (radio and membership, as the ground station keeps
+// them) and what every sender has published, for the last few steps.
 class Swarm {
  public:
-  Swarm(const model::Scenario& s, const SwarmOptions& options) : s_(s), options_(options), radio_(s.safety.comm_range) {
+  Swarm(const model::Scenario& s, const SwarmOptions& options)
+      : s_(s), options_(options), faults_(s, options.reconfigure) {
     PlannerSettings settings;
     settings.solver = solver_settings_for(s);
     settings.price_weight = options.price_weight;
     for (const auto& uav : s.uavs) planners_.push_back(std::make_unique<LocalPlanner>(s, uav.id, settings));
     for (const auto& t : s.threats) was_active_.push_back(t.active_at(0));
+    // The agents' hello (step −1), which a receiver keeps like any state.
+    for (auto& p : planners_) {
+      StateMessage hello;
+      hello.id = p->id();
+      hello.step = -1;
+      hello.position = p->state().position();
+      hello.heading = p->state().pose[3];
+      hello.speed = p->state().speed;
+      heard_[p->id()].states.put(hello);
+    }
   }
 
   // Faults fall due as the ground station applies them: at the first step
-  // whose time is not before theirs.
-  void apply_faults(int step) {
+  // whose time is not before theirs, in the file's order; a fault that
+  // cannot apply is refused with the reason, as the ground station does.
+  void apply_faults(int step, SwarmLog* log) {
     const double t = step * s_.time.dt;
     for (size_t f = 0; f < s_.faults.size(); ++f) {
       const model::Fault& fault = s_.faults[f];
       if (applied_.count(f) || fault.at > t + 1e-9) continue;
       applied_.insert(f);
-      if (fault.kind == "kill_uav") {
-        const int u = s_.uav_index(fault.uavs[0]);
-        if (u >= 0 && planners_[u]) {
-          planners_[u].reset();
-          radio_.kill(fault.uavs[0]);
-        }
-      } else if (fault.kind == "cut_link") {
-        radio_.cut(fault.uavs[0], fault.uavs[1]);
-      } else if (fault.kind == "restore_link") {
-        radio_.restore(fault.uavs[0], fault.uavs[1]);
+      const std::string refusal = faults_.apply(fault);
+      if (refusal.empty() && fault.kind == "kill_uav") planners_[s_.uav_index(fault.uavs[0])].reset();
+      if (log) log->events.push_back({t, step, "scenario", describe(fault), refusal.empty() ? "applied" : "refused: " + refusal});
+    }
+    if (auto a = faults_.take_new_assignment()) {
+      for (auto& p : planners_)
+        if (p) p->set_assignment(*a);
+      if (log) {
+        ++log->reconfigurations;
+        log->events.push_back({t, step, "reconfiguration", "epoch " + std::to_string(a->epoch), describe(*a)});
       }
     }
   }
@@ -68,31 +92,41 @@ class Swarm {
       if (p) p->set_threats(s_.threats);
   }
 
-  // Round 0 and the radio: everyone publishes, everyone hears.
+  // Round 0 and the radio: everyone publishes; each hears the newest state
+  // of every other at or before round 0 that its radio did not lose.
   void open_step(int step, SwarmLog* log) {
-    states_.clear();
-    plans_.clear();
-    prices_.clear();
+    step_ = step;
     for (auto& p : planners_) {
       if (!p) continue;
       auto r0 = p->open_step(step);
-      states_[p->id()] = r0.state;
-      plans_[p->id()] = std::move(r0.plan);
-      prices_[p->id()] = std::move(r0.prices);
+      Heard& h = heard_[p->id()];
+      h.states.put(r0.state);
+      h.plans.put(r0.plan);
+      h.prices.put(r0.prices);
     }
+    const Radio& radio = faults_.radio();
     for (auto& p : planners_) {
       if (!p) continue;
-      std::map<int, StateMessage> others = states_;
-      others.erase(p->id());
-      p->begin_step(others, radio_);
-      if (log)
+      std::map<int, StateMessage> others;
+      for (const auto& [id, h] : heard_) {
+        if (id == p->id()) continue;
+        const StateMessage* st = h.states.at_or_before(
+            Stamp::of(step, 0), [&](Stamp at) { return !radio.drops(p->id(), id, Channel::kState, at.step, at.round); });
+        if (st) others[id] = *st;
+      }
+      p->begin_step(others, radio);
+      if (log) {
         for (const auto& [id, d] : p->heard()) log->links.push_back({step * s_.time.dt, p->id(), id, d});
+        log->other_epoch += p->heard_other_epoch();
+      }
     }
   }
 
   // One exchange round: every planner reads its neighbours' previous round
-  // (the exchange holds exactly that), then all publish together (Jacobi).
-  void round(int r, SwarmLog* log, std::vector<double>* solve_ms, std::vector<RoundReport>* last) {
+  // (or, lost, their newest older data), then all publish together (Jacobi).
+  // `publish`: the agents publish every round but a step's last (nobody
+  // reads it); the open-loop study publishes every round it runs.
+  void round(int r, bool publish, SwarmLog* log, std::vector<double>* solve_ms, std::vector<RoundReport>* last) {
     // The planners of a round are independent (each reads the exchange,
     // which nobody writes until all have planned): they run on
     // options_.threads threads, and the outcome does not depend on how many.
@@ -100,9 +134,17 @@ class Swarm {
     for (auto& p : planners_)
       if (p) live.push_back(p.get());
     std::vector<RoundReport> reports(live.size());
+    const Radio& radio = faults_.radio();
+    const Stamp want = Stamp::of(step_, r - 1);
     const auto plan = [&](size_t i) {
+      const int self = live[i]->id();
       std::map<int, NeighbourRound> heard;
-      for (const auto& [id, d] : live[i]->heard()) heard[id] = {&plans_.at(id), &prices_.at(id)};
+      for (const auto& [id, d] : live[i]->heard()) {
+        const Heard& h = heard_.at(id);
+        NeighbourRound& n = heard[id];
+        n.plan = h.plans.at_or_before(want, [&](Stamp at) { return !radio.drops(self, id, Channel::kPlan, at.step, at.round); });
+        n.prices = h.prices.at_or_before(want, [&](Stamp at) { return !radio.drops(self, id, Channel::kPrices, at.step, at.round); });
+      }
       reports[i] = live[i]->plan_round(r, heard);
     };
     const int threads = std::max(1, std::min<int>(options_.threads, static_cast<int>(live.size())));
@@ -122,8 +164,10 @@ class Swarm {
       const RoundReport& rep = reports[i];
       if (log) {
         log->holds += rep.held;
+        log->guarded += rep.guarded;
         log->stale += rep.stale;
         log->refused += rep.refused;
+        log->one_sided += rep.one_sided;
         log->rounds_solved += rep.solved;
         log->link_fallbacks += rep.solved && rep.usable && rep.fallback == 2;
         log->elastic_fallbacks += rep.solved && rep.usable && rep.fallback == 3;
@@ -135,11 +179,13 @@ class Swarm {
       if (solve_ms) (*solve_ms)[live[i]->index()] += rep.solve_ms;
       if (last) last->push_back(rep);
     }
-    // Published together once everyone has read: the exchange holds round r now.
-    for (LocalPlanner* p : live) {
-      plans_[p->id()] = p->plan_message();
-      prices_[p->id()] = p->price_message();
-    }
+    // Published together once everyone has read: the exchange holds round r
+    // now. The agents publish every round but the last (nobody reads it).
+    if (publish)
+      for (LocalPlanner* p : live) {
+        heard_[p->id()].plans.put(p->plan_message());
+        heard_[p->id()].prices.put(p->price_message());
+      }
   }
 
   // Flies every live UAV and logs what was flown, as the ground station does.
@@ -154,11 +200,23 @@ class Swarm {
       row.psi = before.pose[3];
       row.role = s_.uavs[p->index()].role;
       row.alive = before.alive;
+      record_assignment(p->scenario().uavs[p->index()], p->epoch(), row);
       const model::Control c = p->fly();
       row.v = c.v;
       row.omega = c.omega;
       row.vz = c.vz;
       log.trajectory.push_back(row);
+      // The report after the step (round −1), which receivers keep as a state.
+      StateMessage report;
+      report.id = p->id();
+      report.step = step;
+      report.round = -1;
+      report.epoch = p->epoch();
+      report.position = before.position();
+      report.heading = before.pose[3];
+      report.speed = c.v;
+      report.alive = before.alive;
+      heard_[p->id()].states.put(report);
     }
   }
 
@@ -172,13 +230,12 @@ class Swarm {
  private:
   const model::Scenario& s_;
   SwarmOptions options_;
-  Radio radio_;
+  FaultState faults_;
   std::vector<std::unique_ptr<LocalPlanner>> planners_;
   std::set<size_t> applied_;
   std::vector<bool> was_active_;
-  std::map<int, StateMessage> states_;
-  std::map<int, PlanMessage> plans_;
-  std::map<int, PriceMessage> prices_;
+  std::map<int, Heard> heard_;  // by sender id
+  int step_ = 0;
 };
 
 int steps_of(const model::Scenario& s, int max_steps) {
@@ -194,12 +251,12 @@ SwarmLog run_swarm_mission(const model::Scenario& s, const SwarmOptions& options
   const int steps = steps_of(s, options.max_steps);
   std::vector<RoundReport> last;
   for (int step = 0; step < steps; ++step) {
-    swarm.apply_faults(step);
+    swarm.apply_faults(step, &log);
     if (!swarm.any_alive()) break;
     swarm.refresh_threats(step);
     swarm.open_step(step, &log);
     std::vector<double> solve_ms(s.uavs.size(), 0.0);
-    for (int r = 1; r <= options.rounds; ++r) swarm.round(r, &log, &solve_ms, &last);
+    for (int r = 1; r <= options.rounds; ++r) swarm.round(r, r < options.rounds, &log, &solve_ms, &last);
     // The ground station's solver figures: the last round's solve per agent-step.
     for (const RoundReport& rep : last) {
       log.solver.solve_ms.push_back(rep.solve_ms);
@@ -222,13 +279,13 @@ OpenLoopStudy study_rounds(const model::Scenario& s, int step, int rounds, const
   Swarm swarm(s, options);
   SwarmLog log;
   for (int k = 0; k < step; ++k) {
-    swarm.apply_faults(k);
+    swarm.apply_faults(k, nullptr);
     swarm.refresh_threats(k);
     swarm.open_step(k, nullptr);
-    for (int r = 1; r <= options.rounds; ++r) swarm.round(r, nullptr, nullptr, nullptr);
+    for (int r = 1; r <= options.rounds; ++r) swarm.round(r, r < options.rounds, nullptr, nullptr, nullptr);
     swarm.fly(k, log);
   }
-  swarm.apply_faults(step);
+  swarm.apply_faults(step, nullptr);
   swarm.refresh_threats(step);
   // The snapshot: every live UAV's state and round-0 (shifted) plan.
   model::WorldSnapshot world;
@@ -301,7 +358,7 @@ OpenLoopStudy study_rounds(const model::Scenario& s, int step, int rounds, const
 
   std::vector<RoundReport> last;
   for (int r = 1; r <= rounds; ++r) {
-    swarm.round(r, nullptr, nullptr, &last);
+    swarm.round(r, true, nullptr, nullptr, &last);
     OpenLoopRound out;
     out.round = r;
     for (const auto& rep : last) out.holds += rep.held;

@@ -48,7 +48,7 @@ PricesOrError from_msg(const msg::DualPrices& m);
 std::string check_uav_state(const msg::UavState& m, int sender);
 
 // The ground station's commands to the agents (msg::Command::kind).
-enum class CommandKind { kStep, kStop, kStart, kKill, kCut, kRestore };
+enum class CommandKind { kStep, kStop, kStart, kKill, kCut, kRestore, kLoss, kAssign };
 const char* to_wire(CommandKind kind);
 std::optional<CommandKind> command_kind_from_wire(const std::string& text);
 // The reason a command sample cannot be used (wrong number of UAVs for its

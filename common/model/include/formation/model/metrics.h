@@ -24,6 +24,15 @@ struct TrajectoryRow {
   double psi = 0, v = 0, omega = 0, vz = 0;
   Role role = Role::kReconnaissance;
   bool alive = true;
+  // The formation this UAV flew at t (planning/assignment.h): its assignment
+  // epoch (−1: not recorded, a file written before epochs), whether it was a
+  // member, its slot in the leader frame and its targets. The metrics use
+  // these when recorded, so figures recomputed from trajectory.csv alone
+  // match the run's after a reconfiguration.
+  int epoch = -1;
+  bool member = true;
+  Eigen::Vector3d slot{0, 0, 0};
+  std::vector<std::string> targets;
 };
 
 struct SolverStats {
@@ -68,6 +77,13 @@ struct MissionResults {
 
   nlohmann::json to_json() const;
 };
+
+// The scenario `s` as flown at one step: the rows' recorded slots, targets
+// and membership applied. A UAV without a row (killed or lost) is out of the
+// formation once any row names an epoch above 0 (a reconfiguration
+// happened); before that, and in the --no-reconfigure ablation, it keeps its
+// slot in the formation's centre.
+Scenario as_flown(const Scenario& s, const std::vector<TrajectoryRow>& step);
 
 // Rows grouped by time step, in time order (rows of one step share t).
 std::vector<std::vector<TrajectoryRow>> group_by_step(const std::vector<TrajectoryRow>& rows);

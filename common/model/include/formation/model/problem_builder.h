@@ -7,6 +7,7 @@
 // jammer position) on the previous plans, so the NLP stays smooth.
 
 #include <Eigen/Core>
+#include <functional>
 #include <map>
 #include <tuple>
 #include <vector>
@@ -49,7 +50,10 @@ struct WorldSnapshot {
   std::vector<Plan> plans;
 };
 
-FormationProblemData build_centralized(const WorldSnapshot& world, Policy policy);
+// `linkable(id_a, id_b)`: whether a link in range may carry a backbone
+// edge (false for a cut link); every link may when not given.
+FormationProblemData build_centralized(const WorldSnapshot& world, Policy policy,
+                                       const std::function<bool(int, int)>& linkable = {});
 
 // One UAV's own part of the problem: its vehicle, its terrain, keep-out and
 // |Δv| rows and its missile exposure, with the neighbours' plans (the

@@ -6,6 +6,7 @@
 // key says _deg.
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -85,7 +86,13 @@ struct UavSpec {
   double speed = 40;
   // Slot in the leader's frame (x along its heading, y to the left, z up).
   Eigen::Vector3d slot{0, 0, 0};
-  std::string target;   // threat id, jammers only
+  // Threat ids this jammer works against: the file's `target` (one), plus
+  // any it took over from a lost jammer (planning/assignment.h). Empty for
+  // reconnaissance UAVs.
+  std::vector<std::string> targets;
+  // In the formation: its slot counts in the formation's centre. A UAV
+  // lost and reconfigured out of the formation is not (assignment.h).
+  bool member = true;
   double weight = 1.0;  // ω_i of the weighted sum, normalised to Σω = 1
   // Jammers: the radar jammer's aperture θ and reach; the missile jammer's
   // stand-off in front of the formation.
@@ -111,11 +118,25 @@ struct Threat {
   bool active_at(double t) const { return t >= appear_at && t < disappear_at; }
 };
 
-// Reserved for the fault-injection work; parsed and validated now.
+// A fault falling due at `at` (docs/faults.md); the ground station and
+// formation_reference apply the same list.
 struct Fault {
   double at = 0;
-  std::string kind;       // kill_uav, cut_link, restore_link
-  std::vector<int> uavs;  // one id (kill) or two (link)
+  std::string kind;       // kill_uav, cut_link, restore_link, set_loss
+  std::vector<int> uavs;  // one id (kill), two (link), none or two (set_loss: every link or one)
+  double loss = 0;        // set_loss: the probability from `at` on
+};
+
+// The radio's message loss (docs/faults.md): each link loses each sample
+// with its probability, decided from `seed`, the same in every transport.
+struct LinkLoss {
+  struct Pair {
+    int a = 0, b = 0;
+    double loss = 0;
+  };
+  double loss = 0;          // every link, unless overridden below
+  std::uint64_t seed = 0;
+  std::vector<Pair> pairs;  // per-link overrides
 };
 
 struct Scenario {
@@ -131,6 +152,7 @@ struct Scenario {
   std::vector<UavSpec> uavs;
   std::vector<Threat> threats;
   std::vector<Fault> faults;
+  LinkLoss links;
 
   int uav_index(int id) const;                   // −1 when unknown
   int threat_index(const std::string& id) const;  // −1 when unknown

@@ -14,11 +14,18 @@ namespace formation::model {
 
 // Leader frame: x along the leader's heading, y to its left, z up.
 Eigen::Vector3d slot_position(const Scenario& scenario, const UavSpec& uav, double t);
-// Leader position plus the mean slot of all UAVs: the formation's centre.
+// Leader position plus the mean slot of the formation's members: its centre.
 Eigen::Vector3d formation_centre(const Scenario& scenario, double t);
+// Whether the jammer works against the threat (one of its targets).
+bool works_against(const UavSpec& uav, const std::string& threat_id);
+// The target a jammer engages at t: of its active targets, the one the
+// formation's centre is deepest inside (or least short of) the range of;
+// −1 for none (reconnaissance, or no target active).
+int engaged_target(const Scenario& scenario, const UavSpec& uav, double t);
 // The role's reference at t: the slot for reconnaissance UAVs; for jammers
-// the ideal jamming (p_l2) or shielding (p_l1) position blended in as the
-// formation approaches their active target, the slot otherwise.
+// the ideal jamming (p_l2) or shielding (p_l1) position against their
+// engaged target, blended in as the formation approaches it, the slot
+// otherwise.
 Eigen::Vector3d reference_position(const Scenario& scenario, const UavSpec& uav, double t);
 
 // Exact terrain: the highest mountain (active at t) whose regular-polygon

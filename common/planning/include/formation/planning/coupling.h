@@ -82,6 +82,30 @@ LinkSplit split_link(const Eigen::Vector3d& q_lo, const Eigen::Vector3d& q_hi, d
 // two prices of the same round, so both get the same bits.
 double updated_share(double share_lo, double price_lo, double price_hi);
 
+// A coupled neighbour whose round r − 1 plan or prices are missing (late,
+// lost or refused): the pair's split cannot be derived, but the neighbour
+// may have this UAV's round r − 1 plan P and split from it. Each stage k is
+// then guarded by a row that holds whatever the neighbour plans, from the
+// neighbour's reach alone: its stage-k position lies within
+// reach = 1.01 (v_max + climb_max) dt (k + 1 + age) of its newest known state
+// x (age: steps since that state). A collision stage whose P_k is at least
+// d + reach (+ kGuardSlack) from x keeps n·p ≥ n·x + d + reach (n from x
+// toward P_k: outside the reach ball grown by d); a link stage whose P_k is
+// within r − reach (− kGuardSlack) of x keeps ‖p − x‖ ≤ r − reach. A stage
+// where the guard would not contain P_k is pinned to P_k (‖p − P_k‖ ≤
+// kPinRadius): P_k lies in this UAV's region of every split the neighbour
+// can derive from P (above), so the pair stays safe either way.
+constexpr double kGuardSlack = 1.0;  // [m]
+constexpr double kPinRadius = 0.25;  // [m], below the solver's tolerance on d_min-sized rows
+double neighbour_reach(double v_max, double climb_max, double dt, int stage, int age);
+struct GuardRow {
+  bool pinned = true;
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();  // collision: n·p ≥ bound
+  double bound = 0;                                  // collision: the plane; link: the ball's radius around x
+};
+GuardRow guard_stage(CouplingKind kind, const Eigen::Vector3d& own_previous, const Eigen::Vector3d& neighbour,
+                     double reach, double requirement);
+
 // d c / d p_self of the coupling in metres, c ≤ 0 being d − ‖p_hi − p_lo‖
 // (collision) or ‖p_hi − p_lo‖ − r (link), at the previous plans. The
 // neighbour's price times this is the linear term each side adds to its

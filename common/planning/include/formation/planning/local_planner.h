@@ -27,6 +27,7 @@
 #include "formation/model/problem_builder.h"
 #include "formation/model/scenario.h"
 #include "formation/model/vehicle.h"
+#include "formation/planning/assignment.h"
 #include "formation/planning/messages.h"
 #include "formation/planning/radio.h"
 #include "formation/solver/interior_point_solver.h"
@@ -76,7 +77,10 @@ struct NeighbourRound {
 };
 
 struct RoundReport {
-  bool held = false;   // a coupled neighbour's round r − 1 data was missing: the plan was kept
+  // Coupled neighbours whose round r − 1 plan or prices were missing: their
+  // pair rows were guarded stage by stage instead of split (coupling.h).
+  int guarded = 0;
+  bool held = false;   // guarded, and no attempt solved: the round r − 1 plan was kept
   bool solved = false;
   bool usable = false; // the solve's plan was taken (else the previous plan was kept)
   solver::SolverStatus status = solver::SolverStatus::kSolved;
@@ -92,6 +96,11 @@ struct RoundReport {
   int iterations = 0;   // over every attempt
   double solve_ms = 0;  // over every attempt
   int stale = 0;       // neighbours whose newest data was older than round r − 1
+  // Couplings a neighbour's prices name that this UAV does not hold: under
+  // message loss one side may couple a pair from an older state (begin_step)
+  // and the other not. Ignored, not refused: the side without the coupling
+  // decided from an exact state that the pair cannot meet within the horizon.
+  int one_sided = 0;
   int refused = 0;     // inputs refused as inconsistent (never used)
   std::vector<std::string> refusals;  // their reasons
 };
@@ -112,6 +121,12 @@ class LocalPlanner {
   // The threat map in force (the ground station's, in its order); the
   // rows change, so the next solve starts cold.
   void set_threats(std::vector<model::Threat> threats);
+  // The formation in force from the next open_step on (assignment.h): the
+  // references move, the rows do not, so the warm start is kept.
+  void set_assignment(const Assignment& assignment);
+  int epoch() const { return epoch_; }
+  // Neighbours heard this step whose state names another epoch than ours.
+  int heard_other_epoch() const { return heard_other_epoch_; }
 
   // Round 0 of `step`: what this UAV publishes before hearing anyone.
   struct Round0 {
@@ -121,7 +136,10 @@ class LocalPlanner {
   };
   Round0 open_step(int step);
   // The neighbours' newest states at or before (step, 0), by id; returns
-  // the ids the radio does not let through (their data is dropped).
+  // the ids the radio does not let through (their data is dropped). A state
+  // from an earlier step (the newer one lost) couples the pair for collision
+  // as if the neighbour had flown toward it at v_max since: a pair that may
+  // be within the coupling range is coupled by every side that may think so.
   std::vector<int> begin_step(const std::map<int, StateMessage>& states, const Radio& radio);
   RoundReport plan_round(int round, const std::map<int, NeighbourRound>& heard);
   // The messages of the last round planned.
@@ -154,6 +172,7 @@ class LocalPlanner {
   int step_ = -1;
   std::vector<int> neighbours_;  // scenario indices heard this step, ascending
   std::map<int, double> heard_;
+  std::map<int, int> neighbour_age_;  // scenario index → steps since its state used was made
   std::map<CouplingKey, Coupling> couplings_;
   // What this UAV published for the current round: the share σ_self it
   // used and the multipliers of its rows, per coupling and stage.
@@ -163,6 +182,8 @@ class LocalPlanner {
   std::unique_ptr<model::FormationProblem> previous_;
   solver::PrimalDualPoint previous_solution_;
   int previous_step_ = -1;
+  int epoch_ = 0;
+  int heard_other_epoch_ = 0;
 };
 
 }  // namespace formation::planning

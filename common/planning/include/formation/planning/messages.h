@@ -24,6 +24,7 @@ struct StateMessage {
   int id = 0;
   int step = 0;
   int round = 0;
+  int epoch = 0;  // the assignment epoch the sender flies (assignment.h)
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   double heading = 0;  // ψ [rad]
   double speed = 0;    // v flown over the last step [m/s]
@@ -35,6 +36,7 @@ struct PlanMessage {
   int id = 0;
   int step = 0;
   int round = 0;
+  int epoch = 0;  // the assignment epoch the sender flies (assignment.h)
   std::vector<Eigen::Vector3d> positions;
 };
 
@@ -51,11 +53,13 @@ struct PriceMessage {
   int id = 0;
   int step = 0;
   int round = 0;
+  int epoch = 0;  // the assignment epoch the sender flies (assignment.h)
   std::vector<CouplingPrice> couplings;
 };
 
 // `sender`: the UAV whose topic the sample came on; `horizon`: K.
 std::string check_state(const StateMessage& m, int sender);
+// Epochs only grow from 0 (a negative one is refused by each check).
 std::string check_plan(const PlanMessage& m, int sender, int horizon);
 std::string check_prices(const PriceMessage& m, int sender, int horizon);
 

@@ -5,35 +5,58 @@
 // the whole cut set and the dead set (operator commands reach everyone), not
 // only its own links: the backbone edges two UAVs derive from one-hop data
 // then agree (a witness of an edge must be linked to both ends).
+//
+// Message loss (docs/faults.md): each link loses each sample with its
+// probability, decided by the receiver from a hash of (seed, receiver,
+// sender, channel, step, round), so the in-process swarm and the DDS agents
+// lose exactly the same samples in lockstep. A lost sample is as if it had
+// not arrived: the receiver uses the newest older sample it kept.
 
 #include <Eigen/Core>
+#include <cstdint>
+#include <map>
 #include <set>
+#include <string>
 #include <utility>
 
 #include "formation/planning/messages.h"
 
 namespace formation::planning {
 
+enum class Channel : std::uint8_t { kState = 0, kPlan = 1, kPrices = 2 };
+
 class Radio {
  public:
-  explicit Radio(double range) : range_(range) {}
+  explicit Radio(double range, double loss = 0.0, std::uint64_t seed = 0)
+      : range_(range), loss_all_(loss), seed_(seed) {}
 
   void cut(int a, int b) { cuts_.insert(ordered(a, b)); }
   void restore(int a, int b) { cuts_.erase(ordered(a, b)); }
   void kill(int id) { dead_.insert(id); }
+  void revive(int id) { dead_.erase(id); }
+  // Loss probability of one link, or of every link (which clears the
+  // links set one by one). Both in [0, 1] (std::invalid_argument otherwise).
+  void set_loss(int a, int b, double p);
+  void set_loss_all(double p);
 
   double range() const { return range_; }
   bool is_cut(int a, int b) const { return cuts_.count(ordered(a, b)) > 0; }
   bool is_dead(int id) const { return dead_.count(id) > 0; }
+  double loss(int a, int b) const;
   // Whether UAV `self`, now at `here`, hears the UAV whose state is `other`.
   bool hears(int self, const Eigen::Vector3d& here, const StateMessage& other) const {
     return other.id != self && other.alive && !is_dead(other.id) && !is_dead(self) && !is_cut(self, other.id) &&
            (other.position - here).norm() <= range_;
   }
+  // Whether `receiver` loses `sender`'s sample of (step, round) on `channel`.
+  bool drops(int receiver, int sender, Channel channel, int step, int round) const;
 
  private:
   static std::pair<int, int> ordered(int a, int b) { return a < b ? std::pair{a, b} : std::pair{b, a}; }
   double range_;
+  double loss_all_;
+  std::uint64_t seed_;
+  std::map<std::pair<int, int>, double> loss_;
   std::set<std::pair<int, int>> cuts_;
   std::set<int> dead_;
 };

@@ -7,11 +7,13 @@
 // studied at 100+ UAVs and round by round.
 
 #include <algorithm>
+#include <string>
 #include <thread>
 #include <vector>
 
 #include "formation/model/metrics.h"
 #include "formation/model/scenario.h"
+#include "formation/planning/fault_state.h"
 #include "formation/planning/local_planner.h"
 
 namespace formation::planning {
@@ -21,6 +23,9 @@ struct SwarmOptions {
   int max_steps = -1;     // < 0: the scenario's duration
   double price_weight = 0.5;  // PlannerSettings::price_weight
   bool verbose = false;   // one line per step on stderr
+  // Reconfigure the formation when a UAV leaves (assignment.h); false is
+  // the ablation: survivors keep their slots and targets.
+  bool reconfigure = true;
   // Planners of a round run on this many threads; the flown trajectory is
   // the same for any number (each planner's work is its own).
   int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -34,6 +39,11 @@ struct LinkUse {
 
 struct SwarmLog {
   std::vector<model::TrajectoryRow> trajectory;
+  std::vector<MissionEvent> events;  // faults applied or refused, reconfigurations
+  int reconfigurations = 0;
+  long long guarded = 0;       // neighbour-rounds guarded for missing data (RoundReport::guarded)
+  long long one_sided = 0;     // coupling entries only the sender held (RoundReport::one_sided)
+  long long other_epoch = 0;   // neighbour states heard with another epoch than the receiver's
   model::SolverStats solver;        // the last round's solve of every agent-step (as the ground station counts)
   std::vector<double> step_solve_ms; // all rounds' solves of every agent-step
   std::vector<LinkUse> links;        // whose data each UAV used at each step
