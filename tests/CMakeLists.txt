@@ -72,7 +72,7 @@ if(FORMATION_BUILD_TESTS)
     FORMATION_REFERENCE_BIN="$<TARGET_FILE:formation_reference>"
     FORMATION_PAPER_SCENARIO="${PROJECT_SOURCE_DIR}/deploy/scenarios/paper-six-uav.yaml")
   target_link_libraries(distributed_tests PRIVATE
-    nlohmann_json::nlohmann_json GTest::gtest_main formation::compiler_options)
+    formation::model nlohmann_json::nlohmann_json GTest::gtest_main formation::compiler_options)
   add_dependencies(distributed_tests uav_agent ground_station formation_reference rogue_publisher)
   # Real processes over DDS: run these one at a time, never beside each other.
   gtest_discover_tests(distributed_tests DISCOVERY_TIMEOUT 60
@@ -97,7 +97,9 @@ endif()
 if(FORMATION_BUILD_TESTS)
   # The distributed method without a transport (common/planning/).
   add_executable(planning_tests
+    planning/assignment_test.cpp
     planning/coupling_test.cpp
+    planning/fault_state_test.cpp
     planning/local_planner_test.cpp
     planning/messages_test.cpp
     planning/swarm_test.cpp)

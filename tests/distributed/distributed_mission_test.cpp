@@ -23,6 +23,8 @@
 #include <string>
 #include <thread>
 
+#include "formation/model/metrics.h"
+
 namespace {
 namespace fs = std::filesystem;
 
@@ -65,12 +67,7 @@ Csv read_csv(const fs::path& path) {
   Csv csv;
   std::ifstream in(path);
   std::string line;
-  const auto split = [](const std::string& l) {
-    std::vector<std::string> out;
-    std::stringstream ss(l);
-    for (std::string f; std::getline(ss, f, ',');) out.push_back(f);
-    return out;
-  };
+  const auto split = [](const std::string& l) { return formation::model::csv_cells(l); };
   if (std::getline(in, line)) csv.header = split(line);
   while (std::getline(in, line))
     if (!line.empty()) csv.rows.push_back(split(line));
@@ -390,6 +387,37 @@ TEST(DistributedMission, DdsRunMatchesTheInProcessSwarmThroughTheFallbacks) {
       file_text(fs::path(FORMATION_PAPER_SCENARIO).parent_path() / "crossing-radio-600.yaml"),
       std::regex("duration: 120"), "duration: 25");
   expect_dds_run_matches_swarm(crossing);
+}
+
+// Message loss on every link, a cut and a kill with its reconfiguration:
+// both transports lose the same samples and take the same epoch at the
+// same step, so they still write the same bytes.
+TEST(DistributedMission, DdsRunMatchesTheInProcessSwarmUnderLossAndAKill) {
+  const fs::path file = scenario("paper-lossy", 25, [](std::string t) {
+    return std::regex_replace(t, std::regex("faults: \\[\\]"),
+                              "links: {loss: 0.3, seed: 7}\n"
+                              "faults:\n"
+                              "  - {at: 5, kind: cut_link, uavs: [1, 2]}\n"
+                              "  - {at: 10, kind: kill_uav, uavs: [3]}\n"
+                              "  - {at: 15, kind: set_loss, uavs: [4, 5], loss: 0.8}\n");
+  });
+  ASSERT_NE(file_text(file).find("kill_uav"), std::string::npos);
+  expect_dds_run_matches_swarm(file);
+  const std::string name = file.stem().string();
+  for (const fs::path& dir : {kWork / ("dds-" + name), kWork / ("swarm-" + name)}) {
+    const Csv events = read_csv(dir / "events.csv");
+    int reconfigurations = 0;
+    for (const auto& row : events.rows)
+      if (row[events.column("source")] == "reconfiguration") {
+        ++reconfigurations;
+        EXPECT_EQ(row[events.column("step")], "10") << dir;
+        EXPECT_NE(row[events.column("outcome")].find("4:radar-2+radar-1"), std::string::npos) << dir;
+      }
+    EXPECT_EQ(reconfigurations, 1) << dir;
+    const Csv t = read_csv(dir / "trajectory.csv");
+    for (const auto& row : t.rows)
+      EXPECT_EQ(row[t.column("epoch")], std::stod(row[t.column("t")]) >= 10 ? "1" : "0") << dir;
+  }
 }
 
 // SIGTERM to the launcher mid-mission: the ground station writes the steps

@@ -165,3 +165,68 @@ TEST(CouplingGradient, IsTheDerivativeOfTheCouplingInMetres) {
 
 }  // namespace
 }  // namespace formation::planning
+
+namespace formation::planning {
+namespace {
+
+TEST(CouplingGuard, HoldsAgainstAnyPositionTheNeighbourCanReach) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const auto random_unit = [&] {
+    Eigen::Vector3d v(u(rng), u(rng), u(rng));
+    return Eigen::Vector3d(v.normalized());
+  };
+  int free_collision = 0, free_link = 0, pinned = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const Eigen::Vector3d x(u(rng) * 2000, u(rng) * 2000, 1500 + u(rng) * 500);
+    const Eigen::Vector3d own = x + random_unit() * (3000 * std::abs(u(rng)));
+    const double reach = neighbour_reach(80, 10, 1.0, trial % 20, trial % 3);
+    const double d = 40, r = 2500;
+    for (CouplingKind kind : {CouplingKind::kCollision, CouplingKind::kLink}) {
+      const GuardRow g = guard_stage(kind, own, x, reach, kind == CouplingKind::kCollision ? d : r);
+      if (g.pinned) {
+        ++pinned;
+        continue;
+      }
+      // The guard contains this UAV's previous plan (so a solve can start there) ...
+      if (kind == CouplingKind::kCollision) {
+        EXPECT_GE(g.normal.dot(own), g.bound);
+        ++free_collision;
+      } else {
+        EXPECT_LE((own - x).norm(), g.bound);
+        ++free_link;
+      }
+      // ... and any position meeting it is safe against any position the
+      // neighbour can reach, whatever it plans.
+      for (int probe = 0; probe < 20; ++probe) {
+        const Eigen::Vector3d q = x + random_unit() * (reach * std::abs(u(rng)));
+        Eigen::Vector3d p = own + random_unit() * 300 * std::abs(u(rng));
+        if (kind == CouplingKind::kCollision) {
+          const double excess = g.bound - g.normal.dot(p);
+          if (excess > 0) p += g.normal * excess;  // onto the row's boundary
+          EXPECT_GE((p - q).norm(), d - 1e-9);
+        } else {
+          if ((p - x).norm() > g.bound) p = x + (p - x).normalized() * g.bound;
+          EXPECT_LE((p - q).norm(), r + 1e-9);
+        }
+      }
+    }
+  }
+  EXPECT_GT(free_collision, 100);
+  EXPECT_GT(free_link, 100);
+  EXPECT_GT(pinned, 100);
+}
+
+TEST(CouplingGuard, PinsAStageTheGuardCannotContain) {
+  const Eigen::Vector3d x(0, 0, 1000);
+  EXPECT_TRUE(guard_stage(CouplingKind::kCollision, x + Eigen::Vector3d(100, 0, 0), x, 200, 40).pinned);
+  EXPECT_FALSE(guard_stage(CouplingKind::kCollision, x + Eigen::Vector3d(300, 0, 0), x, 200, 40).pinned);
+  EXPECT_TRUE(guard_stage(CouplingKind::kLink, x + Eigen::Vector3d(900, 0, 0), x, 200, 1000).pinned);
+  EXPECT_FALSE(guard_stage(CouplingKind::kLink, x + Eigen::Vector3d(700, 0, 0), x, 200, 1000).pinned);
+  // The reach grows with the stage and with the age of the state it starts from.
+  EXPECT_GT(neighbour_reach(80, 10, 1, 5, 2), neighbour_reach(80, 10, 1, 5, 0));
+  EXPECT_NEAR(neighbour_reach(80, 10, 1, 0, 0), 1.01 * 90, 1e-9);
+}
+
+}  // namespace
+}  // namespace formation::planning

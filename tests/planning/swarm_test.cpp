@@ -64,9 +64,9 @@ TEST(Swarm, RunsAreIdenticalWhateverTheThreadCount) {
 
 TEST(Swarm, FaultsAreFlownAsTheGroundStationAppliesThem) {
   model::Scenario s = scenario("paper-six-uav");
-  s.faults.push_back({5.0, "kill_uav", {3}});
-  s.faults.push_back({3.0, "cut_link", {1, 2}});
-  s.faults.push_back({8.0, "restore_link", {1, 2}});
+  s.faults.push_back({5.0, "kill_uav", {3}, 0.0});
+  s.faults.push_back({3.0, "cut_link", {1, 2}, 0.0});
+  s.faults.push_back({8.0, "restore_link", {1, 2}, 0.0});
   SwarmOptions options;
   options.max_steps = 12;
   const SwarmLog log = run_swarm_mission(s, options);
@@ -89,6 +89,75 @@ TEST(Swarm, FaultsAreFlownAsTheGroundStationAppliesThem) {
   bool heard_after_restore = false;
   for (const auto& l : log.links) heard_after_restore |= l.t >= 8.0 && l.id == 1 && l.neighbour == 2;
   EXPECT_TRUE(heard_after_restore);
+}
+
+TEST(Swarm, KillingAJammerReconfiguresAndBeatsTheAblation) {
+  // UAV 3 jams radar-1; at t = 20 s it is killed while the formation is in
+  // radar-1's cover. The survivors take epoch 1 at once (the same step),
+  // UAV 4 takes radar-1 over, and fewer UAV-steps are seen than when the
+  // survivors keep their slots and targets.
+  model::Scenario s = scenario("paper-six-uav");
+  s.faults.push_back({20.0, "kill_uav", {3}, 0.0});
+  SwarmOptions options;
+  options.max_steps = 90;
+  const SwarmLog log = run_swarm_mission(s, options);
+  options.reconfigure = false;
+  const SwarmLog ablation = run_swarm_mission(s, options);
+  ASSERT_EQ(log.reconfigurations, 1);
+  EXPECT_EQ(ablation.reconfigurations, 0);
+  bool announced = false;
+  for (const auto& e : log.events)
+    if (e.source == "reconfiguration") {
+      announced = true;
+      EXPECT_EQ(e.step, 20);
+      EXPECT_NE(e.outcome.find("4:radar-2+radar-1"), std::string::npos) << e.outcome;
+    }
+  EXPECT_TRUE(announced);
+  for (const auto& row : log.trajectory) {
+    EXPECT_FALSE(row.id == 3 && row.t >= 20.0);
+    EXPECT_EQ(row.epoch, row.t >= 20.0 ? 1 : 0) << "UAV " << row.id << " at " << row.t;
+    if (row.id == 4 && row.t >= 20.0) {
+      EXPECT_EQ(row.targets.size(), 2u);
+    }
+  }
+  for (const auto& row : ablation.trajectory) EXPECT_EQ(row.epoch, 0);
+  const auto r = results_of(s, log), a = results_of(s, ablation);
+  EXPECT_EQ(r.collisions, 0);
+  EXPECT_LT(r.p_r.overall, a.p_r.overall);
+  // The figures recompute from the trajectory file alone.
+  const std::string path = ::testing::TempDir() + "/kill3-trajectory.csv";
+  model::write_trajectory_csv(path, log.trajectory);
+  const auto again = model::compute_results(s, model::read_trajectory_csv(path), log.solver, 0, "distributed");
+  EXPECT_NEAR(again.p_r.overall, r.p_r.overall, 1e-12);
+  EXPECT_NEAR(again.objective, r.objective, 1e-6 * std::abs(r.objective));
+}
+
+TEST(Swarm, ThirtyPercentLossOnEveryLinkStaysSafeAndRepeats) {
+  model::Scenario s = scenario("crossing");
+  s.links.loss = 0.3;
+  s.links.seed = 7;
+  SwarmOptions options;
+  options.max_steps = 50;
+  const SwarmLog log = run_swarm_mission(s, options);
+  const auto r = results_of(s, log);
+  EXPECT_EQ(r.collisions, 0);
+  EXPECT_GE(r.min_separation_m, s.safety.d_min - 0.5);
+  EXPECT_GT(log.guarded, 0) << "the loss must have bitten";
+  EXPECT_EQ(log.solver.failures, 0);
+  const SwarmLog again = run_swarm_mission(s, options);
+  ASSERT_EQ(again.trajectory.size(), log.trajectory.size());
+  for (size_t i = 0; i < log.trajectory.size(); ++i) EXPECT_EQ(again.trajectory[i].p, log.trajectory[i].p);
+}
+
+TEST(Swarm, RefusedFaultsAreLoggedAndChangeNothing) {
+  model::Scenario s = scenario("paper-six-uav");
+  s.faults.push_back({1.0, "restore_link", {1, 2}, 0.0});
+  SwarmOptions options;
+  options.max_steps = 3;
+  const SwarmLog log = run_swarm_mission(s, options);
+  ASSERT_EQ(log.events.size(), 1u);
+  EXPECT_NE(log.events[0].outcome.find("refused: restore: the link 1–2 is not cut"), std::string::npos)
+      << log.events[0].outcome;
 }
 
 }  // namespace

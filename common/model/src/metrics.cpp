@@ -241,7 +241,25 @@ std::string csv_quoted(const std::string& text) {
   for (char ch : text) out += ch == '"' ? std::string("\"\"") : std::string(1, ch);
   return out + "\"";
 }
-// One CSV line's cells (RFC 4180 quoting: "a,b" and "" inside quotes).
+}  // namespace
+
+void write_trajectory_csv(const std::string& path, const std::vector<TrajectoryRow>& rows) {
+  std::ostringstream out;
+  out.precision(10);
+  out << "t,id,px,py,pz,psi,v,omega,vz,role,alive,epoch,member,slot_x,slot_y,slot_z,targets\n";
+  for (const auto& r : rows) {
+    out << r.t << ',' << r.id << ',' << r.p.x() << ',' << r.p.y() << ',' << r.p.z() << ',' << r.psi
+        << ',' << r.v << ',' << r.omega << ',' << r.vz << ',' << to_string(r.role) << ','
+        << (r.alive ? 1 : 0) << ',' << r.epoch << ',' << (r.member ? 1 : 0) << ',' << r.slot.x() << ','
+        << r.slot.y() << ',' << r.slot.z() << ',';
+    // Threat ids are YAML scalars: they may hold commas, so the list is quoted.
+    std::string targets;
+    for (size_t k = 0; k < r.targets.size(); ++k) targets += (k ? "+" : "") + r.targets[k];
+    out << csv_quoted(targets) << '\n';
+  }
+  write_text_atomically(path, out.str());
+}
+
 std::vector<std::string> csv_cells(const std::string& line) {
   std::vector<std::string> cells(1);
   bool quoted = false;
@@ -260,24 +278,6 @@ std::vector<std::string> csv_cells(const std::string& line) {
     }
   }
   return cells;
-}
-}  // namespace
-
-void write_trajectory_csv(const std::string& path, const std::vector<TrajectoryRow>& rows) {
-  std::ostringstream out;
-  out.precision(10);
-  out << "t,id,px,py,pz,psi,v,omega,vz,role,alive,epoch,member,slot_x,slot_y,slot_z,targets\n";
-  for (const auto& r : rows) {
-    out << r.t << ',' << r.id << ',' << r.p.x() << ',' << r.p.y() << ',' << r.p.z() << ',' << r.psi
-        << ',' << r.v << ',' << r.omega << ',' << r.vz << ',' << to_string(r.role) << ','
-        << (r.alive ? 1 : 0) << ',' << r.epoch << ',' << (r.member ? 1 : 0) << ',' << r.slot.x() << ','
-        << r.slot.y() << ',' << r.slot.z() << ',';
-    // Threat ids are YAML scalars: they may hold commas, so the list is quoted.
-    std::string targets;
-    for (size_t k = 0; k < r.targets.size(); ++k) targets += (k ? "+" : "") + r.targets[k];
-    out << csv_quoted(targets) << '\n';
-  }
-  write_text_atomically(path, out.str());
 }
 
 std::vector<TrajectoryRow> read_trajectory_csv(const std::string& path) {

@@ -1,0 +1,94 @@
+// The mission's fault book (fault_state.h) and the radio's loss model
+// (radio.h): what is refused and why, and loss that is deterministic and at
+// the rate asked for.
+#include "formation/planning/fault_state.h"
+
+#include <gtest/gtest.h>
+
+namespace formation::planning {
+namespace {
+
+model::Scenario paper() {
+  return model::load_scenario(std::string(FORMATION_SCENARIO_DIR) + "/paper-six-uav.yaml");
+}
+
+TEST(FaultState, RefusesWhatCannotApplyAndChangesNothing) {
+  const model::Scenario s = paper();
+  FaultState f(s, true);
+  EXPECT_NE(f.kill(99).find("no UAV with id 99"), std::string::npos);
+  EXPECT_NE(f.restore(1, 2).find("is not cut"), std::string::npos);
+  EXPECT_NE(f.set_loss(1, 2, 1.5).find("[0, 1]"), std::string::npos);
+  EXPECT_NE(f.set_loss_all(-0.1).find("[0, 1]"), std::string::npos);
+  EXPECT_NE(f.cut(3, 3).find("two different"), std::string::npos);
+  EXPECT_NE(f.rejoin(2).find("is not lost"), std::string::npos);
+  EXPECT_FALSE(f.take_new_assignment());
+  EXPECT_EQ(f.radio().loss(1, 2), 0.0);
+  EXPECT_TRUE(f.cut(1, 2).empty());
+  EXPECT_NE(f.cut(2, 1).find("already cut"), std::string::npos);
+  EXPECT_TRUE(f.restore(2, 1).empty());
+}
+
+TEST(FaultState, EveryChangeOfMembershipIsANewEpoch) {
+  const model::Scenario s = paper();
+  FaultState f(s, true);
+  EXPECT_TRUE(f.kill(3).empty());
+  auto a = f.take_new_assignment();
+  ASSERT_TRUE(a);
+  EXPECT_EQ(a->epoch, 1);
+  EXPECT_FALSE(a->members.count(3));
+  EXPECT_TRUE(f.radio().is_dead(3));
+  EXPECT_NE(f.kill(3).find("already killed"), std::string::npos);
+  EXPECT_NE(f.rejoin(3).find("does not come back"), std::string::npos);
+  // Lost (silent) and back: out of the formation and in again, but never
+  // dropped by the radio (a lost UAV that is still heard is still avoided).
+  EXPECT_TRUE(f.lose(5).empty());
+  a = f.take_new_assignment();
+  ASSERT_TRUE(a);
+  EXPECT_EQ(a->epoch, 2);
+  EXPECT_FALSE(a->members.count(5));
+  EXPECT_FALSE(f.radio().is_dead(5));
+  EXPECT_TRUE(f.rejoin(5).empty());
+  a = f.take_new_assignment();
+  ASSERT_TRUE(a);
+  EXPECT_EQ(a->epoch, 3);
+  EXPECT_TRUE(a->members.count(5));
+  EXPECT_FALSE(f.take_new_assignment()) << "once per change";
+}
+
+TEST(FaultState, WithoutReconfigurationTheFormationNeverChanges) {
+  const model::Scenario s = paper();
+  FaultState f(s, false);
+  EXPECT_TRUE(f.kill(3).empty());
+  EXPECT_FALSE(f.take_new_assignment());
+  EXPECT_EQ(f.assignment().epoch, 0);
+  EXPECT_TRUE(f.radio().is_dead(3));
+}
+
+TEST(Radio, LosesSamplesDeterministicallyAtTheRateAsked) {
+  Radio a(1000, 0.3, 7), b(1000, 0.3, 7), other_seed(1000, 0.3, 8);
+  int lost = 0, same = 0, differs = 0;
+  const int n = 20000;
+  for (int k = 0; k < n; ++k) {
+    const bool d = a.drops(1, 2, Channel::kPlan, k / 4, k % 4);
+    lost += d;
+    same += d == b.drops(1, 2, Channel::kPlan, k / 4, k % 4);
+    differs += d != other_seed.drops(1, 2, Channel::kPlan, k / 4, k % 4);
+  }
+  EXPECT_EQ(same, n);
+  EXPECT_NEAR(lost / double(n), 0.3, 0.015);
+  EXPECT_GT(differs, n / 10);
+  // Direction matters: each receiver decides for itself.
+  int asymmetric = 0;
+  for (int k = 0; k < 1000; ++k) asymmetric += a.drops(1, 2, Channel::kState, k, 0) != a.drops(2, 1, Channel::kState, k, 0);
+  EXPECT_GT(asymmetric, 100);
+  a.set_loss(1, 2, 0.0);
+  a.set_loss(3, 4, 1.0);
+  EXPECT_FALSE(a.drops(2, 1, Channel::kPrices, 5, 1));
+  EXPECT_TRUE(a.drops(4, 3, Channel::kPrices, 5, 1));
+  a.set_loss_all(0.0);
+  EXPECT_FALSE(a.drops(4, 3, Channel::kPrices, 5, 1)) << "loss all clears the per-link values";
+  EXPECT_THROW(a.set_loss(1, 2, 2.0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace formation::planning
