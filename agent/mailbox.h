@@ -49,6 +49,8 @@ struct PendingCommand {
 
 class Mailbox {
  public:
+  // `received` is the time of the newest sample of any kind from that UAV:
+  // how its silence is judged, from its own samples only.
   void put_state(const msg::UavState& s) {
     std::lock_guard lock(mutex_);
     Heard& h = heard_[s.id()];
@@ -59,15 +61,30 @@ class Mailbox {
   }
   void put_plan(const msg::PredictedPlan& p) {
     std::lock_guard lock(mutex_);
-    heard_[p.id()].plans.put(p);
+    Heard& h = heard_[p.id()];
+    h.plans.put(p);
+    h.received = std::chrono::steady_clock::now();
     ++received_;
     changed_.notify_all();
   }
   void put_prices(const msg::DualPrices& p) {
     std::lock_guard lock(mutex_);
-    heard_[p.id()].prices.put(p);
+    Heard& h = heard_[p.id()];
+    h.prices.put(p);
+    h.received = std::chrono::steady_clock::now();
     ++received_;
     changed_.notify_all();
+  }
+  // The ground station's track of one UAV (formation/tracks).
+  void put_track(const msg::UavState& s) {
+    std::lock_guard lock(mutex_);
+    if (!track_ || s.step() > track_->step()) track_ = s;
+    changed_.notify_all();
+  }
+  std::optional<msg::UavState> wait_for_track(std::chrono::steady_clock::time_point deadline) {
+    std::unique_lock lock(mutex_);
+    changed_.wait_until(lock, deadline, [&] { return track_.has_value() || stop_; });
+    return track_;
   }
   // The ground station republishes the whole map at every revision; a
   // revision counts once all of its samples are here.
@@ -91,13 +108,24 @@ class Mailbox {
       return;
     }
     const dds::CommandKind kind = *dds::command_kind_from_wire(c.kind().to_string());
+    // Every command carries the ground station's assignment in force; its
+    // members ride on "assign" and on the real-time "start" it repeats.
+    if ((kind == dds::CommandKind::kAssign || kind == dds::CommandKind::kStart) &&
+        c.assignment_epoch() > assignment_.epoch) {
+      assignment_.epoch = c.assignment_epoch();
+      assignment_.step = c.step();
+      assignment_.members.assign(c.members().begin(), c.members().end());
+    }
+    ground_station_heard_ = std::chrono::steady_clock::now();
     if (kind == dds::CommandKind::kStep) {
       latest_step_ = std::max(latest_step_, c.step());
       required_revision_[c.step()] = c.threat_revision();
     } else if (kind == dds::CommandKind::kStop) {
       stop_ = true;
     } else if (kind == dds::CommandKind::kStart) {
-      epoch_ns_ = c.epoch_ns();
+      if (!epoch_ns_) epoch_ns_ = c.epoch_ns();
+    } else if (kind == dds::CommandKind::kAssign) {
+      // Held in assignment_ above.
     } else {
       commands_.push_back({kind, c.step(), std::vector<int>(c.uavs().begin(), c.uavs().end()), c.value(),
                            c.assignment_epoch(), std::vector<int>(c.members().begin(), c.members().end())});
@@ -164,6 +192,24 @@ class Mailbox {
     std::lock_guard lock(mutex_);
     return f(heard_);
   }
+  // The newest assignment the ground station announced (epoch 0: the file's).
+  struct AnnouncedAssignment {
+    int epoch = 0;
+    int step = 0;
+    std::vector<int> members;
+  };
+  AnnouncedAssignment assignment() {
+    std::lock_guard lock(mutex_);
+    return assignment_;
+  }
+  int latest_step() {
+    std::lock_guard lock(mutex_);
+    return latest_step_;
+  }
+  std::chrono::steady_clock::time_point ground_station_heard() {
+    std::lock_guard lock(mutex_);
+    return ground_station_heard_;
+  }
   unsigned long long received() {
     std::lock_guard lock(mutex_);
     return received_;
@@ -184,6 +230,9 @@ class Mailbox {
   std::map<int, int> required_revision_;
   std::deque<PendingCommand> commands_;
   std::optional<long long> epoch_ns_;
+  std::optional<msg::UavState> track_;
+  AnnouncedAssignment assignment_;
+  std::chrono::steady_clock::time_point ground_station_heard_ = std::chrono::steady_clock::now();
   int latest_step_ = -1;
   bool stop_ = false;
   unsigned long long received_ = 0;

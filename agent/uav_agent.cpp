@@ -49,13 +49,15 @@ struct Options {
   std::string qos = FORMATION_DEFAULT_QOS_FILE;
   int rounds = 3;
   int timeout_ms = 2000;
+  bool rejoin = false;
+  formation::dds::Transport transport = formation::dds::Transport::kDefault;
 };
 
 class UavAgent {
  public:
   UavAgent(const model::Scenario& scenario, const Options& options)
       : s_(scenario), opt_(options), radio_(scenario.safety.comm_range, scenario.links.loss, scenario.links.seed),
-        node_("uav" + std::to_string(options.id), options.qos, options.domain),
+        node_("uav" + std::to_string(options.id), options.qos, options.domain, options.transport),
         planner_(scenario, options.id, planner_settings(scenario)) {
     const int id = options.id;
     for (const auto& uav : s_.uavs) members_.insert(uav.id);
@@ -95,25 +97,38 @@ class UavAgent {
     });
     command_reader_ =
         node_.reader(formation::dds::command_topic(), [this](const msg::Command& c) { mail_.put_command(c); });
+    if (options.rejoin)
+      node_.reader(formation::dds::track_topic(), [this, id](const msg::UavState& m) {
+        if (m.id() == id && formation::dds::check_uav_state(m, id).empty()) mail_.put_track(m);
+      });
   }
 
   int run() {
-    if (!wait_for_peers()) return g_interrupted ? 130 : 1;
+    if (!(opt_.rejoin ? rejoin() : wait_for_peers())) return g_interrupted ? 130 : 1;
     const int steps = s_.time.steps();
-    for (int step = 0; step < steps; ++step) {
+    for (int step = first_step_; step < steps; ++step) {
       if (g_interrupted) return 130;
       const auto wait_start = Clock::now();
       if (opt_.realtime) {
         std::this_thread::sleep_until(step_start(step));
         if (mail_.stopped()) return 0;
+        note_ground_station();
       } else {
         // The ground station drives time; it may have stopped (end or
-        // Ctrl-C), or be gone: its writer's liveliness lapses within 1 s.
+        // Ctrl-C), or be gone for good (silent and its writer not alive).
+        // Lost is judged over this loop's own polls: a poll that comes
+        // late (this process was paused) starts the judgement afresh.
         const auto silent_since = Clock::now();
+        auto last_poll = silent_since;
+        Clock::duration lost_for{};
         while (!mail_.wait_for_step(step, Clock::now() + std::chrono::milliseconds(200))) {
           if (mail_.stopped() || g_interrupted) return mail_.stopped() ? 0 : 130;
-          const bool gone = ground_station_lost();
-          if (gone || Clock::now() - silent_since > std::chrono::seconds(60)) {
+          const auto now = Clock::now();
+          const auto gap = now - last_poll;
+          last_poll = now;
+          lost_for = gap > std::chrono::seconds(1) || !ground_station_lost() ? Clock::duration{} : lost_for + gap;
+          const bool gone = lost_for > kGroundStationGrace;
+          if (gone || now - silent_since > std::chrono::seconds(60)) {
             std::fprintf(stderr, "uav %d: ground station %s before step %d; stopping\n", opt_.id,
                          gone ? "lost" : "silent for 60 s", step);
             return 1;
@@ -121,12 +136,17 @@ class UavAgent {
         }
       }
       wait_s_ += seconds_since(wait_start);
+      // Fallen behind (paused, descheduled, restarted): the vehicle kept
+      // flying its last plan meanwhile; catch up to the mission's step.
+      step = catch_up(step);
+      if (step >= steps) break;
       apply_commands(step);
       if (killed_) {
         std::fprintf(stderr, "uav %d: lost by ground-station command at step %d, leaving the formation\n", opt_.id,
                      step);
         return 0;
       }
+      apply_assignment();
       apply_threats();
       if (!fly_step(step)) return 1;
     }
@@ -194,6 +214,88 @@ class UavAgent {
     }
   }
 
+  // The step the mission is at: in lockstep the newest the ground station
+  // opened, in real time the wall clock's. Steps in between are flown
+  // blind: the first control of the plan, as the autopilot would have kept
+  // doing; nothing is published for them (the ground station logged them
+  // without this UAV).
+  int catch_up(int step) {
+    int now = step;
+    if (opt_.realtime) {
+      const auto since = std::chrono::duration<double>(Clock::now() - step_start(0)).count();
+      now = std::max(step, static_cast<int>(std::floor(since / s_.time.dt)));
+    } else {
+      now = std::max(step, mail_.latest_step());
+    }
+    if (now == step) return step;
+    now = std::min(now, s_.time.steps());
+    std::fprintf(stderr, "uav %d: %d steps behind at step %d, flying them on the last plan\n", opt_.id, now - step,
+                 step);
+    for (int k = step; k < now; ++k) {
+      planner_.open_step(k);
+      planner_.fly();
+    }
+    skipped_steps_ += now - step;
+    return now;
+  }
+
+  // The newest assignment the ground station announced: every agent
+  // computes the same formation from its members (planning/assignment.h).
+  void apply_assignment() {
+    const auto a = mail_.assignment();
+    if (a.epoch <= planner_.epoch()) return;
+    members_ = std::set<int>(a.members.begin(), a.members.end());
+    planner_.set_assignment(planning::assign(s_, members_, a.epoch));
+  }
+
+  // Real time: a lost ground station does not stop the formation; it flies
+  // on with the last threat map and takes up the station's commands again
+  // when it is back (said once each way).
+  void note_ground_station() {
+    const bool lost = ground_station_lost();
+    if (lost != ground_station_away_)
+      std::fprintf(stderr, "uav %d: ground station %s; %s\n", opt_.id, lost ? "lost" : "back",
+                   lost ? "flying on with the last threat map" : "following its commands again");
+    ground_station_away_ = lost;
+  }
+
+  // A restarted agent: the mission's clock (the start epoch or the step
+  // opened), the threat map and the assignment from the transient-local
+  // topics, and its own last state from the ground station's track.
+  bool rejoin() {
+    const auto deadline = Clock::now() + std::chrono::seconds(30);
+    if (opt_.realtime) {
+      const auto epoch = mail_.wait_for_epoch(deadline);
+      if (!epoch) {
+        std::fprintf(stderr, "uav %d: --rejoin: no mission start heard within 30 s\n", opt_.id);
+        return false;
+      }
+      epoch_ns_ = *epoch;
+    } else {
+      while (mail_.latest_step() < 0) {
+        if (Clock::now() > deadline || g_interrupted || mail_.stopped()) {
+          std::fprintf(stderr, "uav %d: --rejoin: the ground station opened no step within 30 s\n", opt_.id);
+          return false;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
+    }
+    const auto track = mail_.wait_for_track(deadline);
+    if (!track) {
+      std::fprintf(stderr, "uav %d: --rejoin: no track of this UAV from the ground station within 30 s\n", opt_.id);
+      return false;
+    }
+    // The track is the report of its last logged step: the state at that
+    // step's start and the control flown over it.
+    model::VehicleState last;
+    last.pose << formation::dds::from_msg(track->position()), track->heading();
+    last.speed = track->speed();
+    planner_.resume(model::step(last, {track->speed(), track->omega(), track->vz()}, s_.time.dt), track->step() + 1);
+    first_step_ = track->step() + 1;
+    std::fprintf(stderr, "uav %d: rejoining after step %d\n", opt_.id, track->step());
+    return true;
+  }
+
   // Every agent keeps the whole radio picture (all cuts, all kills): the
   // couplings two UAVs derive from it must agree (planning/radio.h).
   void apply_commands(int step) {
@@ -210,10 +312,6 @@ class UavAgent {
       } else if (c.kind == CommandKind::kLoss) {
         if (c.uavs.empty()) radio_.set_loss_all(c.value);
         else radio_.set_loss(c.uavs[0], c.uavs[1], c.value);
-      } else if (c.kind == CommandKind::kAssign && c.assignment_epoch > planner_.epoch()) {
-        // Every agent computes the same formation from the same members.
-        members_ = std::set<int>(c.members.begin(), c.members.end());
-        planner_.set_assignment(planning::assign(s_, members_, c.assignment_epoch));
       }
     }
   }
@@ -290,16 +388,28 @@ class UavAgent {
     return [this, sender, channel](Stamp at) { return !radio_.drops(opt_.id, sender, channel, at.step, at.round); };
   }
 
-  // The ground station's command writer was alive and is not any more.
-  bool ground_station_lost() const {
-    return command_reader_->ever_alive() && command_reader_->alive_writers() == 0;
+  // The ground station's command writer was alive and is not any more,
+  // and nothing came from it for kGroundStationGrace (a writer's liveliness
+  // also lapses while this process itself was paused).
+  bool ground_station_lost() {
+    return command_reader_->ever_alive() && command_reader_->alive_writers() == 0 &&
+           Clock::now() - mail_.ground_station_heard() > kGroundStationGrace;
   }
+  static constexpr auto kGroundStationGrace = std::chrono::seconds(10);
 
-  // A UAV whose DDS writer lost liveliness (process gone, radio silent for
-  // the lease) is not waited for.
-  bool silent(int id) const {
-    const auto it = state_readers_.find(id);
-    return it != state_readers_.end() && it->second->ever_alive() && it->second->alive_writers() == 0;
+  // A UAV is silent when none of its own samples arrived for the silence
+  // time, counted from its last sample or the start of this step, whichever
+  // is later (after a pause of the whole formation nobody is silent yet).
+  // Judged from its samples, not from DDS writer liveliness: another
+  // participant's writer on its topic must not keep it alive.
+  bool silent_in(const std::map<int, Heard>& heard, int id) const {
+    const auto it = heard.find(id);
+    if (it == heard.end()) return false;
+    return Clock::now() - std::max(it->second.received, step_opened_) > silence();
+  }
+  Clock::duration silence() const {
+    const double s = opt_.realtime ? std::max(1.0, 3.0 * s_.time.dt) : std::max(1.0, opt_.timeout_ms / 1000.0);
+    return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
   }
 
   // Waits until every UAV in `who` has published its data of (step, round)
@@ -308,16 +418,36 @@ class UavAgent {
   void wait_round(int step, int round, const std::set<int>& who, Clock::time_point deadline) {
     const auto t0 = Clock::now();
     const Stamp want = Stamp::of(step, round);
-    mail_.wait_until(deadline, [&](const std::map<int, Heard>& heard) {
-      for (int id : who) {
-        if (silent(id)) continue;
-        const auto it = heard.find(id);
-        if (it == heard.end()) return false;
-        const Heard& h = it->second;
-        if (round == 0 && !h.states.reached(Stamp::of(step, 0))) return false;
-        if (!h.plans.reached(want) || !h.prices.reached(want)) return false;
+    const auto delivered = [&](const std::map<int, Heard>& heard, int id) {
+      const auto it = heard.find(id);
+      if (it == heard.end()) return false;
+      const Heard& h = it->second;
+      if (round == 0 && !h.states.reached(Stamp::of(step, 0))) return false;
+      return h.plans.reached(want) && h.prices.reached(want);
+    };
+    // A UAV that made a wait expire, or is silent, is late: it is not waited
+    // for again until it has caught up (reported the previous step), so a
+    // paused or slow agent costs the others one round deadline, not one per
+    // round.
+    mail_.with_heard([&](const std::map<int, Heard>& heard) {
+      for (auto it = late_.begin(); it != late_.end();) {
+        const auto h = heard.find(*it);
+        const bool caught_up = h != heard.end() && h->second.states.reached(Stamp::of(step - 1, -1));
+        it = caught_up ? late_.erase(it) : std::next(it);
       }
+      for (int id : who)
+        if (!delivered(heard, id) && silent_in(heard, id)) late_.insert(id);
+      return 0;
+    });
+    mail_.wait_until(deadline, [&](const std::map<int, Heard>& heard) {
+      for (int id : who)
+        if (!late_.count(id) && !delivered(heard, id)) return false;
       return true;
+    });
+    mail_.with_heard([&](const std::map<int, Heard>& heard) {
+      for (int id : who)
+        if (!delivered(heard, id)) late_.insert(id);
+      return 0;
     });
     wait_s_ += seconds_since(t0);
   }
@@ -335,6 +465,7 @@ class UavAgent {
     std::set<int> expected;
     for (const auto& uav : s_.uavs)
       if (uav.id != opt_.id && !dead_.count(uav.id)) expected.insert(uav.id);
+    step_opened_ = Clock::now();
     const planning::LocalPlanner::Round0 r0 = planner_.open_step(step);
     publish_state(r0.state, {});
     publish_plan_and_prices(r0.plan, r0.prices);
@@ -347,7 +478,7 @@ class UavAgent {
     mail_.with_heard([&](const std::map<int, Heard>& heard) {
       for (const auto& [id, h] : heard) {
         const msg::UavState* st = h.states.at_or_before(Stamp::of(step, 0), kept_by_radio(id, planning::Channel::kState));
-        if (!st || dead_.count(id) || silent(id)) continue;
+        if (!st || dead_.count(id)) continue;
         states[id] = from_msg(*st);
       }
       return 0;
@@ -440,6 +571,11 @@ class UavAgent {
   std::map<int, double> link_table_;
   std::set<int> dead_;
   std::set<int> members_;  // of the assignment in force (every UAV of the file at first)
+  std::set<int> late_;     // UAVs that made a wait expire and have not caught up since
+  Clock::time_point step_opened_ = Clock::now();
+  bool ground_station_away_ = false;
+  int first_step_ = 0;
+  unsigned long long skipped_steps_ = 0;
   bool killed_ = false;
   long long epoch_ns_ = 0;
   unsigned long long sent_ = 0, dropped_ = 0, misses_ = 0, holds_ = 0, logged_refusals_ = 0, split_shortfalls_ = 0;
@@ -462,7 +598,15 @@ int main(int argc, char** argv) {
   app.add_flag("--realtime", opt.realtime, "run on the wall clock with period dt")->excludes(ls);
   app.add_option("--domain", opt.domain, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--qos", opt.qos, "QoS profiles XML")->check(CLI::ExistingFile);
+  std::string transport = "default";
+  app.add_option("--transport", transport,
+                 "default (shared memory on one host, UDP across) or udp (UDPv4 only, no data sharing: "
+                 "as between machines)")
+      ->check(CLI::IsMember({"default", "udp"}));
   app.add_option("--rounds", opt.rounds, "exchange rounds per control step")->check(CLI::Range(1, 50));
+  app.add_flag("--rejoin", opt.rejoin,
+               "restarted mid-mission: take the clock, threat map, assignment and this UAV's last state from the "
+               "ground station and fly on");
   app.add_option("--timeout-ms", opt.timeout_ms, "lockstep: wait per round before falling back")
       ->check(CLI::Range(1, 600000));
   try {
@@ -470,6 +614,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
+  if (transport == "udp") opt.transport = formation::dds::Transport::kUdp;
   formation::model::Scenario scenario;
   try {
     scenario = formation::model::load_scenario(opt.scenario);

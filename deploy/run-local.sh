@@ -5,26 +5,34 @@
 # The ground station reads operator commands from this script's stdin
 # (ground_station/operator_commands.h), or from --commands FILE.
 # Usage: deploy/run-local.sh SCENARIO OUTDIR [--domain N] [--realtime] [--commands FILE] [--rounds R]
-#                            [--round-timeout-ms MS]
+#                            [--round-timeout-ms MS] [--transport default|udp] [--no-reconfigure]
 # --round-timeout-ms: lockstep, how long an agent waits for a neighbour's
 # round before it goes on without it (default 2000; the ground station then
 # waits up to (R + 2)·MS for a step's reports, at least 10 s). A lockstep run
 # is deterministic as long as no such wait expires: raise it on a slow host
 # (sanitizers) when the bytes must match.
+# --transport udp: UDPv4 only, no shared memory or data sharing (as between
+# machines); --no-reconfigure: the ablation of docs/faults.md.
 set -uo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bin="${FORMATION_BIN_DIR:-$root/build}"
 if [ $# -lt 2 ]; then
-  echo "usage: $0 SCENARIO OUTDIR [--domain N] [--realtime] [--commands FILE] [--rounds R] [--round-timeout-ms MS]" >&2
+  echo "usage: $0 SCENARIO OUTDIR [--domain N] [--realtime] [--commands FILE] [--rounds R] [--round-timeout-ms MS]" \
+       "[--transport default|udp] [--no-reconfigure]" >&2
   exit 2
 fi
 scenario="$1"; out="$2"; shift 2
 domain=$(( (RANDOM % 200) + 1 )); mode=--lockstep; commands=-; rounds=(); round_count=3
-agent_timeout=(); station_timeout=()
+agent_timeout=(); station_timeout=(); transport=(); station_extra=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --domain) [ $# -ge 2 ] || { echo "--domain needs a value" >&2; exit 2; }; domain="$2"; shift 2 ;;
     --realtime) mode=--realtime; shift ;;
+    --transport)
+      [[ $# -ge 2 && ( "$2" == default || "$2" == udp ) ]] ||
+        { echo "error: --transport needs default or udp" >&2; exit 2; }
+      transport=(--transport "$2"); shift 2 ;;
+    --no-reconfigure) station_extra+=(--no-reconfigure); shift ;;
     --rounds)
       [[ $# -ge 2 && "$2" =~ ^[0-9]+$ && "$2" -ge 1 && "$2" -le 50 ]] ||
         { echo "error: --rounds needs an integer in [1, 50]" >&2; exit 2; }
@@ -94,11 +102,11 @@ trap interrupted INT TERM
 
 # Explicit stdin: a background job would otherwise read /dev/null.
 "$bin/ground_station/ground_station" --scenario "$scenario" --out "$out" $mode --domain "$domain" \
-  --commands "$commands" "${station_timeout[@]}" 0<&0 &
+  --commands "$commands" "${station_timeout[@]}" "${transport[@]}" "${station_extra[@]}" 0<&0 &
 gs=$!; pids+=("$gs")
 for id in $ids; do
   "$bin/agent/uav_agent" --scenario "$scenario" --id "$id" $mode --domain "$domain" "${rounds[@]}" \
-    "${agent_timeout[@]}" </dev/null &
+    "${agent_timeout[@]}" "${transport[@]}" </dev/null &
   pids+=("$!")
 done
 status=0

@@ -53,6 +53,7 @@ struct Options {
   int timeout_ms = 10000;
   std::string commands = "-";  // "-": stdin; "": none
   bool reconfigure = true;
+  formation::dds::Transport transport = formation::dds::Transport::kDefault;
 };
 
 // Reports (round −1 states) and hellos, filled from the DDS threads.
@@ -60,6 +61,7 @@ class Inbox {
  public:
   void put(const msg::UavState& m) {
     std::lock_guard lock(mutex_);
+    heard_[m.id()] = Clock::now();
     if (m.step() < 0) hello_.insert(m.id());
     else if (m.round() < 0) reports_[m.step()][m.id()] = m;
     changed_.notify_all();
@@ -71,6 +73,7 @@ class Inbox {
     return changed_.wait_until(lock, deadline, [&] { return pred() || g_interrupted; }) && !g_interrupted;
   }
   std::set<int> hello_;
+  std::map<int, Clock::time_point> heard_;  // newest sample of each UAV
   std::map<int, std::map<int, msg::UavState>> reports_;
   std::mutex mutex_;
 
@@ -102,13 +105,14 @@ using formation::dds::CommandKind;
 class GroundStation {
  public:
   GroundStation(const model::Scenario& s, const Options& opt)
-      : opt_(opt), timeline_(s), node_("ground_station", opt.qos, opt.domain),
+      : opt_(opt), timeline_(s), node_("ground_station", opt.qos, opt.domain, opt.transport),
         faults_(timeline_.initial(), opt.reconfigure) {
     flown_[0] = timeline_.initial();
     node_.set_minimum_deadline(3.0 * s.time.dt);
     commands_ = node_.writer(formation::dds::command_topic());
     threats_ = node_.writer(formation::dds::threat_topic());
     connectivity_ = node_.writer(formation::dds::connectivity_topic());
+    tracks_ = node_.writer(formation::dds::track_topic());
     for (const auto& uav : s.uavs) {
       const int id = uav.id;
       readers_[id] = node_.reader(formation::dds::state_topic(id), [this, id](const msg::UavState& m) {
@@ -148,7 +152,8 @@ class GroundStation {
     if (opt_.realtime) {
       // Step 0 starts half a second from now on everyone's system clock.
       epoch_ = std::chrono::system_clock::now() + std::chrono::milliseconds(500);
-      command(CommandKind::kStart, 0, {}, std::chrono::duration_cast<std::chrono::nanoseconds>(epoch_.time_since_epoch()).count());
+      epoch_ns_ = std::chrono::duration_cast<std::chrono::nanoseconds>(epoch_.time_since_epoch()).count();
+      command(CommandKind::kStart, 0, {}, epoch_ns_);
     }
     const int steps = s0.time.steps();
     int completed = 0;
@@ -158,6 +163,10 @@ class GroundStation {
                                                                       std::chrono::duration<double>(t)));
       apply_due_commands(step, t);
       publish_threat_changes(t);
+      // Real time: the start (with the assignment in force) again every
+      // second, for an agent that restarts (--rejoin) or reconnects.
+      const int every = std::max(1, static_cast<int>(std::lround(1.0 / s0.time.dt)));
+      if (opt_.realtime && step > 0 && step % every == 0) command(CommandKind::kStart, 0, {}, epoch_ns_);
       if (!opt_.realtime) command(CommandKind::kStep, step);
       if (!collect_step(step, t)) break;
       completed = step + 1;
@@ -184,7 +193,7 @@ class GroundStation {
     c.epoch_ns(epoch_ns);
     c.assignment_epoch(faults_.assignment().epoch);
     c.value(value);
-    if (kind == CommandKind::kAssign) {
+    if (kind == CommandKind::kAssign || kind == CommandKind::kStart) {
       const auto& members = faults_.assignment().members;
       c.members(std::vector<int>(members.begin(), members.end()));
     }
@@ -314,9 +323,14 @@ class GroundStation {
     events_.push_back({t, step, source, line, "refused: " + why});
   }
 
-  bool silent(int id) const {
+  // Not waited for: its state writer lost liveliness and none of its
+  // reports came for a second (liveliness alone also lapses for a writer on
+  // its topic that is not its agent's, or while this process was paused).
+  bool silent(int id) {
     const auto* r = readers_.at(id);
-    return r->ever_alive() && r->alive_writers() == 0;
+    if (!(r->ever_alive() && r->alive_writers() == 0)) return false;
+    const auto it = inbox_.heard_.find(id);
+    return it == inbox_.heard_.end() || Clock::now() - it->second > std::chrono::seconds(1);
   }
 
   // Returns false when interrupted before the step's reports were in: the
@@ -337,7 +351,9 @@ class GroundStation {
       const auto it = inbox_.reports_.find(step);
       int have = it == inbox_.reports_.end() ? 0 : static_cast<int>(it->second.size());
       for (const auto& uav : s.uavs)
-        if ((faults_.killed().count(uav.id) || faults_.lost().count(uav.id) || silent(uav.id)) &&
+        // A lost UAV that shows life again is waited for (bounded by the
+        // deadline): it has caught up and its report rejoins it.
+        if ((faults_.killed().count(uav.id) || silent(uav.id)) &&
             !(it != inbox_.reports_.end() && it->second.count(uav.id)))
           ++have;
       return have >= n;
@@ -385,6 +401,7 @@ class GroundStation {
       if (m.solver_status() == static_cast<int>(planning::SolveOutcome::kStoppedShort)) ++solver_.max_iter_hits;
       if (m.solver_status() == static_cast<int>(planning::SolveOutcome::kFailed)) ++solver_.failures;
       last_[uav.id] = m;
+      tracks_->write(m);
       for (const auto& l : m.links()) links_.push_back({t, uav.id, l.neighbour(), l.distance()});
     }
     inbox_.reports_.erase(inbox_.reports_.begin(), inbox_.reports_.lower_bound(step));
@@ -491,6 +508,8 @@ class GroundStation {
   std::unique_ptr<formation::dds::Writer<msg::Command>> commands_;
   std::unique_ptr<formation::dds::Writer<msg::Threat>> threats_;
   std::unique_ptr<formation::dds::Writer<msg::ConnectivityReport>> connectivity_;
+  std::unique_ptr<formation::dds::Writer<msg::UavState>> tracks_;
+  long long epoch_ns_ = 0;
   std::map<int, formation::dds::Reader<msg::UavState>*> readers_;
   std::vector<OperatorCommand> scheduled_;
   std::vector<MissionEvent> events_;
@@ -526,6 +545,11 @@ int main(int argc, char** argv) {
   app.add_flag("--realtime", opt.realtime, "agents run on the wall clock; only observe")->excludes(ls);
   app.add_option("--domain", opt.domain, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--qos", opt.qos, "QoS profiles XML")->check(CLI::ExistingFile);
+  std::string transport = "default";
+  app.add_option("--transport", transport,
+                 "default (shared memory on one host, UDP across) or udp (UDPv4 only, no data sharing: "
+                 "as between machines)")
+      ->check(CLI::IsMember({"default", "udp"}));
   app.add_option("--timeout-ms", opt.timeout_ms, "lockstep: wait per step for the agents' reports")
       ->check(CLI::Range(1, 600000));
   app.add_flag("!--no-reconfigure", opt.reconfigure,
@@ -539,6 +563,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
+  if (transport == "udp") opt.transport = formation::dds::Transport::kUdp;
   model::Scenario scenario;
   try {
     scenario = model::load_scenario(opt.scenario);

@@ -3,7 +3,10 @@
      explicitly by formation::dds::Node; see docs/distributed.md.
      Liveliness: a writer that stops asserting itself for 1 s is noticed
      (Fast DDS's default lease is 20 s); participants announce every 0.5 s
-     with a 2 s lease. Deadline: every UAV publishes its state, plan and
+     with a 10 s lease: long enough that a paused or briefly cut-off process
+     keeps its matches (a 2 s lease dropped every participant after a 5 s
+     pause, and rediscovering ~20 endpoints each took seconds), while loss
+     is detected from writer liveliness and sample age (docs/faults.md). Deadline: every UAV publishes its state, plan and
      prices at least every 2 s (Node raises it to 3 dt for long periods);
      a miss is counted by the readers. -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
@@ -12,7 +15,7 @@
       <rtps>
         <builtin>
           <discovery_config>
-            <leaseDuration><sec>2</sec></leaseDuration>
+            <leaseDuration><sec>10</sec></leaseDuration>
             <leaseAnnouncement><nanosec>500000000</nanosec></leaseAnnouncement>
           </discovery_config>
         </builtin>

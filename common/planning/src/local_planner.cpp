@@ -82,6 +82,14 @@ void LocalPlanner::set_threats(std::vector<model::Threat> threats) {
   previous_.reset();  // the rows changed: a cold start is cheaper than mapping
 }
 
+void LocalPlanner::resume(const model::VehicleState& state, int step) {
+  model::VehicleState& v = states_[self_];
+  v = state;
+  plans_[self_] = model::extrapolate(v, step * s_.time.dt, s_.time.horizon, s_.time.dt);
+  previous_.reset();
+  step_ = step;
+}
+
 void LocalPlanner::set_assignment(const Assignment& assignment) {
   apply_assignment(assignment, s_);
   epoch_ = assignment.epoch;
@@ -135,6 +143,8 @@ std::vector<int> LocalPlanner::begin_step(const std::map<int, StateMessage>& sta
   for (const auto& [id, st] : states) {
     const int u = s_.uav_index(id);
     if (u < 0 || u == self_ || !check_state(st, id).empty()) continue;
+    // Older than a horizon: whatever plan it flew is over; not heard.
+    if (step_ - st.step > s_.time.horizon) continue;
     if (!radio.hears(id_, here, st)) {
       unheard.push_back(id);
       continue;

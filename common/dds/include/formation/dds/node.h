@@ -51,6 +51,9 @@ inline PricesTopic prices_topic(int uav) {
 }
 inline ThreatTopic threat_topic() { return {"formation/threats", "latched_writer", "latched_reader"}; }
 inline CommandTopic command_topic() { return {"formation/commands", "latched_writer", "latched_reader"}; }
+// The ground station's last logged state of every UAV (keyed by id, kept
+// for late joiners): a restarted agent (--rejoin) resumes from its own.
+inline StateTopic track_topic() { return {"formation/tracks", "latched_writer", "latched_reader"}; }
 inline ConnectivityTopic connectivity_topic() { return {"formation/connectivity", "stream_writer", "stream_reader"}; }
 
 class DdsError : public std::runtime_error {
@@ -115,10 +118,16 @@ class Reader : public fdds::DataReaderListener {
   std::atomic<int> deadline_misses_{0};
 };
 
+// kDefault: Fast DDS's builtin transports (shared memory and data sharing
+// between processes of one host, UDP otherwise). kUdp: UDPv4 only, data
+// sharing off: every sample crosses the network stack, as between machines
+// (deploy/netns.sh hosts, where a packet filter must be able to drop it).
+enum class Transport { kDefault, kUdp };
+
 class Node {
  public:
   // Loads the QoS profiles from `qos_file` and joins `domain`.
-  Node(const std::string& name, const std::string& qos_file, int domain);
+  Node(const std::string& name, const std::string& qos_file, int domain, Transport transport = Transport::kDefault);
   ~Node();
   Node(const Node&) = delete;
   Node& operator=(const Node&) = delete;
@@ -133,6 +142,7 @@ class Node {
     if (publisher_->get_datawriter_qos_from_profile(profile, qos) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
       throw DdsError("no data_writer profile " + profile + " in the QoS file");
     raise_deadline(qos.deadline());
+    if (transport_ == Transport::kUdp) qos.data_sharing().off();
     fdds::DataWriter* w = publisher_->create_datawriter(topic_for<PubSubType>(topic), qos);
     if (!w) throw DdsError("cannot create a writer on " + topic + " with profile " + profile);
     return std::make_unique<Writer<T>>(w);
@@ -155,6 +165,7 @@ class Node {
     if (subscriber_->get_datareader_qos_from_profile(profile, qos) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
       throw DdsError("no data_reader profile " + profile + " in the QoS file");
     raise_deadline(qos.deadline());
+    if (transport_ == Transport::kUdp) qos.data_sharing().off();
     fdds::DataReader* r = subscriber_->create_datareader(topic_for<PubSubType>(topic), qos, listener.get());
     if (!r) throw DdsError("cannot create a reader on " + topic + " with profile " + profile);
     Reader<T>* raw = listener.get();
@@ -188,6 +199,7 @@ class Node {
   std::map<std::string, fdds::Topic*> topics_;
   std::vector<std::unique_ptr<fdds::DataReaderListener>> listeners_;
   double minimum_deadline_s_ = 0;
+  Transport transport_ = Transport::kDefault;
 };
 
 }  // namespace formation::dds

@@ -121,6 +121,9 @@ class LocalPlanner {
   // The threat map in force (the ground station's, in its order); the
   // rows change, so the next solve starts cold.
   void set_threats(std::vector<model::Threat> threats);
+  // A restarted agent takes up its own state at the start of `step` (from
+  // the ground station's track); its plan is extrapolated from it.
+  void resume(const model::VehicleState& state, int step);
   // The formation in force from the next open_step on (assignment.h): the
   // references move, the rows do not, so the warm start is kept.
   void set_assignment(const Assignment& assignment);
