@@ -93,18 +93,30 @@ TEST(LocalPlanner, ConvergingPairKeepsItsSeparationRoundAfterRound) {
   EXPECT_GT(*std::max_element(it->second.begin(), it->second.end()), 0.0) << "a binding split row has a price";
 }
 
-TEST(LocalPlanner, MissingANeighboursRoundHoldsThePlanAndStaysSafe) {
+TEST(LocalPlanner, MissingANeighboursRoundGuardsThePairAndStaysSafe) {
   Pair p;
   p.fly_to(10);
   p.open(10);
   p.round(1);
   const PlanMessage b_before = p.plan_b;
+  const Eigen::Vector3d a_at = p.a.state().position();
   const auto [ra, rb] = p.round(2, /*b_hears_a=*/false);
   EXPECT_FALSE(ra.held);
   EXPECT_TRUE(ra.solved);
-  EXPECT_TRUE(rb.held) << "B lacks A's round 1: it must keep its plan";
-  EXPECT_FALSE(rb.solved);
-  EXPECT_EQ(p.plan_b.positions, b_before.positions);
+  EXPECT_EQ(rb.guarded, 1) << "B lacks A's round 1: the pair is guarded, not split";
+  EXPECT_TRUE(rb.solved);
+  EXPECT_FALSE(rb.held);
+  // Each stage of B's plan is pinned to its round-1 plan or out of A's reach.
+  const auto& lim = p.s.limits;
+  int pinned = 0;
+  for (size_t k = 0; k < b_before.positions.size(); ++k) {
+    const double reach = neighbour_reach(lim.v_max, lim.climb_rate_max, p.s.time.dt, static_cast<int>(k), 0);
+    const bool near_pin = (p.plan_b.positions[k] - b_before.positions[k]).norm() <= kPinRadius + 0.05;
+    const bool out_of_reach = (p.plan_b.positions[k] - a_at).norm() >= p.s.safety.d_min + reach - 0.5;
+    EXPECT_TRUE(near_pin || out_of_reach) << "stage " << k;
+    pinned += near_pin && !out_of_reach;
+  }
+  EXPECT_GT(pinned, 0) << "the case is meant to pin";
   EXPECT_EQ(p.plan_b.round, 2);
   // A moved against B's round-1 plan, which B kept: still apart.
   EXPECT_GE(p.closest_approach(), p.s.safety.d_min - 0.5);
@@ -130,7 +142,7 @@ TEST(LocalPlanner, InconsistentInputsAreRefusedNeverUsed) {
   p.open(3);
   p.round(1);
   // A plan from a later round than the one asked for, and prices with a
-  // share outside (0, 1): each is refused, and the coupled side holds.
+  // share outside (0, 1): each is refused, and the pair is guarded.
   PlanMessage future = p.plan_b;
   future.round = 5;
   PriceMessage bad_share = p.prices_b;
@@ -139,8 +151,7 @@ TEST(LocalPlanner, InconsistentInputsAreRefusedNeverUsed) {
     const RoundReport r = p.a.plan_round(2, {{2, {&plan, &prices}}});
     EXPECT_EQ(r.refused, 1);
     ASSERT_EQ(r.refusals.size(), 1u);
-    EXPECT_TRUE(r.held) << "a refused input is a missing input: the coupled side holds";
-    EXPECT_FALSE(r.solved);
+    EXPECT_EQ(r.guarded, 1) << "a refused input is a missing input: the pair is guarded";
   }
   EXPECT_NE(check_prices(bad_share, 2, 20).find("outside (0, 1)"), std::string::npos);
   EXPECT_TRUE(check_plan(future, 2, 20).empty()) << "well-formed on its own; refused for its round";
@@ -176,8 +187,9 @@ TEST(LocalPlanner, PricesForACouplingOnlyTheSenderHoldsAreIgnored) {
 
 TEST(LocalPlanner, AStateFromAnEarlierStepCouplesThePairConservatively) {
   // 5 km apart: beyond the collision coupling range with a fresh state, but
-  // B's state is 40 steps old (its newer ones lost): B may have flown
-  // 40 × v_max toward A since, so A couples the pair for collision.
+  // B's state is 15 steps old (its newer ones lost): B may have flown
+  // 15 × v_max toward A since, so A couples the pair for collision. Older
+  // than a horizon, the state is not used at all.
   std::string yaml = kConverging;
   yaml.replace(yaml.find("[0, 150, 1500]"), 14, "[0, 5000, 1500]");
   const model::Scenario s = model::parse_scenario(yaml, "far-pair");
@@ -187,9 +199,12 @@ TEST(LocalPlanner, AStateFromAnEarlierStepCouplesThePairConservatively) {
   a.open_step(0);
   a.begin_step({{2, rb.state}}, radio);
   EXPECT_EQ(a.prices().count({2, CouplingKind::kCollision}), 0u);
-  a.open_step(40);
+  a.open_step(15);
   a.begin_step({{2, rb.state}}, radio);
   EXPECT_EQ(a.prices().count({2, CouplingKind::kCollision}), 1u);
+  a.open_step(15 + s.time.horizon);
+  a.begin_step({{2, rb.state}}, radio);
+  EXPECT_TRUE(a.heard().empty());
 }
 
 TEST(LocalPlanner, PricesAreTheSensitivityOfTheLocalOptimumToItsRoom) {
