@@ -149,6 +149,7 @@ class GroundStation {
       return g_interrupted ? 130 : 1;
     }
     const auto start = Clock::now();
+    std::fprintf(stderr, "ground_station: mission start: %d agents heard\n", n);
     if (opt_.realtime) {
       // Step 0 starts half a second from now on everyone's system clock.
       epoch_ = std::chrono::system_clock::now() + std::chrono::milliseconds(500);
@@ -468,6 +469,9 @@ class GroundStation {
                             {"messaging", 1e3 * publish / agents / steps}};
     json["real_time_factor"] = wall > 0 ? completed * s0.time.dt / wall : 0.0;
     json["mode"] = opt_.realtime ? "realtime" : "lockstep";
+    // Real time: step k began at start_unix_s + k dt (system clock), so
+    // wall-clock fault times (deploy/run-netns.sh) map onto steps.
+    if (opt_.realtime) json["start_unix_s"] = static_cast<double>(epoch_ns_) * 1e-9;
     // SIGINT/SIGTERM: the steps flown so far are kept and said to be all.
     json["interrupted"] = g_interrupted.load();
     json["lost_uavs"] = std::vector<int>(faults_.lost().begin(), faults_.lost().end());

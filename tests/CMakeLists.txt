@@ -70,6 +70,7 @@ if(FORMATION_BUILD_TESTS)
     FORMATION_BUILD_DIR="${PROJECT_BINARY_DIR}"
     FORMATION_RUN_LOCAL="${PROJECT_SOURCE_DIR}/deploy/run-local.sh"
     FORMATION_REFERENCE_BIN="$<TARGET_FILE:formation_reference>"
+    FORMATION_TEST_WORK_NAME="formation-distributed-test"
     FORMATION_PAPER_SCENARIO="${PROJECT_SOURCE_DIR}/deploy/scenarios/paper-six-uav.yaml")
   target_link_libraries(distributed_tests PRIVATE
     formation::model nlohmann_json::nlohmann_json GTest::gtest_main formation::compiler_options)
@@ -77,6 +78,25 @@ if(FORMATION_BUILD_TESTS)
   # Real processes over DDS: run these one at a time, never beside each other.
   gtest_discover_tests(distributed_tests DISCOVERY_TIMEOUT 60
     PROPERTIES LABELS "integration" RUN_SERIAL TRUE TIMEOUT 180)
+
+  # Faults on real processes, in real time (docs/faults.md): label "faults"
+  # (pauses, kills, rejoins), and "netns" for the namespace hosts, which
+  # need root and skip without it. Wall-clock runs: Release only.
+  add_executable(fault_tests faults/fault_mission_test.cpp)
+  target_include_directories(fault_tests PRIVATE distributed)
+  target_compile_definitions(fault_tests PRIVATE
+    FORMATION_BUILD_DIR="${PROJECT_BINARY_DIR}"
+    FORMATION_RUN_LOCAL="${PROJECT_SOURCE_DIR}/deploy/run-local.sh"
+    FORMATION_RUN_NETNS="${PROJECT_SOURCE_DIR}/deploy/run-netns.sh"
+    FORMATION_TEST_WORK_NAME="formation-fault-test"
+    FORMATION_PAPER_SCENARIO="${PROJECT_SOURCE_DIR}/deploy/scenarios/paper-six-uav.yaml")
+  target_link_libraries(fault_tests PRIVATE
+    formation::model nlohmann_json::nlohmann_json GTest::gtest_main formation::compiler_options)
+  add_dependencies(fault_tests uav_agent ground_station)
+  gtest_discover_tests(fault_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-NetnsHosts.*"
+    PROPERTIES LABELS "faults" RUN_SERIAL TRUE TIMEOUT 240)
+  gtest_discover_tests(fault_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "NetnsHosts.*" TEST_PREFIX "root:"
+    PROPERTIES LABELS "netns" RUN_SERIAL TRUE TIMEOUT 240)
 endif()
 
 if(FORMATION_BUILD_BENCHMARKS)

@@ -24,55 +24,11 @@
 #include <thread>
 
 #include "formation/model/metrics.h"
+#include "mission_harness.h"
 
 namespace {
+using namespace formation::test;
 namespace fs = std::filesystem;
-
-const fs::path kWork = fs::temp_directory_path() / "formation-distributed-test";
-
-int shell(const std::string& command) {
-  const int status = std::system(command.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string paper_text() {
-  std::ifstream in(FORMATION_PAPER_SCENARIO);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-// The paper scenario, `seconds` long, with `edit` applied to its text.
-fs::path scenario(const std::string& name, int seconds, const std::function<std::string(std::string)>& edit = {}) {
-  fs::create_directories(kWork);
-  std::string text = std::regex_replace(paper_text(), std::regex("duration: 200"), "duration: " + std::to_string(seconds));
-  if (edit) text = edit(text);
-  const fs::path out = kWork / (name + ".yaml");
-  std::ofstream(out) << text;
-  return out;
-}
-fs::path short_scenario() { return scenario("paper-short", 40); }
-
-struct Csv {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-  int column(const std::string& name) const {
-    for (size_t i = 0; i < header.size(); ++i)
-      if (header[i] == name) return static_cast<int>(i);
-    ADD_FAILURE() << "no column " << name;
-    return 0;
-  }
-};
-Csv read_csv(const fs::path& path) {
-  Csv csv;
-  std::ifstream in(path);
-  std::string line;
-  const auto split = [](const std::string& l) { return formation::model::csv_cells(l); };
-  if (std::getline(in, line)) csv.header = split(line);
-  while (std::getline(in, line))
-    if (!line.empty()) csv.rows.push_back(split(line));
-  return csv;
-}
 
 // Positions per (t, id) from trajectory.csv.
 std::map<std::pair<double, int>, std::array<double, 3>> positions(const fs::path& dir) {
@@ -83,32 +39,6 @@ std::map<std::pair<double, int>, std::array<double, 3>> positions(const fs::path
   for (const auto& r : csv.rows)
     out[{std::stod(r[t]), std::stoi(r[id])}] = {std::stod(r[x]), std::stod(r[y]), std::stod(r[z])};
   return out;
-}
-
-nlohmann::json results(const fs::path& dir) {
-  std::ifstream in(dir / "results.json");
-  return nlohmann::json::parse(in);
-}
-
-std::string file_text(const fs::path& path) {  // empty when missing
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-std::string run_local(const fs::path& scenario_file, const fs::path& out, const std::string& options = "") {
-  fs::remove_all(out);
-  return "FORMATION_BIN_DIR=" + std::string(FORMATION_BUILD_DIR) + " " + FORMATION_RUN_LOCAL + " " +
-         scenario_file.string() + " " + out.string() + " " + options + " < /dev/null";
-}
-
-nlohmann::json run_distributed(const std::string& name, const fs::path& scenario_file = short_scenario(),
-                               const std::string& options = "") {
-  const fs::path out = kWork / name;
-  const std::string cmd = run_local(scenario_file, out, options);
-  EXPECT_EQ(shell(cmd), 0) << cmd;
-  return results(out);
 }
 
 fs::path commands_file(const std::string& name, const std::string& text) {

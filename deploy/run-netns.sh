@@ -1,0 +1,82 @@
+#!/usr/bin/env bash
+# Flies a scenario with every process on its own "machine" (a network
+# namespace, deploy/netns.sh), over UDP only (no shared memory, no data
+# sharing), in real time: the ground station on host 0, UAV k on the next
+# hosts in the scenario's order. Optionally cuts one UAV off the network
+# mid-mission with nftables and lets it back (loss-of-link fault injection).
+#
+# Usage: deploy/run-netns.sh SCENARIO OUTDIR [--drop UAV AFTER FOR] [--rounds R]
+#   --drop UAV AFTER FOR  AFTER seconds into the mission, drop every packet of
+#                         UAV's host for FOR seconds, then restore it; the
+#                         wall-clock times go to OUTDIR/netfaults.csv
+# Needs root (exit 77 otherwise). Every namespace, table and process it
+# made is removed on exit, also on failure or Ctrl-C. Exit code: the ground
+# station's (0 done, 1 a UAV lost at the end or a failure, 2 bad input).
+set -uo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+bin="${FORMATION_BIN_DIR:-$root/build}"
+netns="$root/deploy/netns.sh"
+usage() { echo "usage: $0 SCENARIO OUTDIR [--drop UAV AFTER FOR] [--rounds R]" >&2; exit 2; }
+[ $# -ge 2 ] || usage
+scenario="$1"; out="$2"; shift 2
+drop=(); rounds=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --drop)
+      [[ $# -ge 4 && "$2" =~ ^[0-9]+$ && "$3" =~ ^[0-9]+([.][0-9]+)?$ && "$4" =~ ^[0-9]+([.][0-9]+)?$ ]] ||
+        { echo "error: --drop needs UAV AFTER FOR (an id and two times in seconds)" >&2; exit 2; }
+      drop=("$2" "$3" "$4"); shift 4 ;;
+    --rounds) [[ $# -ge 2 && "$2" =~ ^[0-9]+$ ]] || { echo "error: --rounds needs an integer" >&2; exit 2; }
+      rounds=(--rounds "$2"); shift 2 ;;
+    *) echo "unknown option: $1" >&2; usage ;;
+  esac
+done
+[ "$(id -u)" -eq 0 ] || { echo "run-netns: needs root (network namespaces)" >&2; exit 77; }
+check=$("$bin/ground_station/ground_station" --scenario "$scenario" --out "$out" --check) || exit $?
+ids=($(sed -n 's/^uav_ids: *//p' <<< "$check"))
+[ ${#ids[@]} -gt 0 ] || { echo "error: $scenario: no UAV ids" >&2; exit 2; }
+drop_host=""
+if [ ${#drop[@]} -gt 0 ]; then
+  for i in "${!ids[@]}"; do [ "${ids[$i]}" = "${drop[0]}" ] && drop_host=$(( i + 1 )); done
+  [ -n "$drop_host" ] || { echo "error: --drop ${drop[0]}: no UAV with that id in $scenario" >&2; exit 2; }
+fi
+mkdir -p "$out" 2> /dev/null && [ -w "$out" ] || { echo "error: $out: cannot create or write the output directory" >&2; exit 2; }
+rm -f "$out"/{results.json,trajectory.csv,connectivity.csv,events.csv,links.csv,netfaults.csv}
+
+name="f$(( $$ % 10000000 ))"
+cleanup() { "$netns" down "$name" 2> /dev/null || true; }
+trap cleanup EXIT
+trap 'echo "interrupted" >&2; exit 130' INT TERM
+"$netns" up "$name" $(( ${#ids[@]} + 1 )) || exit 1
+domain=$(( (RANDOM % 200) + 1 ))
+common=(--scenario "$scenario" --realtime --transport udp --domain "$domain")
+
+"$netns" exec "$name" 0 "$bin/ground_station/ground_station" "${common[@]}" --out "$out" --commands "" \
+  > "$out/ground_station.log" 2>&1 &
+gs=$!
+for i in "${!ids[@]}"; do
+  "$netns" exec "$name" $(( i + 1 )) "$bin/agent/uav_agent" "${common[@]}" --id "${ids[$i]}" "${rounds[@]}" \
+    > "$out/uav${ids[$i]}.log" 2>&1 &
+done
+
+if [ -n "$drop_host" ]; then
+  # The mission starts when the ground station has heard every agent.
+  for _ in $(seq 600); do
+    grep -q "mission start" "$out/ground_station.log" 2> /dev/null && break
+    kill -0 "$gs" 2> /dev/null || break
+    sleep 0.1
+  done
+  sleep "${drop[1]}"
+  echo "event,uav,unix_s" > "$out/netfaults.csv"
+  "$netns" drop "$name" "$drop_host" && echo "drop,${drop[0]},$(date +%s.%N)" >> "$out/netfaults.csv"
+  sleep "${drop[2]}"
+  dropped=$("$netns" count "$name" "$drop_host" | awk '{p += $2; b += $4} END {print p + 0 "," b + 0}')
+  "$netns" restore "$name" "$drop_host" && echo "restore,${drop[0]},$(date +%s.%N)" >> "$out/netfaults.csv"
+  echo "run-netns: UAV ${drop[0]} cut off for ${drop[2]} s (packets,bytes dropped: $dropped)" >&2
+fi
+status=0
+wait "$gs" || status=$?
+cat "$out/ground_station.log"
+# Agents end on the ground station's stop; netns.sh down stops any left.
+sleep 1
+exit $status

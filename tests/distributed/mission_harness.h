@@ -1,0 +1,96 @@
+#pragma once
+// What the process-level tests share: a shell, the paper scenario cut to
+// length, the launcher's command line, and readers of the output files.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "formation/model/metrics.h"
+
+namespace formation::test {
+namespace fs = std::filesystem;
+
+// Each test binary works in its own directory under the system's temp dir.
+inline const fs::path kWork = fs::temp_directory_path() / FORMATION_TEST_WORK_NAME;
+
+inline int shell(const std::string& command) {
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+inline std::string paper_text() {
+  std::ifstream in(FORMATION_PAPER_SCENARIO);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// The paper scenario, `seconds` long, with `edit` applied to its text.
+inline fs::path scenario(const std::string& name, int seconds, const std::function<std::string(std::string)>& edit = {}) {
+  fs::create_directories(kWork);
+  std::string text = std::regex_replace(paper_text(), std::regex("duration: 200"), "duration: " + std::to_string(seconds));
+  if (edit) text = edit(text);
+  const fs::path out = kWork / (name + ".yaml");
+  std::ofstream(out) << text;
+  return out;
+}
+inline fs::path short_scenario() { return scenario("paper-short", 40); }
+
+struct Csv {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  int column(const std::string& name) const {
+    for (size_t i = 0; i < header.size(); ++i)
+      if (header[i] == name) return static_cast<int>(i);
+    ADD_FAILURE() << "no column " << name;
+    return 0;
+  }
+};
+inline Csv read_csv(const fs::path& path) {
+  Csv csv;
+  std::ifstream in(path);
+  std::string line;
+  const auto split = [](const std::string& l) { return formation::model::csv_cells(l); };
+  if (std::getline(in, line)) csv.header = split(line);
+  while (std::getline(in, line))
+    if (!line.empty()) csv.rows.push_back(split(line));
+  return csv;
+}
+
+
+inline nlohmann::json results(const fs::path& dir) {
+  std::ifstream in(dir / "results.json");
+  return nlohmann::json::parse(in);
+}
+
+inline std::string file_text(const fs::path& path) {  // empty when missing
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+inline std::string run_local(const fs::path& scenario_file, const fs::path& out, const std::string& options = "") {
+  fs::remove_all(out);
+  return "FORMATION_BIN_DIR=" + std::string(FORMATION_BUILD_DIR) + " " + FORMATION_RUN_LOCAL + " " +
+         scenario_file.string() + " " + out.string() + " " + options + " < /dev/null";
+}
+
+inline nlohmann::json run_distributed(const std::string& name, const fs::path& scenario_file = short_scenario(),
+                               const std::string& options = "") {
+  const fs::path out = kWork / name;
+  const std::string cmd = run_local(scenario_file, out, options);
+  EXPECT_EQ(shell(cmd), 0) << cmd;
+  return results(out);
+}
+
+}  // namespace formation::test

@@ -1,0 +1,199 @@
+// Faults on real processes (docs/faults.md): an agent paused with SIGSTOP
+// (lockstep and real time), an agent SIGKILLed and restarted with --rejoin,
+// and a UAV cut off the network on namespace hosts with nftables. Each run
+// is checked from its own files: the trajectory shows who flew when, the
+// event log says who was lost and who came back, and the safety figures
+// hold. The figures a user cares about (how long detection took) are
+// printed for docs/faults.md, never asserted (tests do not assert wall time).
+#include <unistd.h>
+
+#include <chrono>
+#include <set>
+#include <thread>
+
+#include "mission_harness.h"
+
+namespace {
+using namespace formation::test;
+namespace fs = std::filesystem;
+
+// The pid of one agent of the mission flown from `file`, or 0.
+int agent_pid(const fs::path& file, int id) {
+  const fs::path out = kWork / "pid.txt";
+  shell("pgrep -f '[u]av_agent --scenario " + file.string() + " --id " + std::to_string(id) + " ' > " + out.string());
+  std::ifstream in(out);
+  int pid = 0;
+  in >> pid;
+  return pid;
+}
+
+bool wait_for_text(const fs::path& log, const std::string& text, int seconds) {
+  for (int i = 0; i < seconds * 10; ++i) {
+    if (file_text(log).find(text) != std::string::npos) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  return false;
+}
+
+// Launches `command` in the background; returns the file its exit code goes to.
+fs::path launch(const std::string& name, const std::string& command) {
+  const fs::path rc = kWork / (name + ".rc");
+  fs::remove(rc);
+  EXPECT_EQ(shell("(" + command + "; echo $? > " + rc.string() + ") &"), 0);
+  return rc;
+}
+
+int wait_rc(const fs::path& rc, int seconds) {
+  for (int i = 0; i < seconds * 10 && !fs::exists(rc); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  std::ifstream in(rc);
+  int code = -1;
+  in >> code;
+  return code;
+}
+
+struct Outage {
+  int lost_step = -1, back_step = -1, reconfigured_step = -1, epochs = 0;
+};
+Outage outage_of(const fs::path& dir, int id) {
+  const Csv events = read_csv(dir / "events.csv");
+  Outage o;
+  for (const auto& row : events.rows) {
+    const std::string command = row[events.column("command")];
+    const int step = std::stoi(row[events.column("step")]);
+    if (command == "lost " + std::to_string(id) && o.lost_step < 0) o.lost_step = step;
+    if (command == "rejoin " + std::to_string(id)) o.back_step = step;
+    if (row[events.column("source")] == "reconfiguration") {
+      ++o.epochs;
+      if (o.reconfigured_step < 0) o.reconfigured_step = step;
+    }
+  }
+  return o;
+}
+
+// What every faulty run must show: the mission flown to its end, no
+// separation below d_min, and a trajectory that agrees with the event log
+// (rows for a UAV exactly at the steps it was not lost).
+void expect_complete_and_safe(const fs::path& dir, int steps, int uavs) {
+  ASSERT_TRUE(fs::exists(dir / "results.json")) << dir;
+  const auto r = results(dir);
+  EXPECT_EQ(r["steps"].get<int>(), steps);
+  EXPECT_EQ(r["collisions"].get<int>(), 0);
+  EXPECT_GE(r["min_separation_m"].get<double>(), 40.0 - 0.5);
+  const Csv t = read_csv(dir / "trajectory.csv");
+  std::map<int, int> rows;
+  for (const auto& row : t.rows) ++rows[std::stoi(row[t.column("id")])];
+  for (int id = 1; id <= uavs; ++id) {
+    const auto& outages = r["faults"]["outage_steps"];
+    const int out = outages.contains(std::to_string(id)) ? outages[std::to_string(id)].get<int>() : 0;
+    EXPECT_EQ(rows[id], steps - out) << "UAV " << id << ": rows and outage steps disagree";
+  }
+}
+
+TEST(LockstepFaults, ASigstoppedAgentCostsItsPauseNotTheMission) {
+  const fs::path file = scenario("stop-lockstep", 400);
+  const fs::path out = kWork / "stop-lockstep", log = kWork / "stop-lockstep.log";
+  const auto t0 = std::chrono::steady_clock::now();
+  const fs::path rc = launch("stop-lockstep", run_local(file, out) + " > " + log.string() + " 2>&1");
+  ASSERT_TRUE(wait_for_text(log, "mission start", 60)) << file_text(log);
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  const int pid = agent_pid(file, 3);
+  ASSERT_GT(pid, 0);
+  kill(pid, SIGSTOP);
+  std::this_thread::sleep_for(std::chrono::seconds(5));
+  kill(pid, SIGCONT);
+  EXPECT_EQ(wait_rc(rc, 120), 0) << file_text(log);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  expect_complete_and_safe(out, 400, 6);
+  const Outage o = outage_of(out, 3);
+  std::printf("[ figures ] lockstep SIGSTOP 5 s: wall %.1f s; lost at step %d, back at step %d, epochs %d\n", wall,
+              o.lost_step, o.back_step, o.epochs);
+  if (o.lost_step >= 0) {
+    EXPECT_GT(o.back_step, o.lost_step) << "lost and never back";
+  }
+}
+
+TEST(RealTimeFaults, ASigkilledAgentRestartedWithRejoinIsBackInFormation) {
+  const fs::path file = scenario("rejoin-realtime", 30);
+  const fs::path out = kWork / "rejoin", log = kWork / "rejoin.log", agent_log = kWork / "rejoin-agent.log";
+  const int domain = 201 + static_cast<int>(getpid() % 30);
+  const fs::path rc = launch("rejoin", run_local(file, out, "--realtime --domain " + std::to_string(domain)) + " > " +
+                                           log.string() + " 2>&1");
+  ASSERT_TRUE(wait_for_text(log, "mission start", 60)) << file_text(log);
+  std::this_thread::sleep_for(std::chrono::seconds(8));
+  const int pid = agent_pid(file, 4);
+  ASSERT_GT(pid, 0);
+  kill(pid, SIGKILL);
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  const std::string agent = std::string(FORMATION_BUILD_DIR) + "/agent/uav_agent --scenario " + file.string() +
+                            " --id 4 --realtime --rejoin --domain " + std::to_string(domain);
+  const fs::path agent_rc = launch("rejoin-agent", agent + " > " + agent_log.string() + " 2>&1");
+  wait_rc(rc, 90);  // the launcher reports the killed agent's 137: that is what happened to it
+  EXPECT_EQ(wait_rc(agent_rc, 30), 0) << file_text(agent_log);
+  EXPECT_NE(file_text(agent_log).find("rejoining after step"), std::string::npos) << file_text(agent_log);
+  expect_complete_and_safe(out, 30, 6);
+  const auto r = results(out);
+  EXPECT_TRUE(r["lost_uavs"].empty()) << "UAV 4 is back at the end: " << r["lost_uavs"].dump();
+  EXPECT_GT(r["faults"]["outage_steps"]["4"].get<int>(), 0) << "the outage is counted";
+  const Outage o = outage_of(out, 4);
+  EXPECT_GE(o.lost_step, 0);
+  EXPECT_GT(o.back_step, o.lost_step);
+  EXPECT_EQ(o.epochs, 2) << "out of the formation and back in";
+  std::printf("[ figures ] SIGKILL + --rejoin: lost at step %d, back at step %d (killed ~8.5 s in, restarted 2 s later)\n",
+              o.lost_step, o.back_step);
+}
+
+TEST(RealTimeFaults, ASigstoppedAgentCatchesUpAndIsTakenBack) {
+  const fs::path file = scenario("stop-realtime", 30);
+  const fs::path out = kWork / "stop-realtime", log = kWork / "stop-realtime.log";
+  const fs::path rc = launch("stop-realtime", run_local(file, out, "--realtime") + " > " + log.string() + " 2>&1");
+  ASSERT_TRUE(wait_for_text(log, "mission start", 60)) << file_text(log);
+  std::this_thread::sleep_for(std::chrono::seconds(8));
+  const int pid = agent_pid(file, 2);
+  ASSERT_GT(pid, 0);
+  kill(pid, SIGSTOP);
+  std::this_thread::sleep_for(std::chrono::seconds(5));
+  kill(pid, SIGCONT);
+  EXPECT_EQ(wait_rc(rc, 90), 0) << file_text(log);
+  expect_complete_and_safe(out, 30, 6);
+  EXPECT_NE(file_text(log).find("uav 2: "), std::string::npos);
+  const Outage o = outage_of(out, 2);
+  EXPECT_GE(o.lost_step, 0);
+  EXPECT_GT(o.back_step, o.lost_step);
+  std::printf("[ figures ] realtime SIGSTOP 5 s: lost at step %d, back at step %d\n", o.lost_step, o.back_step);
+}
+
+// Every UAV on its own namespace host over UDP; UAV 4's host drops all its
+// packets for 5 s mid-mission (nftables), then passes them again.
+TEST(NetnsHosts, AUavCutOffTheNetworkIsFlownAroundAndTakenBack) {
+  if (geteuid() != 0) GTEST_SKIP() << "needs root: network namespaces and nftables (CI runs as root)";
+  const fs::path file = scenario("netns-drop", 40);
+  const fs::path out = kWork / "netns-drop", log = kWork / "netns-drop.log";
+  const std::string before = [] {
+    shell("ip netns list > " + (kWork / "ns-before.txt").string());
+    return file_text(kWork / "ns-before.txt");
+  }();
+  const int code = shell("FORMATION_BIN_DIR=" + std::string(FORMATION_BUILD_DIR) + " " + FORMATION_RUN_NETNS + " " +
+                         file.string() + " " + out.string() + " --drop 4 12 5 > " + log.string() + " 2>&1");
+  EXPECT_EQ(code, 0) << file_text(log);
+  shell("ip netns list > " + (kWork / "ns-after.txt").string());
+  EXPECT_EQ(file_text(kWork / "ns-after.txt"), before) << "namespaces left behind";
+  EXPECT_NE(file_text(log).find("packets,bytes dropped"), std::string::npos) << file_text(log);
+  expect_complete_and_safe(out, 40, 6);
+  const auto r = results(out);
+  const Outage o = outage_of(out, 4);
+  ASSERT_GE(o.lost_step, 0) << "the silent UAV was never detected";
+  EXPECT_GT(o.back_step, o.lost_step) << "it never came back";
+  EXPECT_TRUE(r["lost_uavs"].empty());
+  // Wall-clock fault times on the mission's step grid.
+  const Csv faults = read_csv(out / "netfaults.csv");
+  ASSERT_EQ(faults.rows.size(), 2u);
+  const double start = r["start_unix_s"].get<double>();
+  const double dropped = std::stod(faults.rows[0][2]) - start, restored = std::stod(faults.rows[1][2]) - start;
+  std::printf("[ figures ] netns drop of UAV 4 at t = %.2f s for %.2f s: lost at step %d (detected %.2f s after the "
+              "drop), reconfigured at step %d, back at step %d (%.2f s after the restore)\n",
+              dropped, restored - dropped, o.lost_step, o.lost_step - dropped, o.reconfigured_step, o.back_step,
+              o.back_step - restored);
+}
+
+}  // namespace
