@@ -395,7 +395,7 @@ class UavAgent {
     return command_reader_->ever_alive() && command_reader_->alive_writers() == 0 &&
            Clock::now() - mail_.ground_station_heard() > kGroundStationGrace;
   }
-  static constexpr auto kGroundStationGrace = std::chrono::seconds(10);
+  static constexpr auto kGroundStationGrace = std::chrono::seconds(5);
 
   // A UAV is silent when none of its own samples arrived for the silence
   // time, counted from its last sample or the start of this step, whichever

@@ -324,6 +324,12 @@ class GroundStation {
     events_.push_back({t, step, source, line, "refused: " + why});
   }
 
+  bool heard_since_lost(int id) const {
+    const auto lost = lost_at_.find(id);
+    const auto heard = inbox_.heard_.find(id);
+    return lost == lost_at_.end() || (heard != inbox_.heard_.end() && heard->second > lost->second);
+  }
+
   // Not waited for: its state writer lost liveliness and none of its
   // reports came for a second (liveliness alone also lapses for a writer on
   // its topic that is not its agent's, or while this process was paused).
@@ -352,9 +358,9 @@ class GroundStation {
       const auto it = inbox_.reports_.find(step);
       int have = it == inbox_.reports_.end() ? 0 : static_cast<int>(it->second.size());
       for (const auto& uav : s.uavs)
-        // A lost UAV that shows life again is waited for (bounded by the
-        // deadline): it has caught up and its report rejoins it.
-        if ((faults_.killed().count(uav.id) || silent(uav.id)) &&
+        // A lost UAV is waited for again (bounded by the deadline) only once
+        // it shows life: a sample of its own since it was lost.
+        if ((faults_.killed().count(uav.id) || silent(uav.id) || (faults_.lost().count(uav.id) && !heard_since_lost(uav.id))) &&
             !(it != inbox_.reports_.end() && it->second.count(uav.id)))
           ++have;
       return have >= n;
@@ -373,6 +379,7 @@ class GroundStation {
           std::fprintf(stderr, "ground_station: UAV %d did not report step %d, marked lost\n", uav.id, step);
           membership_news_.emplace_back(uav.id, false);
           ever_lost_.insert(uav.id);
+          lost_at_[uav.id] = Clock::now();
         }
         continue;
       }
@@ -531,6 +538,7 @@ class GroundStation {
   std::map<int, model::Scenario> flown_;  // the file's scenario under each epoch's assignment
   std::vector<std::pair<int, bool>> membership_news_;  // (id, back) seen while collecting a step
   std::set<int> ever_lost_;
+  std::map<int, Clock::time_point> lost_at_;
   std::map<int, int> outage_steps_;  // steps each UAV (not killed) did not report
   long long old_epoch_rows_ = 0;
   std::chrono::system_clock::time_point epoch_;

@@ -209,6 +209,41 @@ TEST(DistributedMission, BadDdsSamplesAreRefused) {
   EXPECT_EQ(r["collisions"], 0);
 }
 
+// Liveliness is judged per UAV from its own samples: another participant
+// that merely holds a writer on uav4/state (and sends only refused samples)
+// must not keep UAV 4 alive once its agent is dead. Main waited the full
+// step timeout for it at every step (one step every ~6 s): 120 steps would
+// not fit in this test's timeout.
+TEST(DistributedMission, AForeignWriterDoesNotKeepADeadUavAlive) {
+  const int domain = 100 + (static_cast<int>(::getpid()) % 50);
+  const fs::path file = scenario("paper-foreign-writer", 120), out = kWork / "foreign-writer";
+  const fs::path log = kWork / "foreign-writer.log", rc = kWork / "foreign-writer.rc";
+  fs::remove(rc);
+  ASSERT_EQ(shell(std::string(FORMATION_ROGUE_BIN) + " --domain " + std::to_string(domain) +
+                  " --victim 4 --seconds 150 > /dev/null 2>&1 & echo $! > " + (kWork / "rogue.pid").string()),
+            0);
+  ASSERT_EQ(shell("(" + run_local(file, out, "--domain " + std::to_string(domain)) + " > " + log.string() +
+                  " 2>&1; echo $? > " + rc.string() + ") &"),
+            0);
+  bool started = false;
+  for (int i = 0; i < 600 && !started; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    started = file_text(log).find("mission start") != std::string::npos;
+  }
+  ASSERT_TRUE(started) << file_text(log);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  shell("pkill -KILL -f '[u]av_agent --scenario " + file.string() + " --id 4 '");
+  for (int i = 0; i < 1500 && !fs::exists(rc); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  shell("kill $(cat " + (kWork / "rogue.pid").string() + ") 2> /dev/null");
+  ASSERT_TRUE(fs::exists(rc)) << file_text(log);
+  const auto r = results(out);
+  EXPECT_EQ(r["steps"].get<int>(), 120);
+  EXPECT_EQ(r["lost_uavs"], nlohmann::json::array({4}));
+  EXPECT_GT(r["faults"]["outage_steps"]["4"].get<int>(), 60);
+  EXPECT_EQ(r["faults"]["assignment_epoch"].get<int>(), 1) << "lost once, reconfigured once";
+  EXPECT_EQ(r["collisions"].get<int>(), 0);
+}
+
 // The ground station dies (SIGKILL) mid-mission: every agent notices its
 // lost liveliness and stops, the launcher exits non-zero, no process is left.
 // (Patterns are written "[g]round_station" so that pgrep and pkill never
@@ -348,6 +383,40 @@ TEST(DistributedMission, DdsRunMatchesTheInProcessSwarmUnderLossAndAKill) {
     for (const auto& row : t.rows)
       EXPECT_EQ(row[t.column("epoch")], std::stod(row[t.column("t")]) >= 10 ? "1" : "0") << dir;
   }
+}
+
+// Fault commands that cannot apply are refused with the reason, logged in
+// events.csv, and change nothing; the rest apply.
+TEST(DistributedMission, BadFaultCommandsAreRefusedInTheEventLog) {
+  const fs::path file = scenario("bad-faults", 8);
+  const auto cmds = commands_file("bad-faults",
+                                  "restore 1 2\nkill 99\nloss 1 2 1.5\ncut 1 2\nat 1 cut 2 1\nat 3 kill 3\n"
+                                  "at 4 kill 3\nat 2 loss all 0.2\nat 5 loss 4 5 0.9\n");
+  const fs::path out = kWork / "bad-faults";
+  ASSERT_EQ(shell(run_local(file, out, "--commands " + cmds.string()) + " > /dev/null 2>&1"), 0);
+  const Csv events = read_csv(out / "events.csv");
+  std::map<std::string, std::string> outcome;
+  for (const auto& row : events.rows) outcome[row[events.column("command")]] += row[events.column("outcome")];
+  EXPECT_NE(outcome["restore 1 2"].find("refused: line 1: restore: the link 1–2 is not cut"), std::string::npos)
+      << outcome["restore 1 2"];
+  EXPECT_NE(outcome["kill 99"].find("no UAV with id 99"), std::string::npos) << outcome["kill 99"];
+  EXPECT_NE(outcome["loss 1 2 1.5"].find("must be in [0, 1]"), std::string::npos) << outcome["loss 1 2 1.5"];
+  EXPECT_EQ(outcome["cut 1 2"], "applied");
+  EXPECT_NE(outcome["at 1 cut 2 1"].find("already cut"), std::string::npos) << outcome["at 1 cut 2 1"];
+  EXPECT_EQ(outcome["at 3 kill 3"], "applied");
+  EXPECT_NE(outcome["at 4 kill 3"].find("already killed"), std::string::npos) << outcome["at 4 kill 3"];
+  EXPECT_EQ(outcome["at 2 loss all 0.2"], "applied");
+  EXPECT_EQ(outcome["at 5 loss 4 5 0.9"], "applied");
+  int reconfigurations = 0;
+  for (const auto& row : events.rows) reconfigurations += row[events.column("source")] == "reconfiguration";
+  EXPECT_EQ(reconfigurations, 1) << "only the one kill that applied";
+  const auto r = results(out);
+  EXPECT_EQ(r["killed_uavs"], nlohmann::json::array({3}));
+  EXPECT_EQ(r["steps"].get<int>(), 8);
+  // A rejoin of a UAV the scenario never had is refused before anything starts.
+  EXPECT_EQ(shell(std::string(FORMATION_BUILD_DIR) + "/agent/uav_agent --scenario " + file.string() +
+                  " --id 99 --rejoin > /dev/null 2>&1"),
+            2);
 }
 
 // SIGTERM to the launcher mid-mission: the ground station writes the steps

@@ -148,3 +148,30 @@ TEST(ScenarioTimeline, ReferencesSurviveLaterChanges) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(OperatorCommands, LossSetsOneLinkOrEveryLink) {
+  const auto one = parse_operator_command("at 30 loss 1 2 0.25");
+  ASSERT_TRUE(one);
+  EXPECT_EQ(one->verb, OperatorCommand::Verb::kLoss);
+  EXPECT_EQ(one->uavs, (std::vector<int>{1, 2}));
+  EXPECT_DOUBLE_EQ(one->loss, 0.25);
+  const auto all = parse_operator_command("loss all 0.3");
+  ASSERT_TRUE(all);
+  EXPECT_TRUE(all->uavs.empty());
+  EXPECT_DOUBLE_EQ(all->loss, 0.3);
+  EXPECT_EQ(refusal("loss all 0"), "");
+  EXPECT_EQ(refusal("loss 1 2 1"), "");
+}
+
+TEST(OperatorCommands, BadLossLinesAreRefusedWithTheReason) {
+  EXPECT_NE(refusal("loss 1 2 1.5").find("must be in [0, 1]"), std::string::npos);
+  EXPECT_NE(refusal("loss all -0.1").find("must be in [0, 1]"), std::string::npos);
+  EXPECT_NE(refusal("loss 1 1 0.5").find("two different UAVs"), std::string::npos);
+  EXPECT_NE(refusal("loss 1 99 0.5").find("no UAV with id 99"), std::string::npos);
+  EXPECT_NE(refusal("loss 1 2").find("usage: loss UAV UAV P | loss all P"), std::string::npos);
+  EXPECT_NE(refusal("loss 1 2 lots").find("expected a finite number"), std::string::npos);
+}
+
+}  // namespace

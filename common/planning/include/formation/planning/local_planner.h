@@ -15,8 +15,9 @@
 // into two local rows from the two plans of round r − 1 (coupling.h), the
 // split moves toward equal prices, and each side prices the other's
 // multiplier into its own cost. A side that lacks a coupled neighbour's
-// round r − 1 data keeps its previous plan for the round ("holds"), which is
-// safe whatever the neighbour does.
+// round r − 1 data guards the pair stage by stage from the neighbour's reach
+// (coupling.h, guard_stage), which is safe whatever the neighbour does; if
+// no solve succeeds it keeps its previous plan for the round ("holds").
 
 #include <map>
 #include <set>
