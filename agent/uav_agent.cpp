@@ -191,7 +191,9 @@ class UavAgent {
     }
     while (true) {
       if (Clock::now() > deadline || g_interrupted || mail_.stopped()) return false;
-      if (ground_station_lost()) {
+      // Before the start it has sent no command yet: only its writer's
+      // liveliness says it went away.
+      if (command_reader_->ever_alive() && command_reader_->alive_writers() == 0) {
         std::fprintf(stderr, "uav %d: ground station lost before the start; stopping\n", opt_.id);
         return false;
       }
@@ -388,12 +390,16 @@ class UavAgent {
     return [this, sender, channel](Stamp at) { return !radio_.drops(opt_.id, sender, channel, at.step, at.round); };
   }
 
-  // The ground station's command writer was alive and is not any more,
-  // and nothing came from it for kGroundStationGrace (a writer's liveliness
-  // also lapses while this process itself was paused).
+  // Lockstep: the ground station's command writer was alive and is not any
+  // more, and nothing came from it for kGroundStationGrace (its steps may
+  // legitimately pause while it waits for a slow agent; a writer's liveliness
+  // also lapses while this process itself was paused). Real time: it repeats
+  // `start` every second, so three seconds of silence is enough (a cut-off
+  // station's writer stays "alive" for the participant's lease).
   bool ground_station_lost() {
-    return command_reader_->ever_alive() && command_reader_->alive_writers() == 0 &&
-           Clock::now() - mail_.ground_station_heard() > kGroundStationGrace;
+    const auto silent_for = Clock::now() - mail_.ground_station_heard();
+    if (opt_.realtime) return silent_for > std::chrono::seconds(3);
+    return command_reader_->ever_alive() && command_reader_->alive_writers() == 0 && silent_for > kGroundStationGrace;
   }
   static constexpr auto kGroundStationGrace = std::chrono::seconds(5);
 

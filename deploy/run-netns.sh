@@ -5,9 +5,10 @@
 # hosts in the scenario's order. Optionally cuts one UAV off the network
 # mid-mission with nftables and lets it back (loss-of-link fault injection).
 #
-# Usage: deploy/run-netns.sh SCENARIO OUTDIR [--drop UAV AFTER FOR] [--rounds R]
-#   --drop UAV AFTER FOR  AFTER seconds into the mission, drop every packet of
-#                         UAV's host for FOR seconds, then restore it; the
+# Usage: deploy/run-netns.sh SCENARIO OUTDIR [--drop WHO AFTER FOR] [--rounds R]
+#   --drop WHO AFTER FOR  AFTER seconds into the mission, drop every packet of
+#                         WHO's host (a UAV id, or "station" for the ground
+#                         station's) for FOR seconds, then restore it; the
 #                         wall-clock times go to OUTDIR/netfaults.csv
 # Needs root (exit 77 otherwise). Every namespace, table and process it
 # made is removed on exit, also on failure or Ctrl-C. Exit code: the ground
@@ -16,15 +17,15 @@ set -uo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bin="${FORMATION_BIN_DIR:-$root/build}"
 netns="$root/deploy/netns.sh"
-usage() { echo "usage: $0 SCENARIO OUTDIR [--drop UAV AFTER FOR] [--rounds R]" >&2; exit 2; }
+usage() { echo "usage: $0 SCENARIO OUTDIR [--drop UAV|station AFTER FOR] [--rounds R]" >&2; exit 2; }
 [ $# -ge 2 ] || usage
 scenario="$1"; out="$2"; shift 2
 drop=(); rounds=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --drop)
-      [[ $# -ge 4 && "$2" =~ ^[0-9]+$ && "$3" =~ ^[0-9]+([.][0-9]+)?$ && "$4" =~ ^[0-9]+([.][0-9]+)?$ ]] ||
-        { echo "error: --drop needs UAV AFTER FOR (an id and two times in seconds)" >&2; exit 2; }
+      [[ $# -ge 4 && "$2" =~ ^([0-9]+|station)$ && "$3" =~ ^[0-9]+([.][0-9]+)?$ && "$4" =~ ^[0-9]+([.][0-9]+)?$ ]] ||
+        { echo "error: --drop needs WHO AFTER FOR (a UAV id or 'station', and two times in seconds)" >&2; exit 2; }
       drop=("$2" "$3" "$4"); shift 4 ;;
     --rounds) [[ $# -ge 2 && "$2" =~ ^[0-9]+$ ]] || { echo "error: --rounds needs an integer" >&2; exit 2; }
       rounds=(--rounds "$2"); shift 2 ;;
@@ -37,6 +38,7 @@ ids=($(sed -n 's/^uav_ids: *//p' <<< "$check"))
 [ ${#ids[@]} -gt 0 ] || { echo "error: $scenario: no UAV ids" >&2; exit 2; }
 drop_host=""
 if [ ${#drop[@]} -gt 0 ]; then
+  [ "${drop[0]}" = station ] && drop_host=0
   for i in "${!ids[@]}"; do [ "${ids[$i]}" = "${drop[0]}" ] && drop_host=$(( i + 1 )); done
   [ -n "$drop_host" ] || { echo "error: --drop ${drop[0]}: no UAV with that id in $scenario" >&2; exit 2; }
 fi
@@ -72,7 +74,7 @@ if [ -n "$drop_host" ]; then
   sleep "${drop[2]}"
   dropped=$("$netns" count "$name" "$drop_host" | awk '{p += $2; b += $4} END {print p + 0 "," b + 0}')
   "$netns" restore "$name" "$drop_host" && echo "restore,${drop[0]},$(date +%s.%N)" >> "$out/netfaults.csv"
-  echo "run-netns: UAV ${drop[0]} cut off for ${drop[2]} s (packets,bytes dropped: $dropped)" >&2
+  echo "run-netns: ${drop[0]} cut off for ${drop[2]} s (packets,bytes dropped: $dropped)" >&2
 fi
 status=0
 wait "$gs" || status=$?

@@ -171,7 +171,11 @@ class GroundStation {
       if (!opt_.realtime) command(CommandKind::kStep, step);
       if (!collect_step(step, t)) break;
       completed = step + 1;
-      if (static_cast<int>(faults_.lost().size() + faults_.killed().size()) == n) break;
+      // Lockstep: nobody left to step. Real time: the UAVs fly on without
+      // the station (its own link may be the one that is down).
+      if (static_cast<int>(faults_.killed().size()) == n ||
+          (!opt_.realtime && static_cast<int>(faults_.lost().size() + faults_.killed().size()) == n))
+        break;
     }
     command(CommandKind::kStop, -1);
     const double wall = std::chrono::duration<double>(Clock::now() - start).count();
@@ -324,6 +328,25 @@ class GroundStation {
     events_.push_back({t, step, source, line, "refused: " + why});
   }
 
+  // A trajectory row from a UAV's report of the step at time t.
+  model::TrajectoryRow row_of(const msg::UavState& m, const model::UavSpec& uav, double t) const {
+    model::TrajectoryRow r;
+    r.t = t;
+    r.id = uav.id;
+    r.p = formation::dds::from_msg(m.position());
+    r.psi = m.heading();
+    r.v = m.speed();
+    r.omega = m.omega();
+    r.vz = m.vz();
+    r.role = uav.role;
+    r.alive = m.alive();
+    // The formation it says it flew; an epoch the station never announced
+    // (a forged or corrupt sample) is recorded as the current one.
+    const auto flown = flown_.count(m.epoch()) ? flown_.find(m.epoch()) : std::prev(flown_.end());
+    planning::record_assignment(flown->second.uavs[timeline_.initial().uav_index(uav.id)], flown->first, r);
+    return r;
+  }
+
   bool heard_since_lost(int id) const {
     const auto lost = lost_at_.find(id);
     const auto heard = inbox_.heard_.find(id);
@@ -388,21 +411,9 @@ class GroundStation {
         membership_news_.emplace_back(uav.id, true);
       }
       const msg::UavState& m = it->second;
-      model::TrajectoryRow r;
-      r.t = t;
-      r.id = uav.id;
-      r.p = formation::dds::from_msg(m.position());
-      r.psi = m.heading();
-      r.v = m.speed();
-      r.omega = m.omega();
-      r.vz = m.vz();
-      r.role = uav.role;
-      r.alive = m.alive();
-      // The formation it says it flew; an epoch the station never announced
-      // (a forged or corrupt sample) is recorded as the current one.
-      const auto flown = flown_.count(m.epoch()) ? flown_.find(m.epoch()) : std::prev(flown_.end());
-      planning::record_assignment(flown->second.uavs[timeline_.initial().uav_index(uav.id)], flown->first, r);
+      const model::TrajectoryRow r = row_of(m, uav, t);
       if (m.epoch() != faults_.assignment().epoch) ++old_epoch_rows_;
+      logged_.insert({step, uav.id});
       rows_.push_back(r);
       now.push_back(r);
       solver_.solve_ms.push_back(m.solve_ms());
@@ -412,6 +423,15 @@ class GroundStation {
       tracks_->write(m);
       for (const auto& l : m.links()) links_.push_back({t, uav.id, l.neighbour(), l.distance()});
     }
+    // Reports that came after their step was collected (the station's link
+    // was down, the agent late): the UAV flew that step, so it is logged.
+    for (auto it = inbox_.reports_.begin(); it != inbox_.reports_.lower_bound(step); ++it)
+      for (const auto& [id, m] : it->second) {
+        if (logged_.count({it->first, id}) || faults_.killed().count(id)) continue;
+        logged_.insert({it->first, id});
+        rows_.push_back(row_of(m, s.uavs[s.uav_index(id)], it->first * s.time.dt));
+        ++late_rows_[id];
+      }
     inbox_.reports_.erase(inbox_.reports_.begin(), inbox_.reports_.lower_bound(step));
     // Connectivity of this step, for anyone who listens.
     const auto series = model::connectivity_series(s, now);
@@ -433,6 +453,9 @@ class GroundStation {
   }
 
   void write_results(int completed, double wall) {
+    // Late rows were appended after later steps: back into time order
+    // (stable: a step's rows keep the file's order, late ones after).
+    std::stable_sort(rows_.begin(), rows_.end(), [](const auto& a, const auto& b) { return a.t < b.t; });
     // The last reports carry each agent's cumulative counters.
     unsigned long long sent = 0, received = 0, dropped = rejected_, misses = 0, holds = 0, shortfalls = 0, bytes = 0;
     double max_shortfall = 0;
@@ -483,12 +506,14 @@ class GroundStation {
     json["interrupted"] = g_interrupted.load();
     json["lost_uavs"] = std::vector<int>(faults_.lost().begin(), faults_.lost().end());
     json["killed_uavs"] = std::vector<int>(faults_.killed().begin(), faults_.killed().end());
-    nlohmann::json outages = nlohmann::json::object();
+    nlohmann::json outages = nlohmann::json::object(), late = nlohmann::json::object();
     for (const auto& [id, n] : outage_steps_) outages[std::to_string(id)] = n;
+    for (const auto& [id, n] : late_rows_) late[std::to_string(id)] = n;
     json["faults"] = {{"reconfigure", faults_.reconfigures()},
                       {"assignment_epoch", faults_.assignment().epoch},
                       {"ever_lost_uavs", std::vector<int>(ever_lost_.begin(), ever_lost_.end())},
                       {"outage_steps", outages},
+                      {"late_rows", late},
                       {"rows_on_an_older_epoch", old_epoch_rows_},
                       {"uncovered_threats", faults_.assignment().uncovered}};
     json["threat_map_changes"] = timeline_.changes();
@@ -539,6 +564,8 @@ class GroundStation {
   std::vector<std::pair<int, bool>> membership_news_;  // (id, back) seen while collecting a step
   std::set<int> ever_lost_;
   std::map<int, Clock::time_point> lost_at_;
+  std::set<std::pair<int, int>> logged_;  // (step, id) of every row
+  std::map<int, int> late_rows_;          // rows logged from reports that came after their step
   std::map<int, int> outage_steps_;  // steps each UAV (not killed) did not report
   long long old_epoch_rows_ = 0;
   std::chrono::system_clock::time_point epoch_;

@@ -72,8 +72,9 @@ Outage outage_of(const fs::path& dir, int id) {
 }
 
 // What every faulty run must show: the mission flown to its end, no
-// separation below d_min, and a trajectory that agrees with the event log
-// (rows for a UAV exactly at the steps it was not lost).
+// separation below d_min, and a trajectory that agrees with the counts
+// (rows for a UAV at every step it reported in time, plus the steps whose
+// report came late, never twice).
 void expect_complete_and_safe(const fs::path& dir, int steps, int uavs) {
   ASSERT_TRUE(fs::exists(dir / "results.json")) << dir;
   const auto r = results(dir);
@@ -83,11 +84,16 @@ void expect_complete_and_safe(const fs::path& dir, int steps, int uavs) {
   const Csv t = read_csv(dir / "trajectory.csv");
   std::map<int, int> rows;
   for (const auto& row : t.rows) ++rows[std::stoi(row[t.column("id")])];
-  for (int id = 1; id <= uavs; ++id) {
-    const auto& outages = r["faults"]["outage_steps"];
-    const int out = outages.contains(std::to_string(id)) ? outages[std::to_string(id)].get<int>() : 0;
-    EXPECT_EQ(rows[id], steps - out) << "UAV " << id << ": rows and outage steps disagree";
-  }
+  std::set<std::pair<std::string, std::string>> seen;
+  for (const auto& row : t.rows)
+    EXPECT_TRUE(seen.insert({row[t.column("t")], row[t.column("id")]}).second) << "a row twice";
+  const auto count = [&](const char* key, int id) {
+    const auto& m = r["faults"][key];
+    return m.contains(std::to_string(id)) ? m[std::to_string(id)].get<int>() : 0;
+  };
+  for (int id = 1; id <= uavs; ++id)
+    EXPECT_EQ(rows[id], steps - count("outage_steps", id) + count("late_rows", id))
+        << "UAV " << id << ": rows and outage steps disagree";
 }
 
 TEST(LockstepFaults, ASigstoppedAgentCostsItsPauseNotTheMission) {
@@ -194,6 +200,30 @@ TEST(NetnsHosts, AUavCutOffTheNetworkIsFlownAroundAndTakenBack) {
               "drop), reconfigured at step %d, back at step %d (%.2f s after the restore)\n",
               dropped, restored - dropped, o.lost_step, o.lost_step - dropped, o.reconfigured_step, o.back_step,
               o.back_step - restored);
+}
+
+// The ground station's host cut off for 8 s: every UAV flies on (real
+// time does not need the station), says the station was lost and back, and
+// the station logs the steps it missed from the reports that come late.
+TEST(NetnsHosts, AGroundStationCutOffTheNetworkIsFlownWithoutAndResynchronises) {
+  if (geteuid() != 0) GTEST_SKIP() << "needs root: network namespaces and nftables (CI runs as root)";
+  const fs::path file = scenario("netns-station", 40);
+  const fs::path out = kWork / "netns-station", log = kWork / "netns-station.log";
+  const int code = shell("FORMATION_BIN_DIR=" + std::string(FORMATION_BUILD_DIR) + " " + FORMATION_RUN_NETNS + " " +
+                         file.string() + " " + out.string() + " --drop station 10 8 > " + log.string() + " 2>&1");
+  EXPECT_EQ(code, 0) << file_text(log);
+  expect_complete_and_safe(out, 40, 6);
+  for (int id = 1; id <= 6; ++id) {
+    const std::string agent = file_text(out / ("uav" + std::to_string(id) + ".log"));
+    EXPECT_NE(agent.find("ground station lost; flying on"), std::string::npos) << "UAV " << id << ":\n" << agent;
+    EXPECT_NE(agent.find("ground station back"), std::string::npos) << "UAV " << id << ":\n" << agent;
+  }
+  const auto r = results(out);
+  EXPECT_TRUE(r["lost_uavs"].empty()) << r["lost_uavs"].dump();
+  int late = 0;
+  for (const auto& [id, n] : r["faults"]["late_rows"].items()) late += n.get<int>();
+  std::printf("[ figures ] netns drop of the ground station for 8 s: %d late rows logged, epoch %d at the end\n", late,
+              r["faults"]["assignment_epoch"].get<int>());
 }
 
 }  // namespace
