@@ -5,11 +5,13 @@
 # hosts in the scenario's order. Optionally cuts one UAV off the network
 # mid-mission with nftables and lets it back (loss-of-link fault injection).
 #
-# Usage: deploy/run-netns.sh SCENARIO OUTDIR [--drop WHO AFTER FOR] [--rounds R]
+# Usage: deploy/run-netns.sh SCENARIO OUTDIR [--drop WHO AFTER FOR | --drop-link A B AFTER FOR] [--rounds R]
 #   --drop WHO AFTER FOR  AFTER seconds into the mission, drop every packet of
 #                         WHO's host (a UAV id, or "station" for the ground
 #                         station's) for FOR seconds, then restore it; the
 #                         wall-clock times go to OUTDIR/netfaults.csv
+#   --drop-link A B AFTER FOR  the same for the packets between UAV A's and
+#                         UAV B's hosts only (dropped on A's host, both ways)
 # Needs root (exit 77 otherwise). Every namespace, table and process it
 # made is removed on exit, also on failure or Ctrl-C. Exit code: the ground
 # station's (0 done, 1 a UAV lost at the end or a failure, 2 bad input).
@@ -17,16 +19,21 @@ set -uo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bin="${FORMATION_BIN_DIR:-$root/build}"
 netns="$root/deploy/netns.sh"
-usage() { echo "usage: $0 SCENARIO OUTDIR [--drop UAV|station AFTER FOR] [--rounds R]" >&2; exit 2; }
+usage() { echo "usage: $0 SCENARIO OUTDIR [--drop UAV|station AFTER FOR | --drop-link A B AFTER FOR] [--rounds R]" >&2; exit 2; }
 [ $# -ge 2 ] || usage
 scenario="$1"; out="$2"; shift 2
-drop=(); rounds=()
+drop=(); rounds=(); peer=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --drop)
       [[ $# -ge 4 && "$2" =~ ^([0-9]+|station)$ && "$3" =~ ^[0-9]+([.][0-9]+)?$ && "$4" =~ ^[0-9]+([.][0-9]+)?$ ]] ||
         { echo "error: --drop needs WHO AFTER FOR (a UAV id or 'station', and two times in seconds)" >&2; exit 2; }
       drop=("$2" "$3" "$4"); shift 4 ;;
+    --drop-link)
+      [[ $# -ge 5 && "$2" =~ ^[0-9]+$ && "$3" =~ ^[0-9]+$ && "$2" != "$3" && "$4" =~ ^[0-9]+([.][0-9]+)?$ &&
+         "$5" =~ ^[0-9]+([.][0-9]+)?$ ]] ||
+        { echo "error: --drop-link needs A B AFTER FOR (two different UAV ids and two times in seconds)" >&2; exit 2; }
+      drop=("$2" "$4" "$5"); peer="$3"; shift 5 ;;
     --rounds) [[ $# -ge 2 && "$2" =~ ^[0-9]+$ ]] || { echo "error: --rounds needs an integer" >&2; exit 2; }
       rounds=(--rounds "$2"); shift 2 ;;
     *) echo "unknown option: $1" >&2; usage ;;
@@ -41,6 +48,11 @@ if [ ${#drop[@]} -gt 0 ]; then
   [ "${drop[0]}" = station ] && drop_host=0
   for i in "${!ids[@]}"; do [ "${ids[$i]}" = "${drop[0]}" ] && drop_host=$(( i + 1 )); done
   [ -n "$drop_host" ] || { echo "error: --drop ${drop[0]}: no UAV with that id in $scenario" >&2; exit 2; }
+  if [ -n "$peer" ]; then
+    peer_host=""
+    for i in "${!ids[@]}"; do [ "${ids[$i]}" = "$peer" ] && peer_host=$(( i + 1 )); done
+    [ -n "$peer_host" ] || { echo "error: --drop-link: no UAV $peer in $scenario" >&2; exit 2; }
+  fi
 fi
 mkdir -p "$out" 2> /dev/null && [ -w "$out" ] || { echo "error: $out: cannot create or write the output directory" >&2; exit 2; }
 rm -f "$out"/{results.json,trajectory.csv,connectivity.csv,events.csv,links.csv,netfaults.csv}
@@ -70,11 +82,11 @@ if [ -n "$drop_host" ]; then
   done
   sleep "${drop[1]}"
   echo "event,uav,unix_s" > "$out/netfaults.csv"
-  "$netns" drop "$name" "$drop_host" && echo "drop,${drop[0]},$(date +%s.%N)" >> "$out/netfaults.csv"
+  "$netns" drop "$name" "$drop_host" ${peer_host:-} && echo "drop,${drop[0]}${peer:+-$peer},$(date +%s.%N)" >> "$out/netfaults.csv"
   sleep "${drop[2]}"
   dropped=$("$netns" count "$name" "$drop_host" | awk '{p += $2; b += $4} END {print p + 0 "," b + 0}')
-  "$netns" restore "$name" "$drop_host" && echo "restore,${drop[0]},$(date +%s.%N)" >> "$out/netfaults.csv"
-  echo "run-netns: ${drop[0]} cut off for ${drop[2]} s (packets,bytes dropped: $dropped)" >&2
+  "$netns" restore "$name" "$drop_host" && echo "restore,${drop[0]}${peer:+-$peer},$(date +%s.%N)" >> "$out/netfaults.csv"
+  echo "run-netns: ${drop[0]}${peer:+–$peer} cut off for ${drop[2]} s (packets,bytes dropped: $dropped)" >&2
 fi
 status=0
 wait "$gs" || status=$?

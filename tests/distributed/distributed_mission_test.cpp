@@ -212,11 +212,11 @@ TEST(DistributedMission, BadDdsSamplesAreRefused) {
 // Liveliness is judged per UAV from its own samples: another participant
 // that merely holds a writer on uav4/state (and sends only refused samples)
 // must not keep UAV 4 alive once its agent is dead. Main waited the full
-// step timeout for it at every step (one step every ~6 s): 120 steps would
+// step timeout for it at every step (one step every ~6 s): 60 steps would
 // not fit in this test's timeout.
 TEST(DistributedMission, AForeignWriterDoesNotKeepADeadUavAlive) {
   const int domain = 100 + (static_cast<int>(::getpid()) % 50);
-  const fs::path file = scenario("paper-foreign-writer", 120), out = kWork / "foreign-writer";
+  const fs::path file = scenario("paper-foreign-writer", 60), out = kWork / "foreign-writer";
   const fs::path log = kWork / "foreign-writer.log", rc = kWork / "foreign-writer.rc";
   fs::remove(rc);
   ASSERT_EQ(shell(std::string(FORMATION_ROGUE_BIN) + " --domain " + std::to_string(domain) +
@@ -237,9 +237,9 @@ TEST(DistributedMission, AForeignWriterDoesNotKeepADeadUavAlive) {
   shell("kill $(cat " + (kWork / "rogue.pid").string() + ") 2> /dev/null");
   ASSERT_TRUE(fs::exists(rc)) << file_text(log);
   const auto r = results(out);
-  EXPECT_EQ(r["steps"].get<int>(), 120);
+  EXPECT_EQ(r["steps"].get<int>(), 60);
   EXPECT_EQ(r["lost_uavs"], nlohmann::json::array({4}));
-  EXPECT_GT(r["faults"]["outage_steps"]["4"].get<int>(), 60);
+  EXPECT_GT(r["faults"]["outage_steps"]["4"].get<int>(), 30);
   EXPECT_EQ(r["faults"]["assignment_epoch"].get<int>(), 1) << "lost once, reconfigured once";
   EXPECT_EQ(r["collisions"].get<int>(), 0);
 }

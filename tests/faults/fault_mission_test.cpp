@@ -202,6 +202,34 @@ TEST(NetnsHosts, AUavCutOffTheNetworkIsFlownAroundAndTakenBack) {
               o.back_step - restored);
 }
 
+// Only the link between UAV 2's and UAV 3's hosts dropped for 5 s: nobody
+// is lost (both still reach everyone else and the station), the filter
+// really dropped their packets, the pair stayed apart (each guards the
+// other from its last state meanwhile) and they hear each other after.
+TEST(NetnsHosts, ALinkCutBetweenTwoHostsIsFlownAroundAndUsedAgain) {
+  if (geteuid() != 0) GTEST_SKIP() << "needs root: network namespaces and nftables (CI runs as root)";
+  const fs::path file = scenario("netns-link", 40);
+  const fs::path out = kWork / "netns-link", log = kWork / "netns-link.log";
+  const int code = shell("FORMATION_BIN_DIR=" + std::string(FORMATION_BUILD_DIR) + " " + FORMATION_RUN_NETNS + " " +
+                         file.string() + " " + out.string() + " --drop-link 2 3 12 5 > " + log.string() + " 2>&1");
+  EXPECT_EQ(code, 0) << file_text(log);
+  expect_complete_and_safe(out, 40, 6);
+  const auto r = results(out);
+  EXPECT_TRUE(r["faults"]["ever_lost_uavs"].empty()) << "a cut link is not a lost UAV";
+  const std::string text = file_text(log);
+  const auto at = text.find("packets,bytes dropped: ");
+  ASSERT_NE(at, std::string::npos) << text;
+  EXPECT_GT(std::stoi(text.substr(at + 23)), 0) << "the filter dropped nothing";
+  const Csv faults = read_csv(out / "netfaults.csv");
+  ASSERT_EQ(faults.rows.size(), 2u);
+  const double restored = std::stod(faults.rows[1][2]) - r["start_unix_s"].get<double>();
+  const Csv links = read_csv(out / "links.csv");
+  int after = 0;
+  for (const auto& row : links.rows)
+    after += std::stod(row[0]) > restored + 2 && std::stoi(row[1]) == 2 && std::stoi(row[2]) == 3;
+  EXPECT_GT(after, 0) << "2 did not hear 3 again";
+}
+
 // The ground station's host cut off for 8 s: every UAV flies on (real
 // time does not need the station), says the station was lost and back, and
 // the station logs the steps it missed from the reports that come late.
