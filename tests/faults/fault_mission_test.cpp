@@ -52,6 +52,12 @@ int wait_rc(const fs::path& rc, int seconds) {
   return code;
 }
 
+// deploy/run-netns.sh on `file` with `options`, its output to `log`.
+int run_netns(const fs::path& file, const fs::path& out, const std::string& options, const fs::path& log) {
+  return shell("FORMATION_BIN_DIR=" + std::string(FORMATION_BUILD_DIR) + " " + FORMATION_RUN_NETNS + " " +
+               file.string() + " " + out.string() + " " + options + " > " + log.string() + " 2>&1");
+}
+
 struct Outage {
   int lost_step = -1, back_step = -1, reconfigured_step = -1, epochs = 0;
 };
@@ -179,8 +185,7 @@ TEST(NetnsHosts, AUavCutOffTheNetworkIsFlownAroundAndTakenBack) {
     shell("ip netns list > " + (kWork / "ns-before.txt").string());
     return file_text(kWork / "ns-before.txt");
   }();
-  const int code = shell("FORMATION_BIN_DIR=" + std::string(FORMATION_BUILD_DIR) + " " + FORMATION_RUN_NETNS + " " +
-                         file.string() + " " + out.string() + " --drop 4 12 5 > " + log.string() + " 2>&1");
+  const int code = run_netns(file, out, "--drop 4 12 5", log);
   EXPECT_EQ(code, 0) << file_text(log);
   shell("ip netns list > " + (kWork / "ns-after.txt").string());
   EXPECT_EQ(file_text(kWork / "ns-after.txt"), before) << "namespaces left behind";
@@ -210,8 +215,7 @@ TEST(NetnsHosts, ALinkCutBetweenTwoHostsIsFlownAroundAndUsedAgain) {
   if (geteuid() != 0) GTEST_SKIP() << "needs root: network namespaces and nftables (CI runs as root)";
   const fs::path file = scenario("netns-link", 40);
   const fs::path out = kWork / "netns-link", log = kWork / "netns-link.log";
-  const int code = shell("FORMATION_BIN_DIR=" + std::string(FORMATION_BUILD_DIR) + " " + FORMATION_RUN_NETNS + " " +
-                         file.string() + " " + out.string() + " --drop-link 2 3 12 5 > " + log.string() + " 2>&1");
+  const int code = run_netns(file, out, "--drop-link 2 3 12 5", log);
   EXPECT_EQ(code, 0) << file_text(log);
   expect_complete_and_safe(out, 40, 6);
   const auto r = results(out);
@@ -237,8 +241,7 @@ TEST(NetnsHosts, AGroundStationCutOffTheNetworkIsFlownWithoutAndResynchronises) 
   if (geteuid() != 0) GTEST_SKIP() << "needs root: network namespaces and nftables (CI runs as root)";
   const fs::path file = scenario("netns-station", 40);
   const fs::path out = kWork / "netns-station", log = kWork / "netns-station.log";
-  const int code = shell("FORMATION_BIN_DIR=" + std::string(FORMATION_BUILD_DIR) + " " + FORMATION_RUN_NETNS + " " +
-                         file.string() + " " + out.string() + " --drop station 10 8 > " + log.string() + " 2>&1");
+  const int code = run_netns(file, out, "--drop station 10 8", log);
   EXPECT_EQ(code, 0) << file_text(log);
   expect_complete_and_safe(out, 40, 6);
   for (int id = 1; id <= 6; ++id) {
