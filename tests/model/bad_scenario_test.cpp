@@ -11,6 +11,8 @@
 #include <regex>
 #include <string>
 
+#include "formation/model/scenario.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -110,9 +112,28 @@ INSTANTIATE_TEST_SUITE_P(
                 "links\\.pairs\\[0\\]\\.uavs: unknown UAV id 7"},
         BadCase{"links_pair_self", "threats:\n", "links: {pairs: [{uavs: [1, 1], loss: 0.2}]}\nthreats:\n",
                 "links\\.pairs\\[0\\]\\.uavs: a link needs two different UAVs"},
+        // A key the schema does not have, at any depth: refused with its path
+        // and the nearest known key (a typo must never fly on a default).
+        BadCase{"typo_nested_limit", "yaw_rate_max_deg: 2}", "yaw_rate_max_deg: 2, climb_rate_mx: 10}",
+                "limits\\.climb_rate_mx: unknown key; did you mean 'climb_rate_max'\\?"},
+        BadCase{"typo_top_level", "safety:", "safty: {d_min: 40}\nsafety:",
+                "safty: unknown key; did you mean 'safety'\\?"},
+        BadCase{"typo_threat_key", "jammed_range: 1500}", "jammed_range: 1500, rnage: 3}",
+                "threats\\[0\\]\\.rnage: unknown key; did you mean 'range'\\?"},
+        BadCase{"unknown_key_far_from_any", "horizon: 5}", "horizon: 5, colour: blue}", "time\\.colour: unknown key\\s*$"},
         BadCase{"links_seed_fraction", "threats:\n", "links: {seed: 1.5}\nthreats:\n",
                 "links\\.seed: expected a non-negative integer"}),
     [](const ::testing::TestParamInfo<BadCase>& param_info) { return std::string(param_info.param.name); });
+
+TEST(Scenario, TerrainTallerThanTheSampleMountainsIsAccepted) {
+  // Only physics limits a mountain's height: real terrain rises above 1000 m.
+  std::string text = kValid;
+  text.replace(text.find("height: 900"), 11, "height: 4800");
+  text.replace(text.find("[0, 0, 2000], speed"), 19, "[0, 0, 6000], speed");
+  text.replace(text.find("[-500, 0, 2000]"), 15, "[-500, 0, 6000]");
+  const auto s = formation::model::parse_scenario(text, "tall");
+  EXPECT_DOUBLE_EQ(s.threats[1].height, 4800);
+}
 
 TEST(BadCommandLine, MissingFileAndUnknownOptionExitWithCodeTwo) {
   EXPECT_EQ(run("--scenario /nonexistent/s.yaml --out /tmp/never-written").exit_code, 2);

@@ -88,16 +88,37 @@ class Reader {
     if (!node.IsMap()) fail(path, "expected a map of keys");
   }
 
-  // Warns about keys this version does not know (the schema may be extended
-  // by other tools; a typo of a required key is caught as "missing").
+  // A key this schema does not have is an error naming its path, with the
+  // nearest known key when one is close (a typo of a safety limit must
+  // never fly on its default).
   void note_unknown(const YAML::Node& node, const std::string& path,
                     std::initializer_list<const char*> known) const {
-    if (!warnings_ || !node.IsMap()) return;
+    if (!node.IsMap()) return;
     for (const auto& kv : node) {
       const std::string key = kv.first.as<std::string>();
-      if (std::none_of(known.begin(), known.end(), [&](const char* k) { return key == k; }))
-        warnings_->push_back(format_error(file_, join(path, key), "unknown key, ignored"));
+      if (std::any_of(known.begin(), known.end(), [&](const char* k) { return key == k; })) continue;
+      std::string nearest;
+      size_t best = std::max<size_t>(2, key.size() / 3) + 1;
+      for (const char* k : known)
+        if (const size_t d = edit_distance(key, k); d < best) best = d, nearest = k;
+      fail(join(path, key), "unknown key" + (nearest.empty() ? std::string() : "; did you mean '" + nearest + "'?"));
     }
+  }
+
+  // Levenshtein distance: insertions, deletions and substitutions.
+  static size_t edit_distance(const std::string& a, const std::string& b) {
+    std::vector<size_t> row(b.size() + 1);
+    for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (size_t i = 1; i <= a.size(); ++i) {
+      size_t diagonal = row[0];
+      row[0] = i;
+      for (size_t j = 1; j <= b.size(); ++j) {
+        const size_t up = row[j];
+        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+        diagonal = up;
+      }
+    }
+    return row[b.size()];
   }
 
   static std::string join(const std::string& path, const std::string& key) {
@@ -260,7 +281,6 @@ Threat parse_threat(const Reader& r, const YAML::Node& node, const std::string& 
       if (threat.sides < 3 || threat.sides > 64) r.fail(path + ".sides", "must be in [3, 64]");
       threat.height = r.number(node, path, "height");
       positive(r, threat.height, path + ".height");
-      if (threat.height > 1000) r.fail(path + ".height", "must be at most 1000 m");
       threat.rotation_deg = r.number_or(node, path, "rotation_deg", 0.0);
       break;
     }
@@ -316,10 +336,12 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
     if (s.time.duration / s.time.dt > 1e6) r.fail("time.duration", "more than 1e6 steps");
     s.time.horizon = time["horizon"] ? r.integer(time["horizon"], "time.horizon") : 20;
     if (s.time.horizon < 1 || s.time.horizon > 200) r.fail("time.horizon", "must be in [1, 200]");
+    r.note_unknown(time, "time", {"dt", "duration", "horizon"});
 
     const YAML::Node limits = root["limits"];
     if (!limits) r.fail("limits", "missing key");
     r.expect_map(limits, "limits");
+    r.note_unknown(limits, "limits", {"v_min", "v_max", "dv_max", "yaw_rate_max_deg", "climb_rate_max"});
     s.limits.v_min = r.number(limits, "limits", "v_min");
     s.limits.v_max = r.number(limits, "limits", "v_max");
     s.limits.dv_max = r.number(limits, "limits", "dv_max");
@@ -337,6 +359,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
     const YAML::Node safety = root["safety"];
     if (!safety) r.fail("safety", "missing key");
     r.expect_map(safety, "safety");
+    r.note_unknown(safety, "safety", {"d_min", "comm_range", "link_margin", "terrain_clearance", "terrain_buffer"});
     s.safety.d_min = r.number(safety, "safety", "d_min");
     s.safety.comm_range = r.number(safety, "safety", "comm_range");
     s.safety.link_margin = r.number_or(safety, "safety", "link_margin", 500.0);
@@ -352,6 +375,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
 
     if (const YAML::Node solver = root["solver"]) {
       r.expect_map(solver, "solver");
+      r.note_unknown(solver, "solver", {"max_iter", "tol"});
       if (solver["max_iter"]) s.solver.max_iter = r.integer(solver["max_iter"], "solver.max_iter");
       if (s.solver.max_iter < 1) r.fail("solver.max_iter", "must be at least 1");
       s.solver.tol = r.number_or(solver, "solver", "tol", s.solver.tol);
@@ -359,6 +383,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
     }
     if (const YAML::Node energy = root["energy"]) {
       r.expect_map(energy, "energy");
+      r.note_unknown(energy, "energy", {"c1", "c2"});
       s.energy.c1 = r.number_or(energy, "energy", "c1", s.energy.c1);
       s.energy.c2 = r.number_or(energy, "energy", "c2", s.energy.c2);
       non_negative(r, s.energy.c1, "energy.c1");
@@ -366,6 +391,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
     }
     if (const YAML::Node w = root["weights"]) {
       r.expect_map(w, "weights");
+      r.note_unknown(w, "weights", {"tracking", "speed", "turn", "climb", "missile_exposure", "threat_violation"});
       s.weights.tracking = r.number_or(w, "weights", "tracking", s.weights.tracking);
       s.weights.speed = r.number_or(w, "weights", "speed", s.weights.speed);
       s.weights.turn = r.number_or(w, "weights", "turn", s.weights.turn);
@@ -385,6 +411,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
     const YAML::Node leader = root["leader"];
     if (!leader) r.fail("leader", "missing key");
     r.expect_map(leader, "leader");
+    r.note_unknown(leader, "leader", {"position", "velocity", "waypoints"});
     s.leader.position = r.vector(leader, "leader", "position", 3);
     s.leader.velocity = r.vector(leader, "leader", "velocity", 3);
     if (s.leader.velocity.head<2>().norm() < 1e-9)

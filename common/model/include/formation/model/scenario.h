@@ -112,7 +112,7 @@ struct Threat {
   double radius = 0;         // mountain circumradius [m]
   int sides = 6;
   double rotation_deg = 0;
-  double height = 0;         // mountain height [m], at most 1000
+  double height = 0;         // mountain height [m] (no upper limit: any real terrain)
   double appear_at = 0;      // active on [appear_at, disappear_at)
   double disappear_at = 1e300;
   bool active_at(double t) const { return t >= appear_at && t < disappear_at; }
@@ -169,8 +169,9 @@ class ScenarioError : public std::runtime_error {
   std::string file_, key_path_;
 };
 
-// Parses and validates; throws ScenarioError. Warnings (unknown keys,
-// weights renormalised) go to `warnings` when given.
+// Parses and validates; throws ScenarioError, also for a key the schema
+// does not have (with the nearest known key as a suggestion). Warnings
+// (weights renormalised) go to `warnings` when given.
 Scenario load_scenario(const std::string& path, std::vector<std::string>* warnings = nullptr);
 Scenario parse_scenario(const std::string& yaml_text, const std::string& source_name,
                         std::vector<std::string>* warnings = nullptr);
