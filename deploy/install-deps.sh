@@ -9,6 +9,7 @@ packages=(
   libeigen3-dev          # linear algebra
   libsuitesparse-dev     # LDL + AMD (KKT factorization), CHOLMOD
   libfastrtps-dev libfastcdr-dev fastddsgen   # Fast DDS and its IDL generator
+  fastdds-tools          # fastdds shm clean (run-local.sh), the discovery server
   libyaml-cpp-dev        # scenario files
   libgtest-dev libgmock-dev   # unit tests
   libbenchmark-dev       # benchmarks

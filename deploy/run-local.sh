@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Runs a scenario as one ground station plus one uav_agent per UAV on this
-# host (lockstep). Forwards Ctrl-C, leaves no orphan process and no stale
-# /dev/shm file of its own, exits non-zero if any process failed.
+# host (lockstep). Forwards Ctrl-C, leaves no orphan process, cleans stale
+# Fast DDS shared-memory files with `fastdds shm clean` (only files no live
+# process holds: another mission's are never touched), exits non-zero if
+# any process failed.
 # The ground station reads operator commands from this script's stdin
 # (ground_station/operator_commands.h), or from --commands FILE.
 # Usage: deploy/run-local.sh SCENARIO OUTDIR [--domain N] [--realtime] [--commands FILE] [--rounds R]
@@ -74,18 +76,17 @@ for f in "${outputs[@]}"; do
   fi
 done
 
-shm_before=$(ls /dev/shm 2>/dev/null | grep -E '^(sem\.)?fastrtps_' | sort || true)
 pids=()
 cleanup() {
   for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; done
   sleep 0.5
   for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null || true; done
   wait 2>/dev/null
-  # Shared-memory segments this run created and left behind.
-  shm_after=$(ls /dev/shm 2>/dev/null | grep -E '^(sem\.)?fastrtps_' | sort || true)
-  comm -13 <(echo "$shm_before") <(echo "$shm_after") | while read -r f; do
-    [ -n "$f" ] && rm -f "/dev/shm/$f"
-  done
+  # Ports and segments of processes that died without closing them (a
+  # SIGKILL): fastdds removes only those whose lock no live process holds.
+  # (Main deleted every fastrtps_* file that appeared during the run, also
+  # another mission's, which then failed.)
+  if command -v fastdds > /dev/null; then fastdds shm clean > /dev/null 2>&1 || true; fi
 }
 # Interrupted: the ground station first, and given time to write results.json
 # for the steps flown (marked "interrupted"); then the agents.

@@ -244,6 +244,37 @@ TEST(DistributedMission, AForeignWriterDoesNotKeepADeadUavAlive) {
   EXPECT_EQ(r["collisions"].get<int>(), 0);
 }
 
+// Two missions on one host at once, on their own domains: each launcher
+// cleans only shared-memory files no live process holds (fastdds shm
+// clean), so the one that ends first leaves the other's alone. (Main
+// deleted every fastrtps_* file that appeared during its run; the hardening
+// issue measured 6 of 6 overlapping pairs failing. This overlap did not
+// fail with that cleanup here either: it guards the new one.)
+TEST(DistributedMission, TwoMissionsOnOneHostBothComplete) {
+  const fs::path file = scenario("paper-pair", 15), second = scenario("paper-pair-long", 30);
+  const int domain = 60 + static_cast<int>(::getpid() % 30);
+  const fs::path a = kWork / "pair-a", b = kWork / "pair-b";
+  const fs::path rc_a = kWork / "pair-a.rc", rc_b = kWork / "pair-b.rc";
+  fs::remove(rc_a);
+  fs::remove(rc_b);
+  const std::string slow = " --round-timeout-ms 60000 > /dev/null 2>&1";
+  // The short one starts first and ends first: the other's files appeared
+  // during its run.
+  ASSERT_EQ(shell("(" + run_local(file, a, "--domain " + std::to_string(domain) + slow) + "; echo $? > " +
+                  rc_a.string() + ") &"),
+            0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_EQ(shell("(" + run_local(second, b, "--domain " + std::to_string(domain + 40) + slow) + "; echo $? > " +
+                  rc_b.string() + ") &"),
+            0);
+  for (int i = 0; i < 1700 && !(fs::exists(rc_a) && fs::exists(rc_b)); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_EQ(file_text(rc_a), "0\n");
+  EXPECT_EQ(file_text(rc_b), "0\n");
+  EXPECT_EQ(results(a)["steps"].get<int>(), 15);
+  EXPECT_EQ(results(b)["steps"].get<int>(), 30);
+}
+
 // The ground station dies (SIGKILL) mid-mission: every agent notices its
 // lost liveliness and stops, the launcher exits non-zero, no process is left.
 // (Patterns are written "[g]round_station" so that pgrep and pkill never
