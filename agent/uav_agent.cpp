@@ -72,7 +72,7 @@ class UavAgent {
     for (const auto& uav : s_.uavs) {
       if (uav.id == id) continue;
       const int other = uav.id;
-      state_readers_[other] = node_.reader(formation::dds::state_topic(other), [this, other](const msg::UavState& m) {
+      node_.reader(formation::dds::state_topic(other), [this, other](const msg::UavState& m) {
         if (accept(formation::dds::check_uav_state(m, other))) mail_.put_state(m);
       });
       node_.reader(formation::dds::plan_topic(other), [this, other, K](const msg::PredictedPlan& m) {
@@ -237,7 +237,6 @@ class UavAgent {
       planner_.open_step(k);
       planner_.fly();
     }
-    skipped_steps_ += now - step;
     return now;
   }
 
@@ -572,7 +571,6 @@ class UavAgent {
   std::unique_ptr<formation::dds::Writer<msg::UavState>> state_w_;
   std::unique_ptr<formation::dds::Writer<msg::PredictedPlan>> plan_w_;
   std::unique_ptr<formation::dds::Writer<msg::DualPrices>> prices_w_;
-  std::map<int, formation::dds::Reader<msg::UavState>*> state_readers_;
   formation::dds::Reader<msg::Command>* command_reader_ = nullptr;
   std::map<int, double> link_table_;
   std::set<int> dead_;
@@ -581,7 +579,6 @@ class UavAgent {
   Clock::time_point step_opened_ = Clock::now();
   bool ground_station_away_ = false;
   int first_step_ = 0;
-  unsigned long long skipped_steps_ = 0;
   bool killed_ = false;
   long long epoch_ns_ = 0;
   unsigned long long sent_ = 0, dropped_ = 0, misses_ = 0, holds_ = 0, logged_refusals_ = 0, split_shortfalls_ = 0;
