@@ -98,3 +98,18 @@ TEST(Mailbox, CommandsComeDueAtTheirStep) {
 }
 
 }  // namespace
+
+namespace {
+
+// Every threat the scenario parser accepts crosses the wire and is accepted
+// on arrival: the two rule sets must not drift (a refused sample leaves the
+// agents waiting for a threat-map revision that never completes).
+TEST(ThreatSamples, WhatTheParserAcceptsTheAgentsAccept) {
+  const formation::model::Threat tall = formation::model::parse_threat(
+      "{id: massif, type: mountain, center: [0, 0], radius: 3000, sides: 7, height: 4800}", "test");
+  const auto back = formation::dds::from_msg(formation::dds::to_msg(tall, 0.0, 0, 1, 1));
+  ASSERT_TRUE(back.threat) << back.error;
+  EXPECT_DOUBLE_EQ(back.threat->height, 4800);
+}
+
+}  // namespace

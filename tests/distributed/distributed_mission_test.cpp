@@ -159,7 +159,7 @@ TEST(DistributedMission, ACutLinkIsNotUsedUntilRestored) {
 TEST(DistributedMission, AnInjectedThreatIsAvoided) {
   const auto cmds = commands_file(
       "inject", "at 2 add {id: injected-hill, type: mountain, center: [800, -1500], radius: 300, height: 1000}\n"
-                "at 3 add {id: typo, type: mountain, center: [0, 0], radius: 300, height: 5000}\n");
+                "at 3 add {id: typo, type: mountain, center: [0, 0], radius: 300, heigth: 500}\n");
   const auto r = run_distributed("run-inject", short_scenario(), "--commands " + cmds.string());
   EXPECT_EQ(r["threat_map_changes"], 1);
   EXPECT_GE(r["terrain_clearance_min_m"].get<double>(), 50.0);
@@ -169,7 +169,7 @@ TEST(DistributedMission, AnInjectedThreatIsAvoided) {
   std::stringstream events;
   events << in.rdbuf();
   EXPECT_NE(events.str().find("applied"), std::string::npos) << events.str();
-  EXPECT_NE(events.str().find("line 2: add: threat.height: must be at most 1000 m"), std::string::npos)
+  EXPECT_NE(events.str().find("line 2: add: threat.heigth: unknown key; did you mean 'height'?"), std::string::npos)
       << events.str();
   // UAV 2 is over the footprint (with the 200 m buffer) at some point, above 1100 m.
   double highest_over = 0;

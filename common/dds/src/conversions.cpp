@@ -75,8 +75,11 @@ ThreatOrError from_msg(const msg::Threat& m) {
       t.aperture_deg = m.aperture_deg();
       break;
     case model::ThreatKind::kMountain:
-      if (!(m.radius() > 0) || m.sides() < 3 || m.sides() > 64 || !(m.height() > 0) || m.height() > 1000)
-        return fail("mountain needs radius > 0, sides in [3, 64], height in (0, 1000]");
+      // The scenario parser's rules (scenario.cpp, parse_threat): a sample
+      // the station could publish is never refused here, or the agents
+      // would wait for a threat-map revision that never completes.
+      if (!(m.radius() > 0) || m.sides() < 3 || m.sides() > 64 || !(m.height() > 0))
+        return fail("mountain needs radius > 0, sides in [3, 64], height > 0");
       t.center = {m.position().x(), m.position().y()};
       t.radius = m.radius();
       t.sides = m.sides();
