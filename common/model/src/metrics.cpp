@@ -235,13 +235,11 @@ void write_text_atomically(const std::string& path, const std::string& text) {
   }
 }
 
-namespace {
 std::string csv_quoted(const std::string& text) {
   std::string out = "\"";
   for (char ch : text) out += ch == '"' ? std::string("\"\"") : std::string(1, ch);
   return out + "\"";
 }
-}  // namespace
 
 void write_trajectory_csv(const std::string& path, const std::vector<TrajectoryRow>& rows) {
   std::ostringstream out;

@@ -15,19 +15,12 @@ std::string number(double p) {
 }
 }  // namespace
 
-namespace {
-std::string csv_field(const std::string& text) {
-  std::string out = "\"";
-  for (char ch : text) out += ch == '"' ? std::string("\"\"") : std::string(1, ch);
-  return out + "\"";
-}
-}  // namespace
 
 void write_events_csv(const std::string& path, const std::vector<MissionEvent>& events) {
   std::ostringstream text;
   text << "t,step,source,command,outcome\n";
   for (const auto& e : events)
-    text << e.t << "," << e.step << "," << e.source << "," << csv_field(e.command) << "," << csv_field(e.outcome)
+    text << e.t << "," << e.step << "," << e.source << "," << model::csv_quoted(e.command) << "," << model::csv_quoted(e.outcome)
          << "\n";
   model::write_text_atomically(path, text.str());
 }

@@ -9,7 +9,6 @@
 #include <cstdlib>
 #include <map>
 #include <memory>
-#include <sstream>
 
 #include "formation/model/formation_problem.h"
 #include "formation/planning/fault_state.h"

@@ -103,7 +103,9 @@ void write_trajectory_csv(const std::string& path, const std::vector<TrajectoryR
 std::vector<TrajectoryRow> read_trajectory_csv(const std::string& path);
 void write_connectivity_csv(const std::string& path, const std::vector<ConnectivitySample>& series);
 void write_text_atomically(const std::string& path, const std::string& text);
-// One CSV line's cells, with RFC 4180 quoting ("a,b" is one cell, "" a quote).
+// One CSV line's cells, with RFC 4180 quoting ("a,b" is one cell, "" a quote),
+// and one field quoted that way.
 std::vector<std::string> csv_cells(const std::string& line);
+std::string csv_quoted(const std::string& text);
 
 }  // namespace formation::model
