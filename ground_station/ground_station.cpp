@@ -261,6 +261,9 @@ class GroundStation {
     model::Scenario next = timeline_.current();
     bool threats_changed = false;
     std::string reconfigured_by;
+    std::map<int, Eigen::Vector3d> flying;  // where each live UAV last reported
+    for (const auto& [id, m] : last_)
+      if (m.alive() && !faults_.killed().count(id)) flying[id] = formation::dds::from_msg(m.position());
     for (const auto& c : scheduled_) {
       if (c.at && *c.at > t + 1e-9) {
         later.push_back(c);
@@ -268,7 +271,7 @@ class GroundStation {
       }
       const std::string source = c.where == "scenario faults" ? "scenario" : "operator";
       try {
-        ground_station::apply_operator_command(c, t, next);
+        ground_station::apply_operator_command(c, t, next, flying);
         switch (c.verb) {
           case OperatorCommand::Verb::kAdd:
           case OperatorCommand::Verb::kMove:

@@ -1,6 +1,10 @@
 #include "operator_commands.h"
 
+#include "formation/model/limits.h"
+#include "formation/model/threat_geometry.h"
+
 #include <cmath>
+#include <map>
 #include <sstream>
 
 namespace formation::ground_station {
@@ -147,7 +151,8 @@ OperatorCommand command_of(const model::Fault& fault) {
   return c;
 }
 
-void apply_operator_command(const OperatorCommand& c, double t, model::Scenario& s) {
+void apply_operator_command(const OperatorCommand& c, double t, model::Scenario& s,
+                            const std::map<int, Eigen::Vector3d>& uav_positions) {
   const std::string verb = to_string(c.verb);
   model::Scenario next = s;
   switch (c.verb) {
@@ -185,9 +190,25 @@ void apply_operator_command(const OperatorCommand& c, double t, model::Scenario&
       for (int id : c.uavs) expect_uav(s, id, verb);
       return;
   }
-  // parse_threat checked the threat itself; ids stay unique and no kind
-  // changes, so jammer targets stay valid. (validate_scenario is not run:
-  // its start-state checks are about t = 0, not now.)
+  // parse_threat checked an added threat; a moved one is checked again by
+  // the same rules (it may have left the frame). Ids stay unique and no
+  // kind changes, so jammer targets stay valid. (validate_scenario is not
+  // run: its start-state checks are about t = 0, not now.)
+  const std::string& id = c.verb == OperatorCommand::Verb::kAdd ? c.threat.id : c.threat_id;
+  const model::Threat& changed = next.threats[next.threat_index(id)];
+  if (const auto refusal = model::limits::check_threat(changed))
+    fail(verb + ": " + refusal->field + ": " + refusal->what);
+  // Terrain that appears now around a UAV leaves it no way out: no climb
+  // rate gets it out of a mountain it is already inside. (Terrain that
+  // appears later is the planner's to avoid; if it cannot, the run's
+  // safety summary says so.)
+  if (changed.kind == model::ThreatKind::kMountain && changed.active_at(t))
+    for (const auto& [uav, p] : uav_positions) {
+      const double ground = model::terrain_height(next, p.x(), p.y(), t);
+      if (p.z() <= ground)
+        fail(verb + ": mountain '" + id + "' would put UAV " + std::to_string(uav) + " inside terrain (" +
+             std::to_string(ground) + " m under it at altitude " + std::to_string(p.z()) + " m)");
+    }
   s = std::move(next);
 }
 

@@ -17,6 +17,7 @@
 // A bad line is refused with the reason and changes nothing.
 
 #include <Eigen/Core>
+#include <map>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -56,7 +57,10 @@ OperatorCommand command_of(const model::Fault& fault);
 
 // Applies a threat command (add, move, remove) at simulated time `t` to
 // `scenario`, or checks a UAV command's ids against it. Throws
-// OperatorCommandError, leaving `scenario` unchanged, when it cannot apply.
-void apply_operator_command(const OperatorCommand& command, double t, model::Scenario& scenario);
+// OperatorCommandError, leaving `scenario` unchanged, when it cannot apply,
+// among others when a mountain active now would have one of the UAVs at
+// `uav_positions` (id → position now) inside it.
+void apply_operator_command(const OperatorCommand& command, double t, model::Scenario& scenario,
+                            const std::map<int, Eigen::Vector3d>& uav_positions = {});
 
 }  // namespace formation::ground_station

@@ -5,6 +5,7 @@ add_library(formation_model
   src/formation_problem.cpp
   src/metrics.cpp
   src/problem_builder.cpp
+  src/limits.cpp
   src/scenario.cpp
   src/scenario_generator.cpp
   src/scenario_timeline.cpp

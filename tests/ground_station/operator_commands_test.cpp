@@ -98,7 +98,7 @@ TEST(OperatorCommands, BadLinesAreRefusedWithTheReason) {
       {"add {id: x, type: radar, position: [0, 0, 0]}", "threat.range: missing key"},
       {"add {id: x, type: radar, position: [0, 0, .nan], range: 5}", "must be finite"},
       {"add {id: x, type: radar, position: [0, 0, 0], range: -5}", "threat.range: must be positive"},
-      {"add {id: x, type: mountain, center: [0, 0], radius: 5, height: -20}", "threat.height: must be positive"},
+      {"add {id: x, type: mountain, center: [0, 0], radius: 5, height: -20}", "threat.height: must be in (0, 20000] m, got -20"},
       {"add {id: x, type: radar, position: [0, 0, 0], range: 5, rnage: 6}", "threat.rnage: unknown key; did you mean 'range'?"},
       {"add {id: radar-1, type: radar, position: [0, 0, 0], range: 5}", "'radar-1' exists"},
       {"add {id: x, type: radar, position: [0, 0, 0], range: 5", "not valid YAML"},
@@ -173,6 +173,45 @@ TEST(OperatorCommands, BadLossLinesAreRefusedWithTheReason) {
   EXPECT_NE(refusal("loss 1 99 0.5").find("no UAV with id 99"), std::string::npos);
   EXPECT_NE(refusal("loss 1 2").find("usage: loss UAV UAV P | loss all P"), std::string::npos);
   EXPECT_NE(refusal("loss 1 2 lots").find("expected a finite number"), std::string::npos);
+}
+
+}  // namespace
+
+namespace {
+
+// A mountain that appears around a UAV leaves it no way out: refused with
+// the UAV named; the same mountain later, or beside the UAV, is applied.
+TEST(OperatorCommands, AMountainOnTopOfAUavIsRefused) {
+  auto s = scenario();
+  const std::map<int, Eigen::Vector3d> flying = {{3, {2000, 0, 500}}, {1, {0, 0, 2000}}};
+  const auto on_top = parse_operator_command("add {id: m9, type: mountain, center: [2000, 0], radius: 300, height: 1000}");
+  try {
+    apply_operator_command(*on_top, 10.0, s, flying);
+    FAIL() << "applied";
+  } catch (const OperatorCommandError& e) {
+    EXPECT_NE(std::string(e.what()).find("would put UAV 3 inside terrain"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(s.threat_index("m9"), -1);
+  // Lower than the UAV: it can stay above it or climb.
+  EXPECT_NO_THROW(apply_operator_command(
+      *parse_operator_command("add {id: m8, type: mountain, center: [2000, 0], radius: 300, height: 400}"), 10.0, s,
+      flying));
+  // Moved on top of it: refused as well, and the mountain stays where it was.
+  const Eigen::Vector2d before = s.threats[s.threat_index("ridge-1")].center;
+  EXPECT_THROW(apply_operator_command(*parse_operator_command("move ridge-1 2000 0"), 10.0, s, flying),
+               OperatorCommandError);
+  EXPECT_EQ(s.threats[s.threat_index("ridge-1")].center, before);
+  // Appearing later: the planner's to avoid.
+  EXPECT_NO_THROW(apply_operator_command(
+      *parse_operator_command("add {id: m7, type: mountain, center: [2000, 0], radius: 300, height: 1000, "
+                              "appear_at: 60}"),
+      10.0, s, flying));
+}
+
+TEST(OperatorCommands, AThreatMovedOutOfTheFrameIsRefused) {
+  EXPECT_NE(refusal("move radar-1 5e6 0").find("move: position[0]: must be within"), std::string::npos)
+      << refusal("move radar-1 5e6 0");
+  EXPECT_NE(refusal("move radar-1 0 0 1e300").find("move: position[2]: an altitude must be in"), std::string::npos);
 }
 
 }  // namespace

@@ -122,7 +122,24 @@ INSTANTIATE_TEST_SUITE_P(
                 "threats\\[0\\]\\.rnage: unknown key; did you mean 'range'\\?"},
         BadCase{"unknown_key_far_from_any", "horizon: 5}", "horizon: 5, colour: blue}", "time\\.colour: unknown key\\s*$"},
         BadCase{"links_seed_fraction", "threats:\n", "links: {seed: 1.5}\nthreats:\n",
-                "links\\.seed: expected a non-negative integer"}),
+                "links\\.seed: expected a non-negative integer"},
+        // Limits from physics and the solver (model/limits.h), not from the sample file.
+        BadCase{"altitude_absurd", "[0, 0, 2000], speed", "[0, 0, 1e300], speed",
+                "uavs\\[0\\]\\.position\\[2\\]: an altitude must be in \\[-500, 20000\\] m"},
+        BadCase{"far_outside_the_frame", "[-500, 0, 2000]", "[-5e7, 0, 2000]",
+                "uavs\\[1\\]\\.position\\[0\\]: must be within 1e\\+06 m of the origin"},
+        BadCase{"vmax_absurd", "v_max: 80", "v_max: 1e300", "limits\\.v_max: must be at most 340"},
+        BadCase{"dt_longer_than_radio", "comm_range: 10000", "comm_range: 70",
+                "time\\.dt: a step at v_max .* longer than the radio range"},
+        BadCase{"turn_wraps_in_one_step", "dt: 1.0, duration: 5", "dt: 100, duration: 1000",
+                "limits\\.yaw_rate_max_deg: turns more than 180 degrees in one step"},
+        BadCase{"climb_faster_than_flight", "yaw_rate_max_deg: 2}", "yaw_rate_max_deg: 2, climb_rate_max: 100}",
+                "limits\\.climb_rate_max: must not exceed v_max"},
+        BadCase{"weight_absurd", "weight: 0.5}", "weight: 1e30}", "uavs\\[0\\]\\.weight: must be at most"},
+        BadCase{"radar_range_absurd", "range: 5000", "range: 1e12", "threats\\[0\\]\\.range: must be at most 2e\\+06 m"},
+        BadCase{"mountain_above_ceiling", "height: 900", "height: 1e9", "threats\\[1\\]\\.height: must be in \\(0, 20000\\] m"},
+        BadCase{"leader_faster_than_vmax", "velocity: [40, 0, 0]", "velocity: [400, 0, 0]",
+                "leader\\.velocity: faster than v_max"}),
     [](const ::testing::TestParamInfo<BadCase>& param_info) { return std::string(param_info.param.name); });
 
 TEST(Scenario, TerrainTallerThanTheSampleMountainsIsAccepted) {

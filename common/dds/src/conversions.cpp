@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "formation/model/limits.h"
+
 namespace formation::dds {
 
 msg::Vec3 to_msg(const Eigen::Vector3d& p) {
@@ -41,51 +43,34 @@ msg::Threat to_msg(const model::Threat& t, double time, int order, int revision,
 ThreatOrError from_msg(const msg::Threat& m) {
   ThreatOrError out;
   const std::string id = m.id().to_string(), kind_name = m.kind().to_string();
-  const auto fail = [&](const std::string& what) {
-    out.error = "threat '" + id + "': " + what;
-    return out;
-  };
-  if (id.empty()) return fail("empty id");
   const auto kind = model::threat_kind_from_string(kind_name);
-  if (!kind) return fail("unknown kind '" + kind_name + "'");
-  for (double v : {m.range(), m.jammed_range(), m.aperture_deg(), m.radius(), m.rotation_deg(), m.height(),
-                   m.appear_at()})
-    if (!std::isfinite(v)) return fail("a parameter is not finite");
-  if (!finite(m.position())) return fail("position is not finite");
-  if (std::isnan(m.disappear_at()) || !(m.disappear_at() > m.appear_at()))
-    return fail("disappear_at must be later than appear_at");
+  if (!kind) {
+    out.error = "threat '" + id + "': type: unknown threat type '" + kind_name + "' (radar, missile, mountain)";
+    return out;
+  }
   model::Threat t;
   t.id = id;
   t.kind = *kind;
   t.appear_at = m.appear_at();
   t.disappear_at = m.disappear_at();
-  switch (t.kind) {
-    case model::ThreatKind::kRadar:
-      if (!(m.range() > 0) || m.jammed_range() < 0 || m.jammed_range() > m.range())
-        return fail("radar needs range > 0 and 0 <= jammed_range <= range");
-      t.position = from_msg(m.position());
-      t.range = m.range();
-      t.jammed_range = m.jammed_range();
-      break;
-    case model::ThreatKind::kMissile:
-      if (!(m.range() > 0) || !(m.aperture_deg() > 0 && m.aperture_deg() < 90))
-        return fail("missile needs range > 0 and aperture_deg in (0, 90)");
-      t.position = from_msg(m.position());
-      t.range = m.range();
-      t.aperture_deg = m.aperture_deg();
-      break;
-    case model::ThreatKind::kMountain:
-      // The scenario parser's rules (scenario.cpp, parse_threat): a sample
-      // the station could publish is never refused here, or the agents
-      // would wait for a threat-map revision that never completes.
-      if (!(m.radius() > 0) || m.sides() < 3 || m.sides() > 64 || !(m.height() > 0))
-        return fail("mountain needs radius > 0, sides in [3, 64], height > 0");
-      t.center = {m.position().x(), m.position().y()};
-      t.radius = m.radius();
-      t.sides = m.sides();
-      t.rotation_deg = m.rotation_deg();
-      t.height = m.height();
-      break;
+  if (t.kind == model::ThreatKind::kMountain) {
+    t.center = {m.position().x(), m.position().y()};
+    t.radius = m.radius();
+    t.sides = m.sides();
+    t.rotation_deg = m.rotation_deg();
+    t.height = m.height();
+  } else {
+    t.position = from_msg(m.position());
+    t.range = m.range();
+    if (t.kind == model::ThreatKind::kRadar) t.jammed_range = m.jammed_range();
+    else t.aperture_deg = m.aperture_deg();
+  }
+  // The scenario parser's rules, the same function (model/limits.h): a
+  // threat the station could publish is never refused here, or the agents
+  // would wait for a threat-map revision that never completes.
+  if (const auto refusal = model::limits::check_threat(t)) {
+    out.error = "threat '" + id + "': " + refusal->field + ": " + refusal->what;
+    return out;
   }
   out.threat = t;
   return out;

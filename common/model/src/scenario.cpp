@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "formation/model/limits.h"
 #include "formation/model/threat_geometry.h"
 
 namespace formation::model {
@@ -196,6 +197,25 @@ void positive(const Reader& r, double value, const std::string& path) {
 void non_negative(const Reader& r, double value, const std::string& path) {
   if (value < 0) r.fail(path, "must not be negative, got " + std::to_string(value));
 }
+// A point of the frame, within the limits of model/limits.h.
+Eigen::Vector3d point(const Reader& r, const Eigen::Vector3d& p, const std::string& path) {
+  if (const auto refusal = limits::check_point(p)) r.fail(path + refusal->field, refusal->what);
+  return p;
+}
+// A length of the frame ([m]): positive (or not negative) and not beyond it.
+void length(const Reader& r, double value, const std::string& path, bool zero_ok = false) {
+  if (zero_ok) non_negative(r, value, path);
+  else positive(r, value, path);
+  if (value > limits::kLengthM)
+    r.fail(path, "must be at most " + std::to_string(limits::kLengthM) + " m, got " + std::to_string(value));
+}
+void weight(const Reader& r, double value, const std::string& path, bool zero_ok) {
+  if (zero_ok) non_negative(r, value, path);
+  else positive(r, value, path);
+  if (value > limits::kWeightMax)
+    r.fail(path, "must be at most " + std::to_string(limits::kWeightMax) + " (the solver's precision), got " +
+                     std::to_string(value));
+}
 double probability(const Reader& r, double value, const std::string& path) {
   if (!(value >= 0 && value <= 1)) r.fail(path, "a loss probability must be in [0, 1], got " + std::to_string(value));
   return value;
@@ -214,24 +234,26 @@ UavSpec parse_uav(const Reader& r, const YAML::Node& node, const std::string& pa
     r.fail(path + ".role",
            "unknown role '" + role + "' (reconnaissance, radar_jammer, missile_jammer)");
   uav.role = *parsed;
-  uav.position = r.vector(node, path, "position", 3);
+  uav.position = point(r, r.vector(node, path, "position", 3), path + ".position");
   uav.heading_deg = r.number_or(node, path, "heading_deg", 0.0);
   uav.speed = r.number(node, path, "speed");
   if (node["slot"]) {
     uav.slot = r.vector(node, path, "slot", 3);
+    if (!(uav.slot.cwiseAbs().maxCoeff() <= limits::kLengthM))
+      r.fail(path + ".slot", "an offset must be at most " + std::to_string(limits::kLengthM) + " m");
   } else {
     uav.slot = Eigen::Vector3d::Constant(std::nan(""));  // filled from the start position
   }
   if (node["target"]) uav.targets = {r.text(node, path, "target")};
   uav.weight = r.number_or(node, path, "weight", 1.0);
-  positive(r, uav.weight, path + ".weight");
+  weight(r, uav.weight, path + ".weight", false);
   uav.aperture_deg = r.number_or(node, path, "aperture_deg", uav.aperture_deg);
   if (!(uav.aperture_deg > 0 && uav.aperture_deg < 180))
     r.fail(path + ".aperture_deg", "must be in (0, 180)");
   uav.jamming_range = r.number_or(node, path, "jamming_range", uav.jamming_range);
-  positive(r, uav.jamming_range, path + ".jamming_range");
+  length(r, uav.jamming_range, path + ".jamming_range");
   uav.standoff = r.number_or(node, path, "standoff", uav.standoff);
-  non_negative(r, uav.standoff, path + ".standoff");
+  length(r, uav.standoff, path + ".standoff", true);
   return uav;
 }
 
@@ -239,36 +261,26 @@ Threat parse_threat(const Reader& r, const YAML::Node& node, const std::string& 
   r.expect_map(node, path);
   Threat threat;
   threat.id = r.text(node, path, "id");
-  if (threat.id.empty()) r.fail(path + ".id", "must not be empty");
   const std::string type = r.text(node, path, "type");
   const auto kind = threat_kind_from_string(type);
   if (!kind) r.fail(path + ".type", "unknown threat type '" + type + "' (radar, missile, mountain)");
   threat.kind = *kind;
   threat.appear_at = r.number_or(node, path, "appear_at", 0.0);
   threat.disappear_at = r.number_or(node, path, "disappear_at", 1e300);
-  if (threat.disappear_at <= threat.appear_at)
-    r.fail(path + ".disappear_at", "must be later than appear_at");
   switch (threat.kind) {
     case ThreatKind::kRadar:
       r.note_unknown(node, path, {"id", "type", "position", "range", "jammed_range", "appear_at",
                                   "disappear_at"});
       threat.position = r.vector(node, path, "position", 3);
       threat.range = r.number(node, path, "range");
-      positive(r, threat.range, path + ".range");
       threat.jammed_range = r.number_or(node, path, "jammed_range", 0.3 * threat.range);
-      non_negative(r, threat.jammed_range, path + ".jammed_range");
-      if (threat.jammed_range > threat.range)
-        r.fail(path + ".jammed_range", "must not exceed range");
       break;
     case ThreatKind::kMissile:
       r.note_unknown(node, path, {"id", "type", "position", "range", "aperture_deg", "appear_at",
                                   "disappear_at"});
       threat.position = r.vector(node, path, "position", 3);
       threat.range = r.number(node, path, "range");
-      positive(r, threat.range, path + ".range");
       threat.aperture_deg = r.number_or(node, path, "aperture_deg", 10.0);
-      if (!(threat.aperture_deg > 0 && threat.aperture_deg < 90))
-        r.fail(path + ".aperture_deg", "must be in (0, 90)");
       break;
     case ThreatKind::kMountain: {
       r.note_unknown(node, path, {"id", "type", "center", "radius", "sides", "height",
@@ -276,15 +288,14 @@ Threat parse_threat(const Reader& r, const YAML::Node& node, const std::string& 
       const Eigen::VectorXd c = r.vector(node, path, "center", 2);
       threat.center = c;
       threat.radius = r.number(node, path, "radius");
-      positive(r, threat.radius, path + ".radius");
       threat.sides = node["sides"] ? r.integer(node["sides"], path + ".sides") : 6;
-      if (threat.sides < 3 || threat.sides > 64) r.fail(path + ".sides", "must be in [3, 64]");
       threat.height = r.number(node, path, "height");
-      positive(r, threat.height, path + ".height");
       threat.rotation_deg = r.number_or(node, path, "rotation_deg", 0.0);
       break;
     }
   }
+  // The rules themselves are the ones the DDS samples are held to.
+  if (const auto refusal = limits::check_threat(threat)) r.fail(path + "." + refusal->field, refusal->what);
   return threat;
 }
 
@@ -349,12 +360,22 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
     s.limits.climb_rate_max = r.number_or(limits, "limits", "climb_rate_max", 10.0);
     positive(r, s.limits.v_min, "limits.v_min");
     positive(r, s.limits.v_max, "limits.v_max");
+    if (s.limits.v_max > limits::kSpeedMaxMps)
+      r.fail("limits.v_max", "must be at most " + std::to_string(limits::kSpeedMaxMps) +
+                                 " m/s (the energy model is subsonic), got " + std::to_string(s.limits.v_max));
     if (s.limits.v_min > s.limits.v_max)
       r.fail("limits.v_min", "v_min (" + std::to_string(s.limits.v_min) + ") > v_max (" +
                                  std::to_string(s.limits.v_max) + ")");
     positive(r, s.limits.dv_max, "limits.dv_max");
     positive(r, s.limits.yaw_rate_max_deg, "limits.yaw_rate_max_deg");
     positive(r, s.limits.climb_rate_max, "limits.climb_rate_max");
+    if (s.limits.dv_max > s.limits.v_max) r.fail("limits.dv_max", "must not exceed v_max");
+    if (s.limits.climb_rate_max > s.limits.v_max)
+      r.fail("limits.climb_rate_max", "must not exceed v_max (a climb is part of the airspeed)");
+    // The heading is integrated once per step: a turn above 180° in one step
+    // cannot be told from a turn the other way.
+    if (s.limits.yaw_rate_max_deg * s.time.dt > 180)
+      r.fail("limits.yaw_rate_max_deg", "turns more than 180 degrees in one step of dt");
 
     const YAML::Node safety = root["safety"];
     if (!safety) r.fail("safety", "missing key");
@@ -365,21 +386,27 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
     s.safety.link_margin = r.number_or(safety, "safety", "link_margin", 500.0);
     s.safety.terrain_clearance = r.number_or(safety, "safety", "terrain_clearance", 100.0);
     s.safety.terrain_buffer = r.number_or(safety, "safety", "terrain_buffer", 200.0);
-    positive(r, s.safety.d_min, "safety.d_min");
-    positive(r, s.safety.comm_range, "safety.comm_range");
+    length(r, s.safety.d_min, "safety.d_min");
+    length(r, s.safety.comm_range, "safety.comm_range");
+    // Links and separation are checked at the steps: a step must not carry
+    // a UAV out of radio range of where it was.
+    if (s.limits.v_max * s.time.dt > s.safety.comm_range)
+      r.fail("time.dt", "a step at v_max (" + std::to_string(s.limits.v_max * s.time.dt) +
+                            " m) is longer than the radio range comm_range");
     non_negative(r, s.safety.link_margin, "safety.link_margin");
     if (s.safety.link_margin >= s.safety.comm_range - s.safety.d_min)
       r.fail("safety.link_margin", "leaves no room between d_min and comm_range");
-    non_negative(r, s.safety.terrain_clearance, "safety.terrain_clearance");
-    non_negative(r, s.safety.terrain_buffer, "safety.terrain_buffer");
+    length(r, s.safety.terrain_clearance, "safety.terrain_clearance", true);
+    length(r, s.safety.terrain_buffer, "safety.terrain_buffer", true);
 
     if (const YAML::Node solver = root["solver"]) {
       r.expect_map(solver, "solver");
       r.note_unknown(solver, "solver", {"max_iter", "tol"});
       if (solver["max_iter"]) s.solver.max_iter = r.integer(solver["max_iter"], "solver.max_iter");
-      if (s.solver.max_iter < 1) r.fail("solver.max_iter", "must be at least 1");
+      if (s.solver.max_iter < 1 || s.solver.max_iter > 10000) r.fail("solver.max_iter", "must be in [1, 10000]");
       s.solver.tol = r.number_or(solver, "solver", "tol", s.solver.tol);
-      positive(r, s.solver.tol, "solver.tol");
+      if (!(s.solver.tol >= 1e-12 && s.solver.tol <= 1))
+        r.fail("solver.tol", "must be in [1e-12, 1] (double precision of the scaled KKT residual)");
     }
     if (const YAML::Node energy = root["energy"]) {
       r.expect_map(energy, "energy");
@@ -400,27 +427,29 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
           r.number_or(w, "weights", "missile_exposure", s.weights.missile_exposure);
       s.weights.threat_violation =
           r.number_or(w, "weights", "threat_violation", s.weights.threat_violation);
-      positive(r, s.weights.threat_violation, "weights.threat_violation");
-      positive(r, s.weights.tracking, "weights.tracking");
-      non_negative(r, s.weights.speed, "weights.speed");
-      non_negative(r, s.weights.turn, "weights.turn");
-      non_negative(r, s.weights.climb, "weights.climb");
-      non_negative(r, s.weights.missile_exposure, "weights.missile_exposure");
+      weight(r, s.weights.threat_violation, "weights.threat_violation", false);
+      weight(r, s.weights.tracking, "weights.tracking", false);
+      weight(r, s.weights.speed, "weights.speed", true);
+      weight(r, s.weights.turn, "weights.turn", true);
+      weight(r, s.weights.climb, "weights.climb", true);
+      weight(r, s.weights.missile_exposure, "weights.missile_exposure", true);
     }
 
     const YAML::Node leader = root["leader"];
     if (!leader) r.fail("leader", "missing key");
     r.expect_map(leader, "leader");
     r.note_unknown(leader, "leader", {"position", "velocity", "waypoints"});
-    s.leader.position = r.vector(leader, "leader", "position", 3);
+    s.leader.position = point(r, r.vector(leader, "leader", "position", 3), "leader.position");
     s.leader.velocity = r.vector(leader, "leader", "velocity", 3);
+    if (s.leader.velocity.norm() > s.limits.v_max)
+      r.fail("leader.velocity", "faster than v_max: the formation could not follow");
     if (s.leader.velocity.head<2>().norm() < 1e-9)
       r.fail("leader.velocity", "needs a horizontal component (it sets the formation's heading)");
     if (const YAML::Node wp = leader["waypoints"]) {
       if (!wp.IsSequence()) r.fail("leader.waypoints", "expected a list of [x, y, z]");
       for (size_t i = 0; i < wp.size(); ++i)
-        s.leader.waypoints.push_back(
-            r.vector(wp[i], "leader.waypoints[" + std::to_string(i) + "]", 3));
+        s.leader.waypoints.push_back(point(r, r.vector(wp[i], "leader.waypoints[" + std::to_string(i) + "]", 3),
+                                           "leader.waypoints[" + std::to_string(i) + "]"));
     }
 
     const YAML::Node uavs = root["uavs"];
@@ -432,6 +461,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
 
     if (const YAML::Node threats = root["threats"]) {
       if (!threats.IsSequence() && !threats.IsNull()) r.fail("threats", "expected a list");
+      if (threats.size() > 1000) r.fail("threats", "more than 1000 threats");
       for (size_t i = 0; i < threats.size(); ++i)
         s.threats.push_back(parse_threat(r, threats[i], "threats[" + std::to_string(i) + "]"));
     }
