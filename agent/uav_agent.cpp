@@ -51,13 +51,14 @@ struct Options {
   int timeout_ms = 2000;
   bool rejoin = false;
   formation::dds::Transport transport = formation::dds::Transport::kDefault;
+  formation::dds::MissionId mission = 0;
 };
 
 class UavAgent {
  public:
   UavAgent(const model::Scenario& scenario, const Options& options)
       : s_(scenario), opt_(options), radio_(scenario.safety.comm_range, scenario.links.loss, scenario.links.seed),
-        node_("uav" + std::to_string(options.id), options.qos, options.domain, options.transport),
+        node_("uav" + std::to_string(options.id), options.qos, options.domain, options.mission, options.transport),
         planner_(scenario, options.id, planner_settings(scenario)) {
     const int id = options.id;
     for (const auto& uav : s_.uavs) members_.insert(uav.id);
@@ -360,6 +361,7 @@ class UavAgent {
     m.sent(sent_ + 1);
     m.received(mail_.received());
     m.dropped(dropped_ + rejected_ + mail_.refused_commands());
+    m.foreign(node_.foreign_samples());
     m.misses(misses_);
     m.holds(holds_);
     m.split_shortfalls(split_shortfalls_);
@@ -612,10 +614,24 @@ int main(int argc, char** argv) {
                "ground station and fly on");
   app.add_option("--timeout-ms", opt.timeout_ms, "lockstep: wait per round before falling back")
       ->check(CLI::Range(1, 600000));
+  std::string mission;
+  app.add_option("--mission", mission,
+                 "the mission's identity, 1-16 hex digits (default: derived from the scenario file's bytes); "
+                 "samples of another mission are refused");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
+  }
+  if (!mission.empty()) {
+    const auto id = formation::dds::mission_from_hex(mission);
+    if (!id) {
+      std::cerr << "error: --mission " << mission << ": expected 1 to 16 hex digits\n";
+      return 2;
+    }
+    opt.mission = *id;
+  } else {
+    opt.mission = formation::dds::mission_of_file(opt.scenario);
   }
   if (transport == "udp") opt.transport = formation::dds::Transport::kUdp;
   formation::model::Scenario scenario;

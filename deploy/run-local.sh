@@ -7,7 +7,11 @@
 # The ground station reads operator commands from this script's stdin
 # (ground_station/operator_commands.h), or from --commands FILE.
 # Usage: deploy/run-local.sh SCENARIO OUTDIR [--domain N] [--realtime] [--commands FILE] [--rounds R]
-#                            [--round-timeout-ms MS] [--transport default|udp] [--no-reconfigure]
+#                            [--round-timeout-ms MS] [--transport default|udp] [--no-reconfigure] [--mission HEX]
+# Every process carries one mission identity (--mission, default: a random
+# one per run) and refuses samples of any other; a domain another mission
+# uses is refused by the ground station before anything flies, and then a
+# new random domain is tried (not when --domain was given).
 # --round-timeout-ms: lockstep, how long an agent waits for a neighbour's
 # round before it goes on without it (default 2000; the ground station then
 # waits up to (R + 2)·MS for a step's reports, at least 10 s). A lockstep run
@@ -24,11 +28,16 @@ if [ $# -lt 2 ]; then
   exit 2
 fi
 scenario="$1"; out="$2"; shift 2
-domain=$(( (RANDOM % 200) + 1 )); mode=--lockstep; commands=-; rounds=(); round_count=3
+domain=""; mission=""; mode=--lockstep; commands=-; rounds=(); round_count=3
 agent_timeout=(); station_timeout=(); transport=(); station_extra=()
 while [ $# -gt 0 ]; do
   case "$1" in
-    --domain) [ $# -ge 2 ] || { echo "--domain needs a value" >&2; exit 2; }; domain="$2"; shift 2 ;;
+    --domain)
+      [[ $# -ge 2 && "$2" =~ ^[0-9]+$ && "$2" -le 232 ]] || { echo "error: --domain needs an integer in [0, 232]" >&2; exit 2; }
+      domain="$2"; shift 2 ;;
+    --mission)
+      [[ $# -ge 2 && "$2" =~ ^[0-9a-fA-F]{1,16}$ ]] || { echo "error: --mission needs 1 to 16 hex digits" >&2; exit 2; }
+      mission="$2"; shift 2 ;;
     --realtime) mode=--realtime; shift ;;
     --transport)
       [[ $# -ge 2 && ( "$2" == default || "$2" == udp ) ]] ||
@@ -76,12 +85,19 @@ for f in "${outputs[@]}"; do
   fi
 done
 
+[ -n "$mission" ] || mission=$(od -An -N8 -tx8 /dev/urandom | tr -d ' \n')
+pinned_domain=$domain
+
 pids=()
-cleanup() {
+stop_all() {
   for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; done
   sleep 0.5
   for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null || true; done
   wait 2>/dev/null
+  pids=()
+}
+cleanup() {
+  stop_all
   # Ports and segments of processes that died without closing them (a
   # SIGKILL): fastdds removes only those whose lock no live process holds.
   # (Main deleted every fastrtps_* file that appeared during the run, also
@@ -101,23 +117,34 @@ interrupted() {
 }
 trap interrupted INT TERM
 
-# Explicit stdin: a background job would otherwise read /dev/null.
-"$bin/ground_station/ground_station" --scenario "$scenario" --out "$out" $mode --domain "$domain" \
-  --commands "$commands" "${station_timeout[@]}" "${transport[@]}" "${station_extra[@]}" 0<&0 &
-gs=$!; pids+=("$gs")
-for id in $ids; do
-  "$bin/agent/uav_agent" --scenario "$scenario" --id "$id" $mode --domain "$domain" "${rounds[@]}" \
-    "${agent_timeout[@]}" "${transport[@]}" </dev/null &
-  pids+=("$!")
-done
-status=0
-wait "$gs" || status=$?
-for p in "${pids[@]:1}"; do
-  # Agents end on the ground station's stop command; give them a moment,
-  # then stop the ones left (the ground station failed before its stop).
-  for _ in $(seq 50); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done
-  kill -0 "$p" 2>/dev/null && kill -TERM "$p" 2>/dev/null
-  wait "$p" || { rc=$?; [ $status -eq 0 ] && status=$rc; }
+for attempt in 1 2 3 4 5; do
+  [ -n "$pinned_domain" ] || domain=$(( (RANDOM % 200) + 1 ))
+  echo "run-local: mission $mission on DDS domain $domain" >&2
+  # Explicit stdin: a background job would otherwise read /dev/null.
+  "$bin/ground_station/ground_station" --scenario "$scenario" --out "$out" $mode --domain "$domain" \
+    --mission "$mission" --commands "$commands" "${station_timeout[@]}" "${transport[@]}" "${station_extra[@]}" 0<&0 &
+  gs=$!; pids+=("$gs")
+  for id in $ids; do
+    "$bin/agent/uav_agent" --scenario "$scenario" --id "$id" $mode --domain "$domain" --mission "$mission" \
+      "${rounds[@]}" "${agent_timeout[@]}" "${transport[@]}" </dev/null &
+    pids+=("$!")
+  done
+  status=0
+  wait "$gs" || status=$?
+  # 4: the domain is another mission's and nothing was flown.
+  if [ "$status" -eq 4 ] && [ -z "$pinned_domain" ] && [ "$attempt" -lt 5 ]; then
+    echo "run-local: DDS domain $domain is in use by another mission; trying another" >&2
+    stop_all
+    continue
+  fi
+  for p in "${pids[@]:1}"; do
+    # Agents end on the ground station's stop command; give them a moment,
+    # then stop the ones left (the ground station failed before its stop).
+    for _ in $(seq 50); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done
+    kill -0 "$p" 2>/dev/null && kill -TERM "$p" 2>/dev/null
+    wait "$p" || { rc=$?; [ $status -eq 0 ] && status=$rc; }
+  done
+  break
 done
 trap - INT TERM
 cleanup

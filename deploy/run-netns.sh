@@ -63,7 +63,8 @@ trap cleanup EXIT
 trap 'echo "interrupted" >&2; exit 130' INT TERM
 "$netns" up "$name" $(( ${#ids[@]} + 1 )) || exit 1
 domain=$(( (RANDOM % 200) + 1 ))
-common=(--scenario "$scenario" --realtime --transport udp --domain "$domain")
+mission=$(od -An -N8 -tx8 /dev/urandom | tr -d ' \n')
+common=(--scenario "$scenario" --realtime --transport udp --domain "$domain" --mission "$mission")
 
 "$netns" exec "$name" 0 "$bin/ground_station/ground_station" "${common[@]}" --out "$out" --commands "" \
   > "$out/ground_station.log" 2>&1 &

@@ -30,6 +30,7 @@
 #include "formation/dds/node.h"
 #include "formation/model/communication_graph.h"
 #include "formation/model/metrics.h"
+#include "formation/model/output_dir.h"
 #include "formation/model/scenario.h"
 #include "formation/planning/assignment.h"
 #include "formation/planning/fault_state.h"
@@ -45,6 +46,9 @@ using Clock = std::chrono::steady_clock;
 std::atomic<bool> g_interrupted{false};
 void on_signal(int) { g_interrupted = true; }
 
+// The domain is another mission's (Node::other_missions): nothing was flown.
+constexpr int kExitDomainInUse = 4;
+
 struct Options {
   std::string scenario, out;
   bool realtime = false;
@@ -54,6 +58,7 @@ struct Options {
   std::string commands = "-";  // "-": stdin; "": none
   bool reconfigure = true;
   formation::dds::Transport transport = formation::dds::Transport::kDefault;
+  formation::dds::MissionId mission = 0;
 };
 
 // Reports (round −1 states) and hellos, filled from the DDS threads.
@@ -105,7 +110,7 @@ using formation::dds::CommandKind;
 class GroundStation {
  public:
   GroundStation(const model::Scenario& s, const Options& opt)
-      : opt_(opt), timeline_(s), node_("ground_station", opt.qos, opt.domain, opt.transport),
+      : opt_(opt), timeline_(s), node_("ground_station", opt.qos, opt.domain, opt.mission, opt.transport),
         faults_(timeline_.initial(), opt.reconfigure) {
     flown_[0] = timeline_.initial();
     node_.set_minimum_deadline(3.0 * s.time.dt);
@@ -142,11 +147,31 @@ class GroundStation {
     const model::Scenario& s0 = timeline_.initial();
     const int n = static_cast<int>(s0.uavs.size());
     publish_threat_map(0.0);
-    if (!inbox_.wait(Clock::now() + std::chrono::seconds(60),
-                     [&] { return static_cast<int>(inbox_.hello_.size()) == n; })) {
+    std::fprintf(stderr, "ground_station: mission %s on DDS domain %d\n", formation::dds::to_hex(opt_.mission).c_str(),
+                 opt_.domain);
+    // Another mission on this domain is found during discovery, before
+    // anything flies: refused (its samples would be refused one by one,
+    // but two missions on one domain double every reader's load). A second
+    // of discovery at least, so that a running mission has been seen.
+    const auto joined = Clock::now(), give_up = joined + std::chrono::seconds(60);
+    const auto other_mission = [&] { return !node_.other_missions().empty(); };
+    const auto ready = [&] {
+      return other_mission() ||
+             (static_cast<int>(inbox_.hello_.size()) == n && Clock::now() - joined >= std::chrono::seconds(1));
+    };
+    // (Discovery does not wake the inbox: look again every 100 ms.)
+    while (!ready() && !g_interrupted && Clock::now() < give_up)
+      inbox_.wait(std::min(give_up, Clock::now() + std::chrono::milliseconds(100)), ready);
+    if (!ready()) {
       std::cerr << "ground_station: only " << inbox_.hello_.size() << " of " << n << " agents appeared within 60 s\n";
       command(CommandKind::kStop, -1);
       return g_interrupted ? 130 : 1;
+    }
+    if (other_mission()) {
+      std::cerr << "ground_station: error: DDS domain " << opt_.domain << " is in use by another mission ("
+                << node_.other_missions().front() << "); nothing was flown: choose another --domain\n";
+      command(CommandKind::kStop, -1);
+      return kExitDomainInUse;
     }
     const auto start = Clock::now();
     std::fprintf(stderr, "ground_station: mission start: %d agents heard\n", n);
@@ -179,9 +204,10 @@ class GroundStation {
     }
     command(CommandKind::kStop, -1);
     const double wall = std::chrono::duration<double>(Clock::now() - start).count();
-    write_results(completed, wall);
+    const bool safe = write_results(completed, wall);
     if (g_interrupted) return 130;
-    return completed == steps && faults_.lost().empty() ? 0 : 1;
+    if (completed != steps || !faults_.lost().empty()) return 1;
+    return safe ? 0 : model::kExitSafetyViolated;
   }
 
  private:
@@ -455,12 +481,14 @@ class GroundStation {
     return true;
   }
 
-  void write_results(int completed, double wall) {
+  // Writes the logs and results.json; false when the flight broke a safety figure.
+  bool write_results(int completed, double wall) {
     // Late rows were appended after later steps: back into time order
     // (stable: a step's rows keep the file's order, late ones after).
     std::stable_sort(rows_.begin(), rows_.end(), [](const auto& a, const auto& b) { return a.t < b.t; });
     // The last reports carry each agent's cumulative counters.
-    unsigned long long sent = 0, received = 0, dropped = rejected_, misses = 0, holds = 0, shortfalls = 0, bytes = 0;
+    unsigned long long sent = 0, received = 0, dropped = rejected_, misses = 0, holds = 0, shortfalls = 0, bytes = 0,
+                       foreign = 0;
     double max_shortfall = 0;
     double age = 0, solve = 0, wait = 0, publish = 0;
     for (const auto& [id, m] : last_) {
@@ -472,6 +500,7 @@ class GroundStation {
       shortfalls += m.split_shortfalls();
       max_shortfall = std::max(max_shortfall, m.max_split_shortfall_m());
       bytes += m.bytes_sent();
+      foreign += m.foreign();
       age += m.mean_age_s();
       solve += m.solve_s();
       wait += m.wait_s();
@@ -494,6 +523,8 @@ class GroundStation {
                      {"state_deadline_misses", deadline_misses},
                      {"mean_age_s", last_.empty() ? 0.0 : age / agents},
                      {"payload_bytes_sent", bytes},
+                // Samples of another mission (another --mission on this domain), refused.
+                {"foreign_samples_refused", foreign + node_.foreign_samples()},
                      {"payload_bytes_per_step", bytes / steps}};
     // Mean per agent and step [ms]: local solving, waiting for neighbours
     // and the clock, writing samples.
@@ -535,6 +566,9 @@ class GroundStation {
                 s0.name.c_str(), opt_.realtime ? "realtime" : "lockstep", completed, wall,
                 json["real_time_factor"].get<double>(), results.p_r.overall, results.p_m.overall, results.energy_j,
                 results.min_separation_m, results.connected_fraction, (out / "results.json").string().c_str());
+    std::printf("%s\n", results.safety.summary().c_str());
+    if (!results.safety.ok) std::fprintf(stderr, "ground_station: %s\n", results.safety.summary().c_str());
+    return results.safety.ok;
   }
 
   Options opt_;
@@ -600,10 +634,24 @@ int main(int argc, char** argv) {
   app.add_flag("--check", check_only, "only check the scenario and the options, start nothing");
   app.add_option("--commands", opt.commands,
                  "operator commands, one per line: '-' stdin (default), a file, or '' for none");
+  std::string mission;
+  app.add_option("--mission", mission,
+                 "the mission's identity, 1-16 hex digits (default: derived from the scenario file's bytes); "
+                 "samples of another mission are refused, and a domain another mission uses is refused");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
+  }
+  if (!mission.empty()) {
+    const auto id = formation::dds::mission_from_hex(mission);
+    if (!id) {
+      std::cerr << "error: --mission " << mission << ": expected 1 to 16 hex digits\n";
+      return 2;
+    }
+    opt.mission = *id;
+  } else {
+    opt.mission = formation::dds::mission_of_file(opt.scenario);
   }
   if (transport == "udp") opt.transport = formation::dds::Transport::kUdp;
   model::Scenario scenario;

@@ -6,6 +6,8 @@ add_library(formation_model
   src/metrics.cpp
   src/problem_builder.cpp
   src/limits.cpp
+  src/output_dir.cpp
+  src/safety.cpp
   src/scenario.cpp
   src/scenario_generator.cpp
   src/scenario_timeline.cpp

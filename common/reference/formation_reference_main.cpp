@@ -16,6 +16,7 @@
 #include <algorithm>
 
 #include "formation/model/metrics.h"
+#include "formation/model/output_dir.h"
 #include "formation/model/scenario.h"
 #include "formation/planning/swarm.h"
 #include "reference_mission.h"
@@ -63,7 +64,12 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    std::filesystem::create_directories(out_dir);
+    model::prepare_output_dir(out_dir);
+  } catch (const std::exception& e) {
+    std::cerr << "error: --out " << e.what() << "\n";
+    return 2;
+  }
+  try {
     const std::filesystem::path out(out_dir);
     model::MissionResults results;
     nlohmann::json extra;
@@ -129,10 +135,11 @@ int main(int argc, char** argv) {
                 scenario.name.c_str(), policy.c_str(), results.steps, results.wall_s,
                 results.p_r.overall, results.p_m.overall, results.energy_j, results.min_separation_m,
                 results.terrain_clearance_min_m, results.connected_fraction);
+    std::printf("%s\n", results.safety.summary().c_str());
     std::printf("results: %s\n", (out / "results.json").string().c_str());
+    return results.safety.ok ? 0 : model::kExitSafetyViolated;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 1;
   }
-  return 0;
 }

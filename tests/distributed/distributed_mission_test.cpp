@@ -116,8 +116,14 @@ TEST(DistributedMission, AUavBeyondCommRangeIsNeverUsed) {
         "slot: [-30000, 0, 0], weight: 0.1}\nthreats:");
   });
   const fs::path out = kWork / "run-far";
-  ASSERT_EQ(shell(run_local(file, out)), 0);
+  // Out of everyone's range, the backbone is broken all along: flown to
+  // the end, and said to be unsafe (exit 3, results.json's safety block).
+  ASSERT_EQ(shell(run_local(file, out)), 3);
   const auto r = results(out);
+  EXPECT_FALSE(r["safety"]["ok"].get<bool>());
+  ASSERT_EQ(r["safety"]["violations"].size(), 1u) << r["safety"];
+  EXPECT_EQ(r["safety"]["violations"][0]["figure"], "connected_fraction");
+  EXPECT_EQ(r["safety"]["violations"][0]["count"], 20);
   EXPECT_EQ(r["steps"], 20);
   EXPECT_GT(r["comms"]["messages_dropped"].get<double>(), 0) << "the far UAV's samples were not discarded";
   const auto pos = positions(out);
@@ -197,10 +203,12 @@ TEST(DistributedMission, AKilledUavLeavesAndTheOthersFlyOn) {
 TEST(DistributedMission, BadDdsSamplesAreRefused) {
   const int domain = 150 + (static_cast<int>(::getpid()) % 50);
   const fs::path out = kWork / "run-rogue";
+  // An insider: it knows the mission's identity, so only the checks of
+  // each sample's contents stand between it and the planners.
   const std::string rogue = std::string(FORMATION_ROGUE_BIN) + " --domain " + std::to_string(domain) +
-                            " --seconds 4 > " + (kWork / "rogue.log").string() + " 2>&1 &";
+                            " --mission 5eed --seconds 4 > " + (kWork / "rogue.log").string() + " 2>&1 &";
   ASSERT_EQ(shell(rogue), 0);
-  ASSERT_EQ(shell(run_local(scenario("paper-20", 20), out, "--domain " + std::to_string(domain))), 0);
+  ASSERT_EQ(shell(run_local(scenario("paper-20", 20), out, "--domain " + std::to_string(domain) + " --mission 5eed")), 0);
   const auto r = results(out);
   EXPECT_EQ(r["steps"], 20);
   EXPECT_TRUE(r["lost_uavs"].empty());
@@ -220,9 +228,10 @@ TEST(DistributedMission, AForeignWriterDoesNotKeepADeadUavAlive) {
   const fs::path log = kWork / "foreign-writer.log", rc = kWork / "foreign-writer.rc";
   fs::remove(rc);
   ASSERT_EQ(shell(std::string(FORMATION_ROGUE_BIN) + " --domain " + std::to_string(domain) +
-                  " --victim 4 --seconds 150 > /dev/null 2>&1 & echo $! > " + (kWork / "rogue.pid").string()),
+                  " --mission 5eed --victim 4 --seconds 150 > /dev/null 2>&1 & echo $! > " +
+                  (kWork / "rogue.pid").string()),
             0);
-  ASSERT_EQ(shell("(" + run_local(file, out, "--domain " + std::to_string(domain)) + " > " + log.string() +
+  ASSERT_EQ(shell("(" + run_local(file, out, "--domain " + std::to_string(domain) + " --mission 5eed") + " > " + log.string() +
                   " 2>&1; echo $? > " + rc.string() + ") &"),
             0);
   bool started = false;
@@ -273,6 +282,50 @@ TEST(DistributedMission, TwoMissionsOnOneHostBothComplete) {
   EXPECT_EQ(file_text(rc_b), "0\n");
   EXPECT_EQ(results(a)["steps"].get<int>(), 15);
   EXPECT_EQ(results(b)["steps"].get<int>(), 30);
+}
+
+// Another mission on the same domain: a second ground station refuses to
+// start there (exit 4, nothing flown); a participant of another mission that
+// turns up mid-flight has every sample refused and counted. The first
+// mission flies exactly as alone: its trajectory.csv is the in-process
+// swarm's, byte for byte. (Main mixed the two missions' data: one exited 0
+// with another trajectory, having received twice the messages.)
+TEST(DistributedMission, AnotherMissionOnTheDomainIsRefusedAndNeverMixed) {
+  const fs::path file = scenario("paper-shared-domain", 150);
+  const int domain = 20 + static_cast<int>(::getpid() % 30);
+  const fs::path a = kWork / "shared-a", a_log = kWork / "shared-a.log", a_rc = kWork / "shared-a.rc";
+  const fs::path b = kWork / "shared-b", b_log = kWork / "shared-b.log";
+  fs::remove(a_rc);
+  const std::string on_domain = "--domain " + std::to_string(domain);
+  ASSERT_EQ(shell("(" + run_local(file, a, on_domain + " --mission a1 --round-timeout-ms 60000") + " > " +
+                  a_log.string() + " 2>&1; echo $? > " + a_rc.string() + ") &"),
+            0);
+  bool started = false;
+  for (int i = 0; i < 600 && !started; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    started = file_text(a_log).find("mission start") != std::string::npos;
+  }
+  ASSERT_TRUE(started) << file_text(a_log);
+  // Forged samples of mission 0 on every topic of UAV 2 and on the threats.
+  ASSERT_EQ(shell(std::string(FORMATION_ROGUE_BIN) + " " + on_domain + " --mission 0 --seconds 2 > /dev/null 2>&1 &"),
+            0);
+  const int b_code = shell(run_local(file, b, on_domain + " --mission b2") + " > " + b_log.string() + " 2>&1");
+  EXPECT_EQ(b_code, 4) << file_text(b_log);
+  EXPECT_NE(file_text(b_log).find("is in use by another mission"), std::string::npos) << file_text(b_log);
+  EXPECT_FALSE(fs::exists(b / "results.json")) << "nothing was flown";
+  for (int i = 0; i < 1200 && !fs::exists(a_rc); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  ASSERT_EQ(file_text(a_rc), "0\n") << file_text(a_log);
+  const auto r = results(a);
+  EXPECT_EQ(r["steps"].get<int>(), 150);
+  EXPECT_GT(r["comms"]["foreign_samples_refused"].get<double>(), 0) << "no foreign sample was counted";
+  EXPECT_EQ(r["threat_map_changes"], 0);
+  const fs::path swarm = kWork / "shared-swarm";
+  fs::remove_all(swarm);
+  ASSERT_EQ(shell(std::string(FORMATION_REFERENCE_BIN) + " --policy distributed --scenario " + file.string() +
+                  " --out " + swarm.string() + " > /dev/null"),
+            0);
+  EXPECT_TRUE(file_text(a / "trajectory.csv") == file_text(swarm / "trajectory.csv"))
+      << "the mission flew differently beside another one";
 }
 
 // The ground station dies (SIGKILL) mid-mission: every agent notices its
@@ -347,13 +400,14 @@ void expect_dds_run_matches_swarm(const fs::path& file) {
   const fs::path log = kWork / ("dds-" + name + ".log");
   // No wait may expire (a late neighbour is flown around, which the swarm
   // never needs): a generous round timeout for the sanitizer builds.
-  ASSERT_EQ(shell(run_local(file, dds, "--round-timeout-ms 60000") + " > " + log.string() + " 2>&1"), 0)
-      << name << ":\n" << file_text(log);
+  // Both fly it to the end; a binding scenario may break a safety figure
+  // (exit 3), and then both must say so alike.
+  const int dds_code = shell(run_local(file, dds, "--round-timeout-ms 60000") + " > " + log.string() + " 2>&1");
+  ASSERT_TRUE(dds_code == 0 || dds_code == 3) << name << ":\n" << file_text(log);
   fs::remove_all(swarm);
-  ASSERT_EQ(shell(std::string(FORMATION_REFERENCE_BIN) + " --policy distributed --scenario " + file.string() +
-                  " --out " + swarm.string() + " > /dev/null"),
-            0)
-      << name;
+  const int swarm_code = shell(std::string(FORMATION_REFERENCE_BIN) + " --policy distributed --scenario " +
+                               file.string() + " --out " + swarm.string() + " > /dev/null");
+  EXPECT_EQ(swarm_code, dds_code) << name;
   const std::string a = file_text(dds / "trajectory.csv"), b = file_text(swarm / "trajectory.csv");
   EXPECT_GT(a.size(), 1000u) << name;
   EXPECT_TRUE(a == b) << name << ": trajectory.csv of the DDS run and of the in-process swarm differ";
@@ -361,6 +415,7 @@ void expect_dds_run_matches_swarm(const fs::path& file) {
   const auto d = results(dds), w = results(swarm);
   EXPECT_EQ(d["comms"]["holds"], w["swarm"]["holds"]) << name;
   EXPECT_EQ(d["comms"]["split_shortfalls"], w["swarm"]["split_shortfalls"]) << name;
+  EXPECT_EQ(d["safety"], w["safety"]) << name;
 }
 
 TEST(DistributedMission, DdsRunMatchesTheInProcessSwarmOnThePaperMission) {

@@ -19,11 +19,18 @@ int main(int argc, char** argv) {
   app.add_option("--domain", domain)->required();
   app.add_option("--victim", victim, "UAV id whose topics are spoofed");
   app.add_option("--seconds", seconds);
+  std::string mission = "0";
+  app.add_option("--mission", mission, "the mission it pretends to belong to (hex; default 0, another mission)");
   CLI11_PARSE(app, argc, argv);
   using namespace formation;
   namespace dds = formation::dds;
   try {
-    dds::Node node("rogue", qos, domain);
+    const auto id = dds::mission_from_hex(mission);
+    if (!id) {
+      std::cerr << "rogue: --mission: expected hex digits\n";
+      return 2;
+    }
+    dds::Node node("rogue", qos, domain, *id);
     auto state = node.writer(dds::state_topic(victim));
     auto plan = node.writer(dds::plan_topic(victim));
     auto prices = node.writer(dds::prices_topic(victim));

@@ -129,7 +129,7 @@ TEST(RealTimeFaults, ASigkilledAgentRestartedWithRejoinIsBackInFormation) {
   const fs::path file = scenario("rejoin-realtime", 30);
   const fs::path out = kWork / "rejoin", log = kWork / "rejoin.log", agent_log = kWork / "rejoin-agent.log";
   const int domain = 201 + static_cast<int>(getpid() % 30);
-  const fs::path rc = launch("rejoin", run_local(file, out, "--realtime --domain " + std::to_string(domain)) + " > " +
+  const fs::path rc = launch("rejoin", run_local(file, out, "--realtime --mission 4e01 --domain " + std::to_string(domain)) + " > " +
                                            log.string() + " 2>&1");
   ASSERT_TRUE(wait_for_text(log, "mission start", 60)) << file_text(log);
   std::this_thread::sleep_for(std::chrono::seconds(8));
@@ -138,7 +138,7 @@ TEST(RealTimeFaults, ASigkilledAgentRestartedWithRejoinIsBackInFormation) {
   kill(pid, SIGKILL);
   std::this_thread::sleep_for(std::chrono::seconds(2));
   const std::string agent = std::string(FORMATION_BUILD_DIR) + "/agent/uav_agent --scenario " + file.string() +
-                            " --id 4 --realtime --rejoin --domain " + std::to_string(domain);
+                            " --id 4 --realtime --rejoin --mission 4e01 --domain " + std::to_string(domain);
   const fs::path agent_rc = launch("rejoin-agent", agent + " > " + agent_log.string() + " 2>&1");
   wait_rc(rc, 90);  // the launcher reports the killed agent's 137: that is what happened to it
   EXPECT_EQ(wait_rc(agent_rc, 30), 0) << file_text(agent_log);

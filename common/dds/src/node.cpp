@@ -1,14 +1,85 @@
 #include "formation/dds/node.h"
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+
+#include <cctype>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <mutex>
 
 namespace formation::dds {
 
 using eprosima::fastrtps::types::ReturnCode_t;
 
-Node::Node(const std::string& name, const std::string& qos_file, int domain, Transport transport)
-    : transport_(transport) {
+namespace {
+constexpr char kUserDataPrefix[] = "formation-mission:";
+}
+
+std::string to_hex(MissionId mission) {
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(mission));
+  return text;
+}
+
+std::optional<MissionId> mission_from_hex(const std::string& text) {
+  if (text.empty() || text.size() > 16) return std::nullopt;
+  MissionId value = 0;
+  for (char c : text) {
+    const int digit = std::isdigit(static_cast<unsigned char>(c)) ? c - '0'
+                      : (c >= 'a' && c <= 'f')                   ? c - 'a' + 10
+                      : (c >= 'A' && c <= 'F')                   ? c - 'A' + 10
+                                                                 : -1;
+    if (digit < 0) return std::nullopt;
+    value = value << 4 | static_cast<MissionId>(digit);
+  }
+  return value;
+}
+
+MissionId mission_of_text(const std::string& text) {
+  MissionId h = 1469598103934665603ull;
+  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
+
+MissionId mission_of_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return mission_of_text(text.str());
+}
+
+// Remembers the participants of other missions as they are discovered
+// (called from a DDS thread).
+class Node::Discovery : public fdds::DomainParticipantListener {
+ public:
+  explicit Discovery(MissionId mission) : ours_(kUserDataPrefix + to_hex(mission)) {}
+  void on_participant_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    if (info.status != eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT) return;
+    const auto& bytes = info.info.m_userData.data_vec();
+    const std::string data(bytes.begin(), bytes.end());
+    if (data.rfind(kUserDataPrefix, 0) != 0 || data == ours_) return;  // not a formation process, or ours
+    std::lock_guard<std::mutex> lock(mutex_);
+    others_.push_back(std::string(info.info.m_participantName.c_str()) + " of mission " +
+                      data.substr(sizeof kUserDataPrefix - 1));
+  }
+  std::vector<std::string> others() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return others_;
+  }
+
+ private:
+  const std::string ours_;
+  mutable std::mutex mutex_;
+  std::vector<std::string> others_;
+};
+
+std::vector<std::string> Node::other_missions() const { return discovery_->others(); }
+
+Node::Node(const std::string& name, const std::string& qos_file, int domain, MissionId mission, Transport transport)
+    : transport_(transport), mission_(mission), discovery_(std::make_unique<Discovery>(mission)) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   if (factory->load_XML_profiles_file(qos_file) != ReturnCode_t::RETCODE_OK)
     throw DdsError("cannot load the QoS profiles " + qos_file);
@@ -16,11 +87,13 @@ Node::Node(const std::string& name, const std::string& qos_file, int domain, Tra
   if (factory->get_participant_qos_from_profile("formation_participant", qos) != ReturnCode_t::RETCODE_OK)
     throw DdsError(qos_file + ": no participant profile 'formation_participant'");
   qos.name(name);
+  const std::string user_data = kUserDataPrefix + to_hex(mission);
+  qos.user_data().data_vec(std::vector<eprosima::fastrtps::rtps::octet>(user_data.begin(), user_data.end()));
   if (transport == Transport::kUdp) {
     qos.transport().use_builtin_transports = false;
     qos.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
   }
-  participant_ = factory->create_participant(domain, qos);
+  participant_ = factory->create_participant(domain, qos, discovery_.get(), fdds::StatusMask::none());
   if (!participant_) throw DdsError("cannot create the DDS participant on domain " + std::to_string(domain));
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);

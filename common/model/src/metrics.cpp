@@ -45,6 +45,8 @@ nlohmann::json MissionResults::to_json() const {
           {"collisions", collisions},
           {"terrain_clearance_min_m", terrain_clearance_min_m},
           {"connected_fraction", connected_fraction},
+          {"disconnected_steps", disconnected_steps},
+          {"terrain_incursions", terrain_incursions},
           {"lambda2_min", lambda2_min},
           {"link_breaks", link_breaks},
           {"tracking_rms_m", tracking_rms_m},
@@ -53,7 +55,8 @@ nlohmann::json MissionResults::to_json() const {
             {"p99_ms", percentile(solver.solve_ms, 0.99)},
             {"solves", solver.solve_ms.size()},
             {"max_iter_hits", solver.max_iter_hits},
-            {"failures", solver.failures}}}};
+            {"failures", solver.failures}}},
+          {"safety", safety.to_json()}};
 }
 
 std::vector<std::vector<TrajectoryRow>> group_by_step(const std::vector<TrajectoryRow>& rows) {
@@ -185,8 +188,10 @@ MissionResults compute_results(const ScenarioTimeline& timeline, const std::vect
       tracking_sq += err2;
       ++tracking_n;
       res.objective += s.uavs[u].weight * (s.weights.tracking * err2 + effort);
-      res.terrain_clearance_min_m =
-          std::min(res.terrain_clearance_min_m, r.p.z() - terrain_height(s, r.p.x(), r.p.y(), t));
+      const double clearance = r.p.z() - terrain_height(s, r.p.x(), r.p.y(), t);
+      res.terrain_clearance_min_m = std::min(res.terrain_clearance_min_m, clearance);
+      if (clearance < 0) ++res.terrain_incursions;
+      else if (clearance < s.safety.terrain_clearance) ++res.clearance_margin_shortfalls;
       for (size_t b = a + 1; b < step.size(); ++b) {
         if (!step[b].alive) continue;
         const double d = (r.p - step[b].p).norm();
@@ -215,8 +220,10 @@ MissionResults compute_results(const ScenarioTimeline& timeline, const std::vect
     res.link_breaks += c.link_breaks;
   }
   res.connected_fraction = series.empty() ? 0.0 : double(connected) / series.size();
+  res.disconnected_steps = static_cast<int>(series.size()) - connected;
   if (!std::isfinite(res.min_separation_m)) res.min_separation_m = 0;
   if (!std::isfinite(res.terrain_clearance_min_m)) res.terrain_clearance_min_m = 0;
+  res.safety = judge_safety(s0, res);
   return res;
 }
 

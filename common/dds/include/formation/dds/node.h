@@ -15,8 +15,10 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <atomic>
 #include <functional>
+#include <cstdint>
 #include <map>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -61,12 +63,25 @@ class DdsError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A mission's identity (docs/distributed.md, "Missions on one domain"):
+// every sample carries it, and a reader refuses and counts any other.
+using MissionId = std::uint64_t;
+std::string to_hex(MissionId mission);
+// The text as a mission id (1 to 16 hex digits), or nullopt.
+std::optional<MissionId> mission_from_hex(const std::string& text);
+// The default of a program started without --mission: FNV-1a of the
+// scenario file's bytes, so every process of one scenario agrees.
+MissionId mission_of_text(const std::string& text);
+MissionId mission_of_file(const std::string& path);  // of its bytes (0 bytes if unreadable)
+
 template <class T>
 class Writer {
  public:
-  explicit Writer(fdds::DataWriter* writer) : writer_(writer), type_(writer->get_type()) {}
+  Writer(fdds::DataWriter* writer, MissionId mission) : writer_(writer), type_(writer->get_type()), mission_(mission) {}
   bool write(const T& sample) {
-    T* data = const_cast<T*>(&sample);
+    T stamped = sample;
+    stamped.mission(mission_);
+    T* data = &stamped;
     if (!writer_->write(data)) return false;
     // The CDR payload this sample puts on the wire (RTPS headers, heartbeats
     // and acknowledgements come on top and are not counted).
@@ -83,20 +98,29 @@ class Writer {
  private:
   fdds::DataWriter* writer_;
   fdds::TypeSupport type_;  // held once: get_type() copies it
+  MissionId mission_;
   unsigned long long bytes_ = 0;
 };
 
-// Calls `on_sample` from the DDS thread for every valid sample taken.
+// Calls `on_sample` from the DDS thread for every valid sample of this
+// mission taken; another mission's are counted in `foreign` and dropped.
 template <class T>
 class Reader : public fdds::DataReaderListener {
  public:
   using Callback = std::function<void(const T&)>;
-  explicit Reader(Callback on_sample) : on_sample_(std::move(on_sample)) {}
+  Reader(Callback on_sample, MissionId mission, std::atomic<unsigned long long>* foreign)
+      : on_sample_(std::move(on_sample)), mission_(mission), foreign_(foreign) {}
   void on_data_available(fdds::DataReader* reader) override {
     T sample;
     fdds::SampleInfo info;
-    while (reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
-      if (info.valid_data) on_sample_(sample);
+    while (reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      if (sample.mission() != mission_) {
+        ++*foreign_;
+        continue;
+      }
+      on_sample_(sample);
+    }
   }
   void on_requested_deadline_missed(fdds::DataReader*, const fdds::RequestedDeadlineMissedStatus& status) override {
     deadline_misses_ = status.total_count;
@@ -113,6 +137,8 @@ class Reader : public fdds::DataReaderListener {
 
  private:
   Callback on_sample_;
+  MissionId mission_;
+  std::atomic<unsigned long long>* foreign_;
   std::atomic<int> alive_writers_{0};
   std::atomic<bool> ever_alive_{false};
   std::atomic<int> deadline_misses_{0};
@@ -126,8 +152,10 @@ enum class Transport { kDefault, kUdp };
 
 class Node {
  public:
-  // Loads the QoS profiles from `qos_file` and joins `domain`.
-  Node(const std::string& name, const std::string& qos_file, int domain, Transport transport = Transport::kDefault);
+  // Loads the QoS profiles from `qos_file` and joins `domain` as a
+  // participant of `mission` (announced in its user data).
+  Node(const std::string& name, const std::string& qos_file, int domain, MissionId mission,
+       Transport transport = Transport::kDefault);
   ~Node();
   Node(const Node&) = delete;
   Node& operator=(const Node&) = delete;
@@ -145,8 +173,15 @@ class Node {
     if (transport_ == Transport::kUdp) qos.data_sharing().off();
     fdds::DataWriter* w = publisher_->create_datawriter(topic_for<PubSubType>(topic), qos);
     if (!w) throw DdsError("cannot create a writer on " + topic + " with profile " + profile);
-    return std::make_unique<Writer<T>>(w);
+    return std::make_unique<Writer<T>>(w, mission_);
   }
+
+  MissionId mission() const { return mission_; }
+  // Samples of another mission refused by this node's readers.
+  unsigned long long foreign_samples() const { return foreign_; }
+  // Participants of other formation missions discovered on this domain
+  // ("uav3 of mission 0f3a..."), oldest first.
+  std::vector<std::string> other_missions() const;
 
   template <class T, class PubSubType>
   std::unique_ptr<Writer<T>> writer(const TopicSpec<T, PubSubType>& topic) {
@@ -160,7 +195,7 @@ class Node {
   template <class T, class PubSubType>
   Reader<T>* make_reader(const std::string& topic, const std::string& profile,
                          typename Reader<T>::Callback on_sample) {
-    auto listener = std::make_unique<Reader<T>>(std::move(on_sample));
+    auto listener = std::make_unique<Reader<T>>(std::move(on_sample), mission_, &foreign_);
     fdds::DataReaderQos qos;
     if (subscriber_->get_datareader_qos_from_profile(profile, qos) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
       throw DdsError("no data_reader profile " + profile + " in the QoS file");
@@ -200,6 +235,10 @@ class Node {
   std::vector<std::unique_ptr<fdds::DataReaderListener>> listeners_;
   double minimum_deadline_s_ = 0;
   Transport transport_ = Transport::kDefault;
+  MissionId mission_;
+  std::atomic<unsigned long long> foreign_{0};
+  class Discovery;
+  std::unique_ptr<Discovery> discovery_;
 };
 
 }  // namespace formation::dds

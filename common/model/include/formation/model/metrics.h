@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "formation/model/safety.h"
 #include "formation/model/scenario.h"
 #include "formation/model/scenario_timeline.h"
 
@@ -70,10 +71,14 @@ struct MissionResults {
   int collisions = 0;
   double terrain_clearance_min_m = 0;
   double connected_fraction = 0;
+  int disconnected_steps = 0;           // steps whose live UAVs were not one component
+  int terrain_incursions = 0;           // UAV-steps below the exact terrain
+  int clearance_margin_shortfalls = 0;  // UAV-steps above it but within safety.terrain_clearance
   double lambda2_min = 0;
   int link_breaks = 0;
   double tracking_rms_m = 0;
   SolverStats solver;
+  SafetyVerdict safety;  // judged from the figures above (safety.h)
 
   nlohmann::json to_json() const;
 };

@@ -1,0 +1,17 @@
+#pragma once
+// A run's output directory, made ready before anything is flown: created,
+// proven writable, and cleared of a previous run's outputs, which are moved
+// to DIR/previous-run/ (replacing an older copy there), so that a run that
+// fails never leaves an earlier run's results.json looking like its own.
+
+#include <string>
+
+namespace formation::model {
+
+// The files a run writes into its directory (metrics.h, planning/fault_state.h).
+extern const char* const kRunOutputs[5];
+
+// Throws std::runtime_error naming the directory and the reason.
+void prepare_output_dir(const std::string& dir);
+
+}  // namespace formation::model

@@ -1,0 +1,34 @@
+#include "formation/model/output_dir.h"
+
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <system_error>
+
+namespace formation::model {
+
+const char* const kRunOutputs[5] = {"results.json", "trajectory.csv", "connectivity.csv", "events.csv", "links.csv"};
+
+void prepare_output_dir(const std::string& dir) {
+  namespace fs = std::filesystem;
+  const fs::path out(dir);
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec || !fs::is_directory(out))
+    throw std::runtime_error(dir + ": cannot create the output directory" + (ec ? ": " + ec.message() : ""));
+  const fs::path probe = out / ".write-test";
+  if (!std::ofstream(probe)) throw std::runtime_error(dir + ": the output directory is not writable");
+  fs::remove(probe, ec);
+  bool moved = false;
+  for (const char* name : kRunOutputs) {
+    if (!fs::exists(out / name)) continue;
+    if (!moved) {
+      fs::create_directories(out / "previous-run");
+      for (const char* old : kRunOutputs) fs::remove(out / "previous-run" / old);
+      moved = true;
+    }
+    fs::rename(out / name, out / "previous-run" / name);
+  }
+}
+
+}  // namespace formation::model
