@@ -18,6 +18,7 @@
 #include <set>
 #include <thread>
 
+#include "formation/dds/command_line.h"
 #include "formation/dds/conversions.h"
 #include "formation/dds/node.h"
 #include "formation/model/scenario.h"
@@ -598,21 +599,28 @@ int main(int argc, char** argv) {
   Options opt;
   bool lockstep = false;
   app.add_option("--scenario", opt.scenario, "scenario YAML file")->required();
-  app.add_option("--id", opt.id, "this UAV's id in the scenario")->required();
+  app.add_option("--id", opt.id, "this UAV's id in the scenario")
+      ->transform(formation::dds::decimal_integer())
+      ->required();
   auto* ls = app.add_flag("--lockstep", lockstep, "the ground station drives time (default)");
   app.add_flag("--realtime", opt.realtime, "run on the wall clock with period dt")->excludes(ls);
-  app.add_option("--domain", opt.domain, "DDS domain id")->check(CLI::Range(0, 232));
+  app.add_option("--domain", opt.domain, "DDS domain id")
+      ->transform(formation::dds::decimal_integer())
+      ->check(CLI::Range(0, 232));
   app.add_option("--qos", opt.qos, "QoS profiles XML")->check(CLI::ExistingFile);
   std::string transport = "default";
   app.add_option("--transport", transport,
                  "default (shared memory on one host, UDP across) or udp (UDPv4 only, no data sharing: "
                  "as between machines)")
       ->check(CLI::IsMember({"default", "udp"}));
-  app.add_option("--rounds", opt.rounds, "exchange rounds per control step")->check(CLI::Range(1, 50));
+  app.add_option("--rounds", opt.rounds, "exchange rounds per control step")
+      ->transform(formation::dds::decimal_integer())
+      ->check(CLI::Range(1, 50));
   app.add_flag("--rejoin", opt.rejoin,
                "restarted mid-mission: take the clock, threat map, assignment and this UAV's last state from the "
                "ground station and fly on");
   app.add_option("--timeout-ms", opt.timeout_ms, "lockstep: wait per round before falling back")
+      ->transform(formation::dds::decimal_integer())
       ->check(CLI::Range(1, 600000));
   std::string mission;
   app.add_option("--mission", mission,

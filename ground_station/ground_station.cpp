@@ -26,6 +26,7 @@
 #include <sstream>
 #include <thread>
 
+#include "formation/dds/command_line.h"
 #include "formation/dds/conversions.h"
 #include "formation/dds/node.h"
 #include "formation/model/communication_graph.h"
@@ -619,7 +620,9 @@ int main(int argc, char** argv) {
   app.add_option("--out", opt.out, "output directory")->required();
   auto* ls = app.add_flag("--lockstep", lockstep, "drive simulated time (default)");
   app.add_flag("--realtime", opt.realtime, "agents run on the wall clock; only observe")->excludes(ls);
-  app.add_option("--domain", opt.domain, "DDS domain id")->check(CLI::Range(0, 232));
+  app.add_option("--domain", opt.domain, "DDS domain id")
+      ->transform(formation::dds::decimal_integer())
+      ->check(CLI::Range(0, 232));
   app.add_option("--qos", opt.qos, "QoS profiles XML")->check(CLI::ExistingFile);
   std::string transport = "default";
   app.add_option("--transport", transport,
@@ -627,6 +630,7 @@ int main(int argc, char** argv) {
                  "as between machines)")
       ->check(CLI::IsMember({"default", "udp"}));
   app.add_option("--timeout-ms", opt.timeout_ms, "lockstep: wait per step for the agents' reports")
+      ->transform(formation::dds::decimal_integer())
       ->check(CLI::Range(1, 600000));
   app.add_flag("!--no-reconfigure", opt.reconfigure,
                "ablation: a lost UAV's slot and targets are not reassigned (docs/faults.md)");

@@ -65,6 +65,12 @@ TEST(DistributedMission, BadCommandLinesAreRefusedWithoutOutput) {
   EXPECT_EQ(shell(bin + "/agent/uav_agent --scenario " + short_scenario().string() + " --id 99" + quiet), 2);
   EXPECT_EQ(shell(bin + "/agent/uav_agent --scenario " + broken.string() + " --id 1" + quiet), 2);
   EXPECT_EQ(shell(bin + "/agent/uav_agent --scenario " + short_scenario().string() + " --id 1 --rounds 0" + quiet), 2);
+  // Ids are decimal: CLI11 alone read 010 as UAV 8 and 0x1 as UAV 1.
+  for (const char* id : {"0x1", "1e1", "+1", "1.0", "010"})
+    EXPECT_EQ(shell(bin + "/agent/uav_agent --scenario " + short_scenario().string() + " --id " + id + quiet), 2) << id;
+  EXPECT_NE(file_text(kWork / "bad.log").find("no UAV with id 10"), std::string::npos) << "010 is UAV 10";
+  EXPECT_EQ(shell(bin + "/agent/uav_agent --scenario " + short_scenario().string() + " --id 1 --mission xyz" + quiet), 2);
+  EXPECT_EQ(shell(run_local(short_scenario(), out, "--mission 12345678901234567") + quiet), 2);
   EXPECT_EQ(shell(run_local(short_scenario(), out, "--commands /nonexistent/commands") + quiet), 2);
   EXPECT_EQ(shell(run_local(broken, out) + quiet), 2);
   // An OUTDIR that cannot be created is refused before anything starts.

@@ -1,0 +1,22 @@
+#pragma once
+// Command-line numbers as people write them. CLI11 reads integers with
+// base 0, so `--id 010` would be UAV 8 and `--id 0x1` UAV 1: an id must be
+// decimal digits (010 is 10, as the scenario parser reads it).
+
+#include <CLI/CLI.hpp>
+#include <string>
+
+namespace formation::dds {
+
+inline CLI::Validator decimal_integer() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos)
+          return "expected a decimal integer, got '" + text + "'";
+        text.erase(0, std::min(text.find_first_not_of('0'), text.size() - 1));  // 010 -> 10
+        return {};
+      },
+      "DECIMAL");
+}
+
+}  // namespace formation::dds
