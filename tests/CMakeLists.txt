@@ -31,12 +31,14 @@ if(FORMATION_BUILD_TESTS)
   add_executable(model_tests
     model/model_derivatives_test.cpp
     model/bad_scenario_test.cpp
+    model/schema_test.cpp
     model/reference_mission_test.cpp)
   target_compile_definitions(model_tests PRIVATE
     FORMATION_REFERENCE_BIN="$<TARGET_FILE:formation_reference>"
+    FORMATION_SCHEMA_DOC="${PROJECT_SOURCE_DIR}/docs/scenario-schema.md"
     FORMATION_PAPER_SCENARIO="${PROJECT_SOURCE_DIR}/deploy/scenarios/paper-six-uav.yaml")
   target_link_libraries(model_tests PRIVATE
-    formation_reference_mission formation::model GTest::gtest_main formation::compiler_options)
+    formation_reference_mission formation::model yaml-cpp GTest::gtest_main formation::compiler_options)
   add_dependencies(model_tests formation_reference)
   gtest_discover_tests(model_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
   add_test(NAME formation_reference_paper_short
@@ -59,6 +61,18 @@ if(FORMATION_BUILD_TESTS)
   target_link_libraries(ground_station_tests PRIVATE
     formation_operator_commands formation::model GTest::gtest_main formation::compiler_options)
   gtest_discover_tests(ground_station_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
+endif()
+
+if(FORMATION_BUILD_TESTS)
+  # One malformed input, one refusal text, wherever it comes from.
+  add_executable(contract_tests contracts/same_refusal_test.cpp)
+  target_compile_definitions(contract_tests PRIVATE
+    FORMATION_REFERENCE_BIN="$<TARGET_FILE:formation_reference>"
+    FORMATION_GROUND_STATION_BIN="$<TARGET_FILE:ground_station>")
+  target_link_libraries(contract_tests PRIVATE
+    formation_operator_commands formation::dds formation::model GTest::gtest_main formation::compiler_options)
+  add_dependencies(contract_tests formation_reference ground_station)
+  gtest_discover_tests(contract_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
 endif()
 
 if(FORMATION_BUILD_TESTS)

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -74,6 +75,33 @@ ScenarioError::ScenarioError(const std::string& file, const std::string& key_pat
 
 namespace {
 
+// Every key of the schema, by section: the parser refuses any other, and
+// docs/scenario-schema.md documents exactly these (tests/model/schema_test.cpp).
+// A section is a map path with [] for a list's entries; a threat's keys
+// depend on its type.
+const std::map<std::string, std::vector<std::string>>& schema_sections() {
+  static const std::map<std::string, std::vector<std::string>> sections = {
+      {"uavs[]", {"id", "role", "position", "heading_deg", "speed", "slot", "target", "weight", "aperture_deg", "jamming_range", "standoff"}},
+      {"threats[]", {"id", "type", "position", "range", "jammed_range", "aperture_deg", "center", "radius", "sides",
+                     "height", "rotation_deg", "appear_at", "disappear_at"}},
+      {"threats[radar]", {"id", "type", "position", "range", "jammed_range", "appear_at", "disappear_at"}},
+      {"threats[missile]", {"id", "type", "position", "range", "aperture_deg", "appear_at", "disappear_at"}},
+      {"threats[mountain]", {"id", "type", "center", "radius", "sides", "height", "rotation_deg", "appear_at", "disappear_at"}},
+      {"", {"name", "time", "limits", "safety", "solver", "energy", "weights", "leader", "uavs", "threats", "faults", "links"}},
+      {"time", {"dt", "duration", "horizon"}},
+      {"limits", {"v_min", "v_max", "dv_max", "yaw_rate_max_deg", "climb_rate_max"}},
+      {"safety", {"d_min", "comm_range", "link_margin", "terrain_clearance", "terrain_buffer"}},
+      {"solver", {"max_iter", "tol"}},
+      {"energy", {"c1", "c2"}},
+      {"weights", {"tracking", "speed", "turn", "climb", "missile_exposure", "threat_violation"}},
+      {"leader", {"position", "velocity", "waypoints"}},
+      {"faults[]", {"at", "kind", "uavs", "loss"}},
+      {"links", {"loss", "seed", "pairs"}},
+      {"links.pairs[]", {"uavs", "loss"}},
+  };
+  return sections;
+}
+
 // Reads typed values out of a YAML map and reports problems with the full
 // key path ("uavs[2].position").
 class Reader {
@@ -92,34 +120,33 @@ class Reader {
   // A key this schema does not have is an error naming its path, with the
   // nearest known key when one is close (a typo of a safety limit must
   // never fly on its default).
-  void note_unknown(const YAML::Node& node, const std::string& path,
-                    std::initializer_list<const char*> known) const {
+  void note_unknown(const YAML::Node& node, const std::string& path, const char* section) const {
     if (!node.IsMap()) return;
+    const std::vector<std::string>& known = schema_sections().at(section);
     for (const auto& kv : node) {
       const std::string key = kv.first.as<std::string>();
-      if (std::any_of(known.begin(), known.end(), [&](const char* k) { return key == k; })) continue;
+      if (std::find(known.begin(), known.end(), key) != known.end()) continue;
       std::string nearest;
       size_t best = std::max<size_t>(2, key.size() / 3) + 1;
-      for (const char* k : known)
+      for (const std::string& k : known)
         if (const size_t d = edit_distance(key, k); d < best) best = d, nearest = k;
       fail(join(path, key), "unknown key" + (nearest.empty() ? std::string() : "; did you mean '" + nearest + "'?"));
     }
   }
 
-  // Levenshtein distance: insertions, deletions and substitutions.
+  // Edit distance with insertions, deletions, substitutions and swaps of
+  // two neighbouring letters (optimal string alignment): "v_mxa" is one
+  // slip from "v_max", two from "v_min".
   static size_t edit_distance(const std::string& a, const std::string& b) {
-    std::vector<size_t> row(b.size() + 1);
-    for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
-    for (size_t i = 1; i <= a.size(); ++i) {
-      size_t diagonal = row[0];
-      row[0] = i;
+    std::vector<std::vector<size_t>> d(a.size() + 1, std::vector<size_t>(b.size() + 1));
+    for (size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+    for (size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+    for (size_t i = 1; i <= a.size(); ++i)
       for (size_t j = 1; j <= b.size(); ++j) {
-        const size_t up = row[j];
-        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-        diagonal = up;
+        d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+        if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
       }
-    }
-    return row[b.size()];
+    return d[a.size()][b.size()];
   }
 
   static std::string join(const std::string& path, const std::string& key) {
@@ -223,8 +250,7 @@ double probability(const Reader& r, double value, const std::string& path) {
 
 UavSpec parse_uav(const Reader& r, const YAML::Node& node, const std::string& path) {
   r.expect_map(node, path);
-  r.note_unknown(node, path, {"id", "role", "position", "heading_deg", "speed", "slot", "target",
-                              "weight", "aperture_deg", "jamming_range", "standoff"});
+  r.note_unknown(node, path, "uavs[]");
   UavSpec uav;
   if (!node["id"]) r.fail(path + ".id", "missing key");
   uav.id = r.integer(node["id"], path + ".id");
@@ -260,31 +286,31 @@ UavSpec parse_uav(const Reader& r, const YAML::Node& node, const std::string& pa
 Threat parse_threat(const Reader& r, const YAML::Node& node, const std::string& path) {
   r.expect_map(node, path);
   Threat threat;
-  threat.id = r.text(node, path, "id");
+  // Which keys a threat may have depends on its type: without one, any
+  // threat's key is known (a misspelt "type" is named as unknown).
+  if (!node["type"]) r.note_unknown(node, path, "threats[]");
   const std::string type = r.text(node, path, "type");
   const auto kind = threat_kind_from_string(type);
   if (!kind) r.fail(path + ".type", "unknown threat type '" + type + "' (radar, missile, mountain)");
   threat.kind = *kind;
+  r.note_unknown(node, path, kind == ThreatKind::kRadar     ? "threats[radar]"
+                             : kind == ThreatKind::kMissile ? "threats[missile]"
+                                                            : "threats[mountain]");
+  threat.id = r.text(node, path, "id");
   threat.appear_at = r.number_or(node, path, "appear_at", 0.0);
   threat.disappear_at = r.number_or(node, path, "disappear_at", 1e300);
   switch (threat.kind) {
     case ThreatKind::kRadar:
-      r.note_unknown(node, path, {"id", "type", "position", "range", "jammed_range", "appear_at",
-                                  "disappear_at"});
       threat.position = r.vector(node, path, "position", 3);
       threat.range = r.number(node, path, "range");
       threat.jammed_range = r.number_or(node, path, "jammed_range", 0.3 * threat.range);
       break;
     case ThreatKind::kMissile:
-      r.note_unknown(node, path, {"id", "type", "position", "range", "aperture_deg", "appear_at",
-                                  "disappear_at"});
       threat.position = r.vector(node, path, "position", 3);
       threat.range = r.number(node, path, "range");
       threat.aperture_deg = r.number_or(node, path, "aperture_deg", 10.0);
       break;
     case ThreatKind::kMountain: {
-      r.note_unknown(node, path, {"id", "type", "center", "radius", "sides", "height",
-                                  "rotation_deg", "appear_at", "disappear_at"});
       const Eigen::VectorXd c = r.vector(node, path, "center", 2);
       threat.center = c;
       threat.radius = r.number(node, path, "radius");
@@ -329,8 +355,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
   }
   if (!root || root.IsNull()) r.fail("", "empty file");
   r.expect_map(root, "(top level)");
-  r.note_unknown(root, "", {"name", "time", "limits", "safety", "solver", "energy", "weights",
-                            "leader", "uavs", "threats", "faults", "links"});
+  r.note_unknown(root, "", "");
   try {
     Scenario s;
     s.source = source_name;
@@ -339,6 +364,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
     const YAML::Node time = root["time"];
     if (!time) r.fail("time", "missing key");
     r.expect_map(time, "time");
+    r.note_unknown(time, "time", "time");
     s.time.dt = r.number(time, "time", "dt");
     positive(r, s.time.dt, "time.dt");
     s.time.duration = r.number(time, "time", "duration");
@@ -347,12 +373,11 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
     if (s.time.duration / s.time.dt > 1e6) r.fail("time.duration", "more than 1e6 steps");
     s.time.horizon = time["horizon"] ? r.integer(time["horizon"], "time.horizon") : 20;
     if (s.time.horizon < 1 || s.time.horizon > 200) r.fail("time.horizon", "must be in [1, 200]");
-    r.note_unknown(time, "time", {"dt", "duration", "horizon"});
 
     const YAML::Node limits = root["limits"];
     if (!limits) r.fail("limits", "missing key");
     r.expect_map(limits, "limits");
-    r.note_unknown(limits, "limits", {"v_min", "v_max", "dv_max", "yaw_rate_max_deg", "climb_rate_max"});
+    r.note_unknown(limits, "limits", "limits");
     s.limits.v_min = r.number(limits, "limits", "v_min");
     s.limits.v_max = r.number(limits, "limits", "v_max");
     s.limits.dv_max = r.number(limits, "limits", "dv_max");
@@ -380,7 +405,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
     const YAML::Node safety = root["safety"];
     if (!safety) r.fail("safety", "missing key");
     r.expect_map(safety, "safety");
-    r.note_unknown(safety, "safety", {"d_min", "comm_range", "link_margin", "terrain_clearance", "terrain_buffer"});
+    r.note_unknown(safety, "safety", "safety");
     s.safety.d_min = r.number(safety, "safety", "d_min");
     s.safety.comm_range = r.number(safety, "safety", "comm_range");
     s.safety.link_margin = r.number_or(safety, "safety", "link_margin", 500.0);
@@ -401,7 +426,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
 
     if (const YAML::Node solver = root["solver"]) {
       r.expect_map(solver, "solver");
-      r.note_unknown(solver, "solver", {"max_iter", "tol"});
+      r.note_unknown(solver, "solver", "solver");
       if (solver["max_iter"]) s.solver.max_iter = r.integer(solver["max_iter"], "solver.max_iter");
       if (s.solver.max_iter < 1 || s.solver.max_iter > 10000) r.fail("solver.max_iter", "must be in [1, 10000]");
       s.solver.tol = r.number_or(solver, "solver", "tol", s.solver.tol);
@@ -410,7 +435,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
     }
     if (const YAML::Node energy = root["energy"]) {
       r.expect_map(energy, "energy");
-      r.note_unknown(energy, "energy", {"c1", "c2"});
+      r.note_unknown(energy, "energy", "energy");
       s.energy.c1 = r.number_or(energy, "energy", "c1", s.energy.c1);
       s.energy.c2 = r.number_or(energy, "energy", "c2", s.energy.c2);
       non_negative(r, s.energy.c1, "energy.c1");
@@ -418,7 +443,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
     }
     if (const YAML::Node w = root["weights"]) {
       r.expect_map(w, "weights");
-      r.note_unknown(w, "weights", {"tracking", "speed", "turn", "climb", "missile_exposure", "threat_violation"});
+      r.note_unknown(w, "weights", "weights");
       s.weights.tracking = r.number_or(w, "weights", "tracking", s.weights.tracking);
       s.weights.speed = r.number_or(w, "weights", "speed", s.weights.speed);
       s.weights.turn = r.number_or(w, "weights", "turn", s.weights.turn);
@@ -438,7 +463,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
     const YAML::Node leader = root["leader"];
     if (!leader) r.fail("leader", "missing key");
     r.expect_map(leader, "leader");
-    r.note_unknown(leader, "leader", {"position", "velocity", "waypoints"});
+    r.note_unknown(leader, "leader", "leader");
     s.leader.position = point(r, r.vector(leader, "leader", "position", 3), "leader.position");
     s.leader.velocity = r.vector(leader, "leader", "velocity", 3);
     if (s.leader.velocity.norm() > s.limits.v_max)
@@ -471,6 +496,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
         const std::string p = "faults[" + std::to_string(i) + "]";
         const YAML::Node f = faults[i];
         r.expect_map(f, p);
+        r.note_unknown(f, p, "faults[]");
         Fault fault;
         fault.at = r.number(f, p, "at");
         fault.kind = r.text(f, p, "kind");
@@ -479,7 +505,6 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
             fault.kind != "set_loss")
           r.fail(p + ".kind", "unknown fault '" + fault.kind +
                                   "' (kill_uav, cut_link, restore_link, set_loss)");
-        r.note_unknown(f, p, {"at", "kind", "uavs", "loss"});
         const YAML::Node ids = f["uavs"];
         if (fault.kind == "set_loss" && !ids) {
           // every link
@@ -506,7 +531,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
 
     if (const YAML::Node links = root["links"]) {
       r.expect_map(links, "links");
-      r.note_unknown(links, "links", {"loss", "seed", "pairs"});
+      r.note_unknown(links, "links", "links");
       s.links.loss = probability(r, r.number_or(links, "links", "loss", 0.0), "links.loss");
       const double seed = r.number_or(links, "links", "seed", 0.0);
       if (seed < 0 || seed != std::floor(seed) || seed > 9007199254740992.0)
@@ -517,7 +542,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
         for (size_t i = 0; i < pairs.size(); ++i) {
           const std::string p = "links.pairs[" + std::to_string(i) + "]";
           r.expect_map(pairs[i], p);
-          r.note_unknown(pairs[i], p, {"uavs", "loss"});
+          r.note_unknown(pairs[i], p, "links.pairs[]");
           const YAML::Node ids = pairs[i]["uavs"];
           if (!ids || !ids.IsSequence() || ids.size() != 2) r.fail(p + ".uavs", "expected two UAV ids");
           LinkLoss::Pair pair;
@@ -608,6 +633,21 @@ void validate_scenario(const Scenario& s) {
     for (int id : {s.links.pairs[i].a, s.links.pairs[i].b})
       if (s.uav_index(id) < 0)
         fail("links.pairs[" + std::to_string(i) + "].uavs", "unknown UAV id " + std::to_string(id));
+}
+
+std::vector<std::string> scenario_keys() {
+  std::vector<std::string> out;
+  for (const auto& [section, keys] : schema_sections()) {
+    std::string prefix = section;
+    if (const auto bracket = prefix.find('['); bracket != std::string::npos && prefix.rfind("threats[", 0) == 0)
+      prefix = "threats[]";  // one list; its keys by type
+    for (const std::string& key : keys) {
+      const std::string path = prefix.empty() ? key : prefix + "." + key;
+      if (std::find(out.begin(), out.end(), path) == out.end()) out.push_back(path);
+    }
+  }
+  std::sort(out.begin(), out.end());
+  return out;
 }
 
 Scenario load_scenario(const std::string& path, std::vector<std::string>* warnings) {

@@ -169,6 +169,10 @@ class ScenarioError : public std::runtime_error {
   std::string file_, key_path_;
 };
 
+// Every key path the schema has ("time.dt", "uavs[].id", "threats[].range"),
+// sorted: the parser refuses any other; docs/scenario-schema.md lists them.
+std::vector<std::string> scenario_keys();
+
 // Parses and validates; throws ScenarioError, also for a key the schema
 // does not have (with the nearest known key as a suggestion). Warnings
 // (weights renormalised) go to `warnings` when given.
