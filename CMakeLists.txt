@@ -16,6 +16,7 @@ option(FORMATION_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(FORMATION_BUILD_BENCHMARKS "Build the benchmarks (need Ipopt)" ON)
 option(FORMATION_WERROR "Treat warnings in our code as errors" OFF)
 option(FORMATION_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(FORMATION_BUILD_FUZZERS "Build the libFuzzer targets (clang; deploy/fuzz.sh)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/common/cmake)
 include(FormationCompilerOptions)

@@ -19,6 +19,7 @@ packages=(
   nlohmann-json3-dev     # results.json
   iproute2 nftables      # network-namespace fault-injection tests
   gnuplot-nox            # the plots in docs/ (deploy/coordination-study.sh)
+  clang libclang-rt-14-dev    # libFuzzer targets (deploy/fuzz.sh)
 )
 
 missing=()

@@ -113,6 +113,10 @@ if(FORMATION_BUILD_TESTS)
     PROPERTIES LABELS "netns" RUN_SERIAL TRUE TIMEOUT 240)
 endif()
 
+if(FORMATION_BUILD_TESTS)
+  add_subdirectory(fuzz)
+endif()
+
 if(FORMATION_BUILD_BENCHMARKS)
   add_subdirectory(benchmark)
 endif()

@@ -16,3 +16,12 @@ if(FORMATION_SANITIZE)
   target_compile_options(formation_compiler_options INTERFACE ${_formation_sanitizers})
   target_link_options(formation_compiler_options INTERFACE ${_formation_sanitizers})
 endif()
+
+# libFuzzer: our code carries the fuzzer's coverage instrumentation (the
+# fuzz targets themselves link -fsanitize=fuzzer, tests/fuzz/).
+if(FORMATION_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "FORMATION_BUILD_FUZZERS needs clang (CXX=clang++)")
+  endif()
+  target_compile_options(formation_compiler_options INTERFACE -fsanitize=fuzzer-no-link)
+endif()

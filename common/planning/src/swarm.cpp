@@ -107,7 +107,8 @@ class Swarm {
     for (auto& p : planners_) {
       if (!p) continue;
       std::map<int, StateMessage> others;
-      for (const auto& [id, h] : heard_) {
+      for (const auto& [sender, h] : heard_) {
+        const int id = sender;  // (a structured binding cannot be captured by clang 14)
         if (id == p->id()) continue;
         const StateMessage* st = h.states.at_or_before(
             Stamp::of(step, 0), [&](Stamp at) { return !radio.drops(p->id(), id, Channel::kState, at.step, at.round); });
@@ -138,11 +139,15 @@ class Swarm {
     const auto plan = [&](size_t i) {
       const int self = live[i]->id();
       std::map<int, NeighbourRound> heard;
-      for (const auto& [id, d] : live[i]->heard()) {
+      for (const auto& entry : live[i]->heard()) {
+        const int id = entry.first;  // (a structured binding cannot be captured by clang 14)
         const Heard& h = heard_.at(id);
         NeighbourRound& n = heard[id];
-        n.plan = h.plans.at_or_before(want, [&](Stamp at) { return !radio.drops(self, id, Channel::kPlan, at.step, at.round); });
-        n.prices = h.prices.at_or_before(want, [&](Stamp at) { return !radio.drops(self, id, Channel::kPrices, at.step, at.round); });
+        const auto kept = [&](Channel channel) {
+          return [&, channel](Stamp at) { return !radio.drops(self, id, channel, at.step, at.round); };
+        };
+        n.plan = h.plans.at_or_before(want, kept(Channel::kPlan));
+        n.prices = h.prices.at_or_before(want, kept(Channel::kPrices));
       }
       reports[i] = live[i]->plan_round(r, heard);
     };

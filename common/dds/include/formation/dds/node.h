@@ -23,11 +23,33 @@
 #include <string>
 #include <vector>
 
+#include <fastcdr/exceptions/Exception.h>
+
 #include "formationPubSubTypes.h"
 
 namespace formation::dds {
 
 namespace fdds = eprosima::fastdds::dds;
+
+// The generated type support, made safe against any bytes from the wire:
+// fastddsgen's deserialize catches only a short buffer, so a forged sample
+// with, say, a boolean byte of 2 or a sequence beyond its bound threw a
+// Fast CDR exception through the reader's take into our listener and
+// aborted the process (found by tests/fuzz/dds_sample_fuzzer.cpp). Here
+// such a sample is one that does not deserialize, and DDS drops it.
+template <class PubSubType>
+class SafeType : public PubSubType {
+ public:
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    try {
+      return PubSubType::deserialize(payload, data);
+    } catch (const eprosima::fastcdr::exception::Exception&) {
+      return false;
+    } catch (const std::exception&) {  // std::length_error, std::bad_alloc from a forged length
+      return false;
+    }
+  }
+};
 
 // Every topic of the mission, declared once: its name, its type and the QoS
 // profiles (deploy/dds/formation_qos.xml) of its writers and readers. Per-UAV
@@ -219,7 +241,7 @@ class Node {
   fdds::Topic* topic_for(const std::string& name) {
     auto it = topics_.find(name);
     if (it != topics_.end()) return it->second;
-    fdds::TypeSupport type(new PubSubType());
+    fdds::TypeSupport type(new SafeType<PubSubType>());
     const std::string type_name = type.get_type_name();
     if (participant_->find_type(type_name).empty()) type.register_type(participant_);
     fdds::Topic* topic = participant_->create_topic(name, type_name, fdds::TOPIC_QOS_DEFAULT);
