@@ -32,6 +32,7 @@ if(FORMATION_BUILD_TESTS)
     model/model_derivatives_test.cpp
     model/bad_scenario_test.cpp
     model/schema_test.cpp
+    model/geometry_property_test.cpp
     model/reference_mission_test.cpp)
   target_compile_definitions(model_tests PRIVATE
     FORMATION_REFERENCE_BIN="$<TARGET_FILE:formation_reference>"
