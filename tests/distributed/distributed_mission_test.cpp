@@ -483,7 +483,9 @@ TEST(DistributedMission, BadFaultCommandsAreRefusedInTheEventLog) {
   const fs::path file = scenario("bad-faults", 8);
   const auto cmds = commands_file("bad-faults",
                                   "restore 1 2\nkill 99\nloss 1 2 1.5\ncut 1 2\nat 1 cut 2 1\nat 3 kill 3\n"
-                                  "at 4 kill 3\nat 2 loss all 0.2\nat 5 loss 4 5 0.9\n");
+                                  "at 4 kill 3\nat 2 loss all 0.2\nat 5 loss 4 5 0.9\n"
+                                  "at 6 add {id: trap, type: mountain, center: [0, 0], radius: 3000, height: 1800}\n"
+                                  "at 6 add {id: low, type: mountain, center: [0, 0], radius: 3000, height: 200}\n");
   const fs::path out = kWork / "bad-faults";
   ASSERT_EQ(shell(run_local(file, out, "--commands " + cmds.string()) + " > /dev/null 2>&1"), 0);
   const Csv events = read_csv(out / "events.csv");
@@ -499,6 +501,13 @@ TEST(DistributedMission, BadFaultCommandsAreRefusedInTheEventLog) {
   EXPECT_NE(outcome["at 4 kill 3"].find("already killed"), std::string::npos) << outcome["at 4 kill 3"];
   EXPECT_EQ(outcome["at 2 loss all 0.2"], "applied");
   EXPECT_EQ(outcome["at 5 loss 4 5 0.9"], "applied");
+  // Terrain appearing around a flying UAV leaves it no way out: refused,
+  // naming the UAV; a lower one under everybody applies.
+  const std::string trap = "at 6 add {id: trap, type: mountain, center: [0, 0], radius: 3000, height: 1800}";
+  EXPECT_NE(outcome[trap].find("refused: line 10: add: mountain 'trap' would put UAV "), std::string::npos)
+      << outcome[trap];
+  EXPECT_NE(outcome[trap].find(" inside terrain"), std::string::npos) << outcome[trap];
+  EXPECT_EQ(outcome["at 6 add {id: low, type: mountain, center: [0, 0], radius: 3000, height: 200}"], "applied");
   int reconfigurations = 0;
   for (const auto& row : events.rows) reconfigurations += row[events.column("source")] == "reconfiguration";
   EXPECT_EQ(reconfigurations, 1) << "only the one kill that applied";
