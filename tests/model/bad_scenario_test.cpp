@@ -138,6 +138,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"weight_absurd", "weight: 0.5}", "weight: 1e30}", "uavs\\[0\\]\\.weight: must be at most"},
         BadCase{"radar_range_absurd", "range: 5000", "range: 1e12", "threats\\[0\\]\\.range: must be at most 2e\\+06 m"},
         BadCase{"mountain_above_ceiling", "height: 900", "height: 1e9", "threats\\[1\\]\\.height: must be in \\(0, 20000\\] m"},
+        // Found by the scenario fuzzer: a key written as a list threw out of the parser.
+        BadCase{"list_as_key", "name: t", "name: t\n? [a, b]\n: 1", "\\(top level\\): a key must be a plain name"},
+        BadCase{"map_as_nested_key", "horizon: 5}", "horizon: 5, ? {x: 1} : 2}", "time: a key must be a plain name"},
         BadCase{"leader_faster_than_vmax", "velocity: [40, 0, 0]", "velocity: [400, 0, 0]",
                 "leader\\.velocity: faster than v_max"}),
     [](const ::testing::TestParamInfo<BadCase>& param_info) { return std::string(param_info.param.name); });

@@ -124,7 +124,9 @@ class Reader {
     if (!node.IsMap()) return;
     const std::vector<std::string>& known = schema_sections().at(section);
     for (const auto& kv : node) {
-      const std::string key = kv.first.as<std::string>();
+      // (a key written as a list or a map, "[a]: 1", is no key of ours)
+      if (!kv.first.IsScalar()) fail(path.empty() ? "(top level)" : path, "a key must be a plain name");
+      const std::string key = kv.first.Scalar();
       if (std::find(known.begin(), known.end(), key) != known.end()) continue;
       std::string nearest;
       size_t best = std::max<size_t>(2, key.size() / 3) + 1;
