@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs a scenario as one ground station plus one uav_agent per UAV on this
 # host (lockstep). Forwards Ctrl-C, leaves no orphan process, cleans stale
-# Fast DDS shared-memory files with `fastdds shm clean` (only files no live
+# Fast DDS shared-memory files with deploy/shm-clean.sh (only files no live
 # process holds: another mission's are never touched), exits non-zero if
 # any process failed.
 # The ground station reads operator commands from this script's stdin
@@ -99,10 +99,11 @@ stop_all() {
 cleanup() {
   stop_all
   # Ports and segments of processes that died without closing them (a
-  # SIGKILL): fastdds removes only those whose lock no live process holds.
+  # SIGKILL): `fastdds shm clean`, then the data-sharing segments it does
+  # not look at; only files no live process holds (deploy/shm-clean.sh).
   # (Main deleted every fastrtps_* file that appeared during the run, also
-  # another mission's, which then failed.)
-  if command -v fastdds > /dev/null; then fastdds shm clean > /dev/null 2>&1 || true; fi
+  # another mission's, which then failed, and left fast_datasharing_* files.)
+  "$root/deploy/shm-clean.sh"
 }
 # Interrupted: the ground station first, and given time to write results.json
 # for the steps flown (marked "interrupted"); then the agents.

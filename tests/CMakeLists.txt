@@ -84,6 +84,7 @@ if(FORMATION_BUILD_TESTS)
     FORMATION_ROGUE_BIN="$<TARGET_FILE:rogue_publisher>"
     FORMATION_BUILD_DIR="${PROJECT_BINARY_DIR}"
     FORMATION_RUN_LOCAL="${PROJECT_SOURCE_DIR}/deploy/run-local.sh"
+    FORMATION_SHM_CLEAN="${PROJECT_SOURCE_DIR}/deploy/shm-clean.sh"
     FORMATION_REFERENCE_BIN="$<TARGET_FILE:formation_reference>"
     FORMATION_TEST_WORK_NAME="formation-distributed-test"
     FORMATION_PAPER_SCENARIO="${PROJECT_SOURCE_DIR}/deploy/scenarios/paper-six-uav.yaml")

@@ -366,6 +366,12 @@ TEST(DistributedMission, AgentsStopWhenTheGroundStationIsLost) {
   std::stringstream text;
   text << lin.rdbuf();
   EXPECT_NE(text.str().find("ground station lost"), std::string::npos) << text.str();
+  // The SIGKILLed station's shared memory (its ports and data-sharing
+  // segments) went with the launcher's cleanup: a second cleanup finds
+  // nothing no live process holds. (Main left fast_datasharing_* files.)
+  const fs::path cleanup = kWork / "shm-clean.txt";
+  ASSERT_EQ(shell(std::string(FORMATION_SHM_CLEAN) + " -v > " + cleanup.string()), 0);
+  EXPECT_NE(file_text(cleanup).find("removed 0 "), std::string::npos) << file_text(cleanup);
 }
 
 TEST(DistributedMission, RealTimeModeFlysOnTheWallClock) {
