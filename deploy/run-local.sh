@@ -132,11 +132,15 @@ for attempt in 1 2 3 4 5; do
   done
   status=0
   wait "$gs" || status=$?
-  # 4: the domain is another mission's and nothing was flown.
-  if [ "$status" -eq 4 ] && [ -z "$pinned_domain" ] && [ "$attempt" -lt 5 ]; then
-    echo "run-local: DDS domain $domain is in use by another mission; trying another" >&2
+  # 4: the domain is another mission's and nothing was flown: its agents
+  # never started flying, stop them now; try another domain unless pinned.
+  if [ "$status" -eq 4 ]; then
     stop_all
-    continue
+    if [ -z "$pinned_domain" ] && [ "$attempt" -lt 5 ]; then
+      echo "run-local: DDS domain $domain is in use by another mission; trying another" >&2
+      continue
+    fi
+    break
   fi
   for p in "${pids[@]:1}"; do
     # Agents end on the ground station's stop command; give them a moment,

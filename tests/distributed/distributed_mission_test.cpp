@@ -297,7 +297,11 @@ TEST(DistributedMission, TwoMissionsOnOneHostBothComplete) {
 // swarm's, byte for byte. (Main mixed the two missions' data: one exited 0
 // with another trajectory, having received twice the messages.)
 TEST(DistributedMission, AnotherMissionOnTheDomainIsRefusedAndNeverMixed) {
-  const fs::path file = scenario("paper-shared-domain", 150);
+  // Four UAVs crossing (separation binds), 40 s: cheap enough under ASan.
+  const fs::path file = kWork / "crossing-shared-domain.yaml";
+  std::ofstream(file) << std::regex_replace(
+      file_text(fs::path(FORMATION_PAPER_SCENARIO).parent_path() / "crossing.yaml"), std::regex("duration: 120"),
+      "duration: 40");
   const int domain = 20 + static_cast<int>(::getpid() % 30);
   const fs::path a = kWork / "shared-a", a_log = kWork / "shared-a.log", a_rc = kWork / "shared-a.rc";
   const fs::path b = kWork / "shared-b", b_log = kWork / "shared-b.log";
@@ -307,22 +311,35 @@ TEST(DistributedMission, AnotherMissionOnTheDomainIsRefusedAndNeverMixed) {
                   a_log.string() + " 2>&1; echo $? > " + a_rc.string() + ") &"),
             0);
   bool started = false;
-  for (int i = 0; i < 600 && !started; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  for (int i = 0; i < 1200 && !started; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
     started = file_text(a_log).find("mission start") != std::string::npos;
   }
   ASSERT_TRUE(started) << file_text(a_log);
+  // Mission A's clock (lockstep) held until the second station has seen it,
+  // so they meet mid-flight however fast A flies; A's agents tolerate a
+  // silent station for 5 s, and nothing of A times out in that time.
+  const std::string station_a = "'[g]round_station --scenario " + file.string() + " --out " + a.string() + " '";
+  ASSERT_EQ(shell("pkill -STOP -f " + station_a), 0);
   // Forged samples of mission 0 on every topic of UAV 2 and on the threats.
-  ASSERT_EQ(shell(std::string(FORMATION_ROGUE_BIN) + " " + on_domain + " --mission 0 --seconds 2 > /dev/null 2>&1 &"),
+  EXPECT_EQ(shell(std::string(FORMATION_ROGUE_BIN) + " " + on_domain + " --mission 0 --seconds 3 > /dev/null 2>&1 &"),
             0);
-  const int b_code = shell(run_local(file, b, on_domain + " --mission b2") + " > " + b_log.string() + " 2>&1");
-  EXPECT_EQ(b_code, 4) << file_text(b_log);
+  const fs::path b_rc = kWork / "shared-b.rc";
+  fs::remove(b_rc);
+  EXPECT_EQ(shell("(" + run_local(file, b, on_domain + " --mission b2") + " > " + b_log.string() + " 2>&1; echo $? > " +
+                  b_rc.string() + ") &"),
+            0);  // (no ASSERT between the STOP and the CONT: A must not be left stopped)
+  for (int i = 0; i < 400 && file_text(b_log).find("in use by another mission") == std::string::npos; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_EQ(shell("pkill -CONT -f " + station_a), 0);
+  for (int i = 0; i < 600 && !fs::exists(b_rc); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_EQ(file_text(b_rc), "4\n") << file_text(b_log);
   EXPECT_NE(file_text(b_log).find("is in use by another mission"), std::string::npos) << file_text(b_log);
   EXPECT_FALSE(fs::exists(b / "results.json")) << "nothing was flown";
   for (int i = 0; i < 1200 && !fs::exists(a_rc); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
   ASSERT_EQ(file_text(a_rc), "0\n") << file_text(a_log);
   const auto r = results(a);
-  EXPECT_EQ(r["steps"].get<int>(), 150);
+  EXPECT_EQ(r["steps"].get<int>(), 40);
   EXPECT_GT(r["comms"]["foreign_samples_refused"].get<double>(), 0) << "no foreign sample was counted";
   EXPECT_EQ(r["threat_map_changes"], 0);
   const fs::path swarm = kWork / "shared-swarm";
