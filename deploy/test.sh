@@ -18,5 +18,10 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
 # deletes its StatisticsReaderImpl through a pointer of another size
 # (new-delete-type-mismatch inside libfastrtps at participant deletion),
 # so that one check is off here; leaks and every other check stay on.
+# The three longest integration tests check the method's numbers (within 2 %
+# of the reference, two runs alike), not memory: they run in the Release
+# pass, and are left out here to keep CI under 30 minutes (they took 174 s
+# of its 33 under ASan).
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:new_delete_type_mismatch=0 \
-  ctest --test-dir "$root/build-asan" --output-on-failure -j "$(nproc)" -L integration
+  ctest --test-dir "$root/build-asan" --output-on-failure -j "$(nproc)" -L integration \
+    -E 'WithinTwoPercentOfTheCentralizedReference|ShortRadioWithinTwoPercentOfTheReference|TwoLockstepRunsGiveIdenticalResults' 
