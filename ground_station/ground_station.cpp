@@ -647,15 +647,11 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
-  if (!mission.empty()) {
-    const auto id = formation::dds::mission_from_hex(mission);
-    if (!id) {
-      std::cerr << "error: --mission " << mission << ": expected 1 to 16 hex digits\n";
-      return 2;
-    }
+  if (const auto id = formation::dds::mission_option(mission, opt.scenario)) {
     opt.mission = *id;
   } else {
-    opt.mission = formation::dds::mission_of_file(opt.scenario);
+    std::cerr << "error: --mission " << mission << ": expected 1 to 16 hex digits\n";
+    return 2;
   }
   if (transport == "udp") opt.transport = formation::dds::Transport::kUdp;
   model::Scenario scenario;

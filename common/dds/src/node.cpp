@@ -51,6 +51,10 @@ MissionId mission_of_file(const std::string& path) {
   return mission_of_text(text.str());
 }
 
+std::optional<MissionId> mission_option(const std::string& text, const std::string& scenario_path) {
+  return text.empty() ? std::optional<MissionId>(mission_of_file(scenario_path)) : mission_from_hex(text);
+}
+
 // Remembers the participants of other missions as they are discovered
 // (called from a DDS thread).
 class Node::Discovery : public fdds::DomainParticipantListener {

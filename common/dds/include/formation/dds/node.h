@@ -95,6 +95,9 @@ std::optional<MissionId> mission_from_hex(const std::string& text);
 // scenario file's bytes, so every process of one scenario agrees.
 MissionId mission_of_text(const std::string& text);
 MissionId mission_of_file(const std::string& path);  // of its bytes (0 bytes if unreadable)
+// A program's --mission: the hex text when given, else mission_of_file of
+// its scenario; nullopt for text that is not 1 to 16 hex digits.
+std::optional<MissionId> mission_option(const std::string& text, const std::string& scenario_path);
 
 template <class T>
 class Writer {
