@@ -27,11 +27,14 @@ done
 [ -f "$scenario" ] || { echo "error: $scenario: cannot open file" >&2; exit 2; }
 [ -x "$bin/common/reference/formation_compare" ] || "$root/deploy/build.sh"
 mkdir -p "$out"
-"$bin/common/reference/formation_reference" --scenario "$scenario" --out "$out/reference" >/dev/null
+# Exit 3 is a mission flown to its end with a safety violation (the
+# verdict is in its results.json): still compared; any other failure stops.
+flown() { "$@" || { rc=$?; [ "$rc" -eq 3 ] || exit "$rc"; }; }
+flown "$bin/common/reference/formation_reference" --scenario "$scenario" --out "$out/reference" >/dev/null
 if [ "$in_process" = 1 ]; then
-  "$bin/common/reference/formation_reference" --scenario "$scenario" --policy distributed --rounds "$rounds" \
+  flown "$bin/common/reference/formation_reference" --scenario "$scenario" --policy distributed --rounds "$rounds" \
     --out "$out/distributed" >/dev/null
 else
-  "$root/deploy/run-local.sh" "$scenario" "$out/distributed" --rounds "$rounds" </dev/null >/dev/null
+  flown "$root/deploy/run-local.sh" "$scenario" "$out/distributed" --rounds "$rounds" </dev/null >/dev/null
 fi
 "$bin/common/reference/formation_compare" --scenario "$scenario" "$out/reference" "$out/distributed"
