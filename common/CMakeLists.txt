@@ -4,8 +4,10 @@
 #   planning/   the distributed method without a transport: local planner, in-process swarm
 #   reference/  formation_reference, the centralized single-process run
 #   dds/        message types (generated from idl/) and the DDS participant wrapper
+#   report/     report.html from a run's output directory (formation_report)
 add_subdirectory(solver)
 add_subdirectory(model)
 add_subdirectory(planning)
 add_subdirectory(reference)
 add_subdirectory(dds)
+add_subdirectory(report)

@@ -6,6 +6,7 @@
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/deploy/install-deps.sh"
+"$root/deploy/install-web-deps.sh"
 
 build_dir="$root/build"
 args=(-DCMAKE_BUILD_TYPE=Release)

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs, with apt-get only, the Debian 12 packages this project builds and
 # runs with. Idempotent: when everything is present it prints nothing and
-# exits 0. Nothing is downloaded from anywhere but Debian's archive.
+# exits 0. Nothing is downloaded from anywhere but Debian's archive (the npm
+# packages come from deploy/install-web-deps.sh).
 set -euo pipefail
 
 packages=(
@@ -20,6 +21,9 @@ packages=(
   iproute2 nftables      # network-namespace fault-injection tests
   gnuplot-nox            # the plots in docs/ (deploy/coordination-study.sh)
   clang libclang-rt-14-dev    # libFuzzer targets (deploy/fuzz.sh)
+  libcpp-httplib-dev     # the ground station's dashboard (HTTP on 127.0.0.1)
+  chromium               # the dashboard and report tests (headless)
+  nodejs                 # npm, for the front-end packages (deploy/install-web-deps.sh)
 )
 
 missing=()

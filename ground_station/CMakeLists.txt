@@ -5,4 +5,4 @@ target_include_directories(formation_operator_commands PUBLIC ${CMAKE_CURRENT_SO
 target_link_libraries(formation_operator_commands PUBLIC formation::model PRIVATE formation::compiler_options)
 add_executable(ground_station ground_station.cpp)
 target_link_libraries(ground_station PRIVATE
-  formation::dds formation_operator_commands formation::model CLI11::CLI11 formation::compiler_options)
+  formation::dds formation_operator_commands formation::model formation::report CLI11::CLI11 formation::compiler_options)

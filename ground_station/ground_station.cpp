@@ -6,9 +6,10 @@
 // from a file, logs every UAV's reported state and the connectivity of the
 // formation, and writes DIR/trajectory.csv, DIR/connectivity.csv,
 // DIR/events.csv (operator and scenario commands with their outcome),
-// DIR/links.csv (whose data each agent used at each step) and
-// DIR/results.json with the metrics module of
-// formation_reference. Exit codes: 0 done, 2 bad input, 1 failure (agents
+// DIR/links.csv (whose data each agent used at each step),
+// DIR/results.json with the metrics module of formation_reference, and
+// DIR/report.html (with scenario.yaml, threats.json and solver.csv, what
+// formation_report needs to draw it again). Exit codes: 0 done, 2 bad input, 1 failure (agents
 // never appeared or a UAV was lost without a kill command), 130 interrupted.
 
 #include <CLI/CLI.hpp>
@@ -30,6 +31,7 @@
 #include "formation/dds/conversions.h"
 #include "formation/dds/node.h"
 #include "formation/model/communication_graph.h"
+#include "formation/model/flight_record.h"
 #include "formation/model/metrics.h"
 #include "formation/model/output_dir.h"
 #include "formation/model/scenario.h"
@@ -37,6 +39,7 @@
 #include "formation/planning/fault_state.h"
 #include "formation/planning/local_planner.h"
 #include "formation/model/scenario_timeline.h"
+#include "formation/report/report.h"
 #include "operator_commands.h"
 
 namespace {
@@ -52,6 +55,7 @@ constexpr int kExitDomainInUse = 4;
 
 struct Options {
   std::string scenario, out;
+  std::string scenario_text;  // the file as read at start, kept in the output directory
   bool realtime = false;
   int domain = 0;
   std::string qos = FORMATION_DEFAULT_QOS_FILE;
@@ -562,6 +566,14 @@ class GroundStation {
     for (const auto& l : links_) links << l.t << "," << l.id << "," << l.neighbour << "," << l.distance << "\n";
     model::write_text_atomically((out / "links.csv").string(), links.str());
     model::write_text_atomically((out / "results.json").string(), json.dump(2) + "\n");
+    // What formation_report needs besides the above, then the report itself.
+    model::write_scenario_copy(opt_.out, opt_.scenario_text);
+    model::write_threat_timeline((out / "threats.json").string(), timeline_);
+    model::write_solver_csv((out / "solver.csv").string(), solver_.solve_ms);
+    const auto report_start = Clock::now();
+    const std::string report = report::write_report(opt_.out);
+    std::fprintf(stderr, "ground_station: report %s written in %.2f s\n", report.c_str(),
+                 std::chrono::duration<double>(Clock::now() - report_start).count());
     std::printf("%s (distributed, %s): %d steps in %.2f s wall (%.0fx real time); P_r %.3f, P_m %.3f, energy %.4g J, "
                 "min separation %.1f m, connected %.3f\nresults: %s\n",
                 s0.name.c_str(), opt_.realtime ? "realtime" : "lockstep", completed, wall,
@@ -657,7 +669,11 @@ int main(int argc, char** argv) {
   model::Scenario scenario;
   try {
     scenario = model::load_scenario(opt.scenario);
+    opt.scenario_text = model::read_text_file(opt.scenario);
   } catch (const model::ScenarioError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::runtime_error& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;
   }

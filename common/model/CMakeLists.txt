@@ -2,6 +2,7 @@
 # files, kinematics, threat geometry, the NLP builders, metrics.
 add_library(formation_model
   src/communication_graph.cpp
+  src/flight_record.cpp
   src/formation_problem.cpp
   src/metrics.cpp
   src/problem_builder.cpp
@@ -11,6 +12,7 @@ add_library(formation_model
   src/scenario.cpp
   src/scenario_generator.cpp
   src/scenario_timeline.cpp
+  src/step_figures.cpp
   src/threat_geometry.cpp)
 add_library(formation::model ALIAS formation_model)
 target_include_directories(formation_model

@@ -7,7 +7,7 @@ target_link_libraries(formation_reference_mission
 
 add_executable(formation_reference formation_reference_main.cpp)
 target_link_libraries(formation_reference PRIVATE
-  formation_reference_mission CLI11::CLI11 formation::compiler_options)
+  formation_reference_mission formation::report CLI11::CLI11 formation::compiler_options)
 
 # Scenarios of any size (benchmarks, scaling runs).
 add_executable(formation_scenario formation_scenario_main.cpp)

@@ -1,9 +1,11 @@
 // formation_reference --scenario FILE --out DIR [--policy formation|naive|distributed]
 // The centralized reference run (formation, naive), or the in-process swarm
 // of local planners (distributed: the agents' method without processes or
-// DDS, common/planning/swarm.h): writes DIR/trajectory.csv and
-// DIR/results.json, DIR/events.csv (faults and reconfigurations; both
-// apply the scenario's faults) and DIR/links.csv for the swarm.
+// DDS, common/planning/swarm.h): writes DIR/trajectory.csv,
+// DIR/connectivity.csv, DIR/results.json, DIR/events.csv (faults and
+// reconfigurations; both apply the scenario's faults), DIR/links.csv for the
+// swarm, and DIR/report.html with what formation_report needs to draw it
+// again (scenario.yaml, threats.json, solver.csv).
 // Exit codes: 0 done, 2 bad command line or scenario (nothing written), 1 failure.
 
 #include <CLI/CLI.hpp>
@@ -15,10 +17,12 @@
 #include <thread>
 #include <algorithm>
 
+#include "formation/model/flight_record.h"
 #include "formation/model/metrics.h"
 #include "formation/model/output_dir.h"
 #include "formation/model/scenario.h"
 #include "formation/planning/swarm.h"
+#include "formation/report/report.h"
 #include "reference_mission.h"
 
 int main(int argc, char** argv) {
@@ -55,11 +59,16 @@ int main(int argc, char** argv) {
 
   using namespace formation;
   model::Scenario scenario;
+  std::string scenario_text;  // kept in the output directory (formation_report)
   try {
     std::vector<std::string> warnings;
     scenario = model::load_scenario(scenario_path, &warnings);
+    scenario_text = model::read_text_file(scenario_path);
     for (const auto& w : warnings) std::cerr << "warning: " << w << "\n";
   } catch (const model::ScenarioError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::runtime_error& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;
   }
@@ -130,13 +139,20 @@ int main(int argc, char** argv) {
     nlohmann::json json = results.to_json();
     if (!extra.is_null()) json["swarm"] = extra;
     model::write_text_atomically((out / "results.json").string(), json.dump(2) + "\n");
+    // What formation_report needs besides the above, then the report itself.
+    model::write_scenario_copy(out_dir, scenario_text);
+    model::write_threat_timeline((out / "threats.json").string(), model::ScenarioTimeline(scenario));
+    model::write_solver_csv((out / "solver.csv").string(), results.solver.solve_ms);
+    model::write_connectivity_csv((out / "connectivity.csv").string(),
+                                  model::connectivity_series(scenario, model::read_trajectory_csv((out / "trajectory.csv").string())));
+    const std::string report = report::write_report(out_dir);
     std::printf("%s (%s): %d steps in %.2f s wall; P_r %.3f, P_m %.3f, energy %.4g J, "
                 "min separation %.1f m, terrain clearance %.1f m, connected %.3f\n",
                 scenario.name.c_str(), policy.c_str(), results.steps, results.wall_s,
                 results.p_r.overall, results.p_m.overall, results.energy_j, results.min_separation_m,
                 results.terrain_clearance_min_m, results.connected_fraction);
     std::printf("%s\n", results.safety.summary().c_str());
-    std::printf("results: %s\n", (out / "results.json").string().c_str());
+    std::printf("results: %s\nreport: %s\n", (out / "results.json").string().c_str(), report.c_str());
     return results.safety.ok ? 0 : model::kExitSafetyViolated;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";

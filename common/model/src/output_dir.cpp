@@ -7,7 +7,8 @@
 
 namespace formation::model {
 
-const char* const kRunOutputs[5] = {"results.json", "trajectory.csv", "connectivity.csv", "events.csv", "links.csv"};
+const char* const kRunOutputs[9] = {"results.json", "trajectory.csv", "connectivity.csv", "events.csv", "links.csv",
+                                    "scenario.yaml", "threats.json", "solver.csv", "report.html"};
 
 void prepare_output_dir(const std::string& dir) {
   namespace fs = std::filesystem;

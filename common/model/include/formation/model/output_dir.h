@@ -8,8 +8,9 @@
 
 namespace formation::model {
 
-// The files a run writes into its directory (metrics.h, planning/fault_state.h).
-extern const char* const kRunOutputs[5];
+// The files a run writes into its directory (metrics.h, planning/fault_state.h,
+// flight_record.h, report/report.h).
+extern const char* const kRunOutputs[9];
 
 // Throws std::runtime_error naming the directory and the reason.
 void prepare_output_dir(const std::string& dir);

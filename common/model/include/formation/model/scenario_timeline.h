@@ -25,6 +25,8 @@ class ScenarioTimeline {
   const Scenario& initial() const { return versions_.front().second; }
   const Scenario& current() const { return versions_.back().second; }
   int changes() const { return static_cast<int>(versions_.size()) - 1; }
+  // (time from which it is in force, version); the first one's time is −∞.
+  const std::deque<std::pair<double, Scenario>>& versions() const { return versions_; }
 
  private:
   std::deque<std::pair<double, Scenario>> versions_;

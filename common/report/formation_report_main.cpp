@@ -1,0 +1,33 @@
+// formation_report OUTDIR: writes OUTDIR/report.html again from the run's
+// logs alone (scenario.yaml, threats.json, trajectory.csv, connectivity.csv,
+// events.csv, results.json, solver.csv), so that an old run can be looked at
+// with today's pictures. Exit codes: 0 written, 2 a file missing or malformed
+// (named; nothing is written), 1 failure.
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+
+#include "formation/report/report.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"Mission report: OUTDIR/report.html from a run's output directory"};
+  std::string out_dir;
+  app.add_option("OUTDIR", out_dir, "a run's output directory (formation_reference --out, ground_station --out)")
+      ->required();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  try {
+    std::printf("report: %s\n", formation::report::write_report(out_dir).c_str());
+    return 0;
+  } catch (const formation::report::ReportError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Installs the front-end packages of common/report/web/package.json (uPlot,
+# bundled into report.html and the dashboard at build time; playwright-core,
+# which drives Debian's chromium in the dashboard test) from the npm registry,
+# exactly as package-lock.json pins them, into build-web/node_modules: never
+# into the source tree. Idempotent: nothing happens while the installed lock
+# matches. Usage: deploy/install-web-deps.sh
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+src="$root/common/report/web"
+dest="$root/build-web"
+if [ -f "$dest/package-lock.json" ] && cmp -s "$src/package-lock.json" "$dest/package-lock.json" &&
+   [ -f "$dest/node_modules/uplot/dist/uPlot.iife.min.js" ]; then
+  exit 0
+fi
+command -v npm >/dev/null || { echo "install-web-deps: npm not found (deploy/install-deps.sh installs it)" >&2; exit 1; }
+mkdir -p "$dest"
+cp "$src/package.json" "$src/package-lock.json" "$dest/"
+echo "install-web-deps: npm ci in $dest"
+# No browser download: playwright-core drives /usr/bin/chromium.
+(cd "$dest" && PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD=1 npm ci --no-audit --no-fund --loglevel=error >/dev/null)
