@@ -3,6 +3,31 @@
 add_library(formation_operator_commands STATIC operator_commands.cpp)
 target_include_directories(formation_operator_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(formation_operator_commands PUBLIC formation::model PRIVATE formation::compiler_options)
+
+# The live dashboard (cpp-httplib, header-only in Debian's libcpp-httplib-dev);
+# its page (web/) and the map shared with report.html are compiled in.
+# (Debian builds it as a library with TLS, zlib and brotli support: its
+# pkg-config flags make the header match that library.)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+find_package(Threads REQUIRED)
+set(web ${CMAKE_CURRENT_SOURCE_DIR}/web)
+set(map_js ${PROJECT_SOURCE_DIR}/common/report/web/map.js)
+set(assets_cpp ${CMAKE_CURRENT_BINARY_DIR}/dashboard_assets.cpp)
+set(asset_list "kDashboardHtml=${web}/dashboard.html;kDashboardCss=${web}/dashboard.css;kDashboardJs=${web}/dashboard.js;kMapJs=${map_js}")
+string(REPLACE ";" "\\;" asset_arg "${asset_list}")
+add_custom_command(OUTPUT ${assets_cpp}
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${assets_cpp} -DNAMESPACE=formation::ground_station::assets
+          "-DASSETS=${asset_arg}" -P ${PROJECT_SOURCE_DIR}/common/cmake/EmbedAssets.cmake
+  DEPENDS ${web}/dashboard.html ${web}/dashboard.css ${web}/dashboard.js ${map_js}
+          ${PROJECT_SOURCE_DIR}/common/cmake/EmbedAssets.cmake
+  COMMENT "Embedding the dashboard's web assets")
+add_library(formation_dashboard STATIC dashboard.cpp ${assets_cpp})
+target_include_directories(formation_dashboard PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(formation_dashboard PUBLIC nlohmann_json::nlohmann_json Threads::Threads
+                      PRIVATE PkgConfig::HTTPLIB formation::compiler_options)
+
 add_executable(ground_station ground_station.cpp)
 target_link_libraries(ground_station PRIVATE
-  formation::dds formation_operator_commands formation::model formation::report CLI11::CLI11 formation::compiler_options)
+  formation::dds formation_operator_commands formation_dashboard formation::model formation::report CLI11::CLI11
+  formation::compiler_options)

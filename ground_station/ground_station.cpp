@@ -40,6 +40,8 @@
 #include "formation/planning/local_planner.h"
 #include "formation/model/scenario_timeline.h"
 #include "formation/report/report.h"
+#include "dashboard.h"
+#include "formation/model/step_figures.h"
 #include "operator_commands.h"
 
 namespace {
@@ -64,6 +66,8 @@ struct Options {
   bool reconfigure = true;
   formation::dds::Transport transport = formation::dds::Transport::kDefault;
   formation::dds::MissionId mission = 0;
+  bool dashboard = true;
+  ground_station::DashboardOptions dashboard_options;
 };
 
 // Reports (round −1 states) and hellos, filled from the DDS threads.
@@ -94,18 +98,19 @@ class Inbox {
 // Operator lines, read on their own thread so a silent stdin never blocks the clock.
 class CommandQueue {
  public:
-  void push(std::string line, int number) {
+  // `where`: "line 3" (stdin or --commands) or "dashboard command 2".
+  void push(std::string line, std::string where) {
     std::lock_guard lock(mutex_);
-    lines_.emplace_back(number, std::move(line));
+    lines_.emplace_back(std::move(where), std::move(line));
   }
-  std::vector<std::pair<int, std::string>> take() {
+  std::vector<std::pair<std::string, std::string>> take() {
     std::lock_guard lock(mutex_);
     return std::exchange(lines_, {});
   }
 
  private:
   std::mutex mutex_;
-  std::vector<std::pair<int, std::string>> lines_;
+  std::vector<std::pair<std::string, std::string>> lines_;
 };
 
 using planning::MissionEvent;
@@ -139,18 +144,25 @@ class GroundStation {
   void read_commands_from(std::istream& in, bool follow) {
     if (!follow) {
       std::string line;
-      for (int number = 1; std::getline(in, line); ++number) queue_->push(line, number);
+      for (int number = 1; std::getline(in, line); ++number) queue_->push(line, "line " + std::to_string(number));
       return;
     }
     std::thread([queue = queue_, &in] {
       std::string line;
-      for (int number = 1; std::getline(in, line); ++number) queue->push(line, number);
+      for (int number = 1; std::getline(in, line); ++number) queue->push(line, "line " + std::to_string(number));
     }).detach();
   }
 
   int run() {
     const model::Scenario& s0 = timeline_.initial();
     const int n = static_cast<int>(s0.uavs.size());
+    if (opt_.dashboard) {
+      dashboard_ = std::make_unique<ground_station::Dashboard>(
+          opt_.dashboard_options, dashboard_scenario(), [this](const std::string& line) { return from_dashboard(line); });
+      dashboard_->publish({{"step", -1}});
+      std::fprintf(stderr, "ground_station: dashboard %s%s\n", dashboard_->url().c_str(),
+                   opt_.dashboard_options.token.empty() ? "" : " (token required: ?token=...)");
+    }
     publish_threat_map(0.0);
     std::fprintf(stderr, "ground_station: mission %s on DDS domain %d\n", formation::dds::to_hex(opt_.mission).c_str(),
                  opt_.domain);
@@ -201,6 +213,7 @@ class GroundStation {
       if (!opt_.realtime) command(CommandKind::kStep, step);
       if (!collect_step(step, t)) break;
       completed = step + 1;
+      publish_dashboard(step, t, start, false);
       // Lockstep: nobody left to step. Real time: the UAVs fly on without
       // the station (its own link may be the one that is down).
       if (static_cast<int>(faults_.killed().size()) == n ||
@@ -208,6 +221,7 @@ class GroundStation {
         break;
     }
     command(CommandKind::kStop, -1);
+    if (completed > 0) publish_dashboard(completed - 1, (completed - 1) * s0.time.dt, start, true);
     const double wall = std::chrono::duration<double>(Clock::now() - start).count();
     const bool safe = write_results(completed, wall);
     if (g_interrupted) return 130;
@@ -275,17 +289,17 @@ class GroundStation {
 
   void apply_due_commands(int step, double t) {
     // Lines typed (or piped) since the last step.
-    for (auto& [number, line] : queue_->take()) {
+    for (auto& [where, line] : queue_->take()) {
       try {
         auto c = ground_station::parse_operator_command(line);
         if (!c) continue;
         c->text = line;
-        c->where = "line " + std::to_string(number);
+        c->where = where;
         if (c->at && *c->at + 1e-9 < t) throw ground_station::OperatorCommandError(
             "at " + std::to_string(*c->at) + ": that time has passed (now t = " + std::to_string(t) + ")");
         scheduled_.push_back(*c);
       } catch (const ground_station::OperatorCommandError& e) {
-        refuse(step, t, "operator", line, "line " + std::to_string(number) + ": " + e.what());
+        refuse(step, t, source_of(where), line, where + ": " + e.what());
       }
     }
     std::vector<OperatorCommand> later;
@@ -300,7 +314,7 @@ class GroundStation {
         later.push_back(c);
         continue;
       }
-      const std::string source = c.where == "scenario faults" ? "scenario" : "operator";
+      const std::string source = source_of(c.where);
       try {
         ground_station::apply_operator_command(c, t, next, flying);
         switch (c.verb) {
@@ -351,6 +365,104 @@ class GroundStation {
     }
     membership_news_.clear();
     if (!reconfigured_by.empty()) announce_assignment(step, t, reconfigured_by);
+  }
+
+  // A line typed into the dashboard: queued like a line of stdin (so that
+  // a refusal is logged in events.csv the same way); the parser's refusal
+  // is also returned at once for the page.
+  std::string from_dashboard(const std::string& line) {
+    std::string refusal;
+    try {
+      if (!ground_station::parse_operator_command(line)) return "nothing to do: an empty line or a comment";
+    } catch (const ground_station::OperatorCommandError& e) {
+      refusal = e.what();
+    }
+    const std::string where = "dashboard command " + std::to_string(++dashboard_commands_);
+    queue_->push(line, where);
+    return refusal.empty() ? "" : where + ": " + refusal;
+  }
+
+  // What the dashboard's page needs once: names, limits, the map's extent.
+  nlohmann::json dashboard_scenario() const {
+    const model::Scenario& s = timeline_.initial();
+    nlohmann::json uavs = nlohmann::json::array(), bounds = nlohmann::json::array();
+    for (const auto& u : s.uavs) {
+      uavs.push_back({{"id", u.id}, {"role", report::role_index(u.role)}});
+      bounds.push_back({u.position.x(), u.position.y()});
+    }
+    for (double t = 0; t <= s.time.duration; t += std::max(1.0, s.time.duration / 20)) {
+      const Eigen::Vector3d p = s.leader.position_at(t);
+      bounds.push_back({p.x(), p.y()});
+    }
+    for (const auto& th : s.threats) {
+      const Eigen::Vector2d c = th.kind == model::ThreatKind::kMountain ? th.center : th.position.head<2>();
+      const double r = th.kind == model::ThreatKind::kMountain ? th.radius : th.range;
+      bounds.push_back({c.x() - r, c.y() - r});
+      bounds.push_back({c.x() + r, c.y() + r});
+    }
+    return {{"name", s.name},
+            {"mission", formation::dds::to_hex(opt_.mission)},
+            {"domain", opt_.domain},
+            {"mode", opt_.realtime ? "realtime" : "lockstep"},
+            {"steps", s.time.steps()},
+            {"dt", s.time.dt},
+            {"limits", {{"d_min", s.safety.d_min}, {"comm_range", s.safety.comm_range},
+                        {"link_limit", s.safety.comm_range - s.safety.link_margin}}},
+            {"uavs", uavs},
+            {"bounds", bounds}};
+  }
+
+  // The step just collected, for the page: positions, links and their
+  // state, the threats in force, jammed sectors, the latest events.
+  void publish_dashboard(int step, double t, Clock::time_point start, bool finished) {
+    if (!dashboard_) return;
+    const model::Scenario& s = timeline_.current();
+    nlohmann::json uavs = nlohmann::json::array(), links = nlohmann::json::array(), threats = nlohmann::json::array(),
+                   sectors = nlohmann::json::array(), events = nlohmann::json::array();
+    int alive = 0;
+    for (const auto& r : step_rows_) {
+      uavs.push_back({{"id", r.id}, {"role", report::role_index(r.role)}, {"alive", r.alive},
+                      {"x", r.p.x()}, {"y", r.p.y()}, {"z", r.p.z()}});
+      alive += r.alive;
+    }
+    const double link_limit = s.safety.comm_range - s.safety.link_margin;
+    for (size_t a = 0; a < step_rows_.size(); ++a)
+      for (size_t b = a + 1; b < step_rows_.size(); ++b) {
+        const auto &ra = step_rows_[a], &rb = step_rows_[b];
+        if (!ra.alive || !rb.alive) continue;
+        const double d = (ra.p - rb.p).norm();
+        if (d > s.safety.comm_range) continue;
+        const char* state = faults_.radio().is_cut(ra.id, rb.id) ? "cut" : d > link_limit ? "stretched" : "ok";
+        links.push_back({{"a", ra.id}, {"b", rb.id}, {"state", state}});
+      }
+    for (const auto& th : s.threats)
+      if (th.active_at(t)) threats.push_back(report::map_threat(th));
+    if (!step_rows_.empty())
+      for (const auto& f : model::step_figures(timeline_, step_rows_))
+        for (const auto& q : f.sectors)
+          sectors.push_back({q.jammer, q.threat, q.site.x(), q.site.y(), q.bearing, q.half_angle, q.inner, q.outer});
+    for (size_t k = events_.size() > 30 ? events_.size() - 30 : 0; k < events_.size(); ++k)
+      events.push_back({{"t", events_[k].t}, {"source", events_[k].source}, {"command", events_[k].command},
+                        {"outcome", events_[k].outcome}});
+    const double wall = std::chrono::duration<double>(Clock::now() - start).count();
+    dashboard_->publish({{"step", step},
+                         {"steps", timeline_.initial().time.steps()},
+                         {"t", t},
+                         {"real_time_factor", wall > 0 ? (step + 1) * s.time.dt / wall : 0.0},
+                         {"alive", alive},
+                         {"uavs_total", timeline_.initial().uavs.size()},
+                         {"uavs", uavs},
+                         {"links", links},
+                         {"threats", threats},
+                         {"sectors", sectors},
+                         {"events", events},
+                         {"finished", finished}});
+  }
+
+  // events.csv's source of a command from `where`.
+  static std::string source_of(const std::string& where) {
+    if (where.rfind("scenario faults", 0) == 0) return "scenario";
+    return where.rfind("dashboard", 0) == 0 ? "dashboard" : "operator";
   }
 
   static void refuse_unless(const std::string& refusal) {
@@ -426,6 +538,7 @@ class GroundStation {
     std::lock_guard lock(inbox_.mutex_);
     const auto& reports = inbox_.reports_[step];
     std::vector<model::TrajectoryRow> now;
+    step_rows_.clear();
     for (const auto& uav : s.uavs) {
       if (faults_.killed().count(uav.id)) continue;
       const bool was_lost = faults_.lost().count(uav.id) > 0;
@@ -450,6 +563,7 @@ class GroundStation {
       logged_.insert({step, uav.id});
       rows_.push_back(r);
       now.push_back(r);
+      step_rows_.push_back(r);
       solver_.solve_ms.push_back(m.solve_ms());
       if (m.solver_status() == static_cast<int>(planning::SolveOutcome::kStoppedShort)) ++solver_.max_iter_hits;
       if (m.solver_status() == static_cast<int>(planning::SolveOutcome::kFailed)) ++solver_.failures;
@@ -620,6 +734,10 @@ class GroundStation {
   long long old_epoch_rows_ = 0;
   std::chrono::system_clock::time_point epoch_;
   int seq_ = 0, revision_ = -1;
+  std::vector<model::TrajectoryRow> step_rows_;  // the last step collected
+  std::atomic<int> dashboard_commands_{0};
+  // Last: its server threads call into the members above, so it goes first.
+  std::unique_ptr<ground_station::Dashboard> dashboard_;
 };
 
 }  // namespace
@@ -650,6 +768,15 @@ int main(int argc, char** argv) {
   app.add_flag("--check", check_only, "only check the scenario and the options, start nothing");
   app.add_option("--commands", opt.commands,
                  "operator commands, one per line: '-' stdin (default), a file, or '' for none");
+  app.add_flag("!--no-dashboard", opt.dashboard, "serve no dashboard");
+  app.add_option("--dashboard-host", opt.dashboard_options.host,
+                 "address the dashboard listens on (default 127.0.0.1; any other needs a token)");
+  app.add_option("--dashboard-port", opt.dashboard_options.port, "its port (default 0: any free one, printed at start)")
+      ->transform(formation::dds::decimal_integer())
+      ->check(CLI::Range(0, 65535));
+  app.add_option("--dashboard-token", opt.dashboard_options.token,
+                 "a token every dashboard request must carry (default: $FORMATION_DASHBOARD_TOKEN)")
+      ->envname("FORMATION_DASHBOARD_TOKEN");
   std::string mission;
   app.add_option("--mission", mission,
                  "the mission's identity, 1-16 hex digits (default: derived from the scenario file's bytes); "
@@ -666,6 +793,11 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (transport == "udp") opt.transport = formation::dds::Transport::kUdp;
+  if (opt.dashboard)
+    if (const auto refusal = ground_station::check_dashboard_options(opt.dashboard_options)) {
+      std::cerr << "error: " << *refusal << "\n";
+      return 2;
+    }
   model::Scenario scenario;
   try {
     scenario = model::load_scenario(opt.scenario);

@@ -20,6 +20,14 @@ namespace {
 using nlohmann::json;
 constexpr double kPi = 3.14159265358979323846;
 
+json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+// Rounded to a centimetre (or 4 digits for small values): the page needs no
+// more, and the file stays small for long, large missions.
+double cm(double v) { return std::round(v * 100.0) / 100.0; }
+
+}  // namespace
+
 int role_index(model::Role r) {
   switch (r) {
     case model::Role::kReconnaissance: return 0;
@@ -29,13 +37,7 @@ int role_index(model::Role r) {
   return 0;
 }
 
-json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-
-// Rounded to a centimetre (or 4 digits for small values): the page needs no
-// more, and the file stays small for long, large missions.
-double cm(double v) { return std::round(v * 100.0) / 100.0; }
-
-json threat_json(const model::Threat& t) {
+json map_threat(const model::Threat& t) {
   json j = {{"id", t.id}, {"kind", model::to_string(t.kind)}, {"appear", t.appear_at}};
   j["disappear"] = t.disappear_at >= 1e299 ? json(nullptr) : json(t.disappear_at);
   if (t.kind == model::ThreatKind::kMountain) {
@@ -59,10 +61,11 @@ json threat_json(const model::Threat& t) {
   return j;
 }
 
+namespace {
+
 // Event markers on the map: the UAVs a kill, cut, restore or loss names, at
 // their positions at that time; reconfigurations at the formation's centre.
-json markers_of(const RunRecord& run, const std::vector<model::StepFigures>& steps,
-                const std::map<double, std::map<int, Eigen::Vector3d>>& where) {
+json markers_of(const RunRecord& run, const std::map<double, std::map<int, Eigen::Vector3d>>& where) {
   json out = json::array();
   const std::regex verb(R"((kill_uav|kill|cut_link|cut|restore_link|restore|lost|rejoin)((\s+\d+)+))");
   for (const auto& e : run.events) {
@@ -95,7 +98,6 @@ json markers_of(const RunRecord& run, const std::vector<model::StepFigures>& ste
     p /= n;
     out.push_back({{"t", e.t}, {"kind", kind}, {"x", cm(p.x())}, {"y", cm(p.y())}, {"label", e.command}});
   }
-  (void)steps;
   return out;
 }
 
@@ -217,7 +219,7 @@ json report_data(const RunRecord& run) {
   bool first = true;
   for (const auto& [from, version] : run.timeline.versions()) {
     json threats = json::array();
-    for (const auto& threat : version.threats) threats.push_back(threat_json(threat));
+    for (const auto& threat : version.threats) threats.push_back(map_threat(threat));
     versions.push_back({{"from", first ? json(nullptr) : json(from)}, {"threats", threats}});
     first = false;
   }
@@ -226,7 +228,7 @@ json report_data(const RunRecord& run) {
   for (const auto& e : run.events)
     events.push_back({{"t", e.t}, {"step", e.step}, {"source", e.source}, {"command", e.command}, {"outcome", e.outcome}});
   data["events"] = events;
-  data["markers"] = markers_of(run, steps, where);
+  data["markers"] = markers_of(run, where);
   data["solve_ms"] = histogram(run.solve_ms);
   return data;
 }

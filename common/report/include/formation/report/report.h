@@ -16,6 +16,13 @@ namespace formation::report {
 // event markers, the solve-time histogram and the run's figures.
 nlohmann::json report_data(const RunRecord& run);
 
+// One threat as the map (web/map.js) draws it: mountains as their footprint
+// polygon, radars and missile sites as a centre and ranges. Also the
+// dashboard's.
+nlohmann::json map_threat(const model::Threat& threat);
+// 0 reconnaissance, 1 radar jammer, 2 missile jammer (map.js's colours).
+int role_index(model::Role role);
+
 // The page around the data.
 std::string report_html(const nlohmann::json& data);
 
