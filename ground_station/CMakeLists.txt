@@ -9,7 +9,7 @@ target_link_libraries(formation_operator_commands PUBLIC formation::model PRIVAT
 # (Debian builds it as a library with TLS, zlib and brotli support: its
 # pkg-config flags make the header match that library.)
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
 find_package(Threads REQUIRED)
 set(web ${CMAKE_CURRENT_SOURCE_DIR}/web)
 set(map_js ${PROJECT_SOURCE_DIR}/common/report/web/map.js)

@@ -65,6 +65,22 @@ if(FORMATION_BUILD_TESTS)
 endif()
 
 if(FORMATION_BUILD_TESTS)
+  # The mission report's pieces (common/report/) and the dashboard's HTTP contract.
+  add_executable(report_tests report/report_test.cpp)
+  target_compile_definitions(report_tests PRIVATE
+    FORMATION_REFERENCE_BIN="$<TARGET_FILE:formation_reference>"
+    FORMATION_REPORT_BIN="$<TARGET_FILE:formation_report_tool>"
+    FORMATION_PAPER_SCENARIO="${PROJECT_SOURCE_DIR}/deploy/scenarios/paper-six-uav.yaml")
+  target_link_libraries(report_tests PRIVATE formation::report GTest::gtest_main formation::compiler_options)
+  add_dependencies(report_tests formation_reference formation_report_tool)
+  gtest_discover_tests(report_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
+  add_executable(dashboard_tests ground_station/dashboard_test.cpp)
+  target_link_libraries(dashboard_tests PRIVATE formation_dashboard PkgConfig::HTTPLIB GTest::gtest_main
+                        formation::compiler_options)
+  gtest_discover_tests(dashboard_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
+endif()
+
+if(FORMATION_BUILD_TESTS)
   # One malformed input, one refusal text, wherever it comes from.
   add_executable(contract_tests contracts/same_refusal_test.cpp)
   target_compile_definitions(contract_tests PRIVATE

@@ -1,0 +1,101 @@
+// The dashboard's HTTP contract on a real server (cpp-httplib on
+// 127.0.0.1, a free port): the token gate, the command path and its
+// refusals. The page in a browser: tests/web/dashboard_page_test.cjs.
+
+#include <gtest/gtest.h>
+#include <httplib.h>
+
+#include <atomic>
+#include <regex>
+
+#include "dashboard.h"
+
+using formation::ground_station::Dashboard;
+using formation::ground_station::DashboardOptions;
+
+namespace {
+
+int port_of(const Dashboard& d) {
+  std::smatch m;
+  const std::string url = d.url();
+  EXPECT_TRUE(std::regex_search(url, m, std::regex(R"(:(\d+)/$)"))) << url;
+  return std::stoi(m[1]);
+}
+
+}  // namespace
+
+TEST(DashboardOptions, AnyAddressButLoopbackNeedsAToken) {
+  DashboardOptions o;
+  EXPECT_FALSE(check_dashboard_options(o));
+  o.host = "0.0.0.0";
+  ASSERT_TRUE(check_dashboard_options(o));
+  EXPECT_NE(check_dashboard_options(o)->find("needs a token"), std::string::npos);
+  o.token = "s3cret";
+  EXPECT_FALSE(check_dashboard_options(o));
+  o.token = "two words";
+  EXPECT_TRUE(check_dashboard_options(o));
+  o = DashboardOptions{};
+  o.port = 70000;
+  EXPECT_TRUE(check_dashboard_options(o));
+}
+
+TEST(Dashboard, WithATokenEveryRequestWithoutItGets401AndChangesNothing) {
+  std::atomic<int> commands{0};
+  DashboardOptions o;
+  o.token = "t0ken";
+  Dashboard d(o, {{"name", "x"}}, [&](const std::string&) {
+    ++commands;
+    return std::string();
+  });
+  d.publish({{"step", 4}});
+  httplib::Client client("127.0.0.1", port_of(d));
+  for (const char* path : {"/", "/api/state", "/api/scenario", "/api/state?token=wrong"}) {
+    const auto r = client.Get(path);
+    ASSERT_TRUE(r) << path;
+    EXPECT_EQ(r->status, 401) << path;
+  }
+  auto post = client.Post("/api/command", "kill 3", "text/plain");
+  ASSERT_TRUE(post);
+  EXPECT_EQ(post->status, 401);
+  post = client.Post("/api/command", httplib::Headers{{"Authorization", "Bearer t0ke"}}, "kill 3", "text/plain");
+  ASSERT_TRUE(post);
+  EXPECT_EQ(post->status, 401);
+  EXPECT_EQ(commands, 0);
+  // With it.
+  const httplib::Headers bearer{{"Authorization", "Bearer t0ken"}};
+  auto state = client.Get("/api/state", bearer);
+  ASSERT_TRUE(state);
+  EXPECT_EQ(state->status, 200);
+  EXPECT_EQ(nlohmann::json::parse(state->body)["step"], 4);
+  const auto page = client.Get("/?token=t0ken");
+  ASSERT_TRUE(page);
+  EXPECT_EQ(page->status, 200);
+  EXPECT_NE(page->body.find("FormationMap"), std::string::npos);
+  post = client.Post("/api/command", bearer, "kill 3", "text/plain");
+  ASSERT_TRUE(post);
+  EXPECT_EQ(post->status, 202);
+  EXPECT_EQ(commands, 1);
+}
+
+TEST(Dashboard, ACommandIsPassedOnAndItsRefusalReturned) {
+  std::vector<std::string> seen;
+  std::mutex m;
+  Dashboard d(DashboardOptions{}, {{"name", "x"}}, [&](const std::string& line) {
+    std::lock_guard lock(m);
+    seen.push_back(line);
+    return line == "kill x" ? std::string("dashboard command 1: kill: expected a UAV id") : std::string();
+  });
+  httplib::Client client("127.0.0.1", port_of(d));
+  auto r = client.Post("/api/command", "kill x", "text/plain");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 422);
+  EXPECT_EQ(nlohmann::json::parse(r->body)["refused"], "dashboard command 1: kill: expected a UAV id");
+  r = client.Post("/api/command", "cut 1 2\nkill 3", "text/plain");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 422);  // one line per request, refused before the parser
+  r = client.Post("/api/command", std::string(5000, 'a'), "text/plain");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 413);  // over the payload limit
+  std::lock_guard lock(m);
+  EXPECT_EQ(seen, std::vector<std::string>{"kill x"});
+}
