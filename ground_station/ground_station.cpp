@@ -446,6 +446,8 @@ class GroundStation {
                         {"outcome", events_[k].outcome}});
     const double wall = std::chrono::duration<double>(Clock::now() - start).count();
     dashboard_->publish({{"step", step},
+                         // Real time: step k began at start_unix_s + k dt.
+                         {"start_unix_s", opt_.realtime ? static_cast<double>(epoch_ns_) * 1e-9 : 0.0},
                          {"steps", timeline_.initial().time.steps()},
                          {"t", t},
                          {"real_time_factor", wall > 0 ? (step + 1) * s.time.dt / wall : 0.0},

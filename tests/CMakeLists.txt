@@ -164,3 +164,16 @@ if(FORMATION_BUILD_TESTS)
   target_link_libraries(planning_tests PRIVATE formation::planning GTest::gtest_main formation::compiler_options)
   gtest_discover_tests(planning_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
 endif()
+
+if(FORMATION_BUILD_TESTS)
+  # Pages in Debian's headless chromium, driven by playwright-core (npm,
+  # build-web/): report.html offline, and the dashboard on a real-time
+  # mission of seven processes (docs/report.md). Screenshots: tests/web-out/.
+  find_program(NODE_EXECUTABLE node REQUIRED)
+  add_test(NAME web_report_pages
+           COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/web/report_page_test.cjs ${PROJECT_BINARY_DIR})
+  set_tests_properties(web_report_pages PROPERTIES LABELS "integration" TIMEOUT 180)
+  add_test(NAME web_dashboard_page
+           COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/web/dashboard_page_test.cjs ${PROJECT_BINARY_DIR})
+  set_tests_properties(web_dashboard_page PROPERTIES LABELS "integration" RUN_SERIAL TRUE TIMEOUT 180)
+endif()
