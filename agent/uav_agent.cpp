@@ -7,6 +7,7 @@
 // cut, restore). docs/distributed.md describes the protocol.
 // Exit codes: 0 done (or killed by command), 2 bad input, 1 failure.
 
+#include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
@@ -18,6 +19,7 @@
 #include <set>
 #include <thread>
 
+#include "formation/log/log.h"
 #include "formation/dds/command_line.h"
 #include "formation/dds/conversions.h"
 #include "formation/dds/node.h"
@@ -90,7 +92,7 @@ class UavAgent {
       if (!parsed.threat) {
         // Said a few times, then only counted: a flood must not flood the log.
         if (++rejected_threats_ <= 3)
-          std::fprintf(stderr, "uav %d: threat sample refused: %s%s\n", opt_.id, parsed.error.c_str(),
+          spdlog::warn("threat sample refused: {}{}", parsed.error,
                        rejected_threats_ == 3 ? " (further refusals only counted)" : "");
         ++rejected_;
         return;
@@ -131,7 +133,7 @@ class UavAgent {
           lost_for = gap > std::chrono::seconds(1) || !ground_station_lost() ? Clock::duration{} : lost_for + gap;
           const bool gone = lost_for > kGroundStationGrace;
           if (gone || now - silent_since > std::chrono::seconds(60)) {
-            std::fprintf(stderr, "uav %d: ground station %s before step %d; stopping\n", opt_.id,
+            spdlog::warn("ground station {} before step {}; stopping",
                          gone ? "lost" : "silent for 60 s", step);
             return 1;
           }
@@ -144,7 +146,7 @@ class UavAgent {
       if (step >= steps) break;
       apply_commands(step);
       if (killed_) {
-        std::fprintf(stderr, "uav %d: lost by ground-station command at step %d, leaving the formation\n", opt_.id,
+        spdlog::warn("lost by ground-station command at step {}, leaving the formation",
                      step);
         return 0;
       }
@@ -186,7 +188,7 @@ class UavAgent {
     const auto deadline = Clock::now() + std::chrono::seconds(60);
     while (state_w_->matched() < n || plan_w_->matched() < n - 1 || prices_w_->matched() < n - 1) {
       if (Clock::now() > deadline || g_interrupted || mail_.stopped()) {
-        std::fprintf(stderr, "uav %d: peers not discovered within 60 s\n", opt_.id);
+        spdlog::warn("peers not discovered within 60 s");
         return false;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -196,7 +198,7 @@ class UavAgent {
       // Before the start it has sent no command yet: only its writer's
       // liveliness says it went away.
       if (command_reader_->ever_alive() && command_reader_->alive_writers() == 0) {
-        std::fprintf(stderr, "uav %d: ground station lost before the start; stopping\n", opt_.id);
+        spdlog::warn("ground station lost before the start; stopping");
         return false;
       }
       planning::StateMessage hello;
@@ -233,7 +235,7 @@ class UavAgent {
     }
     if (now == step) return step;
     now = std::min(now, s_.time.steps());
-    std::fprintf(stderr, "uav %d: %d steps behind at step %d, flying them on the last plan\n", opt_.id, now - step,
+    spdlog::warn("{} steps behind at step {}, flying them on the last plan", now - step,
                  step);
     for (int k = step; k < now; ++k) {
       planner_.open_step(k);
@@ -257,7 +259,7 @@ class UavAgent {
   void note_ground_station() {
     const bool lost = ground_station_lost();
     if (lost != ground_station_away_)
-      std::fprintf(stderr, "uav %d: ground station %s; %s\n", opt_.id, lost ? "lost" : "back",
+      spdlog::info("ground station {}; {}", lost ? "lost" : "back",
                    lost ? "flying on with the last threat map" : "following its commands again");
     ground_station_away_ = lost;
   }
@@ -270,14 +272,14 @@ class UavAgent {
     if (opt_.realtime) {
       const auto epoch = mail_.wait_for_epoch(deadline);
       if (!epoch) {
-        std::fprintf(stderr, "uav %d: --rejoin: no mission start heard within 30 s\n", opt_.id);
+        spdlog::warn("--rejoin: no mission start heard within 30 s");
         return false;
       }
       epoch_ns_ = *epoch;
     } else {
       while (mail_.latest_step() < 0) {
         if (Clock::now() > deadline || g_interrupted || mail_.stopped()) {
-          std::fprintf(stderr, "uav %d: --rejoin: the ground station opened no step within 30 s\n", opt_.id);
+          spdlog::warn("--rejoin: the ground station opened no step within 30 s");
           return false;
         }
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -285,7 +287,7 @@ class UavAgent {
     }
     const auto track = mail_.wait_for_track(deadline);
     if (!track) {
-      std::fprintf(stderr, "uav %d: --rejoin: no track of this UAV from the ground station within 30 s\n", opt_.id);
+      spdlog::warn("--rejoin: no track of this UAV from the ground station within 30 s");
       return false;
     }
     // The track is the report of its last logged step: the state at that
@@ -295,7 +297,7 @@ class UavAgent {
     last.speed = track->speed();
     planner_.resume(model::step(last, {track->speed(), track->omega(), track->vz()}, s_.time.dt), track->step() + 1);
     first_step_ = track->step() + 1;
-    std::fprintf(stderr, "uav %d: rejoining after step %d\n", opt_.id, track->step());
+    spdlog::info("rejoining after step {}", track->step());
     return true;
   }
 
@@ -527,11 +529,11 @@ class UavAgent {
       if (report.split_shortfall_m > 1e-3) {
         ++split_shortfalls_;
         max_split_shortfall_m_ = std::max(max_split_shortfall_m_, report.split_shortfall_m);
-        std::fprintf(stderr, "uav %d: step %d round %d: plan misses a collision split row by %.2f m\n", opt_.id,
+        spdlog::warn("step {} round {}: plan misses a collision split row by {:.2f} m",
                      step, round, report.split_shortfall_m);
       }
       for (const auto& why : report.refusals)
-        if (++logged_refusals_ <= 3) std::fprintf(stderr, "uav %d: input refused: %s\n", opt_.id, why.c_str());
+        if (++logged_refusals_ <= 3) spdlog::warn("input refused: {}", why);
       last_solve_ms_ = report.solve_ms;
       last_status_ = report.solved ? static_cast<int>(report.outcome) : 0;
       if (round < opt_.rounds) {
@@ -626,15 +628,18 @@ int main(int argc, char** argv) {
   app.add_option("--mission", mission,
                  "the mission's identity, 1-16 hex digits (default: derived from the scenario file's bytes); "
                  "samples of another mission are refused");
+  std::string log_level = "info";
+  formation::log::add_log_level_option(app, log_level);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
+  formation::log::init("uav " + std::to_string(opt.id), log_level);
   if (const auto id = formation::dds::mission_option(mission, opt.scenario)) {
     opt.mission = *id;
   } else {
-    std::cerr << "error: --mission " << mission << ": expected 1 to 16 hex digits\n";
+    spdlog::error("--mission {}: expected 1 to 16 hex digits", mission);
     return 2;
   }
   if (transport == "udp") opt.transport = formation::dds::Transport::kUdp;
@@ -642,11 +647,11 @@ int main(int argc, char** argv) {
   try {
     scenario = formation::model::load_scenario(opt.scenario);
   } catch (const formation::model::ScenarioError& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    spdlog::error("{}", e.what());
     return 2;
   }
   if (scenario.uav_index(opt.id) < 0) {
-    std::cerr << "error: " << opt.scenario << ": uavs: no UAV with id " << opt.id << "\n";
+    spdlog::error("{}: uavs: no UAV with id {}", opt.scenario, opt.id);
     return 2;
   }
   std::signal(SIGINT, on_signal);
@@ -655,7 +660,7 @@ int main(int argc, char** argv) {
     UavAgent agent(scenario, opt);
     return agent.run();
   } catch (const std::exception& e) {
-    std::cerr << "uav " << opt.id << ": error: " << e.what() << "\n";
+    spdlog::error("{}", e.what());
     return 1;
   }
 }

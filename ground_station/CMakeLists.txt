@@ -29,5 +29,5 @@ target_link_libraries(formation_dashboard PUBLIC nlohmann_json::nlohmann_json Th
 
 add_executable(ground_station ground_station.cpp)
 target_link_libraries(ground_station PRIVATE
-  formation::dds formation_operator_commands formation_dashboard formation::model formation::report CLI11::CLI11
+  formation::dds formation_operator_commands formation_dashboard formation::model formation::report CLI11::CLI11 formation::log
   formation::compiler_options)

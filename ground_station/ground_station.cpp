@@ -12,6 +12,7 @@
 // formation_report needs to draw it again). Exit codes: 0 done, 2 bad input, 1 failure (agents
 // never appeared or a UAV was lost without a kill command), 130 interrupted.
 
+#include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
@@ -27,6 +28,8 @@
 #include <sstream>
 #include <thread>
 
+#include "formation/log/log.h"
+#include "formation/log/progress.h"
 #include "formation/dds/command_line.h"
 #include "formation/dds/conversions.h"
 #include "formation/dds/node.h"
@@ -160,11 +163,11 @@ class GroundStation {
       dashboard_ = std::make_unique<ground_station::Dashboard>(
           opt_.dashboard_options, dashboard_scenario(), [this](const std::string& line) { return from_dashboard(line); });
       dashboard_->publish({{"step", -1}});
-      std::fprintf(stderr, "ground_station: dashboard %s%s\n", dashboard_->url().c_str(),
+      spdlog::info("dashboard {}{}", dashboard_->url(),
                    opt_.dashboard_options.token.empty() ? "" : " (token required: ?token=...)");
     }
     publish_threat_map(0.0);
-    std::fprintf(stderr, "ground_station: mission %s on DDS domain %d\n", formation::dds::to_hex(opt_.mission).c_str(),
+    spdlog::info("mission {} on DDS domain {}", formation::dds::to_hex(opt_.mission),
                  opt_.domain);
     // Another mission on this domain is found during discovery, before
     // anything flies: refused (its samples would be refused one by one,
@@ -180,18 +183,17 @@ class GroundStation {
     while (!ready() && !g_interrupted && Clock::now() < give_up)
       inbox_.wait(std::min(give_up, Clock::now() + std::chrono::milliseconds(100)), ready);
     if (!ready()) {
-      std::cerr << "ground_station: only " << inbox_.hello_.size() << " of " << n << " agents appeared within 60 s\n";
+      spdlog::error("only {} of {} agents appeared within 60 s", inbox_.hello_.size(), n);
       command(CommandKind::kStop, -1);
       return g_interrupted ? 130 : 1;
     }
     if (other_mission()) {
-      std::cerr << "ground_station: error: DDS domain " << opt_.domain << " is in use by another mission ("
-                << node_.other_missions().front() << "); nothing was flown: choose another --domain\n";
+      spdlog::error("DDS domain {} is in use by another mission ({}); nothing was flown: choose another --domain", opt_.domain, node_.other_missions().front());
       command(CommandKind::kStop, -1);
       return kExitDomainInUse;
     }
     const auto start = Clock::now();
-    std::fprintf(stderr, "ground_station: mission start: %d agents heard\n", n);
+    spdlog::info("mission start: {} agents heard", n);
     if (opt_.realtime) {
       // Step 0 starts half a second from now on everyone's system clock.
       epoch_ = std::chrono::system_clock::now() + std::chrono::milliseconds(500);
@@ -200,6 +202,7 @@ class GroundStation {
     }
     const int steps = s0.time.steps();
     int completed = 0;
+    log::Progress progress(steps, s0.time.dt);
     for (int step = 0; step < steps && !g_interrupted; ++step) {
       const double t = step * s0.time.dt;
       if (opt_.realtime) std::this_thread::sleep_until(epoch_ + std::chrono::duration_cast<std::chrono::system_clock::duration>(
@@ -214,6 +217,7 @@ class GroundStation {
       if (!collect_step(step, t)) break;
       completed = step + 1;
       publish_dashboard(step, t, start, false);
+      progress.update(completed, static_cast<int>(step_rows_.size()), n);
       // Lockstep: nobody left to step. Real time: the UAVs fly on without
       // the station (its own link may be the one that is down).
       if (static_cast<int>(faults_.killed().size()) == n ||
@@ -264,8 +268,8 @@ class GroundStation {
     timeline_.change_at(t, next);
     events_.push_back({t, step, "reconfiguration", "epoch " + std::to_string(a->epoch) + " (" + cause + ")",
                        planning::describe(*a)});
-    std::fprintf(stderr, "ground_station: t = %g s: epoch %d (%s): %s\n", t, a->epoch, cause.c_str(),
-                 planning::describe(*a).c_str());
+    spdlog::info("t = {} s: epoch {} ({}): {}", t, a->epoch, cause,
+                 planning::describe(*a));
   }
 
   // Every threat of the current map, as revision `revision_`.
@@ -345,7 +349,7 @@ class GroundStation {
             break;
         }
         events_.push_back({t, step, source, c.text, "applied"});
-        std::fprintf(stderr, "ground_station: t = %g s: %s\n", t, c.text.c_str());
+        spdlog::info("t = {} s: {}", t, c.text);
       } catch (const ground_station::OperatorCommandError& e) {
         refuse(step, t, source, c.text, c.where + ": " + e.what());
       }
@@ -472,7 +476,7 @@ class GroundStation {
   }
 
   void refuse(int step, double t, const std::string& source, const std::string& line, const std::string& why) {
-    std::fprintf(stderr, "ground_station: command refused: %s\n", why.c_str());
+    spdlog::warn("command refused: {}", why);
     events_.push_back({t, step, source, line, "refused: " + why});
   }
 
@@ -548,7 +552,7 @@ class GroundStation {
       if (it == reports.end()) {
         ++outage_steps_[uav.id];
         if (!was_lost) {
-          std::fprintf(stderr, "ground_station: UAV %d did not report step %d, marked lost\n", uav.id, step);
+          spdlog::warn("UAV {} did not report step {}, marked lost", uav.id, step);
           membership_news_.emplace_back(uav.id, false);
           ever_lost_.insert(uav.id);
           lost_at_[uav.id] = Clock::now();
@@ -556,7 +560,7 @@ class GroundStation {
         continue;
       }
       if (was_lost) {
-        std::fprintf(stderr, "ground_station: UAV %d reports again at step %d\n", uav.id, step);
+        spdlog::info("UAV {} reports again at step {}", uav.id, step);
         membership_news_.emplace_back(uav.id, true);
       }
       const msg::UavState& m = it->second;
@@ -688,7 +692,7 @@ class GroundStation {
     model::write_solver_csv((out / "solver.csv").string(), solver_.solve_ms);
     const auto report_start = Clock::now();
     const std::string report = report::write_report(opt_.out);
-    std::fprintf(stderr, "ground_station: report %s written in %.2f s\n", report.c_str(),
+    spdlog::info("report {} written in {:.2f} s", report,
                  std::chrono::duration<double>(Clock::now() - report_start).count());
     std::printf("%s (distributed, %s): %d steps in %.2f s wall (%.0fx real time); P_r %.3f, P_m %.3f, energy %.4g J, "
                 "min separation %.1f m, connected %.3f\nresults: %s\n",
@@ -696,7 +700,7 @@ class GroundStation {
                 json["real_time_factor"].get<double>(), results.p_r.overall, results.p_m.overall, results.energy_j,
                 results.min_separation_m, results.connected_fraction, (out / "results.json").string().c_str());
     std::printf("%s\n", results.safety.summary().c_str());
-    if (!results.safety.ok) std::fprintf(stderr, "ground_station: %s\n", results.safety.summary().c_str());
+    if (!results.safety.ok) spdlog::info("{}", results.safety.summary());
     return results.safety.ok;
   }
 
@@ -783,21 +787,24 @@ int main(int argc, char** argv) {
   app.add_option("--mission", mission,
                  "the mission's identity, 1-16 hex digits (default: derived from the scenario file's bytes); "
                  "samples of another mission are refused, and a domain another mission uses is refused");
+  std::string log_level = "info";
+  formation::log::add_log_level_option(app, log_level);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
+  formation::log::init("ground_station", log_level);
   if (const auto id = formation::dds::mission_option(mission, opt.scenario)) {
     opt.mission = *id;
   } else {
-    std::cerr << "error: --mission " << mission << ": expected 1 to 16 hex digits\n";
+    spdlog::error("--mission {}: expected 1 to 16 hex digits", mission);
     return 2;
   }
   if (transport == "udp") opt.transport = formation::dds::Transport::kUdp;
   if (opt.dashboard)
     if (const auto refusal = ground_station::check_dashboard_options(opt.dashboard_options)) {
-      std::cerr << "error: " << *refusal << "\n";
+      spdlog::error("{}", *refusal);
       return 2;
     }
   model::Scenario scenario;
@@ -805,17 +812,17 @@ int main(int argc, char** argv) {
     scenario = model::load_scenario(opt.scenario);
     opt.scenario_text = model::read_text_file(opt.scenario);
   } catch (const model::ScenarioError& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    spdlog::error("{}", e.what());
     return 2;
   } catch (const std::runtime_error& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    spdlog::error("{}", e.what());
     return 2;
   }
   std::ifstream command_file;
   if (!opt.commands.empty() && opt.commands != "-") {
     command_file.open(opt.commands);
     if (!command_file) {
-      std::cerr << "error: --commands " << opt.commands << ": cannot open file\n";
+      spdlog::error("--commands {}: cannot open file", opt.commands);
       return 2;
     }
   }
@@ -838,7 +845,7 @@ int main(int argc, char** argv) {
     else if (!opt.commands.empty()) station.read_commands_from(command_file, false);
     return station.run();
   } catch (const std::exception& e) {
-    std::cerr << "ground_station: error: " << e.what() << "\n";
+    spdlog::error("{}", e.what());
     return 1;
   }
 }

@@ -14,5 +14,5 @@ target_include_directories(formation_planning
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 find_package(Threads REQUIRED)
 target_link_libraries(formation_planning
-  PUBLIC formation::model formation::solver Threads::Threads
+  PUBLIC formation::model formation::solver formation::log Threads::Threads
   PRIVATE formation::compiler_options)

@@ -7,16 +7,16 @@ target_link_libraries(formation_reference_mission
 
 add_executable(formation_reference formation_reference_main.cpp)
 target_link_libraries(formation_reference PRIVATE
-  formation_reference_mission formation::report CLI11::CLI11 formation::compiler_options)
+  formation_reference_mission formation::report CLI11::CLI11 formation::log formation::compiler_options)
 
 # Scenarios of any size (benchmarks, scaling runs).
 add_executable(formation_scenario formation_scenario_main.cpp)
-target_link_libraries(formation_scenario PRIVATE formation::model CLI11::CLI11 formation::compiler_options)
+target_link_libraries(formation_scenario PRIVATE formation::model CLI11::CLI11 formation::log formation::compiler_options)
 
 # Two runs of one scenario side by side, recomputed from trajectory.csv.
 add_executable(formation_compare formation_compare_main.cpp)
-target_link_libraries(formation_compare PRIVATE formation::model CLI11::CLI11 formation::compiler_options)
+target_link_libraries(formation_compare PRIVATE formation::model CLI11::CLI11 formation::log formation::compiler_options)
 
 # The exchange rounds, open loop, against the joint solve (docs/distributed.md).
 add_executable(formation_rounds formation_rounds_main.cpp)
-target_link_libraries(formation_rounds PRIVATE formation::planning formation::model CLI11::CLI11 formation::compiler_options)
+target_link_libraries(formation_rounds PRIVATE formation::planning formation::model CLI11::CLI11 formation::log formation::compiler_options)

@@ -5,6 +5,7 @@
 // distance between the two tracks and when it happened.
 // Exit codes: 0 done, 2 bad input (named).
 
+#include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
@@ -12,6 +13,7 @@
 #include <iostream>
 #include <map>
 
+#include "formation/log/log.h"
 #include "formation/model/metrics.h"
 #include "formation/model/scenario.h"
 
@@ -21,11 +23,14 @@ int main(int argc, char** argv) {
   app.add_option("--scenario", scenario_path, "scenario YAML file both runs flew")->required();
   app.add_option("reference", reference_dir, "output directory of formation_reference")->required();
   app.add_option("distributed", distributed_dir, "output directory of the distributed run")->required();
+  std::string log_level = "info";
+  formation::log::add_log_level_option(app, log_level);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
+  formation::log::init("formation_compare", log_level);
   using namespace formation;
   model::Scenario s;
   std::vector<model::TrajectoryRow> ref, dist;
@@ -34,16 +39,16 @@ int main(int argc, char** argv) {
     for (const auto& [dir, rows] : {std::pair{reference_dir, &ref}, std::pair{distributed_dir, &dist}}) {
       const std::string path = (std::filesystem::path(dir) / "trajectory.csv").string();
       if (!std::filesystem::exists(path)) {
-        std::cerr << "error: " << path << ": no such file\n";
+        spdlog::error("{}: no such file", path);
         return 2;
       }
       *rows = model::read_trajectory_csv(path);
     }
   } catch (const model::ScenarioError& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    spdlog::error("{}", e.what());
     return 2;
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    spdlog::error("{}", e.what());
     return 2;
   }
   const model::MissionResults a = model::compute_results(s, ref, {}, 0, "reference");

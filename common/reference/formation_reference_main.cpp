@@ -8,6 +8,7 @@
 // again (scenario.yaml, threats.json, solver.csv).
 // Exit codes: 0 done, 2 bad command line or scenario (nothing written), 1 failure.
 
+#include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
@@ -17,6 +18,8 @@
 #include <thread>
 #include <algorithm>
 
+#include "formation/log/log.h"
+#include "formation/log/progress.h"
 #include "formation/model/flight_record.h"
 #include "formation/model/metrics.h"
 #include "formation/model/output_dir.h"
@@ -50,12 +53,15 @@ int main(int argc, char** argv) {
   bool reconfigure = true;
   app.add_flag("!--no-reconfigure", reconfigure,
                "ablation: a killed UAV's slot and targets are not reassigned (docs/faults.md)");
+  std::string log_level = "info";
+  formation::log::add_log_level_option(app, log_level);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
   }
+  formation::log::init("formation_reference", verbose && log_level == "info" ? "debug" : log_level);
 
   using namespace formation;
   model::Scenario scenario;
@@ -64,24 +70,28 @@ int main(int argc, char** argv) {
     std::vector<std::string> warnings;
     scenario = model::load_scenario(scenario_path, &warnings);
     scenario_text = model::read_text_file(scenario_path);
-    for (const auto& w : warnings) std::cerr << "warning: " << w << "\n";
+    for (const auto& w : warnings) spdlog::warn("{}", w);
   } catch (const model::ScenarioError& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    spdlog::error("{}", e.what());
     return 2;
   } catch (const std::runtime_error& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    spdlog::error("{}", e.what());
     return 2;
   }
   try {
     model::prepare_output_dir(out_dir);
   } catch (const std::exception& e) {
-    std::cerr << "error: --out " << e.what() << "\n";
+    spdlog::error("--out {}", e.what());
     return 2;
   }
   try {
     const std::filesystem::path out(out_dir);
     model::MissionResults results;
     nlohmann::json extra;
+    const int n_uavs = static_cast<int>(scenario.uavs.size());
+    log::Progress progress(max_steps >= 0 ? std::min(max_steps, scenario.time.steps()) : scenario.time.steps(),
+                           scenario.time.dt);
+    spdlog::info("{}: {} UAVs, {} steps, policy {}", scenario.name, n_uavs, scenario.time.steps(), policy);
     if (policy == "distributed") {
       planning::SwarmOptions options;
       options.rounds = rounds;
@@ -90,6 +100,7 @@ int main(int argc, char** argv) {
       options.price_weight = price_weight;
       options.verbose = verbose;
       options.reconfigure = reconfigure;
+      options.progress = [&](int done, int alive) { progress.update(done, alive, n_uavs); };
       const planning::SwarmLog log = planning::run_swarm_mission(scenario, options);
       planning::write_events_csv((out / "events.csv").string(), log.events);
       results = model::compute_results(scenario, log.trajectory, log.solver, log.wall_s, policy);
@@ -131,6 +142,7 @@ int main(int argc, char** argv) {
       options.max_steps = max_steps;
       options.verbose = verbose;
       options.reconfigure = reconfigure;
+      options.progress = [&](int done, int alive) { progress.update(done, alive, n_uavs); };
       const reference::MissionLog log = reference::run_reference_mission(scenario, options);
       planning::write_events_csv((out / "events.csv").string(), log.events);
       results = model::compute_results(scenario, log.trajectory, log.solver, log.wall_s, policy);
@@ -155,7 +167,7 @@ int main(int argc, char** argv) {
     std::printf("results: %s\nreport: %s\n", (out / "results.json").string().c_str(), report.c_str());
     return results.safety.ok ? 0 : model::kExitSafetyViolated;
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    spdlog::error("{}", e.what());
     return 1;
   }
 }

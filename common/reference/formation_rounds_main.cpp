@@ -6,12 +6,14 @@
 // snapshot: objective gap and the largest violation of the true pair rows
 // (collision, backbone link). Exit codes: 0 done, 2 bad input.
 
+#include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <sstream>
 
+#include "formation/log/log.h"
 #include "formation/model/metrics.h"
 #include "formation/model/scenario.h"
 #include "formation/planning/swarm.h"
@@ -32,22 +34,25 @@ int main(int argc, char** argv) {
   app.add_option("--price-weight", price_weight,
                  "β, the weight of the neighbours' prices in the local costs (0 = split update only)")
       ->check(CLI::Range(0.0, 2.0));
+  std::string log_level = "info";
+  formation::log::add_log_level_option(app, log_level);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
+  formation::log::init("formation_rounds", log_level);
   using namespace formation;
   model::Scenario s;
   try {
     s = model::load_scenario(scenario_path);
   } catch (const model::ScenarioError& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    spdlog::error("{}", e.what());
     return 2;
   }
   for (int step : steps)
     if (step >= s.time.steps()) {
-      std::cerr << "error: --steps " << step << ": the mission has " << s.time.steps() << " steps\n";
+      spdlog::error("--steps {}: the mission has {} steps", step, s.time.steps());
       return 2;
     }
   planning::SwarmOptions options;
@@ -71,7 +76,7 @@ int main(int argc, char** argv) {
     try {
       model::write_text_atomically(out_path, csv.str());
     } catch (const std::exception& e) {
-      std::cerr << "error: " << e.what() << "\n";
+      spdlog::error("{}", e.what());
       return 1;
     }
   }

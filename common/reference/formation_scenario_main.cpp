@@ -4,9 +4,11 @@
 // formation/model/scenario_generator.h), checked by loading it back.
 // Exit codes: 0 written, 2 bad input, 1 cannot write.
 
+#include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "formation/log/log.h"
 #include "formation/model/metrics.h"
 #include "formation/model/scenario.h"
 #include "formation/model/scenario_generator.h"
@@ -20,26 +22,29 @@ int main(int argc, char** argv) {
   app.add_option("--duration", o.duration, "mission length [s]");
   app.add_option("--spacing", o.spacing, "lattice pitch [m]");
   app.add_option("--comm-range", o.comm_range, "R_comm [m]");
+  std::string log_level = "info";
+  formation::log::add_log_level_option(app, log_level);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
+  formation::log::init("formation_scenario", log_level);
   std::string text;
   try {
     text = formation::model::generate_scenario_yaml(o);
     formation::model::parse_scenario(text, out);  // what is written must load
   } catch (const std::invalid_argument& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    spdlog::error("{}", e.what());
     return 2;
   } catch (const formation::model::ScenarioError& e) {
-    std::cerr << "error: generated scenario does not load: " << e.what() << "\n";
+    spdlog::error("generated scenario does not load: {}", e.what());
     return 2;
   }
   try {
     formation::model::write_text_atomically(out, text);
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    spdlog::error("{}", e.what());
     return 1;
   }
   std::cout << out << ": " << o.uavs << " UAVs, " << o.duration << " s\n";

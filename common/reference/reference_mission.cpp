@@ -1,3 +1,4 @@
+#include <spdlog/spdlog.h>
 #include "reference_mission.h"
 
 #include <chrono>
@@ -27,13 +28,12 @@ void report_violations(model::FormationProblem& problem, const Eigen::VectorXd& 
   for (int r = 0; r < g.size() && shown < 5; ++r)
     if (g[r] > 1e-4) {
       const auto& row = problem.data().rows[r];
-      std::fprintf(stderr, "    violated %s stage %d vehicle %d (id %d): g = %.3g\n",
-                   model::to_string(row.kind), row.stage, row.vehicle,
-                   problem.data().vehicles[row.vehicle].id, g[r]);
+      spdlog::debug("    violated {} stage {} vehicle {} (id {}): g = {:.3g}", model::to_string(row.kind), row.stage,
+                    row.vehicle, problem.data().vehicles[row.vehicle].id, g[r]);
       ++shown;
     }
   if (h.size() > 0 && h.lpNorm<Eigen::Infinity>() > 1e-4)
-    std::fprintf(stderr, "    dynamics residual %.3g\n", h.lpNorm<Eigen::Infinity>());
+    spdlog::debug("    dynamics residual {:.3g}", h.lpNorm<Eigen::Infinity>());
 }
 }  // namespace
 
@@ -58,6 +58,11 @@ MissionLog run_reference_mission(const model::Scenario& s, const MissionOptions&
 
   for (int step = 0; step < steps; ++step) {
     const double t = step * dt;
+    if (options.progress) {
+      int alive = 0;
+      for (const auto& st : states) alive += st.alive;
+      options.progress(step, alive);
+    }
     for (size_t f = 0; f < s.faults.size(); ++f) {
       if (applied[f] || s.faults[f].at > t + 1e-9) continue;
       applied[f] = true;
@@ -84,7 +89,7 @@ MissionLog run_reference_mission(const model::Scenario& s, const MissionOptions&
     const bool ok = outcome != planning::SolveOutcome::kFailed;
     if (!ok) ++log.solver.failures;
     if (options.verbose) {
-      std::fprintf(stderr, "t=%6.1f %s\n", t, result.brief_report().c_str());
+      spdlog::debug("t={:6.1f} {}", t, result.brief_report());
       report_violations(*problem, result.solution.x);
     }
 

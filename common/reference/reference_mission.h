@@ -3,6 +3,7 @@
 // solved jointly (exact coupling) over a receding horizon for the whole
 // mission. The distributed agents are measured against it.
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -18,7 +19,9 @@ namespace formation::reference {
 struct MissionOptions {
   model::Policy policy = model::Policy::kFormation;
   int max_steps = -1;      // < 0: the scenario's duration
-  bool verbose = false;    // one line per step on stderr
+  bool verbose = false;    // one line per step on the log (debug level)
+  // Called before each step with the steps flown so far and the UAVs alive.
+  std::function<void(int done, int alive)> progress;
   // The scenario's faults are applied as the ground station applies them
   // (planning/fault_state.h): a killed UAV leaves, a cut link is no
   // backbone edge, and the formation reconfigures (false: the ablation).

@@ -30,4 +30,4 @@ target_link_libraries(formation_report PUBLIC formation::model formation::planni
 
 add_executable(formation_report_tool formation_report_main.cpp)
 set_target_properties(formation_report_tool PROPERTIES OUTPUT_NAME formation_report)
-target_link_libraries(formation_report_tool PRIVATE formation::report CLI11::CLI11 formation::compiler_options)
+target_link_libraries(formation_report_tool PRIVATE formation::report CLI11::CLI11 formation::log formation::compiler_options)

@@ -4,10 +4,12 @@
 // with today's pictures. Exit codes: 0 written, 2 a file missing or malformed
 // (named; nothing is written), 1 failure.
 
+#include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
 
+#include "formation/log/log.h"
 #include "formation/report/report.h"
 
 int main(int argc, char** argv) {
@@ -15,19 +17,22 @@ int main(int argc, char** argv) {
   std::string out_dir;
   app.add_option("OUTDIR", out_dir, "a run's output directory (formation_reference --out, ground_station --out)")
       ->required();
+  std::string log_level = "info";
+  formation::log::add_log_level_option(app, log_level);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
+  formation::log::init("formation_report", log_level);
   try {
     std::printf("report: %s\n", formation::report::write_report(out_dir).c_str());
     return 0;
   } catch (const formation::report::ReportError& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    spdlog::error("{}", e.what());
     return 2;
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    spdlog::error("{}", e.what());
     return 1;
   }
 }

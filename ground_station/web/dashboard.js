@@ -15,7 +15,7 @@
   const esc = (s) => String(s).replace(/[&<>"]/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;' }[c]));
   const { ROLE_COLOURS, ROLE_NAMES, LINK_COLOURS } = FormationMap;
   $('legend').innerHTML = ROLE_NAMES.map((n, k) => `<span style="color:${ROLE_COLOURS[k]}">● ${n}</span>`).join(' ') +
-    ' links: ' + Object.entries(LINK_COLOURS).map(([k, c]) => `<span style="color:${c}">— ${k}</span>`).join(' ') +
+    ' links: ' + Object.entries(LINK_COLOURS).filter(([k]) => k !== 'broken').map(([k, c]) => `<span style="color:${c}">— ${k}</span>`).join(' ') +
     ' · red disc: radar range, dashed: missile range, brown: mountain';
 
   async function loadScenario() {

@@ -1,3 +1,4 @@
+#include <spdlog/spdlog.h>
 #include "formation/planning/swarm.h"
 
 #include <atomic>
@@ -257,6 +258,11 @@ SwarmLog run_swarm_mission(const model::Scenario& s, const SwarmOptions& options
   for (int step = 0; step < steps; ++step) {
     swarm.apply_faults(step, &log);
     if (!swarm.any_alive()) break;
+    if (options.progress) {
+      int alive = 0;
+      for (const auto& p : swarm.planners()) alive += p != nullptr;
+      options.progress(step, alive);
+    }
     swarm.refresh_threats(step);
     swarm.open_step(step, &log);
     std::vector<double> solve_ms(s.uavs.size(), 0.0);
@@ -270,7 +276,7 @@ SwarmLog run_swarm_mission(const model::Scenario& s, const SwarmOptions& options
     int live = 0;
     for (const auto& p : swarm.planners())
       if (p) log.step_solve_ms.push_back(solve_ms[p->index()]), ++live;
-    if (options.verbose) std::fprintf(stderr, "step %d: %d UAVs, holds so far %lld\n", step, live, log.holds);
+    if (options.verbose) spdlog::debug("step {}: {} UAVs, holds so far {}", step, live, log.holds);
     swarm.fly(step, log);
   }
   log.wall_s = std::chrono::duration<double>(Clock::now() - start).count();

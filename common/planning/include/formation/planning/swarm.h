@@ -12,6 +12,8 @@
 #include <vector>
 
 #include "formation/model/metrics.h"
+#include <functional>
+
 #include "formation/model/scenario.h"
 #include "formation/planning/fault_state.h"
 #include "formation/planning/local_planner.h"
@@ -22,7 +24,9 @@ struct SwarmOptions {
   int rounds = 3;         // exchange rounds per control step
   int max_steps = -1;     // < 0: the scenario's duration
   double price_weight = 0.5;  // PlannerSettings::price_weight
-  bool verbose = false;   // one line per step on stderr
+  bool verbose = false;   // one line per step on the log (debug level)
+  // Called before each step with the steps flown so far and the UAVs alive.
+  std::function<void(int done, int alive)> progress;
   // Reconfigure the formation when a UAV leaves (assignment.h); false is
   // the ablation: survivors keep their slots and targets.
   bool reconfigure = true;

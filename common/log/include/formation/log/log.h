@@ -1,0 +1,18 @@
+#pragma once
+// Every program's log: spdlog on stderr, one line per event with its time,
+// the program (or UAV) and the level, e.g.
+//   [2026-12-14 15:20:01.123] [ground_station] [info] mission start: 6 agents heard
+// stdout keeps the results a program prints for people and scripts.
+
+#include <CLI/CLI.hpp>
+#include <string>
+
+namespace formation::log {
+
+// --log-level trace|debug|info|warn|error|off (default info) into `level`.
+CLI::Option* add_log_level_option(CLI::App& app, std::string& level);
+
+// The default logger from now on, named `name` ("ground_station", "uav 3").
+void init(const std::string& name, const std::string& level);
+
+}  // namespace formation::log
