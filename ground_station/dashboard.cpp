@@ -2,7 +2,9 @@
 
 #include <httplib.h>
 
+#include <chrono>
 #include <stdexcept>
+#include <thread>
 
 #include "dashboard_assets.h"
 
@@ -101,6 +103,14 @@ Dashboard::Dashboard(const DashboardOptions& options, nlohmann::json scenario, C
   if (port_ <= 0)
     throw std::runtime_error("dashboard: cannot listen on " + options_.host + ":" + std::to_string(options_.port));
   thread_ = std::thread([this] { server_->listen_after_bind(); });
+  // Serving before the constructor returns: a stop() that came before the
+  // server's loop started would be lost, and the loop never end.
+  for (int i = 0; i < 5000 && !server_->is_running(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  if (!server_->is_running()) {
+    server_->stop();
+    thread_.join();
+    throw std::runtime_error("dashboard: the server on " + url() + " did not start");
+  }
 }
 
 Dashboard::~Dashboard() {

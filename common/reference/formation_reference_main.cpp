@@ -38,9 +38,11 @@ int main(int argc, char** argv) {
   app.add_option("--scenario", scenario_path, "scenario YAML file")->required();
   app.add_option("--out", out_dir, "output directory")->required();
   app.add_option("--policy", policy,
-                 "formation (the paper's model, solved jointly), naive (fly the slots) or distributed "
-                 "(the agents' local planners, in process)")
-      ->check(CLI::IsMember({"formation", "naive", "distributed"}));
+                 "formation (the paper's model, solved jointly), naive (fly the slots), distributed "
+                 "(the agents' local planners, in process), or the joint solve's ablations no-links (no backbone "
+                 "link rows) and no-jamming (jammers fly their slots, no radar jammed or missile site shielded "
+                 "in the plan)")
+      ->check(CLI::IsMember({"formation", "naive", "distributed", "no-links", "no-jamming"}));
   app.add_option("--rounds", rounds, "distributed: exchange rounds per control step")->check(CLI::Range(1, 50));
   app.add_option("--threads", threads, "distributed: threads the planners of a round run on (default: one per core)")
       ->check(CLI::Range(1, 256));
@@ -138,7 +140,10 @@ int main(int argc, char** argv) {
       model::write_text_atomically((out / "links.csv").string(), links.str());
     } else {
       reference::MissionOptions options;
-      options.policy = policy == "naive" ? model::Policy::kNaive : model::Policy::kFormation;
+      options.policy = policy == "naive"        ? model::Policy::kNaive
+                       : policy == "no-links"   ? model::Policy::kNoLinks
+                       : policy == "no-jamming" ? model::Policy::kNoJamming
+                                                : model::Policy::kFormation;
       options.max_steps = max_steps;
       options.verbose = verbose;
       options.reconfigure = reconfigure;

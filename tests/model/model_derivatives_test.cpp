@@ -77,6 +77,44 @@ TEST(ModelDerivatives, CentralizedProblemMatchesFiniteDifferences) {
   EXPECT_TRUE(report.ok) << report.summary();
 }
 
+// The energy-model cost (weights.energy) beside the quadratic one, and the
+// ablations' problems, which drop or change rows.
+TEST(ModelDerivatives, EnergyCostAndAblationsMatchFiniteDifferences) {
+  Scenario s = test_scenario();
+  s.weights.energy = 2e-5;
+  for (Policy policy : {Policy::kFormation, Policy::kNoLinks, Policy::kNoJamming, Policy::kNaive}) {
+   for (double e : {0.0, 2e-5}) {
+    s.weights.energy = e;
+    FormationProblem problem(build_centralized(world_of(s), policy));
+    const auto present = kinds(problem);
+    EXPECT_EQ(present.count(RowKind::kPairLink) > 0, policy != Policy::kNoLinks && policy != Policy::kNaive);
+    // A step of 1e-5: the no-jamming problem's objective is larger (the
+    // jammers far from threats they no longer work against), and at 1e-6
+    // its central differences are round-off bound (the error grows as the
+    // step shrinks, in every policy: 1e-7 fails for the paper model too).
+    solver::DerivativeCheckOptions options;
+    options.step = 1e-5;
+    const auto report = solver::check_derivatives(problem, test_point(problem), options);
+    EXPECT_TRUE(report.ok) << "policy " << static_cast<int>(policy) << ", energy weight " << e << ": "
+                           << report.summary();
+   }
+  }
+  s.weights.energy = 2e-5;
+  // The term is the energy model: at v = 30 m/s, (c1 v³ + c2 / v) dt.
+  FormationProblem one(build_centralized(world_of(s), Policy::kFormation));
+  Eigen::VectorXd x(one.dimensions().num_variables);
+  one.initial_point(x);
+  const double before = one.vehicle_objective(x, 0);
+  s.weights.energy = 0;
+  FormationProblem none(build_centralized(world_of(s), Policy::kFormation));
+  double energy = 0;
+  for (int k = 0; k < s.time.horizon; ++k) {
+    const double v = x[one.var(k, 0) + FormationProblem::kV];
+    energy += (s.energy.c1 * v * v * v + s.energy.c2 / v) * s.time.dt;
+  }
+  EXPECT_NEAR(before - none.vehicle_objective(x, 0), s.uavs[0].weight * 2e-5 * energy, 1e-9 * (1 + energy));
+}
+
 TEST(ModelDerivatives, LocalProblemMatchesFiniteDifferences) {
   const Scenario s = test_scenario();
   const WorldSnapshot w = world_of(s);

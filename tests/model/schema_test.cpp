@@ -26,7 +26,7 @@ limits: {v_min: 15, v_max: 80, dv_max: 5, yaw_rate_max_deg: 2, climb_rate_max: 1
 safety: {d_min: 40, comm_range: 10000, link_margin: 500, terrain_clearance: 100, terrain_buffer: 200}
 solver: {max_iter: 50, tol: 0.01}
 energy: {c1: 9.26e-4, c2: 2250}
-weights: {tracking: 1e-4, speed: 1e-4, turn: 10, climb: 1e-3, missile_exposure: 1, threat_violation: 1e4}
+weights: {tracking: 1e-4, speed: 1e-4, turn: 10, climb: 1e-3, missile_exposure: 1, threat_violation: 1e4, energy: 0}
 leader: {position: [0, 0, 2000], velocity: [40, 0, 0], waypoints: [[4000, 0, 2000]]}
 uavs:
   - {id: 1, role: reconnaissance, position: [0, 0, 2000], heading_deg: 0, speed: 40, slot: [0, 0, 0], weight: 0.4}

@@ -275,6 +275,18 @@ void FormationProblem::build_patterns() {
   }
 }
 
+// The energy model over one stage, E = (c1 v³ + c2 / v) Δt, and its
+// derivatives in v (convex for v > 0: v >= v_min > 0 is a bound).
+double FormationProblem::stage_energy(double v) const {
+  return (data_.energy.c1 * v * v * v + data_.energy.c2 / v) * data_.dt;
+}
+double FormationProblem::stage_energy_dv(double v) const {
+  return (3 * data_.energy.c1 * v * v - data_.energy.c2 / (v * v)) * data_.dt;
+}
+double FormationProblem::stage_energy_dv2(double v) const {
+  return (6 * data_.energy.c1 * v + 2 * data_.energy.c2 / (v * v * v)) * data_.dt;
+}
+
 double FormationProblem::vehicle_objective(const Eigen::VectorXd& x, int i) const {
   const CostWeights& w = data_.weights;
   const PlanVehicle& veh = data_.vehicles[i];
@@ -284,7 +296,7 @@ double FormationProblem::vehicle_objective(const Eigen::VectorXd& x, int i) cons
     const Eigen::Vector3d e = x.segment<3>(o + kPx) - veh.reference[k];
     f += w.tracking * e.squaredNorm() + w.speed * x[o + kV] * x[o + kV] +
          w.turn * x[o + kOmega] * x[o + kOmega] + w.climb * x[o + kVz] * x[o + kVz] +
-         w.threat_violation * x[o + kE];
+         w.threat_violation * x[o + kE] + w.energy * stage_energy(x[o + kV]);
   }
   for (const auto& term : data_.exposure)
     if (term.vehicle == i)
@@ -308,7 +320,7 @@ bool FormationProblem::gradient(const Eigen::VectorXd& x, Eigen::Ref<Eigen::Vect
     for (int k = 0; k < data_.horizon; ++k) {
       const int o = var(k, i);
       grad.segment<3>(o + kPx) = 2 * veh.weight * w.tracking * (x.segment<3>(o + kPx) - veh.reference[k]);
-      grad[o + kV] = 2 * veh.weight * w.speed * x[o + kV];
+      grad[o + kV] = veh.weight * (2 * w.speed * x[o + kV] + w.energy * stage_energy_dv(x[o + kV]));
       grad[o + kOmega] = 2 * veh.weight * w.turn * x[o + kOmega];
       grad[o + kVz] = 2 * veh.weight * w.climb * x[o + kVz];
       grad[o + kE] = veh.weight * w.threat_violation;
@@ -479,7 +491,7 @@ bool FormationProblem::hessian(const Eigen::VectorXd& x, double objective_factor
     for (int i = 0; i < n_; ++i) {
       const double s = objective_factor * data_.vehicles[i].weight;
       const int* slot = &block_slot_[(k * n_ + i) * 11];
-      values[slot[0]] += 2 * s * w.speed;
+      values[slot[0]] += s * (2 * w.speed + w.energy * stage_energy_dv2(x[var(k, i) + kV]));
       values[slot[1]] += 2 * s * w.turn;
       values[slot[2]] += 2 * s * w.climb;
       add_p(k, i, 2 * s * w.tracking * Eigen::Matrix3d::Identity());

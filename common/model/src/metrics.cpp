@@ -180,9 +180,10 @@ MissionResults compute_results(const ScenarioTimeline& timeline, const std::vect
       }
       detected[r.id] += seen;
       exposed[r.id] += hit;
-      res.energy_j += (s.energy.c1 * r.v * r.v * r.v + s.energy.c2 / r.v) * s.time.dt;
+      const double stage_energy = (s.energy.c1 * r.v * r.v * r.v + s.energy.c2 / r.v) * s.time.dt;
+      res.energy_j += stage_energy;
       const double effort = s.weights.speed * r.v * r.v + s.weights.turn * r.omega * r.omega +
-                            s.weights.climb * r.vz * r.vz;
+                            s.weights.climb * r.vz * r.vz + s.weights.energy * stage_energy;
       res.effort += effort;
       const double err2 = (r.p - reference_position(s, s.uavs[u], t)).squaredNorm();
       tracking_sq += err2;

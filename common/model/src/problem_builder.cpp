@@ -42,8 +42,9 @@ PlanVehicle make_vehicle(const WorldSnapshot& w, int u, Policy policy) {
   v.weight = s.uavs[u].weight;
   for (int k = 0; k < s.time.horizon; ++k) {
     const double tk = w.t + (k + 1) * s.time.dt;
-    v.reference.push_back(policy == Policy::kNaive ? slot_position(s, s.uavs[u], tk)
-                                                   : reference_position(s, s.uavs[u], tk));
+    v.reference.push_back(policy == Policy::kNaive || policy == Policy::kNoJamming
+                              ? slot_position(s, s.uavs[u], tk)
+                              : reference_position(s, s.uavs[u], tk));
   }
   return v;
 }
@@ -78,7 +79,8 @@ void add_own_rows(FormationProblemData& data, const WorldSnapshot& w, int vehicl
   for (size_t r = 0; r < s.threats.size(); ++r) {
     const Threat& threat = s.threats[r];
     if (threat.kind == ThreatKind::kRadar) {
-      const bool own_target = uav.role == Role::kRadarJammer && works_against(uav, threat.id);
+      const bool jamming = policy != Policy::kNoJamming;
+      const bool own_target = jamming && uav.role == Role::kRadarJammer && works_against(uav, threat.id);
       for (int k = 0; k < K; ++k) {
         const double tk = w.t + (k + 1) * dt;
         if (!threat.active_at(tk)) continue;
@@ -86,18 +88,19 @@ void add_own_rows(FormationProblemData& data, const WorldSnapshot& w, int vehicl
         // The jammer keeps out of its radar's burn-through range; everyone
         // else out of the effective range, jammed or not.
         const double range = own_target ? threat.jammed_range
-                                        : radar_effective_range(s, static_cast<int>(r), prev,
-                                                                jammers_at(w, visible, k));
+                             : jamming  ? radar_effective_range(s, static_cast<int>(r), prev, jammers_at(w, visible, k))
+                                        : threat.range;
         if (range <= 0) continue;
         if ((here - threat.position).norm() - range > reach(s)) continue;
         data.rows.push_back({RowKind::kKeepOut, k, vehicle, -1, threat.position, range, 1, -1,
                              row_tag(RowKind::kKeepOut, uav.id, static_cast<int>(r))});
       }
     } else if (threat.kind == ThreatKind::kMissile) {
-      if (uav.role == Role::kMissileJammer && works_against(uav, threat.id)) continue;
+      const bool jamming = policy != Policy::kNoJamming;
+      if (jamming && uav.role == Role::kMissileJammer && works_against(uav, threat.id)) continue;
       // The shield: the first live jammer of this site whose plan is known.
       int shield = -1;
-      for (int j : visible)
+      for (int j : jamming ? visible : std::vector<int>{})
         if (s.uavs[j].role == Role::kMissileJammer && works_against(s.uavs[j], threat.id) &&
             w.states[j].alive) {
           shield = j;
@@ -130,6 +133,7 @@ FormationProblemData base_data(const Scenario& s) {
   data.dt = s.time.dt;
   data.limits = s.limits;
   data.weights = s.weights;
+  data.energy = s.energy;
   data.terrain_buffer = s.safety.terrain_buffer;
   for (const auto& threat : s.threats)
     if (threat.kind == ThreatKind::kMountain) data.mountains.push_back(threat);
@@ -227,7 +231,7 @@ FormationProblemData build_centralized(const WorldSnapshot& w, Policy policy,
                              row_tag(RowKind::kPairCollision, s.uavs[ua].id, s.uavs[ub].id)});
       }
     }
-  if (policy == Policy::kFormation) {
+  if (policy == Policy::kFormation || policy == Policy::kNoJamming) {
     const std::vector<bool> all_alive(alive.size(), true);
     const auto links = linkable ? links_in_range(here, all_alive, s.safety.comm_range,
                                                  [&](int a, int b) { return linkable(s.uavs[alive[a]].id, s.uavs[alive[b]].id); })

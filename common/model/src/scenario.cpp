@@ -93,7 +93,7 @@ const std::map<std::string, std::vector<std::string>>& schema_sections() {
       {"safety", {"d_min", "comm_range", "link_margin", "terrain_clearance", "terrain_buffer"}},
       {"solver", {"max_iter", "tol"}},
       {"energy", {"c1", "c2"}},
-      {"weights", {"tracking", "speed", "turn", "climb", "missile_exposure", "threat_violation"}},
+      {"weights", {"tracking", "speed", "turn", "climb", "missile_exposure", "threat_violation", "energy"}},
       {"leader", {"position", "velocity", "waypoints"}},
       {"faults[]", {"at", "kind", "uavs", "loss"}},
       {"links", {"loss", "seed", "pairs"}},
@@ -450,6 +450,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
       s.weights.speed = r.number_or(w, "weights", "speed", s.weights.speed);
       s.weights.turn = r.number_or(w, "weights", "turn", s.weights.turn);
       s.weights.climb = r.number_or(w, "weights", "climb", s.weights.climb);
+      s.weights.energy = r.number_or(w, "weights", "energy", s.weights.energy);
       s.weights.missile_exposure =
           r.number_or(w, "weights", "missile_exposure", s.weights.missile_exposure);
       s.weights.threat_violation =
@@ -457,6 +458,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
       weight(r, s.weights.threat_violation, "weights.threat_violation", false);
       weight(r, s.weights.tracking, "weights.tracking", false);
       weight(r, s.weights.speed, "weights.speed", true);
+      weight(r, s.weights.energy, "weights.energy", true);
       weight(r, s.weights.turn, "weights.turn", true);
       weight(r, s.weights.climb, "weights.climb", true);
       weight(r, s.weights.missile_exposure, "weights.missile_exposure", true);

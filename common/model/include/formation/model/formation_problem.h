@@ -96,6 +96,7 @@ struct FormationProblemData {
   double dt = 1;
   VehicleLimits limits;
   CostWeights weights;
+  EnergyModel energy;  // for weights.energy
   double terrain_buffer = 200;
   std::vector<PlanVehicle> vehicles;
   std::vector<InequalityRow> rows;
@@ -150,6 +151,9 @@ class FormationProblem final : public solver::NlpProblem {
 
  private:
   void build_patterns();
+  double stage_energy(double v) const;  // weights.energy's term and its v-derivatives
+  double stage_energy_dv(double v) const;
+  double stage_energy_dv2(double v) const;
   double psi0(int vehicle) const { return data_.vehicles[vehicle].state0[3]; }
   // Hessian slot helpers.
   int slot_p(int stage, int vehicle, int a, int b) const;  // a, b in 0..2, any order

@@ -39,6 +39,10 @@ Eigen::Vector3d planned_position(const Plan& plan, int k, const VehicleState& fa
 enum class Policy {
   kFormation,  // the paper's model: roles, threats, links
   kNaive,      // fly the slots; ignore radars, missiles and links (terrain and collision kept)
+  // Ablations of the paper's model (docs/results.md), each with one part off:
+  kNoLinks,    // no backbone link rows: connectivity is left to chance
+  kNoJamming,  // jammers fly their slots and jam nobody in the plan: every
+               // radar keeps its full range, no missile site is shielded
 };
 
 // What a builder sees at the current time t: every UAV of the scenario

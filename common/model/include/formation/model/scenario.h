@@ -62,6 +62,9 @@ struct CostWeights {
   double turn = 10.0;            // M: per (rad/s)² of ω²
   double climb = 1e-3;           // M: per (m/s)² of v_z²
   double missile_exposure = 1.0; // per stage of the smoothed exposure
+  // per J of the energy model over a stage, (c1 v³ + c2 / v) Δt: the
+  // alternative to `speed` (docs/results.md, "Effort or energy"); 0: off.
+  double energy = 0;
   double threat_violation = 1e4; // ρ per stage of elastic terrain / keep-out violation
 };
 
