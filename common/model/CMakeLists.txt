@@ -11,6 +11,7 @@ add_library(formation_model
   src/safety.cpp
   src/scenario.cpp
   src/scenario_generator.cpp
+  src/scenario_overrides.cpp
   src/scenario_timeline.cpp
   src/step_figures.cpp
   src/threat_geometry.cpp)

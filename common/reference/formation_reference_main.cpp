@@ -24,6 +24,7 @@
 #include "formation/model/metrics.h"
 #include "formation/model/output_dir.h"
 #include "formation/model/scenario.h"
+#include "formation/model/scenario_overrides.h"
 #include "formation/planning/swarm.h"
 #include "formation/report/report.h"
 #include "reference_mission.h"
@@ -52,6 +53,17 @@ int main(int argc, char** argv) {
   app.add_option("--steps", max_steps, "stop after this many control steps (default: whole mission)")
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--verbose", verbose, "one solver line per step on stderr");
+  std::vector<std::string> overrides;
+  app.add_option("--set", overrides,
+                 "section.key=value: changes one scalar of the scenario before it is checked (repeatable; the "
+                 "changed scenario is the run's scenario.yaml), e.g. --set weights.energy=2e-5");
+  std::vector<double> role_weights;
+  app.add_option("--role-weights", role_weights,
+                 "R,J,M: the shares of the weighted sum held by the reconnaissance UAVs, the radar jammers and "
+                 "the missile jammers (each split equally among its role's UAVs)")
+      ->expected(3)
+      ->delimiter(',')
+      ->check(CLI::Range(0.0, 1.0));
   bool reconfigure = true;
   app.add_flag("!--no-reconfigure", reconfigure,
                "ablation: a killed UAV's slot and targets are not reassigned (docs/faults.md)");
@@ -70,8 +82,15 @@ int main(int argc, char** argv) {
   std::string scenario_text;  // kept in the output directory (formation_report)
   try {
     std::vector<std::string> warnings;
-    scenario = model::load_scenario(scenario_path, &warnings);
     scenario_text = model::read_text_file(scenario_path);
+    if (!overrides.empty() || !role_weights.empty()) {
+      std::vector<model::KeyOverride> keys;
+      for (const auto& o : overrides) keys.push_back(model::parse_key_override(o, "--set"));
+      std::optional<model::RoleWeights> roles;
+      if (!role_weights.empty()) roles = model::RoleWeights{role_weights[0], role_weights[1], role_weights[2]};
+      scenario_text = model::apply_overrides(scenario_text, scenario_path, keys, roles);
+    }
+    scenario = model::parse_scenario(scenario_text, scenario_path, &warnings);
     for (const auto& w : warnings) spdlog::warn("{}", w);
   } catch (const model::ScenarioError& e) {
     spdlog::error("{}", e.what());
