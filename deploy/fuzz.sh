@@ -9,6 +9,7 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 seconds="${1:-60}"
 [[ "$seconds" =~ ^[0-9]+$ && "$seconds" -ge 1 ]] || { echo "usage: $0 [SECONDS]" >&2; exit 2; }
 "$root/deploy/install-deps.sh"
+"$root/deploy/install-web-deps.sh"
 build="$root/build-fuzz"
 CC=clang CXX=clang++ cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFORMATION_BUILD_FUZZERS=ON \
   -DFORMATION_SANITIZE=ON -DFORMATION_BUILD_BENCHMARKS=OFF >/dev/null

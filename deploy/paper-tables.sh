@@ -41,7 +41,7 @@ run() {  # run NAME ARGS...: one formation_reference run into OUTDIR/NAME
   echo "  $name (exit $code)"
 }
 echo "ablations:"
-for s in paper-six-uav paper-radio-1700 crossing crossing-radio-600; do
+for s in paper-six-uav paper-radio-1700 stretched crossing crossing-radio-600; do
   for p in distributed formation naive no-links no-jamming; do run "ablation-$s-$p" --scenario "$sc/$s.yaml" --policy "$p"; done
 done
 echo "Pareto sweep over the energy cost's weight (the energy model as the only speed cost):"

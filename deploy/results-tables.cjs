@@ -13,7 +13,8 @@ const csv = (file, header, rows) => fs.writeFileSync(path.join(data, file), [hea
 
 const SCENARIOS = {
   'paper-six-uav': 'paper scenario (links and separation slack)',
-  'paper-radio-1700': 'paper threats, 1700 m radio (links bind)',
+  'paper-radio-1700': 'paper threats, 1700 m radio (links bind at times)',
+  'stretched': 'slots wider than the 1000 m radio, no threats (links bind at every step)',
   'crossing': 'four UAVs crossing, d_min 100 m, no threats (separation binds)',
   'crossing-radio-600': 'crossing with a 600 m radio (separation and links bind)',
 };
@@ -44,16 +45,20 @@ const nonDominated = (points) => {
   for (const p of points)
     p.front = !points.some((q) => q !== p && q.energy <= p.energy && q.exposure <= p.exposure && (q.energy < p.energy || q.exposure < p.exposure));
 };
+const meanSpeed = (name) => {
+  const rows = fs.readFileSync(path.join(runs, name, 'trajectory.csv'), 'utf8').trim().split('\n').slice(1);
+  return rows.reduce((a, l) => a + Number(l.split(',')[6]), 0) / rows.length;
+};
 const pointOf = (r) => ({ energy: r.energy_j, pr: r.p_r.overall, pm: r.p_m.overall, exposure: (r.p_r.overall + r.p_m.overall) / 2,
                          rms: r.tracking_rms_m, safe: r.safety.ok });
 lines.push('## Pareto front: energy against exposure', '');
 lines.push('The energy model as the only speed cost (weights.speed = 0), its weight swept: each point is a whole mission, centralized.', '');
-lines.push('| weights.energy [per J] | energy [MJ] | P_r | P_m | exposure (P_r + P_m)/2 | tracking RMS [m] | safety | non-dominated |');
-lines.push('|---|---|---|---|---|---|---|---|');
-const front = energies.map((w) => Object.assign({ w: Number(w) }, pointOf(read(`front-${w}`))));
+lines.push('| weights.energy [per J] | energy [MJ] | mean speed [m/s] | P_r | P_m | exposure (P_r + P_m)/2 | tracking RMS [m] | safety | non-dominated |');
+lines.push('|---|---|---|---|---|---|---|---|---|');
+const front = energies.map((w) => Object.assign({ w: Number(w), v: meanSpeed(`front-${w}`) }, pointOf(read(`front-${w}`))));
 nonDominated(front);
 for (const p of front)
-  lines.push(`| ${p.w} | ${f(p.energy / 1e6, 4)} | ${f(p.pr)} | ${f(p.pm)} | ${f(p.exposure)} | ${f(p.rms, 0)} | ${p.safe ? 'ok' : 'VIOLATED'} | ${p.front ? 'yes' : ''} |`);
+  lines.push(`| ${p.w} | ${f(p.energy / 1e6, 4)} | ${f(p.v, 2)} | ${f(p.pr)} | ${f(p.pm)} | ${f(p.exposure)} | ${f(p.rms, 0)} | ${p.safe ? 'ok' : 'VIOLATED'} | ${p.front ? 'yes' : ''} |`);
 lines.push('');
 csv('results-front.csv', 'weight_per_j,recon_share,energy_j,p_r,exposure,p_m,tracking_rms_m,non_dominated',
     front.map((p) => [p.w, '', p.energy, p.pr, p.exposure, p.pm, p.rms, p.front ? 1 : 0]));

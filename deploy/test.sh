@@ -21,7 +21,8 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
 # The three longest integration tests check the method's numbers (within 2 %
 # of the reference, two runs alike), not memory: they run in the Release
 # pass, and are left out here to keep CI under 30 minutes (they took 174 s
-# of its 33 under ASan).
+# of its 33 under ASan). The browser tests (web_*) check pages, not memory:
+# the dashboard's server code runs under ASan in its unit tests.
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:new_delete_type_mismatch=0 \
   ctest --test-dir "$root/build-asan" --output-on-failure -j "$(nproc)" -L integration \
-    -E 'WithinTwoPercentOfTheCentralizedReference|ShortRadioWithinTwoPercentOfTheReference|TwoLockstepRunsGiveIdenticalResults' 
+    -E 'WithinTwoPercentOfTheCentralizedReference|ShortRadioWithinTwoPercentOfTheReference|TwoLockstepRunsGiveIdenticalResults|^web_'

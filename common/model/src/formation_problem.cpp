@@ -296,7 +296,8 @@ double FormationProblem::vehicle_objective(const Eigen::VectorXd& x, int i) cons
     const Eigen::Vector3d e = x.segment<3>(o + kPx) - veh.reference[k];
     f += w.tracking * e.squaredNorm() + w.speed * x[o + kV] * x[o + kV] +
          w.turn * x[o + kOmega] * x[o + kOmega] + w.climb * x[o + kVz] * x[o + kVz] +
-         w.threat_violation * x[o + kE] + w.energy * stage_energy(x[o + kV]);
+         w.threat_violation * x[o + kE];
+    if (w.energy > 0) f += w.energy * stage_energy(x[o + kV]);
   }
   for (const auto& term : data_.exposure)
     if (term.vehicle == i)
@@ -320,7 +321,9 @@ bool FormationProblem::gradient(const Eigen::VectorXd& x, Eigen::Ref<Eigen::Vect
     for (int k = 0; k < data_.horizon; ++k) {
       const int o = var(k, i);
       grad.segment<3>(o + kPx) = 2 * veh.weight * w.tracking * (x.segment<3>(o + kPx) - veh.reference[k]);
-      grad[o + kV] = veh.weight * (2 * w.speed * x[o + kV] + w.energy * stage_energy_dv(x[o + kV]));
+      grad[o + kV] = 2 * veh.weight * w.speed * x[o + kV];
+      // (Off unless weighted: the energy model is singular at v = 0.)
+      if (w.energy > 0) grad[o + kV] += veh.weight * w.energy * stage_energy_dv(x[o + kV]);
       grad[o + kOmega] = 2 * veh.weight * w.turn * x[o + kOmega];
       grad[o + kVz] = 2 * veh.weight * w.climb * x[o + kVz];
       grad[o + kE] = veh.weight * w.threat_violation;
@@ -491,7 +494,8 @@ bool FormationProblem::hessian(const Eigen::VectorXd& x, double objective_factor
     for (int i = 0; i < n_; ++i) {
       const double s = objective_factor * data_.vehicles[i].weight;
       const int* slot = &block_slot_[(k * n_ + i) * 11];
-      values[slot[0]] += s * (2 * w.speed + w.energy * stage_energy_dv2(x[var(k, i) + kV]));
+      values[slot[0]] += 2 * s * w.speed;
+      if (w.energy > 0) values[slot[0]] += s * w.energy * stage_energy_dv2(x[var(k, i) + kV]);
       values[slot[1]] += 2 * s * w.turn;
       values[slot[2]] += 2 * s * w.climb;
       add_p(k, i, 2 * s * w.tracking * Eigen::Matrix3d::Identity());
