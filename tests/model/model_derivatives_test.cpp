@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <set>
 
 #include "formation/model/formation_problem.h"
@@ -113,6 +114,18 @@ TEST(ModelDerivatives, EnergyCostAndAblationsMatchFiniteDifferences) {
     energy += (s.energy.c1 * v * v * v + s.energy.c2 / v) * s.time.dt;
   }
   EXPECT_NEAR(before - none.vehicle_objective(x, 0), s.uavs[0].weight * 2e-5 * energy, 1e-9 * (1 + energy));
+  // Finite everywhere, also at v = 0 outside the bounds (the model's c2/v
+  // is not), weighted or not: a NaN there once broke the agents' method.
+  for (FormationProblem* p : {&one, &none}) {
+    Eigen::VectorXd z = x;
+    z[p->var(0, 0) + FormationProblem::kV] = 0;
+    double f = 0;
+    ASSERT_TRUE(p->objective(z, f));
+    EXPECT_TRUE(std::isfinite(f));
+    Eigen::VectorXd g(z.size());
+    ASSERT_TRUE(p->gradient(z, g));
+    EXPECT_TRUE(g.allFinite());
+  }
 }
 
 TEST(ModelDerivatives, LocalProblemMatchesFiniteDifferences) {

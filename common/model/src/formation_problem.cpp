@@ -276,14 +276,20 @@ void FormationProblem::build_patterns() {
 }
 
 // The energy model over one stage, E = (c1 v³ + c2 / v) Δt, and its
-// derivatives in v (convex for v > 0: v >= v_min > 0 is a bound).
+// derivatives in v: convex for v > 0, and v >= v_min > 0 is a bound. A
+// point outside the bounds (some evaluations see v = 0: held or not yet
+// initialised stages) is priced at half of v_min, flat below it, so that the
+// term stays finite everywhere.
 double FormationProblem::stage_energy(double v) const {
+  v = std::max(v, 0.5 * data_.limits.v_min);
   return (data_.energy.c1 * v * v * v + data_.energy.c2 / v) * data_.dt;
 }
 double FormationProblem::stage_energy_dv(double v) const {
+  if (v < 0.5 * data_.limits.v_min) return 0;
   return (3 * data_.energy.c1 * v * v - data_.energy.c2 / (v * v)) * data_.dt;
 }
 double FormationProblem::stage_energy_dv2(double v) const {
+  if (v < 0.5 * data_.limits.v_min) return 0;
   return (6 * data_.energy.c1 * v + 2 * data_.energy.c2 / (v * v * v)) * data_.dt;
 }
 
