@@ -168,7 +168,8 @@ TEST(RealTimeFaults, ASigstoppedAgentCatchesUpAndIsTakenBack) {
   kill(pid, SIGCONT);
   EXPECT_EQ(wait_rc(rc, 90), 0) << file_text(log);
   expect_complete_and_safe(out, 30, 6);
-  EXPECT_NE(file_text(log).find("uav 2: "), std::string::npos);
+  // The agent said something of its pause (its log lines are tagged "[uav 2]").
+  EXPECT_NE(file_text(log).find("[uav 2] [warning]"), std::string::npos) << file_text(log);
   const Outage o = outage_of(out, 2);
   EXPECT_GE(o.lost_step, 0);
   EXPECT_GT(o.back_step, o.lost_step);
