@@ -31,6 +31,29 @@ add_subdirectory(common)
 add_subdirectory(agent)
 add_subdirectory(ground_station)
 
+# cmake --install: the programs, the launcher, the QoS profiles and the
+# scenarios under one prefix; an installed program finds the profiles in
+# <prefix>/share/uav_formation/dds (common/dds/qos_file.h), never in the source tree.
+include(GNUInstallDirs)
+install(TARGETS uav_agent ground_station formation_reference formation_report_tool formation_scenario
+                formation_compare formation_rounds
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(PROGRAMS deploy/run-local.sh DESTINATION ${CMAKE_INSTALL_BINDIR} RENAME formation-run-local)
+install(PROGRAMS deploy/shm-clean.sh DESTINATION ${CMAKE_INSTALL_BINDIR} RENAME formation-shm-clean)
+install(FILES deploy/dds/formation_qos.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/uav_formation/dds)
+install(DIRECTORY deploy/scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/uav_formation/scenarios
+        FILES_MATCHING PATTERN "*.yaml")
+# systemd units (docs/deployment.md), with the install prefix's bin/ in
+# ExecStart: written at install time, so that --prefix is the one used.
+foreach(unit formation-discovery.service ground-station.service uav-agent@.service uav-agent-rejoin@.service)
+  install(CODE "
+    set(BINDIR \"\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}\")
+    configure_file(\"${PROJECT_SOURCE_DIR}/deploy/systemd/${unit}.in\"
+                   \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/uav_formation/systemd/${unit}\" @ONLY)
+    message(STATUS \"Installing: \${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/uav_formation/systemd/${unit}\")")
+endforeach()
+install(FILES deploy/systemd/formation.env.example DESTINATION ${CMAKE_INSTALL_DATADIR}/uav_formation/systemd)
+
 if(FORMATION_BUILD_TESTS OR FORMATION_BUILD_BENCHMARKS)
   enable_testing()
   add_subdirectory(tests)

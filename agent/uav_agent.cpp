@@ -23,6 +23,7 @@
 #include "formation/dds/command_line.h"
 #include "formation/dds/conversions.h"
 #include "formation/dds/node.h"
+#include "formation/dds/qos_file.h"
 #include "formation/model/scenario.h"
 #include "formation/model/vehicle.h"
 #include "formation/planning/local_planner.h"
@@ -49,7 +50,7 @@ struct Options {
   int id = 0;
   bool realtime = false;
   int domain = 0;
-  std::string qos = FORMATION_DEFAULT_QOS_FILE;
+  std::string qos;  // --qos, else dds::default_qos_file()
   int rounds = 3;
   int timeout_ms = 2000;
   bool rejoin = false;
@@ -606,10 +607,14 @@ int main(int argc, char** argv) {
       ->required();
   auto* ls = app.add_flag("--lockstep", lockstep, "the ground station drives time (default)");
   app.add_flag("--realtime", opt.realtime, "run on the wall clock with period dt")->excludes(ls);
-  app.add_option("--domain", opt.domain, "DDS domain id")
+  app.add_option("--domain", opt.domain, "DDS domain id (default: $ROS_DOMAIN_ID, else 0)")
+      ->envname("ROS_DOMAIN_ID")
       ->transform(formation::dds::decimal_integer())
       ->check(CLI::Range(0, 232));
-  app.add_option("--qos", opt.qos, "QoS profiles XML")->check(CLI::ExistingFile);
+  app.add_option("--qos", opt.qos,
+                 "QoS profiles XML (default: $FASTRTPS_DEFAULT_PROFILES_FILE, else the installed "
+                 "share/uav_formation/dds/formation_qos.xml)")
+      ->check(CLI::ExistingFile);
   std::string transport = "default";
   app.add_option("--transport", transport,
                  "default (shared memory on one host, UDP across) or udp (UDPv4 only, no data sharing: "
@@ -630,12 +635,21 @@ int main(int argc, char** argv) {
                  "samples of another mission are refused");
   std::string log_level = "info";
   formation::log::add_log_level_option(app, log_level);
+  formation::log::add_version_flag(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   formation::log::init("uav " + std::to_string(opt.id), log_level);
+  if (opt.qos.empty()) {
+    try {
+      opt.qos = formation::dds::default_qos_file();
+    } catch (const std::runtime_error& e) {
+      spdlog::error("{}", e.what());
+      return 2;
+    }
+  }
   if (const auto id = formation::dds::mission_option(mission, opt.scenario)) {
     opt.mission = *id;
   } else {

@@ -8,6 +8,7 @@
 # (ground_station/operator_commands.h), or from --commands FILE.
 # Usage: deploy/run-local.sh SCENARIO OUTDIR [--domain N] [--realtime] [--commands FILE] [--rounds R]
 #                            [--round-timeout-ms MS] [--transport default|udp] [--no-reconfigure] [--mission HEX]
+#                            [--discovery]
 # Every process carries one mission identity (--mission, default: a random
 # one per run) and refuses samples of any other; a domain another mission
 # uses is refused by the ground station before anything flies, and then a
@@ -19,16 +20,28 @@
 # (sanitizers) when the bytes must match.
 # --transport udp: UDPv4 only, no shared memory or data sharing (as between
 # machines); --no-reconfigure: the ablation of docs/faults.md.
+# --discovery: discovery through two Fast DDS discovery servers on loopback
+# (fast-discovery-server, ids 0 and 1, the second with a backup file)
+# instead of multicast; every process is their client through
+# ROS_DISCOVERY_SERVER. A ROS_DISCOVERY_SERVER already set is used as is.
+# ROS_DOMAIN_ID, when set, pins the domain like --domain.
 set -uo pipefail
-root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-bin="${FORMATION_BIN_DIR:-$root/build}"
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+if [ -z "${FORMATION_BIN_DIR:-}" ] && [ -x "$here/uav_agent" ] && [ -x "$here/ground_station" ]; then
+  # Installed (cmake --install): bin/formation-run-local beside the programs.
+  station_bin="$here/ground_station"; agent_bin="$here/uav_agent"; shm_clean="$here/formation-shm-clean"
+else
+  root="$(cd "$here/.." && pwd)"
+  bin="${FORMATION_BIN_DIR:-$root/build}"
+  station_bin="$bin/ground_station/ground_station"; agent_bin="$bin/agent/uav_agent"; shm_clean="$root/deploy/shm-clean.sh"
+fi
 if [ $# -lt 2 ]; then
   echo "usage: $0 SCENARIO OUTDIR [--domain N] [--realtime] [--commands FILE] [--rounds R] [--round-timeout-ms MS]" \
        "[--transport default|udp] [--no-reconfigure]" >&2
   exit 2
 fi
 scenario="$1"; out="$2"; shift 2
-domain=""; mission=""; mode=--lockstep; commands=-; rounds=(); round_count=3
+domain="${ROS_DOMAIN_ID:-}"; discovery=false; mission=""; mode=--lockstep; commands=-; rounds=(); round_count=3
 agent_timeout=(); station_timeout=(); transport=(); station_extra=()
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -39,6 +52,7 @@ while [ $# -gt 0 ]; do
       [[ $# -ge 2 && "$2" =~ ^[0-9a-fA-F]{1,16}$ ]] || { echo "error: --mission needs 1 to 16 hex digits" >&2; exit 2; }
       mission="$2"; shift 2 ;;
     --realtime) mode=--realtime; shift ;;
+    --discovery) discovery=true; shift ;;
     --transport)
       [[ $# -ge 2 && ( "$2" == default || "$2" == udp ) ]] ||
         { echo "error: --transport needs default or udp" >&2; exit 2; }
@@ -60,6 +74,8 @@ while [ $# -gt 0 ]; do
   esac
 done
 [ -f "$scenario" ] || { echo "error: $scenario: cannot open file" >&2; exit 2; }
+[[ -z "$domain" || ( "$domain" =~ ^[0-9]+$ && "$domain" -le 232 ) ]] ||
+  { echo "error: ROS_DOMAIN_ID=$domain: expected an integer in [0, 232]" >&2; exit 2; }
 if [ ${#agent_timeout[@]} -gt 0 ]; then
   step_ms=$(( (round_count + 2) * round_ms )); [ "$step_ms" -ge 10000 ] || step_ms=10000
   [ "$step_ms" -le 600000 ] || step_ms=600000
@@ -67,7 +83,7 @@ if [ ${#agent_timeout[@]} -gt 0 ]; then
 fi
 # Refuse a bad scenario before anything starts or is written; the UAV ids
 # come from the scenario parser (ground_station --check), not from the text.
-check=$("$bin/ground_station/ground_station" --scenario "$scenario" --out "$out" --check) || exit $?
+check=$("$station_bin" --scenario "$scenario" --out "$out" --check) || exit $?
 ids=$(sed -n 's/^uav_ids: *//p' <<< "$check")
 [ -n "$ids" ] || { echo "error: $scenario: uavs: no UAV ids found" >&2; exit 2; }
 # OUTDIR must be writable before anything starts; a previous run's outputs
@@ -75,7 +91,7 @@ ids=$(sed -n 's/^uav_ids: *//p' <<< "$check")
 # run's (nor lost).
 mkdir -p "$out" 2>/dev/null && [ -d "$out" ] && [ -w "$out" ] ||
   { echo "error: $out: cannot create or write the output directory" >&2; exit 2; }
-outputs=(results.json trajectory.csv connectivity.csv events.csv links.csv)
+outputs=(results.json trajectory.csv connectivity.csv events.csv links.csv scenario.yaml threats.json solver.csv report.html)
 for f in "${outputs[@]}"; do
   if [ -e "$out/$f" ]; then
     mkdir -p "$out/previous-run" && rm -f "${outputs[@]/#/$out/previous-run/}" &&
@@ -89,11 +105,47 @@ done
 pinned_domain=$domain
 
 pids=()
+ds_pids=(); ds_dir=""
+stop_discovery() {
+  # The server ends on SIGINT (it ignores SIGTERM); SIGKILL after 3 s.
+  for p in "${ds_pids[@]}"; do kill -INT "$p" 2>/dev/null || true; done
+  for p in "${ds_pids[@]}"; do
+    for _ in $(seq 30); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done
+    kill -KILL "$p" 2>/dev/null || true
+    wait "$p" 2>/dev/null || true
+  done
+  [ -z "$ds_dir" ] || rm -rf "$ds_dir"
+}
+# Two discovery servers on free loopback ports, both named in
+# ROS_DISCOVERY_SERVER (position = server id), so that either can fail.
+start_discovery() {
+  if [ -n "${ROS_DISCOVERY_SERVER:-}" ]; then
+    echo "run-local: discovery through ROS_DISCOVERY_SERVER=$ROS_DISCOVERY_SERVER (as set)" >&2; return 0
+  fi
+  command -v fast-discovery-server >/dev/null ||
+    { echo "error: --discovery: fast-discovery-server not found (deploy/install-deps.sh installs fastdds-tools)" >&2; exit 1; }
+  ds_dir=$(mktemp -d /tmp/formation-discovery.XXXXXX)
+  local servers=() id port
+  for id in 0 1; do
+    for _ in 1 2 3 4 5 6 7 8; do
+      port=$(( 20000 + RANDOM % 30000 ))
+      local args=(-i "$id" -l 127.0.0.1 -p "$port"); [ "$id" -eq 1 ] && args+=(-b)
+      (cd "$ds_dir" && exec fast-discovery-server "${args[@]}") > "$ds_dir/server$id.log" 2>&1 &
+      local pid=$!
+      sleep 0.3
+      if kill -0 "$pid" 2>/dev/null; then ds_pids+=("$pid"); servers+=("127.0.0.1:$port"); break; fi
+    done
+    [ ${#servers[@]} -gt "$id" ] || { echo "error: --discovery: server $id did not start ($(cat "$ds_dir/server$id.log"))" >&2; stop_discovery; exit 1; }
+  done
+  export ROS_DISCOVERY_SERVER="${servers[0]};${servers[1]}"
+  echo "run-local: discovery servers 0 and 1 (backup) at ROS_DISCOVERY_SERVER=$ROS_DISCOVERY_SERVER" >&2
+}
 stop_all() {
   for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; done
   sleep 0.5
   for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null || true; done
-  wait 2>/dev/null
+  # (Only these: the discovery servers, also children, outlive a retry.)
+  [ ${#pids[@]} -eq 0 ] || wait "${pids[@]}" 2>/dev/null
   pids=()
 }
 cleanup() {
@@ -103,7 +155,7 @@ cleanup() {
   # not look at; only files no live process holds (deploy/shm-clean.sh).
   # (Main deleted every fastrtps_* file that appeared during the run, also
   # another mission's, which then failed, and left fast_datasharing_* files.)
-  "$root/deploy/shm-clean.sh"
+  "$shm_clean"
 }
 # Interrupted: the ground station first, and given time to write results.json
 # for the steps flown (marked "interrupted"); then the agents.
@@ -114,19 +166,21 @@ interrupted() {
     for _ in $(seq 100); do kill -0 "$gs" 2>/dev/null || break; sleep 0.1; done
   fi
   cleanup
+  stop_discovery
   exit 130
 }
 trap interrupted INT TERM
+if $discovery; then start_discovery; fi
 
 for attempt in 1 2 3 4 5; do
   [ -n "$pinned_domain" ] || domain=$(( (RANDOM % 200) + 1 ))
   echo "run-local: mission $mission on DDS domain $domain" >&2
   # Explicit stdin: a background job would otherwise read /dev/null.
-  "$bin/ground_station/ground_station" --scenario "$scenario" --out "$out" $mode --domain "$domain" \
+  "$station_bin" --scenario "$scenario" --out "$out" $mode --domain "$domain" \
     --mission "$mission" --commands "$commands" "${station_timeout[@]}" "${transport[@]}" "${station_extra[@]}" 0<&0 &
   gs=$!; pids+=("$gs")
   for id in $ids; do
-    "$bin/agent/uav_agent" --scenario "$scenario" --id "$id" $mode --domain "$domain" --mission "$mission" \
+    "$agent_bin" --scenario "$scenario" --id "$id" $mode --domain "$domain" --mission "$mission" \
       "${rounds[@]}" "${agent_timeout[@]}" "${transport[@]}" </dev/null &
     pids+=("$!")
   done
@@ -153,4 +207,5 @@ for attempt in 1 2 3 4 5; do
 done
 trap - INT TERM
 cleanup
+stop_discovery
 exit $status

@@ -11,9 +11,13 @@ if [ "${1:-}" != "--sanitize" ]; then
   exit 0
 fi
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-# Unit tests with every check on.
+# Unit tests with every check on, but for three long ones that check the
+# method's numbers (a reconfiguration beating its ablation, two runs alike, a
+# file round trip): they run in the Release pass, and took 290 s of CPU here
+# under ASan, while the same code paths run under ASan in shorter tests.
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
-  ctest --test-dir "$root/build-asan" --output-on-failure -j "$(nproc)" -L unit
+  ctest --test-dir "$root/build-asan" --output-on-failure -j "$(nproc)" -L unit \
+    -E 'Swarm.KillingAJammerReconfiguresAndBeatsTheAblation|ReferenceMission.RepeatedRunsAreIdentical|ReferenceMission.TrajectoryFileRoundTripsToTheSameResults' 
 # The real processes (agents, ground station) too. Fast DDS 2.9.1 itself
 # deletes its StatisticsReaderImpl through a pointer of another size
 # (new-delete-type-mismatch inside libfastrtps at participant deletion),
@@ -22,7 +26,10 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
 # of the reference, two runs alike), not memory: they run in the Release
 # pass, and are left out here to keep CI under 30 minutes (they took 174 s
 # of its 33 under ASan). The browser tests (web_*) check pages, not memory:
-# the dashboard's server code runs under ASan in its unit tests.
+# the dashboard's server code runs under ASan in its unit tests. Of the DDS
+# runs checked byte for byte against the in-process swarm, the paper
+# mission's stays (the other three took 145 s here); the install test checks
+# files, not memory.
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:new_delete_type_mismatch=0 \
   ctest --test-dir "$root/build-asan" --output-on-failure -j "$(nproc)" -L integration \
-    -E 'WithinTwoPercentOfTheCentralizedReference|ShortRadioWithinTwoPercentOfTheReference|TwoLockstepRunsGiveIdenticalResults|^web_'
+    -E 'WithinTwoPercentOfTheCentralizedReference|ShortRadioWithinTwoPercentOfTheReference|TwoLockstepRunsGiveIdenticalResults|^web_|DdsRunMatchesTheInProcessSwarm(ThroughTheFallbacks|WithTwelveUavs|UnderLossAndAKill)|^install_from_prefix$'

@@ -33,6 +33,7 @@
 #include "formation/dds/command_line.h"
 #include "formation/dds/conversions.h"
 #include "formation/dds/node.h"
+#include "formation/dds/qos_file.h"
 #include "formation/model/communication_graph.h"
 #include "formation/model/flight_record.h"
 #include "formation/model/metrics.h"
@@ -63,7 +64,7 @@ struct Options {
   std::string scenario_text;  // the file as read at start, kept in the output directory
   bool realtime = false;
   int domain = 0;
-  std::string qos = FORMATION_DEFAULT_QOS_FILE;
+  std::string qos;  // --qos, else dds::default_qos_file()
   int timeout_ms = 10000;
   std::string commands = "-";  // "-": stdin; "": none
   bool reconfigure = true;
@@ -79,6 +80,7 @@ class Inbox {
   void put(const msg::UavState& m) {
     std::lock_guard lock(mutex_);
     heard_[m.id()] = Clock::now();
+    heard_first_.emplace(m.id(), heard_[m.id()]);
     if (m.step() < 0) hello_.insert(m.id());
     else if (m.round() < 0) reports_[m.step()][m.id()] = m;
     changed_.notify_all();
@@ -91,6 +93,7 @@ class Inbox {
   }
   std::set<int> hello_;
   std::map<int, Clock::time_point> heard_;  // newest sample of each UAV
+  std::map<int, Clock::time_point> heard_first_;  // first sample of each UAV
   std::map<int, std::map<int, msg::UavState>> reports_;
   std::mutex mutex_;
 
@@ -183,7 +186,11 @@ class GroundStation {
     while (!ready() && !g_interrupted && Clock::now() < give_up)
       inbox_.wait(std::min(give_up, Clock::now() + std::chrono::milliseconds(100)), ready);
     if (!ready()) {
-      spdlog::error("only {} of {} agents appeared within 60 s", inbox_.hello_.size(), n);
+      const char* servers = std::getenv("ROS_DISCOVERY_SERVER");
+      spdlog::error("only {} of {} agents appeared within 60 s{}", inbox_.hello_.size(), n,
+                    servers && *servers ? std::string(" (discovery through ROS_DISCOVERY_SERVER=") + servers +
+                                              ": is a server reachable?)"
+                                        : std::string());
       command(CommandKind::kStop, -1);
       return g_interrupted ? 130 : 1;
     }
@@ -193,7 +200,9 @@ class GroundStation {
       return kExitDomainInUse;
     }
     const auto start = Clock::now();
-    spdlog::info("mission start: {} agents heard", n);
+    // (The hellos came within the second of discovery the station waits at least.)
+    spdlog::info("mission start: {} agents heard; the last hello {:.2f} s after the station joined", n,
+                 std::chrono::duration<double>(last_hello() - joined).count());
     if (opt_.realtime) {
       // Step 0 starts half a second from now on everyone's system clock.
       epoch_ = std::chrono::system_clock::now() + std::chrono::milliseconds(500);
@@ -463,6 +472,14 @@ class GroundStation {
                          {"sectors", sectors},
                          {"events", events},
                          {"finished", finished}});
+  }
+
+  // When the newest of the agents' first samples came.
+  Clock::time_point last_hello() {
+    std::lock_guard lock(inbox_.mutex_);
+    Clock::time_point last{};
+    for (int id : inbox_.hello_) last = std::max(last, inbox_.heard_first_[id]);
+    return last;
   }
 
   // events.csv's source of a command from `where`.
@@ -756,10 +773,14 @@ int main(int argc, char** argv) {
   app.add_option("--out", opt.out, "output directory")->required();
   auto* ls = app.add_flag("--lockstep", lockstep, "drive simulated time (default)");
   app.add_flag("--realtime", opt.realtime, "agents run on the wall clock; only observe")->excludes(ls);
-  app.add_option("--domain", opt.domain, "DDS domain id")
+  app.add_option("--domain", opt.domain, "DDS domain id (default: $ROS_DOMAIN_ID, else 0)")
+      ->envname("ROS_DOMAIN_ID")
       ->transform(formation::dds::decimal_integer())
       ->check(CLI::Range(0, 232));
-  app.add_option("--qos", opt.qos, "QoS profiles XML")->check(CLI::ExistingFile);
+  app.add_option("--qos", opt.qos,
+                 "QoS profiles XML (default: $FASTRTPS_DEFAULT_PROFILES_FILE, else the installed "
+                 "share/uav_formation/dds/formation_qos.xml)")
+      ->check(CLI::ExistingFile);
   std::string transport = "default";
   app.add_option("--transport", transport,
                  "default (shared memory on one host, UDP across) or udp (UDPv4 only, no data sharing: "
@@ -789,12 +810,21 @@ int main(int argc, char** argv) {
                  "samples of another mission are refused, and a domain another mission uses is refused");
   std::string log_level = "info";
   formation::log::add_log_level_option(app, log_level);
+  formation::log::add_version_flag(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   formation::log::init("ground_station", log_level);
+  if (opt.qos.empty()) {
+    try {
+      opt.qos = formation::dds::default_qos_file();
+    } catch (const std::runtime_error& e) {
+      spdlog::error("{}", e.what());
+      return 2;
+    }
+  }
   if (const auto id = formation::dds::mission_option(mission, opt.scenario)) {
     opt.mission = *id;
   } else {

@@ -177,3 +177,11 @@ if(FORMATION_BUILD_TESTS)
            COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/web/dashboard_page_test.cjs ${PROJECT_BINARY_DIR})
   set_tests_properties(web_dashboard_page PROPERTIES LABELS "integration" RUN_SERIAL TRUE TIMEOUT 180)
 endif()
+
+if(FORMATION_BUILD_TESTS)
+  # cmake --install, then the paper mission flown from the prefix alone
+  # (as root with the source tree hidden in a private mount namespace).
+  add_test(NAME install_from_prefix
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(install_from_prefix PROPERTIES LABELS "integration" RUN_SERIAL TRUE TIMEOUT 180)
+endif()

@@ -16,7 +16,7 @@ add_custom_command(
   COMMENT "fastddsgen idl/formation.idl"
   VERBATIM)
 
-add_library(formation_dds STATIC src/node.cpp src/conversions.cpp ${_gen}/formation.cxx ${_gen}/formationPubSubTypes.cxx)
+add_library(formation_dds STATIC src/node.cpp src/conversions.cpp src/qos_file.cpp ${_gen}/formation.cxx ${_gen}/formationPubSubTypes.cxx)
 add_library(formation::dds ALIAS formation_dds)
 target_include_directories(formation_dds PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -25,5 +25,7 @@ target_link_libraries(formation_dds PUBLIC formation::model formation::planning 
 # The generated code is not ours: no extra warnings on it.
 set_source_files_properties(${_gen}/formation.cxx ${_gen}/formationPubSubTypes.cxx
   PROPERTIES COMPILE_OPTIONS "-w")
-target_compile_definitions(formation_dds PUBLIC
-  FORMATION_DEFAULT_QOS_FILE="${PROJECT_SOURCE_DIR}/deploy/dds/formation_qos.xml")
+# The QoS profiles where an installed program finds them (qos_file.h): the
+# build tree gets the same layout, build/share/uav_formation/dds/.
+configure_file(${PROJECT_SOURCE_DIR}/deploy/dds/formation_qos.xml
+               ${PROJECT_BINARY_DIR}/share/uav_formation/dds/formation_qos.xml COPYONLY)

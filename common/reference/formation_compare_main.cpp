@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   app.add_option("distributed", distributed_dir, "output directory of the distributed run")->required();
   std::string log_level = "info";
   formation::log::add_log_level_option(app, log_level);
+  formation::log::add_version_flag(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -69,6 +69,7 @@ int main(int argc, char** argv) {
                "ablation: a killed UAV's slot and targets are not reassigned (docs/faults.md)");
   std::string log_level = "info";
   formation::log::add_log_level_option(app, log_level);
+  formation::log::add_version_flag(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 2.0));
   std::string log_level = "info";
   formation::log::add_log_level_option(app, log_level);
+  formation::log::add_version_flag(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

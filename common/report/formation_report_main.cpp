@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
       ->required();
   std::string log_level = "info";
   formation::log::add_log_level_option(app, log_level);
+  formation::log::add_version_flag(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

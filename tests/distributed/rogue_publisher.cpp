@@ -11,11 +11,11 @@
 #include <thread>
 
 #include "formation/dds/node.h"
+#include "formation/dds/qos_file.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"rogue DDS publisher (tests only)"};
   int domain = 0, victim = 2, seconds = 3;
-  std::string qos = FORMATION_DEFAULT_QOS_FILE;
   app.add_option("--domain", domain)->required();
   app.add_option("--victim", victim, "UAV id whose topics are spoofed");
   app.add_option("--seconds", seconds);
@@ -30,7 +30,7 @@ int main(int argc, char** argv) {
       std::cerr << "rogue: --mission: expected hex digits\n";
       return 2;
     }
-    dds::Node node("rogue", qos, domain, *id);
+    dds::Node node("rogue", dds::default_qos_file(), domain, *id);
     auto state = node.writer(dds::state_topic(victim));
     auto plan = node.writer(dds::plan_topic(victim));
     auto prices = node.writer(dds::prices_topic(victim));

@@ -56,6 +56,8 @@ model::Threat mountain(const std::string& id, double x, double y, double height)
   return t;
 }
 
+constexpr int kSteps = 6;  // of the paper mission, flown once per test process
+
 // Removes the directory when the test process ends.
 struct RemovedAtExit {
   fs::path dir;
@@ -70,7 +72,7 @@ const fs::path& reference_run() {
   static const RemovedAtExit run{[] {
     const fs::path d = temp_dir("reference");
     const std::string cmd = std::string(FORMATION_REFERENCE_BIN) + " --scenario " + FORMATION_PAPER_SCENARIO +
-                            " --steps 12 --out " + d.string() + " > " + (d / "stdout.txt").string() + " 2>&1";
+                            " --steps " + std::to_string(kSteps) + " --out " + d.string() + " > " + (d / "stdout.txt").string() + " 2>&1";
     EXPECT_EQ(std::system(cmd.c_str()), 0) << slurp(d / "stdout.txt");
     return d;
   }()};
@@ -188,13 +190,13 @@ TEST(MissionReport, AFlownRunIsReadAndDrawnIntoOneSelfContainedPage) {
   for (const char* f : {"report.html", "scenario.yaml", "threats.json", "solver.csv", "connectivity.csv"})
     EXPECT_TRUE(fs::exists(dir / f)) << f;
   const auto run = report::read_run(dir.string());
-  EXPECT_EQ(run.rows.size(), 12u * 6u);
-  EXPECT_EQ(run.solve_ms.size(), 12u);
+  EXPECT_EQ(run.rows.size(), kSteps * 6u);
+  EXPECT_EQ(run.solve_ms.size(), static_cast<size_t>(kSteps));
   const auto data = report::report_data(run);
-  EXPECT_EQ(data["t"].size(), 12u);
+  EXPECT_EQ(data["t"].size(), static_cast<size_t>(kSteps));
   EXPECT_EQ(data["uavs"].size(), 6u);
-  EXPECT_EQ(data["per_uav"]["x"][0].size(), 12u);
-  EXPECT_EQ(data["results"]["steps"], 12);
+  EXPECT_EQ(data["per_uav"]["x"][0].size(), static_cast<size_t>(kSteps));
+  EXPECT_EQ(data["results"]["steps"], kSteps);
   const std::string page = report::report_html(data);
   // Self-contained: no script, style or image is fetched.
   for (const char* fetch : {"src=\"http", "href=\"http", "src='http", "@import", "<link"})

@@ -10,6 +10,8 @@ CLI::Option* add_log_level_option(CLI::App& app, std::string& level) {
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
 }
 
+void add_version_flag(CLI::App& app) { app.set_version_flag("--version", std::string("uav_formation ") + FORMATION_VERSION); }
+
 void init(const std::string& name, const std::string& level) {
   // Colour only on a terminal; stderr keeps the order of the program's lines.
   auto logger = spdlog::stderr_color_mt(name);

@@ -12,6 +12,9 @@ namespace formation::log {
 // --log-level trace|debug|info|warn|error|off (default info) into `level`.
 CLI::Option* add_log_level_option(CLI::App& app, std::string& level);
 
+// --version: prints "uav_formation X.Y.Z" (the project's version) and exits 0.
+void add_version_flag(CLI::App& app);
+
 // The default logger from now on, named `name` ("ground_station", "uav 3").
 void init(const std::string& name, const std::string& level);
 

@@ -1,0 +1,18 @@
+#pragma once
+// Where a program finds its QoS profiles when no --qos is given, in order:
+//  1. FASTRTPS_DEFAULT_PROFILES_FILE (Fast DDS's own convention);
+//  2. share/uav_formation/dds/formation_qos.xml beside the program's bin/
+//     directory: <prefix>/bin/../share after `cmake --install`, and the
+//     build tree's copy (build/share/...) for a program in build/<dir>/.
+// No path of the source tree is compiled in: an installed program runs
+// with the source checkout gone.
+
+#include <stdexcept>
+#include <string>
+
+namespace formation::dds {
+
+// The file to load, or a std::runtime_error naming what was looked for.
+std::string default_qos_file();
+
+}  // namespace formation::dds

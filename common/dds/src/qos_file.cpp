@@ -1,0 +1,24 @@
+#include "formation/dds/qos_file.h"
+
+#include <cstdlib>
+#include <filesystem>
+
+namespace formation::dds {
+
+std::string default_qos_file() {
+  namespace fs = std::filesystem;
+  if (const char* env = std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE"); env && *env) {
+    if (!fs::is_regular_file(env))
+      throw std::runtime_error(std::string("FASTRTPS_DEFAULT_PROFILES_FILE=") + env + ": no such file");
+    return env;
+  }
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) throw std::runtime_error("cannot find this program's directory (/proc/self/exe): give --qos FILE");
+  const fs::path beside = exe.parent_path().parent_path() / "share" / "uav_formation" / "dds" / "formation_qos.xml";
+  if (fs::is_regular_file(beside)) return beside.string();
+  throw std::runtime_error("no QoS profiles: " + beside.string() +
+                           " does not exist; give --qos FILE or set FASTRTPS_DEFAULT_PROFILES_FILE");
+}
+
+}  // namespace formation::dds
