@@ -98,10 +98,11 @@ void add_own_rows(FormationProblemData& data, const WorldSnapshot& w, int vehicl
     } else if (threat.kind == ThreatKind::kMissile) {
       const bool jamming = policy != Policy::kNoJamming;
       if (jamming && uav.role == Role::kMissileJammer && works_against(uav, threat.id)) continue;
-      // The shield: the first live jammer of this site whose plan is known.
+      // The shield: the first live jammer of this site whose plan is known
+      // (none without jamming).
       int shield = -1;
-      for (int j : jamming ? visible : std::vector<int>{})
-        if (s.uavs[j].role == Role::kMissileJammer && works_against(s.uavs[j], threat.id) &&
+      for (int j : visible)
+        if (jamming && s.uavs[j].role == Role::kMissileJammer && works_against(s.uavs[j], threat.id) &&
             w.states[j].alive) {
           shield = j;
           break;
