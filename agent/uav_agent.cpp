@@ -56,13 +56,15 @@ struct Options {
   bool rejoin = false;
   formation::dds::Transport transport = formation::dds::Transport::kDefault;
   formation::dds::MissionId mission = 0;
+  std::optional<formation::dds::Credentials> security;
 };
 
 class UavAgent {
  public:
   UavAgent(const model::Scenario& scenario, const Options& options)
       : s_(scenario), opt_(options), radio_(scenario.safety.comm_range, scenario.links.loss, scenario.links.seed),
-        node_("uav" + std::to_string(options.id), options.qos, options.domain, options.mission, options.transport),
+        node_("uav" + std::to_string(options.id), options.qos, options.domain, options.mission, options.transport,
+              options.security),
         planner_(scenario, options.id, planner_settings(scenario)) {
     const int id = options.id;
     for (const auto& uav : s_.uavs) members_.insert(uav.id);
@@ -108,8 +110,17 @@ class UavAgent {
       });
   }
 
+  // run()'s code for "join again with a new participant" (see wait_for_peers).
+  static constexpr int kJoinAgain = -1;
+
   int run() {
-    if (!(opt_.rejoin ? rejoin() : wait_for_peers())) return g_interrupted ? 130 : 1;
+    if (!opt_.rejoin) {
+      const Joined joined = wait_for_peers();
+      if (joined == Joined::kStalled) return kJoinAgain;
+      if (joined == Joined::kFailed) return g_interrupted ? 130 : 1;
+    } else if (!rejoin()) {
+      return g_interrupted ? 130 : 1;
+    }
     const int steps = s_.time.steps();
     for (int step = first_step_; step < steps; ++step) {
       if (g_interrupted) return 130;
@@ -184,23 +195,38 @@ class UavAgent {
   // Announces itself (hello, step −1) once every writer has matched its
   // readers, until the ground station starts step 0 (lockstep) or sends
   // the start epoch (real time).
-  bool wait_for_peers() {
+  enum class Joined { kStarted, kFailed, kStalled };
+  // With DDS Security, Fast DDS 2.9.1 sometimes never completes the
+  // authentication handshake of a pair of participants that start together
+  // (docs/security.md): neither gives up nor retries, and their endpoints
+  // never match. A participant that has not matched every peer after
+  // kJoinPatience is replaced by a new one (a new handshake with everyone),
+  // before anything is flown; kStalled says so to main().
+  static constexpr auto kJoinPatience = std::chrono::seconds(8);
+  Joined wait_for_peers() {
     const int n = static_cast<int>(s_.uavs.size());
     const auto deadline = Clock::now() + std::chrono::seconds(60);
+    const auto patience = Clock::now() + kJoinPatience;
     while (state_w_->matched() < n || plan_w_->matched() < n - 1 || prices_w_->matched() < n - 1) {
       if (Clock::now() > deadline || g_interrupted || mail_.stopped()) {
         spdlog::warn("peers not discovered within 60 s");
-        return false;
+        return Joined::kFailed;
+      }
+      if (opt_.security && Clock::now() > patience) {
+        spdlog::warn("DDS Security: {} of {} peers matched after {} s; joining again with a new participant",
+                     std::min({state_w_->matched(), plan_w_->matched() + 1, prices_w_->matched() + 1}), n,
+                     std::chrono::duration_cast<std::chrono::seconds>(kJoinPatience).count());
+        return Joined::kStalled;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     while (true) {
-      if (Clock::now() > deadline || g_interrupted || mail_.stopped()) return false;
+      if (Clock::now() > deadline || g_interrupted || mail_.stopped()) return Joined::kFailed;
       // Before the start it has sent no command yet: only its writer's
       // liveliness says it went away.
       if (command_reader_->ever_alive() && command_reader_->alive_writers() == 0) {
         spdlog::warn("ground station lost before the start; stopping");
-        return false;
+        return Joined::kFailed;
       }
       planning::StateMessage hello;
       hello.id = opt_.id;
@@ -213,10 +239,10 @@ class UavAgent {
       if (opt_.realtime) {
         if (const auto epoch = mail_.wait_for_epoch(poll)) {
           epoch_ns_ = *epoch;
-          return true;
+          return Joined::kStarted;
         }
       } else if (mail_.wait_for_step(0, poll)) {
-        return true;
+        return Joined::kStarted;
       }
     }
   }
@@ -633,6 +659,10 @@ int main(int argc, char** argv) {
   app.add_option("--mission", mission,
                  "the mission's identity, 1-16 hex digits (default: derived from the scenario file's bytes); "
                  "samples of another mission are refused");
+  std::string keystore;
+  formation::dds::add_security_option(app, keystore);
+  bool check_only = false;
+  app.add_flag("--check", check_only, "only check the scenario, the id and the keystore, start nothing");
   std::string log_level = "info";
   formation::log::add_log_level_option(app, log_level);
   formation::log::add_version_flag(app);
@@ -642,6 +672,14 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   formation::log::init("uav " + std::to_string(opt.id), log_level);
+  if (!keystore.empty()) {
+    try {
+      opt.security = formation::dds::load_credentials(keystore, "uav" + std::to_string(opt.id));
+    } catch (const formation::dds::SecurityError& e) {
+      spdlog::error("--security: {}", e.what());
+      return 2;
+    }
+  }
   if (opt.qos.empty()) {
     try {
       opt.qos = formation::dds::default_qos_file();
@@ -668,11 +706,21 @@ int main(int argc, char** argv) {
     spdlog::error("{}: uavs: no UAV with id {}", opt.scenario, opt.id);
     return 2;
   }
+  if (check_only) return 0;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
-    UavAgent agent(scenario, opt);
-    return agent.run();
+    // A participant whose security handshakes stalled is replaced, a few
+    // times at most, while the mission has not started (UavAgent::wait_for_peers).
+    for (int attempt = 1;; ++attempt) {
+      UavAgent agent(scenario, opt);
+      const int rc = agent.run();
+      if (rc != UavAgent::kJoinAgain) return rc;
+      if (attempt == 6) {
+        spdlog::error("DDS Security: not every peer matched in {} attempts", attempt);
+        return 1;
+      }
+    }
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 1;

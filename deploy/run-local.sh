@@ -8,7 +8,7 @@
 # (ground_station/operator_commands.h), or from --commands FILE.
 # Usage: deploy/run-local.sh SCENARIO OUTDIR [--domain N] [--realtime] [--commands FILE] [--rounds R]
 #                            [--round-timeout-ms MS] [--transport default|udp] [--no-reconfigure] [--mission HEX]
-#                            [--discovery]
+#                            [--discovery] [--security DIR]
 # Every process carries one mission identity (--mission, default: a random
 # one per run) and refuses samples of any other; a domain another mission
 # uses is refused by the ground station before anything flies, and then a
@@ -25,6 +25,9 @@
 # instead of multicast; every process is their client through
 # ROS_DISCOVERY_SERVER. A ROS_DISCOVERY_SERVER already set is used as is.
 # ROS_DOMAIN_ID, when set, pins the domain like --domain.
+# --security DIR: DDS Security with the keystore DIR (deploy/keystore.sh,
+# docs/security.md) for every process; every identity in it is checked
+# before anything starts.
 set -uo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 if [ -z "${FORMATION_BIN_DIR:-}" ] && [ -x "$here/uav_agent" ] && [ -x "$here/ground_station" ]; then
@@ -42,7 +45,7 @@ if [ $# -lt 2 ]; then
 fi
 scenario="$1"; out="$2"; shift 2
 domain="${ROS_DOMAIN_ID:-}"; discovery=false; mission=""; mode=--lockstep; commands=-; rounds=(); round_count=3
-agent_timeout=(); station_timeout=(); transport=(); station_extra=()
+agent_timeout=(); station_timeout=(); transport=(); station_extra=(); security=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --domain)
@@ -58,6 +61,9 @@ while [ $# -gt 0 ]; do
         { echo "error: --transport needs default or udp" >&2; exit 2; }
       transport=(--transport "$2"); shift 2 ;;
     --no-reconfigure) station_extra+=(--no-reconfigure); shift ;;
+    --security)
+      [ $# -ge 2 ] || { echo "error: --security needs a keystore directory" >&2; exit 2; }
+      security=(--security "$2"); shift 2 ;;
     --rounds)
       [[ $# -ge 2 && "$2" =~ ^[0-9]+$ && "$2" -ge 1 && "$2" -le 50 ]] ||
         { echo "error: --rounds needs an integer in [1, 50]" >&2; exit 2; }
@@ -83,9 +89,12 @@ if [ ${#agent_timeout[@]} -gt 0 ]; then
 fi
 # Refuse a bad scenario before anything starts or is written; the UAV ids
 # come from the scenario parser (ground_station --check), not from the text.
-check=$("$station_bin" --scenario "$scenario" --out "$out" --check) || exit $?
+check=$("$station_bin" --scenario "$scenario" --out "$out" "${security[@]}" --check) || exit $?
 ids=$(sed -n 's/^uav_ids: *//p' <<< "$check")
 [ -n "$ids" ] || { echo "error: $scenario: uavs: no UAV ids found" >&2; exit 2; }
+if [ ${#security[@]} -gt 0 ]; then
+  for id in $ids; do "$agent_bin" --scenario "$scenario" --id "$id" "${security[@]}" --check || exit $?; done
+fi
 # OUTDIR must be writable before anything starts; a previous run's outputs
 # are moved aside to OUTDIR/previous-run/ so they are never taken for this
 # run's (nor lost).
@@ -177,11 +186,11 @@ for attempt in 1 2 3 4 5; do
   echo "run-local: mission $mission on DDS domain $domain" >&2
   # Explicit stdin: a background job would otherwise read /dev/null.
   "$station_bin" --scenario "$scenario" --out "$out" $mode --domain "$domain" \
-    --mission "$mission" --commands "$commands" "${station_timeout[@]}" "${transport[@]}" "${station_extra[@]}" 0<&0 &
+    --mission "$mission" --commands "$commands" "${station_timeout[@]}" "${transport[@]}" "${station_extra[@]}" "${security[@]}" 0<&0 &
   gs=$!; pids+=("$gs")
   for id in $ids; do
     "$agent_bin" --scenario "$scenario" --id "$id" $mode --domain "$domain" --mission "$mission" \
-      "${rounds[@]}" "${agent_timeout[@]}" "${transport[@]}" </dev/null &
+      "${rounds[@]}" "${agent_timeout[@]}" "${transport[@]}" "${security[@]}" </dev/null &
     pids+=("$!")
   done
   status=0

@@ -70,6 +70,7 @@ struct Options {
   bool reconfigure = true;
   formation::dds::Transport transport = formation::dds::Transport::kDefault;
   formation::dds::MissionId mission = 0;
+  std::optional<formation::dds::Credentials> security;
   bool dashboard = true;
   ground_station::DashboardOptions dashboard_options;
 };
@@ -126,7 +127,7 @@ using formation::dds::CommandKind;
 class GroundStation {
  public:
   GroundStation(const model::Scenario& s, const Options& opt)
-      : opt_(opt), timeline_(s), node_("ground_station", opt.qos, opt.domain, opt.mission, opt.transport),
+      : opt_(opt), timeline_(s), node_("ground_station", opt.qos, opt.domain, opt.mission, opt.transport, opt.security),
         faults_(timeline_.initial(), opt.reconfigure) {
     flown_[0] = timeline_.initial();
     node_.set_minimum_deadline(3.0 * s.time.dt);
@@ -808,6 +809,8 @@ int main(int argc, char** argv) {
   app.add_option("--mission", mission,
                  "the mission's identity, 1-16 hex digits (default: derived from the scenario file's bytes); "
                  "samples of another mission are refused, and a domain another mission uses is refused");
+  std::string keystore;
+  formation::dds::add_security_option(app, keystore);
   std::string log_level = "info";
   formation::log::add_log_level_option(app, log_level);
   formation::log::add_version_flag(app);
@@ -817,6 +820,14 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   formation::log::init("ground_station", log_level);
+  if (!keystore.empty()) {
+    try {
+      opt.security = formation::dds::load_credentials(keystore, "ground_station");
+    } catch (const formation::dds::SecurityError& e) {
+      spdlog::error("--security: {}", e.what());
+      return 2;
+    }
+  }
   if (opt.qos.empty()) {
     try {
       opt.qos = formation::dds::default_qos_file();

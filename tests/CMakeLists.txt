@@ -111,6 +111,21 @@ if(FORMATION_BUILD_TESTS)
   gtest_discover_tests(distributed_tests DISCOVERY_TIMEOUT 60
     PROPERTIES LABELS "integration" RUN_SERIAL TRUE TIMEOUT 180)
 
+  # DDS Security on real processes (docs/security.md).
+  add_executable(security_tests distributed/security_test.cpp)
+  target_compile_definitions(security_tests PRIVATE
+    FORMATION_ROGUE_BIN="$<TARGET_FILE:rogue_publisher>"
+    FORMATION_KEYSTORE="${PROJECT_SOURCE_DIR}/deploy/keystore.sh"
+    FORMATION_BUILD_DIR="${PROJECT_BINARY_DIR}"
+    FORMATION_RUN_LOCAL="${PROJECT_SOURCE_DIR}/deploy/run-local.sh"
+    FORMATION_TEST_WORK_NAME="formation-security-test"
+    FORMATION_PAPER_SCENARIO="${PROJECT_SOURCE_DIR}/deploy/scenarios/paper-six-uav.yaml")
+  target_link_libraries(security_tests PRIVATE
+    formation::model nlohmann_json::nlohmann_json GTest::gtest_main formation::compiler_options)
+  add_dependencies(security_tests uav_agent ground_station rogue_publisher)
+  gtest_discover_tests(security_tests DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS "integration" RUN_SERIAL TRUE TIMEOUT 180)
+
   # Faults on real processes, in real time (docs/faults.md): label "faults"
   # (pauses, kills, rejoins), and "netns" for the namespace hosts, which
   # need root and skip without it. Wall-clock runs: Release only.

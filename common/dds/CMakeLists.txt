@@ -2,6 +2,7 @@
 # time (never committed) and a small participant wrapper.
 find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
+find_package(OpenSSL REQUIRED)  # checks the DDS Security files before Fast DDS reads them
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
 set(_idl ${PROJECT_SOURCE_DIR}/idl/formation.idl)
@@ -16,12 +17,12 @@ add_custom_command(
   COMMENT "fastddsgen idl/formation.idl"
   VERBATIM)
 
-add_library(formation_dds STATIC src/node.cpp src/conversions.cpp src/qos_file.cpp ${_gen}/formation.cxx ${_gen}/formationPubSubTypes.cxx)
+add_library(formation_dds STATIC src/node.cpp src/conversions.cpp src/qos_file.cpp src/security.cpp ${_gen}/formation.cxx ${_gen}/formationPubSubTypes.cxx)
 add_library(formation::dds ALIAS formation_dds)
 target_include_directories(formation_dds PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${_gen}>)
-target_link_libraries(formation_dds PUBLIC formation::model formation::planning fastrtps fastcdr PRIVATE formation::compiler_options)
+target_link_libraries(formation_dds PUBLIC formation::model formation::planning fastrtps fastcdr PRIVATE OpenSSL::Crypto formation::log formation::compiler_options)
 # The generated code is not ours: no extra warnings on it.
 set_source_files_properties(${_gen}/formation.cxx ${_gen}/formationPubSubTypes.cxx
   PROPERTIES COMPILE_OPTIONS "-w")

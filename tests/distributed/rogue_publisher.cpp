@@ -2,9 +2,14 @@
 // domain and, for a while, publishes samples no honest agent would send
 // (NaN states, a state claiming another UAV's id, NaN and unknown-kind
 // threats, NaN plans and negative prices). The agents and the ground station
-// must refuse them and fly on.
+// must refuse them and fly on. It also listens to the victim's states and
+// says how many it received. With DDS Security (--security DIR --identity
+// NAME: another participant's identity, or one of a foreign CA) a writer
+// its permissions refuse is reported ("rogue: refused ...") and skipped.
 
 #include <CLI/CLI.hpp>
+#include <atomic>
+#include <optional>
 #include <chrono>
 #include <cmath>
 #include <iostream>
@@ -21,6 +26,11 @@ int main(int argc, char** argv) {
   app.add_option("--seconds", seconds);
   std::string mission = "0";
   app.add_option("--mission", mission, "the mission it pretends to belong to (hex; default 0, another mission)");
+  std::string keystore, identity = "rogue";
+  app.add_option("--security", keystore, "a DDS Security keystore (deploy/keystore.sh)");
+  app.add_option("--identity", identity, "whose identity in it to use (ground_station, uav<k>)");
+  bool forge_stop = false;
+  app.add_flag("--forge-stop", forge_stop, "also publish a 'stop' command on formation/commands");
   CLI11_PARSE(app, argc, argv);
   using namespace formation;
   namespace dds = formation::dds;
@@ -30,11 +40,35 @@ int main(int argc, char** argv) {
       std::cerr << "rogue: --mission: expected hex digits\n";
       return 2;
     }
-    dds::Node node("rogue", dds::default_qos_file(), domain, *id);
-    auto state = node.writer(dds::state_topic(victim));
-    auto plan = node.writer(dds::plan_topic(victim));
-    auto prices = node.writer(dds::prices_topic(victim));
-    auto threats = node.writer(dds::threat_topic());
+    std::optional<dds::Credentials> credentials;
+    if (!keystore.empty()) credentials = dds::load_credentials(keystore, identity);
+    dds::Node node("rogue", dds::default_qos_file(), domain, *id, dds::Transport::kDefault, credentials);
+    // Each writer on its own: DDS Security may refuse some.
+    const auto try_writer = [&](const auto& topic) {
+      try {
+        return node.writer(topic);
+      } catch (const dds::DdsError& e) {
+        std::cout << "rogue: refused " << topic.name << ": " << e.what() << "\n";
+        return decltype(node.writer(topic))();
+      }
+    };
+    auto state = try_writer(dds::state_topic(victim));
+    auto plan = try_writer(dds::plan_topic(victim));
+    auto prices = try_writer(dds::prices_topic(victim));
+    auto threats = try_writer(dds::threat_topic());
+    auto commands = forge_stop ? try_writer(dds::command_topic()) : nullptr;
+    std::atomic<int> heard{0};
+    try {
+      // Its own samples (NaN positions, or another id) come back to it: not counted.
+      node.reader(dds::state_topic(victim), [&](const msg::UavState& m) {
+        if (m.id() == victim && std::isfinite(m.position().x())) ++heard;
+      });
+    } catch (const dds::DdsError& e) {
+      std::cout << "rogue: refused reading " << dds::state_topic(victim).name << ": " << e.what() << "\n";
+    }
+    const auto write = [](auto& writer, const auto& sample) {
+      if (writer) writer->write(sample);
+    };
     const double nan = std::nan("");
     const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(seconds);
     int sent = 0;
@@ -47,17 +81,17 @@ int main(int argc, char** argv) {
       msg::Vec3 p;
       p.x(nan);
       s.position(p);
-      state->write(s);  // NaN position
+      write(state, s);  // NaN position
       s.id(victim + 1000);
       p.x(0);
       s.position(p);
-      state->write(s);  // someone else's id on the victim's topic
+      write(state, s);  // someone else's id on the victim's topic
       msg::PredictedPlan pl;
       pl.id(victim);
       pl.step(step);
       pl.positions().push_back(p);
       pl.positions().back().y(nan);
-      plan->write(pl);  // NaN and the wrong length
+      write(plan, pl);  // NaN and the wrong length
       msg::DualPrices pr;
       pr.id(victim);
       pr.step(step);
@@ -65,18 +99,24 @@ int main(int argc, char** argv) {
       c.price({-1.0});
       c.share({0.5});
       pr.couplings().push_back(c);
-      prices->write(pr);  // a negative price
+      write(prices, pr);  // a negative price
       msg::Threat t;
       t.id("rogue-" + std::to_string(step % 4));
       t.kind(step % 2 ? "laser" : "radar");
       t.range(nan);
       t.revision(1 << 30);
       t.map_size(1);
-      threats->write(t);  // unknown kind / NaN range
+      write(threats, t);  // unknown kind / NaN range
+      if (step == 0) {
+        msg::Command stop;
+        stop.kind("stop");
+        write(commands, stop);  // a forged stop
+      }
       sent += 6;
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
     std::cout << "rogue: " << sent << " bad samples published\n";
+    std::cout << "rogue: received " << heard << " samples of uav" << victim << "/state\n";
   } catch (const std::exception& e) {
     std::cerr << "rogue: " << e.what() << "\n";
     return 1;

@@ -2,13 +2,17 @@
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/log/Log.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <spdlog/spdlog.h>
 
 #include <cctype>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <mutex>
+#include <set>
 
 namespace formation::dds {
 
@@ -69,6 +73,23 @@ class Node::Discovery : public fdds::DomainParticipantListener {
     others_.push_back(std::string(info.info.m_participantName.c_str()) + " of mission " +
                       data.substr(sizeof kUserDataPrefix - 1));
   }
+#if HAVE_SECURITY
+  // With DDS Security: a participant that failed authentication (no
+  // identity of the keystore's CA, or a handshake that did not complete).
+  void onParticipantAuthentication(fdds::DomainParticipant*,
+                                   eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
+    std::ostringstream guid;
+    guid << info.guid;
+    if (info.status == eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::AUTHORIZED_PARTICIPANT) {
+      spdlog::debug("DDS Security: participant {} authenticated", guid.str());
+      return;
+    }
+    // Said once per participant (Fast DDS repeats it at every announcement).
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (refused_.insert(guid.str()).second)
+      spdlog::warn("DDS Security: participant {} failed authentication: nothing is exchanged with it", guid.str());
+  }
+#endif
   std::vector<std::string> others() const {
     std::lock_guard<std::mutex> lock(mutex_);
     return others_;
@@ -78,13 +99,18 @@ class Node::Discovery : public fdds::DomainParticipantListener {
   const std::string ours_;
   mutable std::mutex mutex_;
   std::vector<std::string> others_;
+  std::set<std::string> refused_;
 };
 
 std::vector<std::string> Node::other_missions() const { return discovery_->others(); }
 
-Node::Node(const std::string& name, const std::string& qos_file, int domain, MissionId mission, Transport transport)
-    : transport_(transport), mission_(mission), discovery_(std::make_unique<Discovery>(mission)) {
+Node::Node(const std::string& name, const std::string& qos_file, int domain, MissionId mission, Transport transport,
+           const std::optional<Credentials>& security)
+    : transport_(transport), secure_(security.has_value()), mission_(mission), discovery_(std::make_unique<Discovery>(mission)) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
+  // --log-level debug also shows Fast DDS's own warnings (by default only
+  // its errors), security handshakes among them.
+  if (spdlog::should_log(spdlog::level::debug)) fdds::Log::SetVerbosity(fdds::Log::Kind::Warning);
   if (factory->load_XML_profiles_file(qos_file) != ReturnCode_t::RETCODE_OK)
     throw DdsError("cannot load the QoS profiles " + qos_file);
   fdds::DomainParticipantQos qos;
@@ -96,9 +122,19 @@ Node::Node(const std::string& name, const std::string& qos_file, int domain, Mis
   if (transport == Transport::kUdp) {
     qos.transport().use_builtin_transports = false;
     qos.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
+  } else if (getenv("FORMATION_SHM_MB")) {
+    qos.transport().use_builtin_transports = false;
+    auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
+    shm->segment_size(static_cast<uint32_t>(atoi(getenv("FORMATION_SHM_MB"))) << 20);
+    qos.transport().user_transports.push_back(shm);
+    qos.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
   }
+  if (security) enable_security(*security, qos);
   participant_ = factory->create_participant(domain, qos, discovery_.get(), fdds::StatusMask::none());
-  if (!participant_) throw DdsError("cannot create the DDS participant on domain " + std::to_string(domain));
+  if (!participant_)
+    throw DdsError("cannot create the DDS participant on domain " + std::to_string(domain) +
+                   (security ? " with DDS Security (Fast DDS refused the credentials " + security->certificate + ")"
+                             : std::string()));
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (!publisher_ || !subscriber_) throw DdsError("cannot create the publisher or subscriber");

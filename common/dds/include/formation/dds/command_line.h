@@ -19,4 +19,14 @@ inline CLI::Validator decimal_integer() {
       "DECIMAL");
 }
 
+// --security DIR of every program that joins the mission's DDS domain
+// (docs/security.md); $FORMATION_SECURITY when not given.
+inline CLI::Option* add_security_option(CLI::App& app, std::string& keystore) {
+  return app
+      .add_option("--security", keystore,
+                  "DDS Security keystore (deploy/keystore.sh): authenticate, encrypt, and publish and read only "
+                  "what this participant's signed permissions allow (default: $FORMATION_SECURITY, else off)")
+      ->envname("FORMATION_SECURITY");
+}
+
 }  // namespace formation::dds

@@ -25,6 +25,7 @@
 
 #include <fastcdr/exceptions/Exception.h>
 
+#include "formation/dds/security.h"
 #include "formationPubSubTypes.h"
 
 namespace formation::dds {
@@ -178,9 +179,11 @@ enum class Transport { kDefault, kUdp };
 class Node {
  public:
   // Loads the QoS profiles from `qos_file` and joins `domain` as a
-  // participant of `mission` (announced in its user data).
+  // participant of `mission` (announced in its user data), with DDS
+  // Security when `security` is given (security.h; data sharing off then,
+  // as every sample must pass the crypto plugin).
   Node(const std::string& name, const std::string& qos_file, int domain, MissionId mission,
-       Transport transport = Transport::kDefault);
+       Transport transport = Transport::kDefault, const std::optional<Credentials>& security = std::nullopt);
   ~Node();
   Node(const Node&) = delete;
   Node& operator=(const Node&) = delete;
@@ -195,7 +198,7 @@ class Node {
     if (publisher_->get_datawriter_qos_from_profile(profile, qos) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
       throw DdsError("no data_writer profile " + profile + " in the QoS file");
     raise_deadline(qos.deadline());
-    if (transport_ == Transport::kUdp) qos.data_sharing().off();
+    if (transport_ == Transport::kUdp || secure_) qos.data_sharing().off();
     fdds::DataWriter* w = publisher_->create_datawriter(topic_for<PubSubType>(topic), qos);
     if (!w) throw DdsError("cannot create a writer on " + topic + " with profile " + profile);
     return std::make_unique<Writer<T>>(w, mission_);
@@ -225,7 +228,7 @@ class Node {
     if (subscriber_->get_datareader_qos_from_profile(profile, qos) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
       throw DdsError("no data_reader profile " + profile + " in the QoS file");
     raise_deadline(qos.deadline());
-    if (transport_ == Transport::kUdp) qos.data_sharing().off();
+    if (transport_ == Transport::kUdp || secure_) qos.data_sharing().off();
     fdds::DataReader* r = subscriber_->create_datareader(topic_for<PubSubType>(topic), qos, listener.get());
     if (!r) throw DdsError("cannot create a reader on " + topic + " with profile " + profile);
     Reader<T>* raw = listener.get();
@@ -260,6 +263,7 @@ class Node {
   std::vector<std::unique_ptr<fdds::DataReaderListener>> listeners_;
   double minimum_deadline_s_ = 0;
   Transport transport_ = Transport::kDefault;
+  bool secure_ = false;
   MissionId mission_;
   std::atomic<unsigned long long> foreign_{0};
   class Discovery;

@@ -1,0 +1,183 @@
+// DDS Security on real processes (docs/security.md): a keystore from
+// deploy/keystore.sh, the paper mission flown with it, participants without
+// an identity of the keystore's CA, an identity writing topics its signed
+// permissions do not grant, and keystores refused at start.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <string>
+
+#include "mission_harness.h"
+
+namespace {
+using namespace formation::test;
+namespace fs = std::filesystem;
+
+const std::string kKeystoreScript = FORMATION_KEYSTORE;
+const std::string kRogue = FORMATION_ROGUE_BIN;
+const std::string kAgent = std::string(FORMATION_BUILD_DIR) + "/agent/uav_agent";
+
+// A fresh keystore for UAVs 1..6 at kWork/name.
+fs::path keystore(const std::string& name) {
+  const fs::path dir = kWork / name;
+  fs::remove_all(dir);
+  EXPECT_EQ(shell(kKeystoreScript + " create " + dir.string() + " 1 2 3 4 5 6 > /dev/null"), 0);
+  return dir;
+}
+
+int count(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+// Lockstep is deterministic: with security on, the same plans, bit for bit.
+TEST(Security, TheMissionFliesTheSameWithSecurityOn) {
+  const fs::path keys = keystore("keys-fly");
+  const fs::path file = scenario("paper-secure", 20);
+  const auto plain = run_distributed("plain", file);
+  const auto secure = run_distributed("secure", file, "--security " + keys.string());
+  EXPECT_EQ(secure["steps"], 20);
+  EXPECT_EQ(secure["collisions"], 0);
+  EXPECT_EQ(secure["comms"]["messages_dropped"], 0);
+  EXPECT_EQ(file_text(kWork / "plain" / "trajectory.csv"), file_text(kWork / "secure" / "trajectory.csv"));
+  EXPECT_EQ(plain["steps"], secure["steps"]);
+}
+
+// Outsiders: one with no identity at all and one with an identity of
+// another CA. Both know the mission's identity (5eed) and the topics; they
+// publish bad states, plans, prices, threats and a forged stop while the
+// mission flies, and listen to UAV 2's states. Nothing of theirs may arrive
+// (not even to be refused: messages_dropped stays 0), and they hear nothing.
+TEST(Security, ParticipantsWithoutAnIdentityOfTheCaGetAndInjectNothing) {
+  const fs::path keys = keystore("keys-outsiders"), foreign = keystore("keys-foreign");
+  const int domain = 150 + (static_cast<int>(::getpid()) % 50);
+  const std::string common = " --domain " + std::to_string(domain) + " --mission 5eed --victim 2 --seconds 8 --forge-stop";
+  const fs::path plain_log = kWork / "outsider-plain.log", foreign_log = kWork / "outsider-foreign.log";
+  ASSERT_EQ(shell(kRogue + common + " > " + plain_log.string() + " 2>&1 &"), 0);
+  ASSERT_EQ(shell(kRogue + common + " --security " + foreign.string() + " --identity uav2 > " + foreign_log.string() +
+                  " 2>&1 &"),
+            0);
+  const fs::path out = kWork / "outsiders";
+  ASSERT_EQ(shell(run_local(scenario("paper-outsiders", 20), out,
+                            "--domain " + std::to_string(domain) + " --mission 5eed --security " + keys.string())),
+            0);
+  const auto r = results(out);
+  EXPECT_EQ(r["steps"], 20) << "a forged stop ended the mission";
+  EXPECT_EQ(r["comms"]["messages_dropped"], 0) << "a sample of an outsider arrived";
+  EXPECT_EQ(r["threat_map_changes"], 0);
+  EXPECT_TRUE(r["lost_uavs"].empty());
+  // Until both outsiders have finished and said what they heard.
+  for (int i = 0; i < 150; ++i) {
+    if (file_text(plain_log).find("rogue: received") != std::string::npos &&
+        file_text(foreign_log).find("rogue: received") != std::string::npos)
+      break;
+    shell("sleep 0.1");
+  }
+  for (const fs::path& log : {plain_log, foreign_log}) {
+    const std::string text = file_text(log);
+    EXPECT_NE(text.find("bad samples published"), std::string::npos) << log << ": " << text;
+    EXPECT_NE(text.find("rogue: received 0 samples of uav2/state"), std::string::npos) << log << ": " << text;
+  }
+}
+
+// Insiders hold a valid identity but may write only what their signed
+// permissions grant: uav2 neither another UAV's topics nor the ground
+// station's; the ground station's identity may write formation/* (the
+// control: the check can tell the two apart) and no UAV's topics.
+TEST(Security, AnIdentityWritesOnlyTheTopicsItsPermissionsGrant) {
+  const fs::path keys = keystore("keys-insiders");
+  const int domain = 100 + (static_cast<int>(::getpid()) % 50);
+  const auto refusals = [&](const std::string& identity) {
+    const fs::path log = kWork / ("insider-" + identity + ".log");
+    EXPECT_EQ(shell(kRogue + " --domain " + std::to_string(domain) + " --victim 3 --seconds 1 --security " +
+                    keys.string() + " --identity " + identity + " > " + log.string() + " 2>&1"),
+              0);
+    return file_text(log);
+  };
+  const std::string uav2 = refusals("uav2");
+  for (const char* topic : {"uav3/state", "uav3/plan", "uav3/prices", "formation/threats"})
+    EXPECT_NE(uav2.find(std::string("rogue: refused ") + topic + ":"), std::string::npos) << topic << "\n" << uav2;
+  const std::string station = refusals("ground_station");
+  for (const char* topic : {"uav3/state", "uav3/plan", "uav3/prices"})
+    EXPECT_NE(station.find(std::string("rogue: refused ") + topic + ":"), std::string::npos) << topic << "\n" << station;
+  EXPECT_EQ(station.find("rogue: refused formation/threats"), std::string::npos) << station;
+  // A UAV's identity may write its own topics.
+  const fs::path own = kWork / "insider-own.log";
+  EXPECT_EQ(shell(kRogue + " --domain " + std::to_string(domain) + " --victim 2 --seconds 1 --security " + keys.string() +
+                  " --identity uav2 > " + own.string() + " 2>&1"),
+            0);
+  EXPECT_EQ(count(file_text(own), "rogue: refused uav2/"), 0) << file_text(own);
+}
+
+// A keystore that is missing, tampered with, expired, or holding another
+// CA's identity is refused at start (exit 2, the file and the reason), by
+// every program and by the launcher, before anything runs.
+TEST(Security, BadKeystoresAreRefusedAtStart) {
+  const fs::path keys = keystore("keys-bad"), foreign = keystore("keys-bad-foreign");
+  const std::string file = scenario("paper-bad-keys", 10).string();
+  const fs::path log = kWork / "bad-keys.log";
+  const auto agent = [&](const fs::path& dir, int id = 1) {
+    return shell(kAgent + " --scenario " + file + " --id " + std::to_string(id) + " --check --security " + dir.string() +
+                 " > " + log.string() + " 2>&1");
+  };
+  EXPECT_EQ(agent(keys), 0) << file_text(log);
+
+  EXPECT_EQ(agent(kWork / "no-such-keystore"), 2);
+  EXPECT_NE(file_text(log).find("no keystore directory"), std::string::npos) << file_text(log);
+
+  // Permissions edited after signing: uav2 granting itself every topic.
+  const fs::path tampered = kWork / "keys-tampered";
+  fs::remove_all(tampered);
+  fs::copy(keys, tampered, fs::copy_options::recursive);
+  {
+    const fs::path p = tampered / "uav2" / "permissions.p7s";
+    const std::string text = file_text(p);
+    std::ofstream(p) << std::regex_replace(text, std::regex("<topic>uav2/\\*</topic>"), "<topic>*</topic>");
+    ASSERT_NE(file_text(p), text);
+  }
+  EXPECT_EQ(agent(tampered, 2), 2);
+  EXPECT_NE(file_text(log).find("permissions's signature does not verify"), std::string::npos) << file_text(log);
+  EXPECT_NE(file_text(log).find("uav2/permissions.p7s"), std::string::npos) << file_text(log);
+
+  // An identity that expired yesterday (issued for a day in 2020).
+  const fs::path expired = kWork / "keys-expired";
+  fs::remove_all(expired);
+  fs::copy(keys, expired, fs::copy_options::recursive);
+  ASSERT_EQ(shell(kKeystoreScript + " issue " + expired.string() +
+                  " uav1 --not-before 20200101000000Z --not-after 20200102000000Z > /dev/null"),
+            0);
+  EXPECT_EQ(agent(expired), 2);
+  EXPECT_NE(file_text(log).find("expired on Jan  2 00:00:00 2020"), std::string::npos) << file_text(log);
+
+  // Another CA's identity for uav1 in this keystore.
+  const fs::path mixed = kWork / "keys-mixed";
+  fs::remove_all(mixed);
+  fs::copy(keys, mixed, fs::copy_options::recursive);
+  for (const char* f : {"cert.pem", "key.pem"})
+    fs::copy_file(foreign / "uav1" / f, mixed / "uav1" / f, fs::copy_options::overwrite_existing);
+  EXPECT_EQ(agent(mixed), 2);
+  EXPECT_NE(file_text(log).find("not issued by the keystore's CA"), std::string::npos) << file_text(log);
+
+  // The launcher checks every identity first: nothing starts, nothing is written.
+  const fs::path out = kWork / "bad-keys-out";
+  EXPECT_EQ(shell(run_local(file, out, "--security " + mixed.string()) + " > " + log.string() + " 2>&1"), 2);
+  EXPECT_FALSE(fs::exists(out / "results.json"));
+  EXPECT_NE(file_text(log).find("uav1/cert.pem"), std::string::npos) << file_text(log);
+  EXPECT_NE(shell("pgrep -f '[u]av_agent --scenario " + file + "' > /dev/null"), 0) << "an agent was left running";
+
+  // keystore.sh itself: an existing keystore is never overwritten; a UAV
+  // named twice is refused; neither leaves a half-made keystore.
+  EXPECT_EQ(shell(kKeystoreScript + " create " + keys.string() + " 1 2 > " + log.string() + " 2>&1"), 2);
+  EXPECT_TRUE(fs::exists(keys / "uav6" / "cert.pem"));
+  const fs::path twice = kWork / "keys-twice";
+  fs::remove_all(twice);
+  EXPECT_EQ(shell(kKeystoreScript + " create " + twice.string() + " 1 2 1 > " + log.string() + " 2>&1"), 2);
+  EXPECT_NE(file_text(log).find("UAV 1 named twice"), std::string::npos) << file_text(log);
+  EXPECT_FALSE(fs::exists(twice));
+}
+
+}  // namespace
