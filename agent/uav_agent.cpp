@@ -212,6 +212,11 @@ class UavAgent {
         spdlog::warn("peers not discovered within 60 s");
         return Joined::kFailed;
       }
+      if (const auto why = formation::dds::unreachable_discovery_servers(
+              node_, 60.0 - std::chrono::duration<double>(deadline - Clock::now()).count())) {
+        spdlog::error("{}", *why);
+        return Joined::kFailed;
+      }
       if (opt_.security && Clock::now() > patience) {
         spdlog::warn("DDS Security: {} of {} peers matched after {} s; joining again with a new participant",
                      std::min({state_w_->matched(), plan_w_->matched() + 1, prices_w_->matched() + 1}), n,

@@ -4,9 +4,10 @@
 # (the ground station and uav<k> for every UAV id given), the governance
 # document and every participant's permissions, both signed by the CA.
 #
-#   deploy/keystore.sh create DIR ID...   a new keystore in DIR (must not exist)
+#   deploy/keystore.sh create DIR ID...   a new keystore in DIR (must not exist): the
+#                                         ground station, discovery servers 0 and 1, uav<ID>
 #   deploy/keystore.sh issue DIR NAME     (re)issues one identity and its permissions:
-#                                         NAME is ground_station or uav<k>
+#                                         NAME is ground_station, discovery<k> or uav<k>
 #   options (create and issue):
 #     --days N             identities and permissions valid N days from now (default 365)
 #     --not-before UTC --not-after UTC    explicit validity, YYYYMMDDHHMMSSZ (tests)
@@ -21,7 +22,8 @@
 #
 # Permissions: uav<k> publishes only uav<k>/*, reads the other UAVs' states,
 # the plans and prices addressed to it, and formation/*; only the ground
-# station publishes formation/*. Exit code 2 on bad arguments.
+# station publishes formation/*; a discovery server (discovery<k>) neither.
+# Exit code 2 on bad arguments.
 set -euo pipefail
 
 die() { echo "keystore: $*" >&2; exit 2; }
@@ -95,7 +97,11 @@ EOF
 # What participant $1 may do.
 write_permissions() {
   local name="$1" out="$dir/$1/permissions.xml" publish subscribe
-  if [ "$name" = ground_station ]; then
+  if [[ "$name" =~ ^discovery[0-9]+$ ]]; then
+    # A discovery server relays discovery data only; it writes and reads no topic.
+    publish="<topic>formation-discovery-server-writes-nothing</topic>"
+    subscribe="<topic>formation-discovery-server-reads-nothing</topic>"
+  elif [ "$name" = ground_station ]; then
     publish="<topic>formation/*</topic>"
     subscribe="<topic>uav*/state</topic><topic>formation/*</topic>"
   else
@@ -164,7 +170,8 @@ EOF
   write_permissions "$name"
 }
 
-valid_name() { [[ "$1" = ground_station || "$1" =~ ^uav[0-9]+$ ]] || die "participant names are ground_station or uav<k>, got '$1'"; }
+valid_name() { [[ "$1" = ground_station || "$1" =~ ^(uav|discovery)[0-9]+$ ]] ||
+  die "participant names are ground_station, uav<k> or discovery<k>, got '$1'"; }
 
 case "$verb" in
   create)
@@ -187,6 +194,8 @@ case "$verb" in
       -out "$dir/ca.pem" 2> /dev/null
     write_governance
     issue_identity ground_station
+    issue_identity discovery0
+    issue_identity discovery1
     for id in "${!seen[@]}"; do issue_identity "uav$id"; done
     trap - EXIT
     echo "keystore: $dir: a CA, the ground station and ${#seen[@]} UAVs (valid $(xml_date "$not_before") to $(xml_date "$not_after") UTC)"

@@ -1,11 +1,18 @@
 #!/usr/bin/env bash
 # Flies a scenario with every process on its own "machine" (a network
 # namespace, deploy/netns.sh), over UDP only (no shared memory, no data
-# sharing), in real time: the ground station on host 0, UAV k on the next
-# hosts in the scenario's order. Optionally cuts one UAV off the network
-# mid-mission with nftables and lets it back (loss-of-link fault injection).
+# sharing), in real time, each machine started by the multi-machine
+# launcher deploy/run-host.sh from one hosts file (OUTDIR/hosts): the ground
+# station and discovery server 0 on host 0, UAV k on the next hosts in the
+# scenario's order, discovery server 1 beside the first UAV. Optionally cuts
+# one UAV off the network mid-mission with nftables and lets it back
+# (loss-of-link fault injection).
 #
 # Usage: deploy/run-netns.sh SCENARIO OUTDIR [--drop WHO AFTER FOR | --drop-link A B AFTER FOR] [--rounds R]
+#                            [--security]
+#   --security            DDS Security on every host, with a keystore made for
+#                         this run (removed after); discovery by multicast then
+#                         (Fast DDS 2.9.1 has no secure discovery server)
 #   --drop WHO AFTER FOR  AFTER seconds into the mission, drop every packet of
 #                         WHO's host (a UAV id, or "station" for the ground
 #                         station's) for FOR seconds, then restore it; the
@@ -22,7 +29,7 @@ netns="$root/deploy/netns.sh"
 usage() { echo "usage: $0 SCENARIO OUTDIR [--drop UAV|station AFTER FOR | --drop-link A B AFTER FOR] [--rounds R]" >&2; exit 2; }
 [ $# -ge 2 ] || usage
 scenario="$1"; out="$2"; shift 2
-drop=(); rounds=(); peer=""
+drop=(); rounds=(); peer=""; secure=false
 while [ $# -gt 0 ]; do
   case "$1" in
     --drop)
@@ -34,6 +41,7 @@ while [ $# -gt 0 ]; do
          "$5" =~ ^[0-9]+([.][0-9]+)?$ ]] ||
         { echo "error: --drop-link needs A B AFTER FOR (two different UAV ids and two times in seconds)" >&2; exit 2; }
       drop=("$2" "$4" "$5"); peer="$3"; shift 5 ;;
+    --security) secure=true; shift ;;
     --rounds) [[ $# -ge 2 && "$2" =~ ^[0-9]+$ ]] || { echo "error: --rounds needs an integer" >&2; exit 2; }
       rounds=(--rounds "$2"); shift 2 ;;
     *) echo "unknown option: $1" >&2; usage ;;
@@ -55,23 +63,37 @@ if [ ${#drop[@]} -gt 0 ]; then
   fi
 fi
 mkdir -p "$out" 2> /dev/null && [ -w "$out" ] || { echo "error: $out: cannot create or write the output directory" >&2; exit 2; }
-rm -f "$out"/{results.json,trajectory.csv,connectivity.csv,events.csv,links.csv,netfaults.csv}
+rm -f "$out"/{results.json,trajectory.csv,connectivity.csv,events.csv,links.csv,netfaults.csv,hosts,ground_station.log}
 
 name="f$(( $$ % 10000000 ))"
-cleanup() { "$netns" down "$name" 2> /dev/null || true; }
+keys=""
+cleanup() { "$netns" down "$name" 2> /dev/null || true; [ -z "$keys" ] || rm -rf "$keys"; }
 trap cleanup EXIT
 trap 'echo "interrupted" >&2; exit 130' INT TERM
 "$netns" up "$name" $(( ${#ids[@]} + 1 )) || exit 1
 domain=$(( (RANDOM % 200) + 1 ))
 mission=$(od -An -N8 -tx8 /dev/urandom | tr -d ' \n')
-common=(--scenario "$scenario" --realtime --transport udp --domain "$domain" --mission "$mission")
-
-"$netns" exec "$name" 0 "$bin/ground_station/ground_station" "${common[@]}" --out "$out" --commands "" \
-  > "$out/ground_station.log" 2>&1 &
+# The hosts file of this rehearsal, as an operator would write one.
+{
+  echo "# HOST ADDRESS WHAT (deploy/run-host.sh)"
+  echo "h0 $("$netns" addr "$name" 0) station discovery"
+  for i in "${!ids[@]}"; do
+    echo "h$(( i + 1 )) $("$netns" addr "$name" $(( i + 1 ))) uav:${ids[$i]}$([ "$i" -eq 0 ] && echo " discovery")"
+  done
+} > "$out/hosts"
+security=(--insecure)
+if $secure; then
+  keys=$(mktemp -d /tmp/formation-keys.XXXXXX)
+  rmdir "$keys"
+  "$root/deploy/keystore.sh" create "$keys" "${ids[@]}" > /dev/null || exit 1
+  security=(--security "$keys")
+fi
+launch=(env FORMATION_BIN_DIR="$bin" "$root/deploy/run-host.sh" "$out/hosts")
+options=("$scenario" "$out" "${security[@]}" --domain "$domain" --mission "$mission" "${rounds[@]}")
+"$netns" exec "$name" 0 "${launch[@]}" h0 "${options[@]}" > "$out/host-h0.log" 2>&1 &
 gs=$!
 for i in "${!ids[@]}"; do
-  "$netns" exec "$name" $(( i + 1 )) "$bin/agent/uav_agent" "${common[@]}" --id "${ids[$i]}" "${rounds[@]}" \
-    > "$out/uav${ids[$i]}.log" 2>&1 &
+  "$netns" exec "$name" $(( i + 1 )) "${launch[@]}" "h$(( i + 1 ))" "${options[@]}" > "$out/host-h$(( i + 1 )).log" 2>&1 &
 done
 
 if [ -n "$drop_host" ]; then

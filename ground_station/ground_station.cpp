@@ -179,13 +179,21 @@ class GroundStation {
     // of discovery at least, so that a running mission has been seen.
     const auto joined = Clock::now(), give_up = joined + std::chrono::seconds(60);
     const auto other_mission = [&] { return !node_.other_missions().empty(); };
+    const auto unreachable = [&] {
+      return formation::dds::unreachable_discovery_servers(node_, std::chrono::duration<double>(Clock::now() - joined).count());
+    };
     const auto ready = [&] {
-      return other_mission() ||
+      return other_mission() || unreachable() ||
              (static_cast<int>(inbox_.hello_.size()) == n && Clock::now() - joined >= std::chrono::seconds(1));
     };
     // (Discovery does not wake the inbox: look again every 100 ms.)
     while (!ready() && !g_interrupted && Clock::now() < give_up)
       inbox_.wait(std::min(give_up, Clock::now() + std::chrono::milliseconds(100)), ready);
+    if (const auto why = unreachable()) {
+      spdlog::error("{}", *why);
+      command(CommandKind::kStop, -1);
+      return 1;
+    }
     if (!ready()) {
       const char* servers = std::getenv("ROS_DISCOVERY_SERVER");
       spdlog::error("only {} of {} agents appeared within 60 s{}", inbox_.hello_.size(), n,

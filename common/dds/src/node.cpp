@@ -7,7 +7,9 @@
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <spdlog/spdlog.h>
 
+#include <atomic>
 #include <cctype>
+#include <cstdlib>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -66,6 +68,7 @@ class Node::Discovery : public fdds::DomainParticipantListener {
   explicit Discovery(MissionId mission) : ours_(kUserDataPrefix + to_hex(mission)) {}
   void on_participant_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
     if (info.status != eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT) return;
+    anyone_ = true;
     const auto& bytes = info.info.m_userData.data_vec();
     const std::string data(bytes.begin(), bytes.end());
     if (data.rfind(kUserDataPrefix, 0) != 0 || data == ours_) return;  // not a formation process, or ours
@@ -90,6 +93,7 @@ class Node::Discovery : public fdds::DomainParticipantListener {
       spdlog::warn("DDS Security: participant {} failed authentication: nothing is exchanged with it", guid.str());
   }
 #endif
+  bool anyone() const { return anyone_; }
   std::vector<std::string> others() const {
     std::lock_guard<std::mutex> lock(mutex_);
     return others_;
@@ -100,9 +104,18 @@ class Node::Discovery : public fdds::DomainParticipantListener {
   mutable std::mutex mutex_;
   std::vector<std::string> others_;
   std::set<std::string> refused_;
+  std::atomic<bool> anyone_{false};
 };
 
 std::vector<std::string> Node::other_missions() const { return discovery_->others(); }
+bool Node::discovered_anyone() const { return discovery_->anyone(); }
+
+std::optional<std::string> unreachable_discovery_servers(const Node& node, double waited_s) {
+  const char* servers = std::getenv("ROS_DISCOVERY_SERVER");
+  if (!servers || !*servers || waited_s < kDiscoveryServerPatience_s || node.discovered_anyone()) return std::nullopt;
+  return "no discovery server answered within " + std::to_string(static_cast<int>(kDiscoveryServerPatience_s)) +
+         " s at ROS_DISCOVERY_SERVER=" + servers + " (is the server running, and its address reachable from here?)";
+}
 
 Node::Node(const std::string& name, const std::string& qos_file, int domain, MissionId mission, Transport transport,
            const std::optional<Credentials>& security)

@@ -210,6 +210,9 @@ class Node {
   // Participants of other formation missions discovered on this domain
   // ("uav3 of mission 0f3a..."), oldest first.
   std::vector<std::string> other_missions() const;
+  // Whether any participant at all was discovered (a discovery server
+  // counts): false through a discovery server that never answered.
+  bool discovered_anyone() const;
 
   template <class T, class PubSubType>
   std::unique_ptr<Writer<T>> writer(const TopicSpec<T, PubSubType>& topic) {
@@ -269,5 +272,11 @@ class Node {
   class Discovery;
   std::unique_ptr<Discovery> discovery_;
 };
+
+// With ROS_DISCOVERY_SERVER set: the error to give up with when `node`
+// discovered nobody, not even a server, in kDiscoveryServerPatience_s
+// (`waited_s` so far); nullopt otherwise.
+constexpr double kDiscoveryServerPatience_s = 10.0;
+std::optional<std::string> unreachable_discovery_servers(const Node& node, double waited_s);
 
 }  // namespace formation::dds
