@@ -135,6 +135,7 @@ if(FORMATION_BUILD_TESTS)
     FORMATION_BUILD_DIR="${PROJECT_BINARY_DIR}"
     FORMATION_RUN_LOCAL="${PROJECT_SOURCE_DIR}/deploy/run-local.sh"
     FORMATION_RUN_NETNS="${PROJECT_SOURCE_DIR}/deploy/run-netns.sh"
+    FORMATION_RUN_HOST="${PROJECT_SOURCE_DIR}/deploy/run-host.sh"
     FORMATION_TEST_WORK_NAME="formation-fault-test"
     FORMATION_PAPER_SCENARIO="${PROJECT_SOURCE_DIR}/deploy/scenarios/paper-six-uav.yaml")
   target_link_libraries(fault_tests PRIVATE

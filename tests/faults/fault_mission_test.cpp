@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <fstream>
 #include <set>
 #include <thread>
 
@@ -178,6 +179,44 @@ TEST(RealTimeFaults, ASigstoppedAgentCatchesUpAndIsTakenBack) {
 
 // Every UAV on its own namespace host over UDP; UAV 4's host drops all its
 // packets for 5 s mid-mission (nftables), then passes them again.
+// The multi-machine rehearsal (docs/deployment.md): every process on its
+// own namespace host, started by deploy/run-host.sh from one hosts file, in
+// real time over UDP. With no fault, every round arrives within its
+// deadline, so the plans are exactly those of the one-host lockstep run:
+// the same trajectory, bit for bit, hence the same safety figures.
+void expect_as_on_one_host(const std::string& name, const std::string& options) {
+  const fs::path file = scenario(name, 20);
+  const fs::path out = kWork / name, log = kWork / (name + ".log"), one_host = kWork / (name + "-one-host");
+  ASSERT_EQ(shell(run_local(file, one_host) + " > " + (kWork / (name + "-one-host.log")).string() + " 2>&1"), 0);
+  const int code = run_netns(file, out, options, log);
+  ASSERT_EQ(code, 0) << file_text(log);
+  expect_complete_and_safe(out, 20, 6);
+  const auto r = results(out), one = results(one_host);
+  EXPECT_EQ(r["comms"]["neighbour_misses"], 0) << "a round missed its deadline";
+  EXPECT_EQ(r["comms"]["state_deadline_misses"], 0);
+  for (const char* figure : {"min_separation_m", "terrain_clearance_min_m", "collisions", "connected_fraction"})
+    EXPECT_EQ(r[figure], one[figure]) << figure;
+  EXPECT_EQ(file_text(out / "trajectory.csv"), file_text(one_host / "trajectory.csv"));
+  EXPECT_TRUE(fs::exists(out / "hosts"));
+  std::printf("[ figures ] %s: min separation %.1f m (one host %.1f), terrain clearance %.1f m, %s\n", name.c_str(),
+              r["min_separation_m"].get<double>(), one["min_separation_m"].get<double>(),
+              r["terrain_clearance_min_m"].get<double>(), r["comms"].dump().c_str());
+}
+
+TEST(NetnsHosts, TheMissionFliesAcrossHostsThroughDiscoveryServersAsOnOneHost) {
+  if (geteuid() != 0) GTEST_SKIP() << "needs root: network namespaces (CI runs as root)";
+  expect_as_on_one_host("netns-servers", "");
+  const std::string host1 = file_text(kWork / "netns-servers" / "host-h1.log");
+  EXPECT_NE(host1.find("discovery server 1 at 198.18.0.2:11811"), std::string::npos) << host1;
+  EXPECT_NE(host1.find("discovery through 198.18.0.1:11811;198.18.0.2:11811"), std::string::npos) << host1;
+}
+
+TEST(NetnsHosts, TheMissionFliesAcrossHostsWithDdsSecurityAsOnOneHost) {
+  if (geteuid() != 0) GTEST_SKIP() << "needs root: network namespaces (CI runs as root)";
+  expect_as_on_one_host("netns-secure", "--security");
+  EXPECT_NE(file_text(kWork / "netns-secure" / "host-h0.log").find("DDS Security"), std::string::npos);
+}
+
 TEST(NetnsHosts, AUavCutOffTheNetworkIsFlownAroundAndTakenBack) {
   if (geteuid() != 0) GTEST_SKIP() << "needs root: network namespaces and nftables (CI runs as root)";
   const fs::path file = scenario("netns-drop", 40);
@@ -256,6 +295,47 @@ TEST(NetnsHosts, AGroundStationCutOffTheNetworkIsFlownWithoutAndResynchronises) 
   for (const auto& [id, n] : r["faults"]["late_rows"].items()) late += n.get<int>();
   std::printf("[ figures ] netns drop of the ground station for 8 s: %d late rows logged, epoch %d at the end\n", late,
               r["faults"]["assignment_epoch"].get<int>());
+}
+
+// The multi-machine launcher's hosts file: every mistake refused with the
+// line, exit 2, before anything starts.
+TEST(HostsFile, BadHostsFilesAreRefusedBeforeAnythingStarts) {
+  const fs::path file = scenario("hosts-file", 10), out = kWork / "hosts-out", log = kWork / "hosts.log";
+  const std::string launcher = std::string("FORMATION_BIN_DIR=") + FORMATION_BUILD_DIR + " " + FORMATION_RUN_HOST;
+  const auto run = [&](const std::string& hosts, const std::string& host = "a", const std::string& options = "--insecure") {
+    const fs::path path = kWork / "hosts.txt";
+    std::ofstream(path) << hosts;
+    fs::remove_all(out);
+    return shell(launcher + " " + path.string() + " " + host + " " + file.string() + " " + out.string() + " " + options +
+                 " > " + log.string() + " 2>&1 < /dev/null");
+  };
+  const std::string good = "a 198.18.0.1 station discovery\nb 198.18.0.2 uav:1,2,3\nc 198.18.0.3 uav:4,5,6\n";
+  const struct {
+    std::string hosts, host, options, says;
+  } cases[] = {
+      {"a 198.18.0.1 station discovery\nb 198.18.0.2 uav:1,2,3,7\nc 198.18.0.3 uav:4,5,6\n", "a", "--insecure",
+       "hosts.txt:2: uav:7: "},
+      {"a 198.18.0.1 station discovery uav:3\nb 198.18.0.2 uav:1,2,3\nc 198.18.0.3 uav:4,5,6\n", "a", "--insecure",
+       "hosts.txt:2: UAV 3 is also on line 1"},
+      {"a 198.18.0.1 station discovery\nb 198.18.0.2 uav:1,2,3\n", "a", "--insecure", "UAVs"},
+      {"a 198.18.0.1 station discovery\nb 198.18.0.2 station uav:1,2,3\nc 198.18.0.3 uav:4,5,6\n", "a", "--insecure",
+       "hosts.txt:2: a second station"},
+      {"a 198.18.0.300 station discovery\nb 198.18.0.2 uav:1,2,3\nc 198.18.0.3 uav:4,5,6\n", "a", "--insecure",
+       "not an IPv4 address"},
+      {"a 198.18.0.1 station discovery:99\nb 198.18.0.2 uav:1,2,3\nc 198.18.0.3 uav:4,5,6\n", "a", "--insecure",
+       "a port in [1024, 65535]"},
+      {"a 198.18.0.1 station radar\nb 198.18.0.2 uav:1,2,3\nc 198.18.0.3 uav:4,5,6\n", "a", "--insecure",
+       "'radar' is not station"},
+      {"a 198.18.0.1 station\nb 198.18.0.2 uav:1,2,3\nc 198.18.0.3 uav:4,5,6\n", "a", "--insecure", "no discovery server"},
+      {good, "z", "--insecure", "no host named z"},
+      {good, "a", "", "say --security DIR"},
+      {good, "a", "--security " + (kWork / "no-keystore").string(), "no keystore directory"},
+  };
+  for (const auto& c : cases) {
+    EXPECT_EQ(run(c.hosts, c.host, c.options), 2) << c.says;
+    EXPECT_NE(file_text(log).find(c.says), std::string::npos) << c.says << "\n" << file_text(log);
+    EXPECT_FALSE(fs::exists(out / "ground_station.log")) << "something started: " << c.says;
+  }
 }
 
 }  // namespace
