@@ -57,6 +57,7 @@ struct Options {
   formation::dds::Transport transport = formation::dds::Transport::kDefault;
   formation::dds::MissionId mission = 0;
   std::optional<formation::dds::Credentials> security;
+  double clock_offset_ms = 0;  // fault injection: this agent's clock is off by this much
 };
 
 class UavAgent {
@@ -102,8 +103,10 @@ class UavAgent {
       }
       mail_.put_threat(m);
     });
-    command_reader_ =
-        node_.reader(formation::dds::command_topic(), [this](const msg::Command& c) { mail_.put_command(c); });
+    command_reader_ = node_.reader(formation::dds::command_topic(), [this](const msg::Command& c) {
+      note_station_clock(c);
+      mail_.put_command(c);
+    });
     if (options.rejoin)
       node_.reader(formation::dds::track_topic(), [this, id](const msg::UavState& m) {
         if (m.id() == id && formation::dds::check_uav_state(m, id).empty()) mail_.put_track(m);
@@ -182,10 +185,31 @@ class UavAgent {
     return false;
   }
 
+  // This machine's system clock (shifted by --clock-offset-ms, the fault
+  // injection of a clock that is not synchronised).
+  std::chrono::system_clock::time_point system_now() const {
+    return std::chrono::system_clock::now() + std::chrono::duration_cast<std::chrono::system_clock::duration>(
+                                                   std::chrono::duration<double, std::milli>(opt_.clock_offset_ms));
+  }
+  long long system_now_ns() const {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(system_now().time_since_epoch()).count();
+  }
+  // The smallest (receipt − sending) over the station's commands: this
+  // clock's offset to the station's plus the one-way delay. The station
+  // pairs it with the same from the other way (its receipt of this agent's
+  // states) for the offset (docs/deployment.md, "Clocks").
+  void note_station_clock(const msg::Command& c) {
+    if (c.sent_unix_ns() <= 0) return;
+    const double d = static_cast<double>(system_now_ns() - c.sent_unix_ns()) * 1e-9;
+    double seen = station_delay_s_.load();
+    while ((std::isnan(seen) || d < seen) && !station_delay_s_.compare_exchange_weak(seen, d)) {
+    }
+  }
+
   // Real time: step k starts at the ground station's epoch + k dt of the
   // system clock (shared across machines when their clocks are synchronised).
   Clock::time_point step_start(int step) const {
-    const auto sys_now = std::chrono::system_clock::now();
+    const auto sys_now = system_now();
     const auto start = std::chrono::system_clock::time_point(std::chrono::nanoseconds(epoch_ns_)) +
                        std::chrono::duration_cast<std::chrono::system_clock::duration>(
                            std::chrono::duration<double>(step * s_.time.dt));
@@ -408,6 +432,8 @@ class UavAgent {
     m.wait_s(wait_s_);
     m.publish_s(publish_s_);
     m.bytes_sent(bytes_sent());
+    m.station_delay_s(station_delay_s_.load());
+    m.sent_unix_ns(system_now_ns());
     publish(state_w_, m);
   }
 
@@ -600,6 +626,7 @@ class UavAgent {
   model::Scenario s_;
   Options opt_;
   std::atomic<unsigned long long> rejected_{0}, rejected_threats_{0};
+  std::atomic<double> station_delay_s_{std::nan("")};
   planning::Radio radio_;
   // Declared before the node: DDS threads write into it until the node is gone.
   agent::Mailbox mail_;
@@ -666,6 +693,9 @@ int main(int argc, char** argv) {
                  "samples of another mission are refused");
   std::string keystore;
   formation::dds::add_security_option(app, keystore);
+  app.add_option("--clock-offset-ms", opt.clock_offset_ms,
+                 "fault injection: this agent's clock reads this much ahead of the system clock (negative: behind)")
+      ->check(CLI::Range(-3.6e6, 3.6e6));
   bool check_only = false;
   app.add_flag("--check", check_only, "only check the scenario, the id and the keystore, start nothing");
   std::string log_level = "info";

@@ -66,6 +66,7 @@ struct Options {
   int domain = 0;
   std::string qos;  // --qos, else dds::default_qos_file()
   int timeout_ms = 10000;
+  double max_clock_skew_ms = 50;  // real time: refused above (docs/deployment.md, "Clocks")
   std::string commands = "-";  // "-": stdin; "": none
   bool reconfigure = true;
   formation::dds::Transport transport = formation::dds::Transport::kDefault;
@@ -84,7 +85,20 @@ class Inbox {
     heard_first_.emplace(m.id(), heard_[m.id()]);
     if (m.step() < 0) hello_.insert(m.id());
     else if (m.round() < 0) reports_[m.step()][m.id()] = m;
+    // Clocks: the smallest (receipt − sending) of this UAV's samples, and
+    // its own smallest of the station's commands (docs/deployment.md).
+    if (m.sent_unix_ns() > 0) {
+      const double up = static_cast<double>(unix_now_ns() - m.sent_unix_ns()) * 1e-9;
+      const auto it = up_delay_s_.find(m.id());
+      if (it == up_delay_s_.end() || up < it->second) up_delay_s_[m.id()] = up;
+    }
+    if (std::isfinite(m.station_delay_s()) && std::abs(m.station_delay_s()) < 1e6)
+      down_delay_s_[m.id()] = m.station_delay_s();
     changed_.notify_all();
+  }
+  static long long unix_now_ns() {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+        .count();
   }
   void poke() { changed_.notify_all(); }
   template <class Pred>
@@ -96,6 +110,8 @@ class Inbox {
   std::map<int, Clock::time_point> heard_;  // newest sample of each UAV
   std::map<int, Clock::time_point> heard_first_;  // first sample of each UAV
   std::map<int, std::map<int, msg::UavState>> reports_;
+  std::map<int, double> up_delay_s_;    // per UAV: min(station clock at receipt − its clock at sending)
+  std::map<int, double> down_delay_s_;  // per UAV: its min(its clock at receipt − station clock at sending)
   std::mutex mutex_;
 
  private:
@@ -208,6 +224,13 @@ class GroundStation {
       command(CommandKind::kStop, -1);
       return kExitDomainInUse;
     }
+    if (opt_.realtime) {
+      if (const auto why = clock_refusal()) {
+        spdlog::error("{}", *why);
+        command(CommandKind::kStop, -1);
+        return 1;
+      }
+    }
     const auto start = Clock::now();
     // (The hellos came within the second of discovery the station waits at least.)
     spdlog::info("mission start: {} agents heard; the last hello {:.2f} s after the station joined", n,
@@ -254,6 +277,41 @@ class GroundStation {
  private:
   static bool valid(const msg::UavState& m, int id) { return formation::dds::check_uav_state(m, id).empty(); }
 
+  // Real time assumes the machines' clocks agree: every agent starts step k
+  // at the station's epoch + k dt by its own clock. Before the start only
+  // the agents' hellos have crossed, one way: (receipt − sending) is the
+  // agent's clock behind the station's plus the delay, so it is refused
+  // when beyond the limit either way (an agent ahead shows a negative
+  // value). nullopt when every clock is within the limit.
+  std::optional<std::string> clock_refusal() {
+    std::lock_guard lock(inbox_.mutex_);
+    for (const auto& [id, up] : inbox_.up_delay_s_) {
+      const double behind_ms = 1e3 * up;
+      if (std::abs(behind_ms) > opt_.max_clock_skew_ms)
+        return fmt::format(
+            "UAV {}'s clock is {:.0f} ms {} the station's (from its hellos, delay included): above the limit of {:.0f} ms "
+            "(--max-clock-skew-ms); synchronise the machines' clocks (NTP, chrony) before a real-time mission",
+            id, std::abs(behind_ms), behind_ms > 0 ? "behind" : "ahead of", opt_.max_clock_skew_ms);
+    }
+    return std::nullopt;
+  }
+
+  // Per UAV, from both ways: offset = (down − up) / 2 (its clock ahead of
+  // the station's), delay = (down + up) / 2 (one way, if symmetric).
+  nlohmann::json clock_figures() {
+    std::lock_guard lock(inbox_.mutex_);
+    nlohmann::json per_uav = nlohmann::json::object();
+    double worst = 0;
+    for (const auto& [id, up] : inbox_.up_delay_s_) {
+      const auto down = inbox_.down_delay_s_.find(id);
+      if (down == inbox_.down_delay_s_.end()) continue;
+      const double offset = 0.5 * (down->second - up), delay = 0.5 * (down->second + up);
+      per_uav[std::to_string(id)] = {{"offset_ms", 1e3 * offset}, {"delay_ms", 1e3 * delay}};
+      worst = std::max(worst, std::abs(1e3 * offset));
+    }
+    return {{"limit_ms", opt_.max_clock_skew_ms}, {"max_abs_offset_ms", worst}, {"per_uav", per_uav}};
+  }
+
   void command(formation::dds::CommandKind kind, int step, std::vector<int> uavs = {}, long long epoch_ns = 0,
                double value = 0) {
     msg::Command c;
@@ -265,6 +323,7 @@ class GroundStation {
     c.epoch_ns(epoch_ns);
     c.assignment_epoch(faults_.assignment().epoch);
     c.value(value);
+    c.sent_unix_ns(Inbox::unix_now_ns());
     if (kind == CommandKind::kAssign || kind == CommandKind::kStart) {
       const auto& members = faults_.assignment().members;
       c.members(std::vector<int>(members.begin(), members.end()));
@@ -684,6 +743,9 @@ class GroundStation {
                             {"messaging", 1e3 * publish / agents / steps}};
     json["real_time_factor"] = wall > 0 ? completed * s0.time.dt / wall : 0.0;
     json["mode"] = opt_.realtime ? "realtime" : "lockstep";
+    json["clocks"] = clock_figures();
+    if (opt_.realtime && json["clocks"]["max_abs_offset_ms"].get<double>() > opt_.max_clock_skew_ms)
+      spdlog::warn("a clock drifted beyond the limit during the mission: {}", json["clocks"].dump());
     // Real time: step k began at start_unix_s + k dt (system clock), so
     // wall-clock fault times (deploy/run-netns.sh) map onto steps.
     if (opt_.realtime) json["start_unix_s"] = static_cast<double>(epoch_ns_) * 1e-9;
@@ -795,6 +857,9 @@ int main(int argc, char** argv) {
                  "default (shared memory on one host, UDP across) or udp (UDPv4 only, no data sharing: "
                  "as between machines)")
       ->check(CLI::IsMember({"default", "udp"}));
+  app.add_option("--max-clock-skew-ms", opt.max_clock_skew_ms,
+                 "real time: refuse to start when an agent's clock is off the station's by more (default 50)")
+      ->check(CLI::Range(0.1, 60000.0));
   app.add_option("--timeout-ms", opt.timeout_ms, "lockstep: wait per step for the agents' reports")
       ->transform(formation::dds::decimal_integer())
       ->check(CLI::Range(1, 600000));

@@ -297,6 +297,48 @@ TEST(NetnsHosts, AGroundStationCutOffTheNetworkIsFlownWithoutAndResynchronises) 
               r["faults"]["assignment_epoch"].get<int>());
 }
 
+// Clocks (docs/deployment.md): UAV 3's clock made to read ahead with the
+// agent's fault-injection option. 200 ms is beyond the station's 50 ms
+// limit: refused before anything flies (exit 1, the UAV named). 20 ms is
+// within it: the mission flies, and the offset the station derives from
+// both directions is within a few milliseconds of 20 for UAV 3 and of 0
+// for the others.
+TEST(RealTimeFaults, AClockOffTheStationsIsMeasuredAndRefusedAboveTheLimit) {
+  const fs::path file = scenario("clock-skew", 5);
+  const std::string bin = FORMATION_BUILD_DIR;
+  const auto fly = [&](int offset_ms, const fs::path& out) {
+    fs::remove_all(out);
+    fs::create_directories(out);
+    // (Run from a script file: the shell of shell() would expand $gs.)
+    const int domain = 150 + static_cast<int>((getpid() + offset_ms) % 60);
+    const std::string common = " --scenario " + file.string() + " --realtime --domain " + std::to_string(domain);
+    std::string script = bin + "/ground_station/ground_station" + common + " --out " + out.string() +
+                         " --commands '' > " + (out / "gs.log").string() + " 2>&1 & gs=$!; ";
+    for (int id = 1; id <= 6; ++id)
+      script += bin + "/agent/uav_agent" + common + " --id " + std::to_string(id) +
+                (id == 3 ? " --clock-offset-ms " + std::to_string(offset_ms) : std::string()) + " > " +
+                (out / ("uav" + std::to_string(id) + ".log")).string() + " 2>&1 & ";
+    script += "wait $gs; rc=$?; wait; exit $rc\n";
+    std::ofstream(out / "fly.sh") << script;
+    return shell("bash " + (out / "fly.sh").string());
+  };
+  const fs::path refused = kWork / "clock-refused";
+  EXPECT_EQ(fly(200, refused), 1);
+  const std::string log = file_text(refused / "gs.log");
+  EXPECT_NE(log.find("UAV 3's clock is 200 ms ahead of the station's"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(refused / "results.json"));
+
+  const fs::path flown = kWork / "clock-flown";
+  ASSERT_EQ(fly(20, flown), 0) << file_text(flown / "gs.log");
+  const auto clocks = results(flown)["clocks"];
+  EXPECT_EQ(clocks["limit_ms"], 50.0);
+  for (int id = 1; id <= 6; ++id) {
+    const double offset = clocks["per_uav"][std::to_string(id)]["offset_ms"].get<double>();
+    EXPECT_NEAR(offset, id == 3 ? 20.0 : 0.0, 5.0) << "UAV " << id;
+  }
+  std::printf("[ figures ] clock offsets measured (UAV 3 set 20 ms ahead): %s\n", clocks.dump().c_str());
+}
+
 // The multi-machine launcher's hosts file: every mistake refused with the
 // line, exit 2, before anything starts.
 TEST(HostsFile, BadHostsFilesAreRefusedBeforeAnythingStarts) {
