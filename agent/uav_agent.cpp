@@ -750,6 +750,7 @@ int main(int argc, char** argv) {
     for (int attempt = 1;; ++attempt) {
       UavAgent agent(scenario, opt);
       const int rc = agent.run();
+      formation::dds::exit_code_if_leaving_hangs(rc == UavAgent::kJoinAgain ? 1 : rc);
       if (rc != UavAgent::kJoinAgain) return rc;
       if (attempt == 6) {
         spdlog::error("DDS Security: not every peer matched in {} attempts", attempt);

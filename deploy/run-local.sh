@@ -209,7 +209,13 @@ for attempt in 1 2 3 4 5; do
     # Agents end on the ground station's stop command; give them a moment,
     # then stop the ones left (the ground station failed before its stop).
     for _ in $(seq 50); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done
-    kill -0 "$p" 2>/dev/null && kill -TERM "$p" 2>/dev/null
+    if kill -0 "$p" 2>/dev/null; then
+      kill -TERM "$p" 2>/dev/null
+      # A process that does not end on SIGTERM (hung inside its DDS library)
+      # is killed: the launcher never waits forever.
+      for _ in $(seq 50); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done
+      kill -0 "$p" 2>/dev/null && { echo "run-local: pid $p did not end on SIGTERM; killed" >&2; kill -KILL "$p" 2>/dev/null; }
+    fi
     wait "$p" || { rc=$?; [ $status -eq 0 ] && status=$rc; }
   done
   break

@@ -957,7 +957,9 @@ int main(int argc, char** argv) {
     GroundStation station(scenario, opt);
     if (opt.commands == "-") station.read_commands_from(std::cin, true);
     else if (!opt.commands.empty()) station.read_commands_from(command_file, false);
-    return station.run();
+    const int rc = station.run();
+    formation::dds::exit_code_if_leaving_hangs(rc);
+    return rc;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 1;

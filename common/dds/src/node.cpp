@@ -13,7 +13,10 @@
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <condition_variable>
+#include <cstdio>
 #include <mutex>
+#include <thread>
 #include <set>
 
 namespace formation::dds {
@@ -153,11 +156,50 @@ Node::Node(const std::string& name, const std::string& qos_file, int domain, Mis
   if (!publisher_ || !subscriber_) throw DdsError("cannot create the publisher or subscriber");
 }
 
+// Leaving in two stages (docs/deployment.md, "Shutdown"): the endpoints
+// first, then, a moment later, the participant. Fast DDS 2.9.1 removes a
+// remote participant that said goodbye by unpairing all its endpoints with
+// its lock released, and only then cancels that participant's lease timer;
+// a timer that fired meanwhile runs on the cleared proxy and aborts
+// (PDP.cpp:1140, assertion `GUID_t::unknown() != remote_participant->m_guid`).
+// At the end of a 24-UAV mission every process removes 23 to 24 others at
+// once, and about one run in nine aborted. With the endpoints gone first,
+// the others have nothing left to unpair when the participant's goodbye
+// comes, and the window all but closes.
+namespace {
+std::atomic<int> g_exit_code_if_stuck{1};
+}
+
+void exit_code_if_leaving_hangs(int code) { g_exit_code_if_stuck = code; }
+
 Node::~Node() {
-  if (participant_) {
-    participant_->delete_contained_entities();
-    fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  if (!participant_) return;
+  // Fast DDS 2.9.1 can also deadlock while a participant leaves (a timer
+  // being unregistered against a lease check, eProsima/Fast-DDS#6502): the
+  // work is done by then, so a leave that takes longer than this ends the
+  // process with the code its program chose (exit_code_if_leaving_hangs).
+  std::mutex m;
+  std::condition_variable left;
+  bool done = false;
+  std::thread watchdog([&] {
+    std::unique_lock lock(m);
+    if (!left.wait_for(lock, std::chrono::seconds(10), [&] { return done; })) {
+      spdlog::warn("DDS: leaving the domain did not finish within 10 s (a Fast DDS 2.9.1 teardown deadlock); "
+                   "exiting without it");
+      spdlog::default_logger()->flush();
+      std::fflush(nullptr);
+      std::_Exit(g_exit_code_if_stuck.load());
+    }
+  });
+  participant_->delete_contained_entities();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  {
+    std::lock_guard lock(m);
+    done = true;
   }
+  left.notify_all();
+  watchdog.join();
 }
 
 }  // namespace formation::dds

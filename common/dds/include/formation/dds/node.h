@@ -273,6 +273,10 @@ class Node {
   std::unique_ptr<Discovery> discovery_;
 };
 
+// The exit code a program ends with if leaving the DDS domain hangs
+// (Node::~Node); 1 until told.
+void exit_code_if_leaving_hangs(int code);
+
 // With ROS_DISCOVERY_SERVER set: the error to give up with when `node`
 // discovered nobody, not even a server, in kDiscoveryServerPatience_s
 // (`waited_s` so far); nullopt otherwise.
