@@ -29,7 +29,10 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
 # the dashboard's server code runs under ASan in its unit tests. Of the DDS
 # runs checked byte for byte against the in-process swarm, the paper
 # mission's stays (the other three took 145 s here); the install test checks
-# files, not memory.
+# files, not memory. Of the DDS Security tests, the two that fly whole
+# missions (the same trajectory with security on; outsiders during a
+# mission) run in the Release pass; the keystore checks and the permission
+# refusals, which run our OpenSSL checks and Fast DDS's crypto, stay.
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:new_delete_type_mismatch=0 \
   ctest --test-dir "$root/build-asan" --output-on-failure -j "$(nproc)" -L integration \
-    -E 'WithinTwoPercentOfTheCentralizedReference|ShortRadioWithinTwoPercentOfTheReference|TwoLockstepRunsGiveIdenticalResults|^web_|DdsRunMatchesTheInProcessSwarm(ThroughTheFallbacks|WithTwelveUavs|UnderLossAndAKill)|^install_from_prefix$'
+    -E 'WithinTwoPercentOfTheCentralizedReference|ShortRadioWithinTwoPercentOfTheReference|TwoLockstepRunsGiveIdenticalResults|^web_|DdsRunMatchesTheInProcessSwarm(ThroughTheFallbacks|WithTwelveUavs|UnderLossAndAKill)|^install_from_prefix$|Security.TheMissionFliesTheSameWithSecurityOn|Security.ParticipantsWithoutAnIdentityOfTheCaGetAndInjectNothing'

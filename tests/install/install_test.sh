@@ -17,7 +17,7 @@ for p in uav_agent ground_station formation_reference formation_report formation
   [[ "$v" =~ ^uav_formation\ [0-9]+\.[0-9]+\.[0-9]+$ ]] || fail "$p --version printed '$v'"
 done
 echo "ok: every program installed and answers --version ($v)"
-for f in share/uav_formation/dds/formation_qos.xml share/uav_formation/scenarios/paper-six-uav.yaml bin/formation-run-local bin/formation-shm-clean; do
+for f in share/uav_formation/dds/formation_qos.xml share/uav_formation/scenarios/paper-six-uav.yaml bin/formation-run-local bin/formation-shm-clean bin/formation-run-host bin/formation-keystore; do
   [ -e "$prefix/$f" ] || fail "$f not installed"
 done
 # No installed file names the source tree or the build tree.
@@ -45,6 +45,11 @@ fi
 [ -f "$work/out/results.json" ] && [ -f "$work/out/report.html" ] || fail "no results.json or report.html"
 grep -q '"ok": true' "$work/out/results.json" || fail "results.json: not safe"
 echo "ok: the paper mission (30 s) flew from $prefix $where: exit 0, results.json and report.html written"
+# The installed keystore script makes a keystore the installed agent accepts.
+"$prefix/bin/formation-keystore" create "$work/keys" 1 2 3 4 5 6 > /dev/null || fail "formation-keystore create"
+"$prefix/bin/uav_agent" --scenario "$work/paper-30.yaml" --id 3 --security "$work/keys" --check ||
+  fail "the installed agent refused the installed keystore script's keystore"
+echo "ok: formation-keystore made a keystore the installed uav_agent accepts"
 # The systemd units, as installed (ExecStart in this prefix), pass systemd-analyze verify.
 if command -v systemd-analyze > /dev/null; then
   units="$work/units"; mkdir -p "$units"
