@@ -62,7 +62,11 @@ subject() { echo "O=$org,CN=$1"; }
 # Governance: every participant authenticated (no unauthenticated one is
 # matched), join access controlled, discovery and liveliness encrypted,
 # every topic's data encrypted, and read and write access checked against
-# the permissions. Whole RTPS messages are not encrypted again on top.
+# the permissions. Whole RTPS messages are not encrypted again on top. The
+# topics' writer liveliness (every 250 ms per writer) goes over the plain
+# liveliness channel, which only authenticated participants are matched
+# on: with it protected too, the 6-UAV lockstep mission ran at 13x to 35x
+# real time against 33x to 37x without (docs/security.md).
 write_governance() {
   cat > "$dir/governance.xml" << 'EOF'
 <?xml version="1.0" encoding="utf-8"?>
@@ -80,7 +84,7 @@ write_governance() {
         <topic_rule>
           <topic_expression>*</topic_expression>
           <enable_discovery_protection>true</enable_discovery_protection>
-          <enable_liveliness_protection>true</enable_liveliness_protection>
+          <enable_liveliness_protection>false</enable_liveliness_protection>
           <enable_read_access_control>true</enable_read_access_control>
           <enable_write_access_control>true</enable_write_access_control>
           <metadata_protection_kind>NONE</metadata_protection_kind>
