@@ -154,8 +154,39 @@ trap 'echo "run-host: interrupted" >&2; stop_everything; exit 130' INT TERM
 
 for i in "${mine_servers[@]}"; do
   command -v fast-discovery-server > /dev/null || { echo "run-host: fast-discovery-server not found (deploy/install-deps.sh)" >&2; exit 1; }
-  d="$out/discovery-$i"; mkdir -p "$d"
-  (cd "$d" && exec fast-discovery-server -i "$i" -l "${server_addrs[$i]}" -p "${server_ports[$i]}" -b) > "$d/server.log" 2>&1 &
+  # A new mission starts with an empty server: a backup file left in OUTDIR
+  # by an earlier mission would bring back its participants (seen: the
+  # station then refused the domain as another mission's).
+  d="$out/discovery-$i"; rm -rf "$d"; mkdir -p "$d"
+  # The server over UDP only, as every client: with Fast DDS's builtin
+  # transports it would also listen on shared memory, which crosses network
+  # namespaces, where any process on the machine could reach it. A profile given with -x replaces the command line's settings,
+  # so it names them all: server id i (its GUID prefix, the one
+  # ROS_DISCOVERY_SERVER's position i stands for), address, port, backup.
+  cat > "$d/server.xml" << XML
+<?xml version="1.0" encoding="UTF-8"?>
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <transport_descriptors>
+      <transport_descriptor><transport_id>udp</transport_id><type>UDPv4</type></transport_descriptor>
+    </transport_descriptors>
+    <participant profile_name="formation_discovery_server_$i" is_default_profile="true">
+      <rtps>
+        <prefix>44.53.$(printf '%02x' "$i").5f.45.50.52.4f.53.49.4d.41</prefix>
+        <userTransports><transport_id>udp</transport_id></userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <builtin>
+          <discovery_config><discoveryProtocol>BACKUP</discoveryProtocol></discovery_config>
+          <metatrafficUnicastLocatorList>
+            <locator><udpv4><address>${server_addrs[$i]}</address><port>${server_ports[$i]}</port></udpv4></locator>
+          </metatrafficUnicastLocatorList>
+        </builtin>
+      </rtps>
+    </participant>
+  </profiles>
+</dds>
+XML
+  (cd "$d" && exec fast-discovery-server -x "$d/server.xml") > "$d/server.log" 2>&1 &
   server_pids+=("$!")
   sleep 0.3
   kill -0 "$!" 2> /dev/null ||
