@@ -272,20 +272,23 @@ TEST(DistributedMission, TwoMissionsOnOneHostBothComplete) {
   const fs::path rc_a = kWork / "pair-a.rc", rc_b = kWork / "pair-b.rc";
   fs::remove(rc_a);
   fs::remove(rc_b);
-  const std::string slow = " --round-timeout-ms 60000 > /dev/null 2>&1";
+  // The launchers' output is kept: a failure here (seen once in CI, mission
+  // B exiting 1 after 60 s, not reproduced in 12 runs by hand) says why.
+  const fs::path log_a = kWork / "pair-a.log", log_b = kWork / "pair-b.log";
+  const std::string slow = " --round-timeout-ms 60000";
   // The short one starts first and ends first: the other's files appeared
   // during its run.
-  ASSERT_EQ(shell("(" + run_local(file, a, "--domain " + std::to_string(domain) + slow) + "; echo $? > " +
-                  rc_a.string() + ") &"),
+  ASSERT_EQ(shell("(" + run_local(file, a, "--domain " + std::to_string(domain) + slow) + " > " + log_a.string() +
+                  " 2>&1; echo $? > " + rc_a.string() + ") &"),
             0);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  ASSERT_EQ(shell("(" + run_local(second, b, "--domain " + std::to_string(domain + 40) + slow) + "; echo $? > " +
-                  rc_b.string() + ") &"),
+  ASSERT_EQ(shell("(" + run_local(second, b, "--domain " + std::to_string(domain + 40) + slow) + " > " +
+                  log_b.string() + " 2>&1; echo $? > " + rc_b.string() + ") &"),
             0);
   for (int i = 0; i < 1700 && !(fs::exists(rc_a) && fs::exists(rc_b)); ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  EXPECT_EQ(file_text(rc_a), "0\n");
-  EXPECT_EQ(file_text(rc_b), "0\n");
+  EXPECT_EQ(file_text(rc_a), "0\n") << file_text(log_a);
+  EXPECT_EQ(file_text(rc_b), "0\n") << file_text(log_b);
   EXPECT_EQ(results(a)["steps"].get<int>(), 15);
   EXPECT_EQ(results(b)["steps"].get<int>(), 30);
 }
