@@ -893,14 +893,7 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   formation::log::init("ground_station", log_level);
-  if (!keystore.empty()) {
-    try {
-      opt.security = formation::dds::load_credentials(keystore, "ground_station");
-    } catch (const formation::dds::SecurityError& e) {
-      spdlog::error("--security: {}", e.what());
-      return 2;
-    }
-  }
+  if (!formation::dds::load_security_option(keystore, "ground_station", opt.security)) return 2;
   if (opt.qos.empty()) {
     try {
       opt.qos = formation::dds::default_qos_file();

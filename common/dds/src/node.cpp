@@ -4,7 +4,6 @@
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/log/Log.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <spdlog/spdlog.h>
 
 #include <atomic>
@@ -137,12 +136,6 @@ Node::Node(const std::string& name, const std::string& qos_file, int domain, Mis
   qos.user_data().data_vec(std::vector<eprosima::fastrtps::rtps::octet>(user_data.begin(), user_data.end()));
   if (transport == Transport::kUdp) {
     qos.transport().use_builtin_transports = false;
-    qos.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
-  } else if (getenv("FORMATION_SHM_MB")) {
-    qos.transport().use_builtin_transports = false;
-    auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
-    shm->segment_size(static_cast<uint32_t>(atoi(getenv("FORMATION_SHM_MB"))) << 20);
-    qos.transport().user_transports.push_back(shm);
     qos.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
   }
   if (security) enable_security(*security, qos);

@@ -7,6 +7,8 @@
 #include <openssl/x509.h>
 #include <openssl/x509_vfy.h>
 
+#include <spdlog/spdlog.h>
+
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -146,6 +148,18 @@ Credentials load_credentials(const std::string& keystore, const std::string& par
   if (permissions.find(",CN=" + participant + "</subject_name>") == std::string::npos)
     throw SecurityError(c.permissions + ": the permissions grant nothing to " + participant);
   return c;
+}
+
+bool load_security_option(const std::string& keystore, const std::string& participant,
+                          std::optional<Credentials>& credentials) {
+  if (keystore.empty()) return true;
+  try {
+    credentials = load_credentials(keystore, participant);
+    return true;
+  } catch (const SecurityError& e) {
+    spdlog::error("--security: {}", e.what());
+    return false;
+  }
 }
 
 void enable_security(const Credentials& c, eprosima::fastdds::dds::DomainParticipantQos& qos) {

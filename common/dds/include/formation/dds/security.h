@@ -7,6 +7,7 @@
 // plugins: PKI-DH authentication, Access-Permissions, AES-GCM-GMAC.
 
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -32,6 +33,12 @@ struct Credentials {
 // the permissions signed by the CA and the permissions granted to this
 // participant. Throws SecurityError naming the file and what is wrong.
 Credentials load_credentials(const std::string& keystore, const std::string& participant);
+
+// A program's --security: nothing to do for an empty `keystore`, else the
+// credentials of `participant` into `credentials`; false (the refusal
+// logged, for the program to exit 2) when the keystore is refused.
+bool load_security_option(const std::string& keystore, const std::string& participant,
+                          std::optional<Credentials>& credentials);
 
 // Turns security on in `qos` with these credentials.
 void enable_security(const Credentials& credentials, eprosima::fastdds::dds::DomainParticipantQos& qos);
