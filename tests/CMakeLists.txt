@@ -33,6 +33,7 @@ if(FORMATION_BUILD_TESTS)
     model/bad_scenario_test.cpp
     model/schema_test.cpp
     model/geometry_property_test.cpp
+    model/reach_test.cpp
     model/reference_mission_test.cpp)
   target_compile_definitions(model_tests PRIVATE
     FORMATION_REFERENCE_BIN="$<TARGET_FILE:formation_reference>"
@@ -171,6 +172,7 @@ if(FORMATION_BUILD_TESTS)
   add_executable(planning_tests
     planning/assignment_test.cpp
     planning/coupling_test.cpp
+    planning/delivery_test.cpp
     planning/fault_state_test.cpp
     planning/local_planner_test.cpp
     planning/messages_test.cpp

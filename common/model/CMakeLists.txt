@@ -6,6 +6,7 @@ add_library(formation_model
   src/formation_problem.cpp
   src/metrics.cpp
   src/problem_builder.cpp
+  src/reach.cpp
   src/limits.cpp
   src/output_dir.cpp
   src/safety.cpp

@@ -145,6 +145,8 @@ int main(int argc, char** argv) {
                {"stale_inputs", log.stale},
                {"refused_inputs", log.refused},
                {"one_sided_couplings", log.one_sided},
+               {"plan_price_deliveries", log.deliveries},
+               {"broadcast_deliveries", log.broadcast_deliveries},
                {"guarded_pairs", log.guarded},
                {"reconfigurations", log.reconfigurations},
                {"heard_on_another_epoch", log.other_epoch},

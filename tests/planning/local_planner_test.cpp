@@ -186,12 +186,13 @@ TEST(LocalPlanner, PricesForACouplingOnlyTheSenderHoldsAreIgnored) {
 }
 
 TEST(LocalPlanner, AStateFromAnEarlierStepCouplesThePairConservatively) {
-  // 5 km apart: beyond the collision coupling range with a fresh state, but
-  // B's state is 15 steps old (its newer ones lost): B may have flown
-  // 15 × v_max toward A since, so A couples the pair for collision. Older
-  // than a horizon, the state is not used at all.
+  // 2.35 km abeam: with fresh states the pair cannot come within 2 d_min
+  // over the horizon (each can stray 0.8 km from flying straight on,
+  // model/reach.h), but B's state is 15 steps old (its newer ones lost): B
+  // may have strayed 1.8 km since, so A couples the pair for collision.
+  // Older than a horizon, the state is not used at all.
   std::string yaml = kConverging;
-  yaml.replace(yaml.find("[0, 150, 1500]"), 14, "[0, 5000, 1500]");
+  yaml.replace(yaml.find("[0, 150, 1500]"), 14, "[0, 2200, 1500]");
   const model::Scenario s = model::parse_scenario(yaml, "far-pair");
   const Radio radio(s.safety.comm_range);
   LocalPlanner a(s, 1, Pair::settings()), b(s, 2, Pair::settings());

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "formation/model/reach.h"
 #include "formation/model/threat_geometry.h"
 
 namespace formation::model {
@@ -162,8 +163,6 @@ double collision_requirement(const Scenario& s, double d_prev, int k) {
   return std::min(s.safety.d_min, std::max(1.0, d_prev + recovery(k)));
 }
 
-double collision_coupling_range(const Scenario& s) { return s.safety.d_min + 2.0 * reach(s); }
-
 Plan shift_plan(const Plan& plan, double dt) {
   if (plan.empty()) return plan;
   Plan out;
@@ -219,12 +218,14 @@ FormationProblemData build_centralized(const WorldSnapshot& w, Policy policy,
   const double dt = s.time.dt;
   std::vector<Eigen::Vector3d> here;
   for (int u : alive) here.push_back(w.states[u].position());
-  const double near = collision_coupling_range(s);
+  // A pair has collision rows from the first stage at which it could meet (reach.h).
+  const double near = collision_coupling_distance(s);
   for (size_t a = 0; a < alive.size(); ++a)
     for (size_t b = a + 1; b < alive.size(); ++b) {
-      if ((here[a] - here[b]).norm() > near) continue;
       const int ua = alive[a], ub = alive[b];
-      for (int k = 0; k < K; ++k) {
+      const int first = first_stage_within(s, w.states[ua], 0, w.states[ub], 0, near);
+      if (first < 0) continue;
+      for (int k = first; k < K; ++k) {
         const double d_prev = (planned_position(w.plans[ua], k, w.states[ua], dt) -
                                planned_position(w.plans[ub], k, w.states[ub], dt)).norm();
         data.rows.push_back({RowKind::kPairCollision, k, static_cast<int>(a), static_cast<int>(b), Eigen::Vector3d::Zero(),

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "formation/model/communication_graph.h"
+#include "formation/model/reach.h"
 #include "formation/planning/coupling.h"
 
 namespace formation::planning {
@@ -168,17 +169,20 @@ std::vector<int> LocalPlanner::begin_step(const std::map<int, StateMessage>& sta
     pos.push_back(states_[u].position());
     ids.push_back(s_.uavs[u].id);
   }
-  const double near = model::collision_coupling_range(s_);
-  const double drift = s_.limits.v_max * s_.time.dt;  // how far a neighbour may have flown per step of age
-  for (size_t n = 0; n < neighbours_.size(); ++n)
-    if ((here - pos[n + 1]).norm() - drift * neighbour_age_.at(neighbours_[n]) <= near)
-      couplings_[{ids[n + 1], CouplingKind::kCollision}] = {neighbours_[n], id_ < ids[n + 1]};
+  // Collision: the pair could come within the coupling distance over the
+  // horizon (model/reach.h), a neighbour's older state propagated for its age.
+  const double near = model::collision_coupling_distance(s_);
+  for (size_t n = 0; n < neighbours_.size(); ++n) {
+    const int u = neighbours_[n];
+    const int first = model::first_stage_within(s_, states_[self_], 0, states_[u], neighbour_age_.at(u), near);
+    if (first >= 0) couplings_[{ids[n + 1], CouplingKind::kCollision}] = {u, id_ < ids[n + 1], first};
+  }
   if (settings_.policy == model::Policy::kFormation) {
     const std::vector<bool> all_alive(pos.size(), true);
     const auto links = model::links_in_range(pos, all_alive, s_.safety.comm_range,
                                              [&](int a, int b) { return !radio.is_cut(ids[a], ids[b]); });
     for (const model::Link& l : model::backbone_links(pos, links))
-      if (l.a == 0) couplings_[{ids[l.b], CouplingKind::kLink}] = {neighbours_[l.b - 1], id_ < ids[l.b]};
+      if (l.a == 0) couplings_[{ids[l.b], CouplingKind::kLink}] = {neighbours_[l.b - 1], id_ < ids[l.b], 0};
   }
   // Shares and prices follow the couplings: new ones start even.
   const int K = s_.time.horizon;
@@ -190,7 +194,46 @@ std::vector<int> LocalPlanner::begin_step(const std::map<int, StateMessage>& sta
     if (!shares_.count(key)) shares_[key].assign(K, 0.5);
     if (!prices_.count(key)) prices_[key].assign(K, 0.0);
   }
+  decide_delivery(states, radio);
   return unheard;
+}
+
+namespace {
+bool is_jammer(const model::UavSpec& uav) { return uav.role != model::Role::kReconnaissance; }
+}  // namespace
+
+void LocalPlanner::decide_delivery(const std::map<int, StateMessage>& states, const Radio& radio) {
+  awaited_.clear();
+  recipients_.clear();
+  for (int u : neighbours_) {
+    const int id = s_.uavs[u].id;
+    if (is_jammer(s_.uavs[u]) || couplings_.count({id, CouplingKind::kCollision}) ||
+        couplings_.count({id, CouplingKind::kLink}))
+      awaited_.insert(id);
+  }
+  // A receiver's view of this step can differ from ours only where a
+  // round-0 state of this step was lost to one of the two (the radio's
+  // losses are the same function on every side, radio.h), or where we lack
+  // its state of this step (then we cannot know what it decides).
+  const bool lossless = radio.lossless();
+  const auto lost_into = [&](int receiver) {
+    if (lossless) return false;
+    for (const auto& uav : s_.uavs)
+      if (uav.id != receiver && !radio.is_dead(uav.id) && radio.drops(receiver, uav.id, Channel::kState, step_, 0))
+        return true;
+    return false;
+  };
+  const bool self_lost = lost_into(id_);
+  const bool jammer = is_jammer(s_.uavs[self_]);
+  for (const auto& uav : s_.uavs) {
+    if (uav.id == id_ || radio.is_dead(uav.id)) continue;
+    const auto st = states.find(uav.id);
+    const bool exact = st != states.end() && st->second.step == step_ && st->second.round == 0;
+    if (exact && !st->second.alive) continue;  // it reported itself lost
+    const bool coupled =
+        couplings_.count({uav.id, CouplingKind::kCollision}) || couplings_.count({uav.id, CouplingKind::kLink});
+    if (jammer || coupled || !exact || self_lost || lost_into(uav.id)) recipients_.push_back(uav.id);
+  }
 }
 
 std::vector<double> LocalPlanner::pair_share(const CouplingKey& key, const PriceMessage* lo,
@@ -220,6 +263,9 @@ RoundReport LocalPlanner::plan_round(int round, const std::map<int, NeighbourRou
   };
   for (int u : neighbours_) {
     const int id = s_.uavs[u].id;
+    // Only what was addressed to this UAV counts (awaited()): a transport may
+    // deliver more, and using it would depend on when it arrived.
+    if (!awaited_.count(id)) continue;
     const auto it = heard.find(id);
     const NeighbourRound* n = it != heard.end() ? &it->second : nullptr;
     if (n && n->plan) {
@@ -285,6 +331,7 @@ RoundReport LocalPlanner::plan_round(int round, const std::map<int, NeighbourRou
       const Eigen::Vector3d& q_hi = c.self_is_lo ? qj : q_self[k];
       const double d_prev = (q_hi - q_lo).norm();
       own_share[k] = c.self_is_lo ? share_lo[k] : 1.0 - share_lo[k];
+      if (k < c.first_stage) continue;  // the pair cannot meet before this stage: no row, no price
       model::InequalityRow row;
       row.kind = model::RowKind::kHalfSpace;
       row.stage = k;

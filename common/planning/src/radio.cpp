@@ -37,6 +37,13 @@ double Radio::loss(int a, int b) const {
   return it != loss_.end() ? it->second : loss_all_;
 }
 
+bool Radio::lossless() const {
+  if (loss_all_ > 0.0) return false;
+  for (const auto& [pair, p] : loss_)
+    if (p > 0.0) return false;
+  return true;
+}
+
 bool Radio::drops(int receiver, int sender, Channel channel, int step, int round) const {
   const double p = loss(receiver, sender);
   if (p <= 0.0) return false;

@@ -73,8 +73,6 @@ FormationProblemData build_local(const WorldSnapshot& world, int self, const std
 double collision_requirement(const Scenario& s, double d_prev, int k);
 // The longest distance a backbone link may reach at stage k.
 double link_requirement(const Scenario& s, double d_prev, int k);
-// Two UAVs farther apart than this now cannot come within d_min over the horizon.
-double collision_coupling_range(const Scenario& s);
 // The tag of a row between UAV ids a and b (or a and threat b), for warm starts.
 std::int64_t row_tag(RowKind kind, int a, int b);
 

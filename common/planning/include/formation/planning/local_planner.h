@@ -145,6 +145,18 @@ class LocalPlanner {
   // as if the neighbour had flown toward it at v_max since: a pair that may
   // be within the coupling range is coupled by every side that may think so.
   std::vector<int> begin_step(const std::map<int, StateMessage>& states, const Radio& radio);
+  // Neighbour-only delivery (docs/distributed.md, "Who sends to whom"),
+  // decided by begin_step. awaited(): the neighbours whose plans and prices
+  // this UAV waits for and reads this step, the coupled ones and the heard
+  // jammers (their plans shape its radar and missile rows); plan_round
+  // ignores anyone else's. recipients(): the UAVs this UAV's plans and
+  // prices of this step go to: those it is coupled with, and, where it
+  // cannot be sure the receiver decides alike (a state of the pair's step
+  // lost or missing on either side), everyone alive; a jammer sends to
+  // everyone alive. Every awaited sender sends: both sides of a pair decide
+  // its couplings from the same two states when neither lost one.
+  const std::set<int>& awaited() const { return awaited_; }
+  const std::vector<int>& recipients() const { return recipients_; }
   RoundReport plan_round(int round, const std::map<int, NeighbourRound>& heard);
   // The messages of the last round planned.
   const PlanMessage& plan_message() const { return plan_msg_; }
@@ -160,8 +172,10 @@ class LocalPlanner {
   struct Coupling {
     int neighbour = 0;  // scenario index
     bool self_is_lo = true;
+    int first_stage = 0;  // collision: the first stage the pair could meet at (model/reach.h)
   };
   PriceMessage make_price_message(int round) const;
+  void decide_delivery(const std::map<int, StateMessage>& states, const Radio& radio);
   // The pair's share σ_lo for this round, from lo's and hi's round r − 1
   // messages (the same bits on both sides).
   std::vector<double> pair_share(const CouplingKey& key, const PriceMessage* lo, const PriceMessage* hi) const;
@@ -178,6 +192,8 @@ class LocalPlanner {
   std::map<int, double> heard_;
   std::map<int, int> neighbour_age_;  // scenario index → steps since its state used was made
   std::map<CouplingKey, Coupling> couplings_;
+  std::set<int> awaited_;        // ids
+  std::vector<int> recipients_;  // ids, ascending
   // What this UAV published for the current round: the share σ_self it
   // used and the multipliers of its rows, per coupling and stage.
   std::map<CouplingKey, std::vector<double>> shares_, prices_;

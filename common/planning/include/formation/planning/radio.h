@@ -43,6 +43,8 @@ class Radio {
   bool is_cut(int a, int b) const { return cuts_.count(ordered(a, b)) > 0; }
   bool is_dead(int id) const { return dead_.count(id) > 0; }
   double loss(int a, int b) const;
+  // No link loses anything (the common case: drops() is then always false).
+  bool lossless() const;
   // Whether UAV `self`, now at `here`, hears the UAV whose state is `other`.
   bool hears(int self, const Eigen::Vector3d& here, const StateMessage& other) const {
     return other.id != self && other.alive && !is_dead(other.id) && !is_dead(self) && !is_cut(self, other.id) &&
