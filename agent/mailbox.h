@@ -65,6 +65,7 @@ class Mailbox {
     h.plans.put(p);
     h.received = std::chrono::steady_clock::now();
     ++received_;
+    ++plan_price_received_;
     changed_.notify_all();
   }
   void put_prices(const msg::DualPrices& p) {
@@ -73,6 +74,7 @@ class Mailbox {
     h.prices.put(p);
     h.received = std::chrono::steady_clock::now();
     ++received_;
+    ++plan_price_received_;
     changed_.notify_all();
   }
   // The ground station's track of one UAV (formation/tracks).
@@ -214,6 +216,10 @@ class Mailbox {
     std::lock_guard lock(mutex_);
     return received_;
   }
+  unsigned long long plan_price_received() {
+    std::lock_guard lock(mutex_);
+    return plan_price_received_;
+  }
   unsigned long long refused_commands() {
     std::lock_guard lock(mutex_);
     return refused_commands_;
@@ -235,7 +241,7 @@ class Mailbox {
   std::chrono::steady_clock::time_point ground_station_heard_ = std::chrono::steady_clock::now();
   int latest_step_ = -1;
   bool stop_ = false;
-  unsigned long long received_ = 0;
+  unsigned long long received_ = 0, plan_price_received_ = 0;
 };
 
 }  // namespace formation::agent

@@ -72,8 +72,14 @@ class UavAgent {
     for (const auto& pair : s_.links.pairs) radio_.set_loss(pair.a, pair.b, pair.loss);
     node_.set_minimum_deadline(3.0 * s_.time.dt);
     state_w_ = node_.writer(formation::dds::state_topic(id));
-    plan_w_ = node_.writer(formation::dds::plan_topic(id));
-    prices_w_ = node_.writer(formation::dds::prices_topic(id));
+    // Plans and prices go to each neighbour on its own topic (neighbour-only
+    // delivery): a writer per possible receiver, a reader per possible sender,
+    // all made now so that none is still being discovered mid-mission.
+    for (const auto& uav : s_.uavs) {
+      if (uav.id == id) continue;
+      plan_to_[uav.id] = node_.writer(formation::dds::plan_topic(id, uav.id));
+      prices_to_[uav.id] = node_.writer(formation::dds::prices_topic(id, uav.id));
+    }
     // Every sample is checked on arrival by its one contract (conversions.h,
     // planning/messages.h); a refused sample is counted and never stored.
     const int K = s_.time.horizon;
@@ -83,10 +89,10 @@ class UavAgent {
       node_.reader(formation::dds::state_topic(other), [this, other](const msg::UavState& m) {
         if (accept(formation::dds::check_uav_state(m, other))) mail_.put_state(m);
       });
-      node_.reader(formation::dds::plan_topic(other), [this, other, K](const msg::PredictedPlan& m) {
+      node_.reader(formation::dds::plan_topic(other, id), [this, other, K](const msg::PredictedPlan& m) {
         if (accept(planning::check_plan(from_msg(m), other, K))) mail_.put_plan(m);
       });
-      node_.reader(formation::dds::prices_topic(other), [this, other, K](const msg::DualPrices& m) {
+      node_.reader(formation::dds::prices_topic(other, id), [this, other, K](const msg::DualPrices& m) {
         const auto p = from_msg(m);
         if (accept(p.prices ? planning::check_prices(*p.prices, other, K) : p.error)) mail_.put_prices(m);
       });
@@ -231,7 +237,15 @@ class UavAgent {
     const int n = static_cast<int>(s_.uavs.size());
     const auto deadline = Clock::now() + std::chrono::seconds(60);
     const auto patience = Clock::now() + kJoinPatience;
-    while (state_w_->matched() < n || plan_w_->matched() < n - 1 || prices_w_->matched() < n - 1) {
+    // Every writer matched: the state's by everyone (the ground station too),
+    // each plan and prices writer by its one receiver.
+    const auto peers_matched = [&] {
+      int matched = n;
+      for (const auto& [to, w] : plan_to_)
+        if (w->matched() < 1 || prices_to_.at(to)->matched() < 1) --matched;
+      return std::min(matched, state_w_->matched());
+    };
+    while (peers_matched() < n) {
       if (Clock::now() > deadline || g_interrupted || mail_.stopped()) {
         spdlog::warn("peers not discovered within 60 s");
         return Joined::kFailed;
@@ -243,7 +257,7 @@ class UavAgent {
       }
       if (opt_.security && Clock::now() > patience) {
         spdlog::warn("DDS Security: {} of {} peers matched after {} s; joining again with a new participant",
-                     std::min({state_w_->matched(), plan_w_->matched() + 1, prices_w_->matched() + 1}), n,
+                     peers_matched(), n,
                      std::chrono::duration_cast<std::chrono::seconds>(kJoinPatience).count());
         return Joined::kStalled;
       }
@@ -419,6 +433,7 @@ class UavAgent {
     }
     m.sent(sent_ + 1);
     m.received(mail_.received());
+    m.plan_price_received(mail_.plan_price_received());
     m.dropped(dropped_ + rejected_ + mail_.refused_commands());
     m.foreign(node_.foreign_samples());
     m.misses(misses_);
@@ -432,18 +447,30 @@ class UavAgent {
     m.wait_s(wait_s_);
     m.publish_s(publish_s_);
     m.bytes_sent(bytes_sent());
+    m.bytes_received(node_.bytes_received());
     m.station_delay_s(station_delay_s_.load());
     m.sent_unix_ns(system_now_ns());
     publish(state_w_, m);
   }
 
   unsigned long long bytes_sent() const {
-    return state_w_->bytes_written() + plan_w_->bytes_written() + prices_w_->bytes_written();
+    unsigned long long bytes = state_w_->bytes_written();
+    for (const auto& [to, w] : plan_to_) bytes += w->bytes_written() + prices_to_.at(to)->bytes_written();
+    return bytes;
   }
 
+  // To the planner's recipients of this step only; each gets the prices of
+  // its own couplings with this UAV (the only ones it reads), not all of them.
   void publish_plan_and_prices(const planning::PlanMessage& plan, const planning::PriceMessage& prices) {
-    publish(plan_w_, formation::dds::to_msg(plan));
-    publish(prices_w_, formation::dds::to_msg(prices));
+    const msg::PredictedPlan plan_msg = formation::dds::to_msg(plan);
+    for (int to : planner_.recipients()) {
+      const auto w = plan_to_.find(to);
+      if (w == plan_to_.end()) continue;
+      publish(w->second, plan_msg);
+      planning::PriceMessage theirs = prices;
+      std::erase_if(theirs.couplings, [to](const planning::CouplingPrice& c) { return c.other != to; });
+      publish(prices_to_.at(to), formation::dds::to_msg(theirs));
+    }
   }
 
   // Message loss (planning/radio.h): a sample the radio loses is passed over
@@ -481,16 +508,17 @@ class UavAgent {
   }
 
   // Waits until every UAV in `who` has published its data of (step, round)
-  // (state at round 0, plan and prices at every round), or the deadline
-  // passes; what is missing is then replaced by older data.
-  void wait_round(int step, int round, const std::set<int>& who, Clock::time_point deadline) {
+  // (its state of round 0, or its plan and prices of the round), or the
+  // deadline passes; what is missing is then replaced by older data.
+  enum class Awaiting { kStates, kPlansAndPrices };
+  void wait_round(int step, int round, Awaiting what, const std::set<int>& who, Clock::time_point deadline) {
     const auto t0 = Clock::now();
     const Stamp want = Stamp::of(step, round);
     const auto delivered = [&](const std::map<int, Heard>& heard, int id) {
       const auto it = heard.find(id);
       if (it == heard.end()) return false;
       const Heard& h = it->second;
-      if (round == 0 && !h.states.reached(Stamp::of(step, 0))) return false;
+      if (what == Awaiting::kStates) return h.states.reached(want);
       return h.plans.reached(want) && h.prices.reached(want);
     };
     // A UAV that made a wait expire, or is silent, is late: it is not waited
@@ -536,8 +564,7 @@ class UavAgent {
     step_opened_ = Clock::now();
     const planning::LocalPlanner::Round0 r0 = planner_.open_step(step);
     publish_state(r0.state, {});
-    publish_plan_and_prices(r0.plan, r0.prices);
-    wait_round(step, 0, expected, round_deadline(step, 0));
+    wait_round(step, 0, Awaiting::kStates, expected, round_deadline(step, 0));
 
     // The newest state of everyone at or before round 0; the radio inside
     // the planner decides who is heard, the rest of their samples of this
@@ -555,6 +582,11 @@ class UavAgent {
     link_table_ = planner_.heard();
     for (const auto& [id, d] : link_table_)
       if (states.at(id).step != step || states.at(id).round != 0) ++misses_;
+    // Round 0's plan and prices (fixed by open_step) go out once the planner
+    // knows whom to send them to; the couplings' senders are awaited.
+    const std::set<int>& awaited = planner_.awaited();
+    publish_plan_and_prices(r0.plan, r0.prices);
+    wait_round(step, 0, Awaiting::kPlansAndPrices, awaited, round_deadline(step, 0));
 
     for (int round = 1; round <= opt_.rounds; ++round) {
       // Exactly the neighbours' round − 1 (or, if late, their newest older data).
@@ -562,7 +594,7 @@ class UavAgent {
       std::map<int, planning::PlanMessage> plans;
       std::map<int, planning::PriceMessage> prices;
       mail_.with_heard([&](const std::map<int, Heard>& heard) {
-        for (const auto& [id, d] : link_table_) {
+        for (int id : awaited) {
           const auto it = heard.find(id);
           if (it == heard.end()) continue;
           const Heard& h = it->second;
@@ -595,10 +627,8 @@ class UavAgent {
       last_solve_ms_ = report.solve_ms;
       last_status_ = report.solved ? static_cast<int>(report.outcome) : 0;
       if (round < opt_.rounds) {
-        std::set<int> who;
-        for (const auto& [id, d] : link_table_) who.insert(id);
         publish_plan_and_prices(planner_.plan_message(), planner_.price_message());
-        wait_round(step, round, who, round_deadline(step, round));
+        wait_round(step, round, Awaiting::kPlansAndPrices, awaited, round_deadline(step, round));
       }
     }
     // What the radio lost this step (the samples that arrived by now).
@@ -633,8 +663,8 @@ class UavAgent {
   formation::dds::Node node_;
   planning::LocalPlanner planner_;
   std::unique_ptr<formation::dds::Writer<msg::UavState>> state_w_;
-  std::unique_ptr<formation::dds::Writer<msg::PredictedPlan>> plan_w_;
-  std::unique_ptr<formation::dds::Writer<msg::DualPrices>> prices_w_;
+  std::map<int, std::unique_ptr<formation::dds::Writer<msg::PredictedPlan>>> plan_to_;  // by receiver
+  std::map<int, std::unique_ptr<formation::dds::Writer<msg::DualPrices>>> prices_to_;
   formation::dds::Reader<msg::Command>* command_reader_ = nullptr;
   std::map<int, double> link_table_;
   std::set<int> dead_;

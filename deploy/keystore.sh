@@ -112,7 +112,7 @@ write_permissions() {
     publish="<topic>$name/*</topic>"
     # Other UAVs' states (the radio picture), the plans and prices sent to
     # this UAV (uav<j>/plan/<name>), and the ground station's topics.
-    subscribe="<topic>uav*/state</topic><topic>uav*/plan</topic><topic>uav*/prices</topic>"
+    subscribe="<topic>uav*/state</topic>"
     subscribe+="<topic>uav*/plan/$name</topic><topic>uav*/prices/$name</topic><topic>formation/*</topic>"
   fi
   cat > "$out" << EOF

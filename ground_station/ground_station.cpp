@@ -697,19 +697,21 @@ class GroundStation {
     // (stable: a step's rows keep the file's order, late ones after).
     std::stable_sort(rows_.begin(), rows_.end(), [](const auto& a, const auto& b) { return a.t < b.t; });
     // The last reports carry each agent's cumulative counters.
-    unsigned long long sent = 0, received = 0, dropped = rejected_, misses = 0, holds = 0, shortfalls = 0, bytes = 0,
+    unsigned long long sent = 0, received = 0, plan_price = 0, bytes_in = 0, dropped = rejected_, misses = 0, holds = 0, shortfalls = 0, bytes = 0,
                        foreign = 0;
     double max_shortfall = 0;
     double age = 0, solve = 0, wait = 0, publish = 0;
     for (const auto& [id, m] : last_) {
       sent += m.sent();
       received += m.received();
+      plan_price += m.plan_price_received();
       dropped += m.dropped();
       misses += m.misses();
       holds += m.holds();
       shortfalls += m.split_shortfalls();
       max_shortfall = std::max(max_shortfall, m.max_split_shortfall_m());
       bytes += m.bytes_sent();
+      bytes_in += m.bytes_received();
       foreign += m.foreign();
       age += m.mean_age_s();
       solve += m.solve_s();
@@ -725,6 +727,10 @@ class GroundStation {
     nlohmann::json json = results.to_json();
     json["comms"] = {{"messages_sent", sent},
                      {"messages_received", received},
+                     // Neighbour-only delivery (docs/distributed.md): plans and
+                     // prices reach only the UAVs they are addressed to.
+                     {"plan_price_received", plan_price},
+                     {"plan_price_received_per_step", plan_price / steps},
                      {"messages_dropped", dropped},
                      {"neighbour_misses", misses},
                      {"holds", holds},
@@ -735,7 +741,10 @@ class GroundStation {
                      {"payload_bytes_sent", bytes},
                 // Samples of another mission (another --mission on this domain), refused.
                 {"foreign_samples_refused", foreign + node_.foreign_samples()},
-                     {"payload_bytes_per_step", bytes / steps}};
+                     {"payload_bytes_per_step", bytes / steps},
+                     // What the agents took, every delivery counted: a broadcast
+                     // sample counts once per reader here, once in the above.
+                     {"payload_bytes_received_per_step", bytes_in / steps}};
     // Mean per agent and step [ms]: local solving, waiting for neighbours
     // and the clock, writing samples.
     json["step_time_ms"] = {{"solving", 1e3 * solve / agents / steps},

@@ -14,16 +14,18 @@
 #include <cmath>
 #include <iostream>
 #include <thread>
+#include <vector>
 
 #include "formation/dds/node.h"
 #include "formation/dds/qos_file.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"rogue DDS publisher (tests only)"};
-  int domain = 0, victim = 2, seconds = 3;
+  int domain = 0, victim = 2, seconds = 3, uavs = 6;
   app.add_option("--domain", domain)->required();
   app.add_option("--victim", victim, "UAV id whose topics are spoofed");
   app.add_option("--seconds", seconds);
+  app.add_option("--uavs", uavs, "the victim's plans and prices are forged to UAVs 1..N");
   std::string mission = "0";
   app.add_option("--mission", mission, "the mission it pretends to belong to (hex; default 0, another mission)");
   std::string keystore, identity = "rogue";
@@ -53,8 +55,13 @@ int main(int argc, char** argv) {
       }
     };
     auto state = try_writer(dds::state_topic(victim));
-    auto plan = try_writer(dds::plan_topic(victim));
-    auto prices = try_writer(dds::prices_topic(victim));
+    std::vector<decltype(try_writer(dds::plan_topic(victim, 1)))> plans;
+    std::vector<decltype(try_writer(dds::prices_topic(victim, 1)))> prices;
+    for (int to = 1; to <= uavs; ++to) {
+      if (to == victim) continue;
+      plans.push_back(try_writer(dds::plan_topic(victim, to)));
+      prices.push_back(try_writer(dds::prices_topic(victim, to)));
+    }
     auto threats = try_writer(dds::threat_topic());
     auto commands = forge_stop ? try_writer(dds::command_topic()) : nullptr;
     std::atomic<int> heard{0};
@@ -91,7 +98,7 @@ int main(int argc, char** argv) {
       pl.step(step);
       pl.positions().push_back(p);
       pl.positions().back().y(nan);
-      write(plan, pl);  // NaN and the wrong length
+      for (auto& w : plans) write(w, pl);  // NaN and the wrong length
       msg::DualPrices pr;
       pr.id(victim);
       pr.step(step);
@@ -99,7 +106,7 @@ int main(int argc, char** argv) {
       c.price({-1.0});
       c.share({0.5});
       pr.couplings().push_back(c);
-      write(prices, pr);  // a negative price
+      for (auto& w : prices) write(w, pr);  // a negative price
       msg::Threat t;
       t.id("rogue-" + std::to_string(step % 4));
       t.kind(step % 2 ? "laser" : "radar");

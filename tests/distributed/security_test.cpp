@@ -99,11 +99,11 @@ TEST(Security, AnIdentityWritesOnlyTheTopicsItsPermissionsGrant) {
     return file_text(log);
   };
   const std::string uav2 = refusals("uav2");
-  for (const char* topic : {"uav3/state", "uav3/plan", "uav3/prices", "formation/threats"})
-    EXPECT_NE(uav2.find(std::string("rogue: refused ") + topic + ":"), std::string::npos) << topic << "\n" << uav2;
+  for (const char* topic : {"uav3/state:", "uav3/plan/uav1:", "uav3/prices/uav5:", "formation/threats:"})
+    EXPECT_NE(uav2.find(std::string("rogue: refused ") + topic), std::string::npos) << topic << "\n" << uav2;
   const std::string station = refusals("ground_station");
-  for (const char* topic : {"uav3/state", "uav3/plan", "uav3/prices"})
-    EXPECT_NE(station.find(std::string("rogue: refused ") + topic + ":"), std::string::npos) << topic << "\n" << station;
+  for (const char* topic : {"uav3/state:", "uav3/plan/uav2:", "uav3/prices/uav6:"})
+    EXPECT_NE(station.find(std::string("rogue: refused ") + topic), std::string::npos) << topic << "\n" << station;
   EXPECT_EQ(station.find("rogue: refused formation/threats"), std::string::npos) << station;
   // A UAV's identity may write its own topics.
   const fs::path own = kWork / "insider-own.log";

@@ -70,9 +70,14 @@ using CommandTopic = TopicSpec<msg::Command, msg::CommandPubSubType>;
 using ConnectivityTopic = TopicSpec<msg::ConnectivityReport, msg::ConnectivityReportPubSubType>;
 
 inline StateTopic state_topic(int uav) { return {"uav" + std::to_string(uav) + "/state", "stream_writer", "stream_reader"}; }
-inline PlanTopic plan_topic(int uav) { return {"uav" + std::to_string(uav) + "/plan", "stream_writer", "stream_reader"}; }
-inline PricesTopic prices_topic(int uav) {
-  return {"uav" + std::to_string(uav) + "/prices", "stream_writer", "stream_reader"};
+// Plans and prices go from one UAV to one neighbour (neighbour-only
+// delivery, docs/distributed.md): "uav<from>/plan/uav<to>", so only what is
+// addressed to a UAV reaches it, and only `to` may read it (docs/security.md).
+inline PlanTopic plan_topic(int from, int to) {
+  return {"uav" + std::to_string(from) + "/plan/uav" + std::to_string(to), "stream_writer", "stream_reader"};
+}
+inline PricesTopic prices_topic(int from, int to) {
+  return {"uav" + std::to_string(from) + "/prices/uav" + std::to_string(to), "stream_writer", "stream_reader"};
 }
 inline ThreatTopic threat_topic() { return {"formation/threats", "latched_writer", "latched_reader"}; }
 inline CommandTopic command_topic() { return {"formation/commands", "latched_writer", "latched_reader"}; }
@@ -134,8 +139,10 @@ template <class T>
 class Reader : public fdds::DataReaderListener {
  public:
   using Callback = std::function<void(const T&)>;
-  Reader(Callback on_sample, MissionId mission, std::atomic<unsigned long long>* foreign)
-      : on_sample_(std::move(on_sample)), mission_(mission), foreign_(foreign) {}
+  using Size = std::function<std::uint32_t(T&)>;  // the sample's CDR payload [bytes]
+  Reader(Callback on_sample, MissionId mission, std::atomic<unsigned long long>* foreign, Size size,
+         std::atomic<unsigned long long>* bytes)
+      : on_sample_(std::move(on_sample)), mission_(mission), foreign_(foreign), size_(std::move(size)), bytes_(bytes) {}
   void on_data_available(fdds::DataReader* reader) override {
     T sample;
     fdds::SampleInfo info;
@@ -145,6 +152,7 @@ class Reader : public fdds::DataReaderListener {
         ++*foreign_;
         continue;
       }
+      *bytes_ += size_(sample);
       on_sample_(sample);
     }
   }
@@ -165,6 +173,8 @@ class Reader : public fdds::DataReaderListener {
   Callback on_sample_;
   MissionId mission_;
   std::atomic<unsigned long long>* foreign_;
+  Size size_;
+  std::atomic<unsigned long long>* bytes_;
   std::atomic<int> alive_writers_{0};
   std::atomic<bool> ever_alive_{false};
   std::atomic<int> deadline_misses_{0};
@@ -207,6 +217,9 @@ class Node {
   MissionId mission() const { return mission_; }
   // Samples of another mission refused by this node's readers.
   unsigned long long foreign_samples() const { return foreign_; }
+  // The CDR payload of the samples of this mission its readers took [bytes]
+  // (RTPS headers, heartbeats and acknowledgements not counted).
+  unsigned long long bytes_received() const { return bytes_received_; }
   // Participants of other formation missions discovered on this domain
   // ("uav3 of mission 0f3a..."), oldest first.
   std::vector<std::string> other_missions() const;
@@ -226,7 +239,8 @@ class Node {
   template <class T, class PubSubType>
   Reader<T>* make_reader(const std::string& topic, const std::string& profile,
                          typename Reader<T>::Callback on_sample) {
-    auto listener = std::make_unique<Reader<T>>(std::move(on_sample), mission_, &foreign_);
+    auto size = [type = std::make_shared<PubSubType>()](T& sample) { return type->getSerializedSizeProvider(&sample)(); };
+    auto listener = std::make_unique<Reader<T>>(std::move(on_sample), mission_, &foreign_, size, &bytes_received_);
     fdds::DataReaderQos qos;
     if (subscriber_->get_datareader_qos_from_profile(profile, qos) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
       throw DdsError("no data_reader profile " + profile + " in the QoS file");
@@ -269,6 +283,7 @@ class Node {
   bool secure_ = false;
   MissionId mission_;
   std::atomic<unsigned long long> foreign_{0};
+  std::atomic<unsigned long long> bytes_received_{0};
   class Discovery;
   std::unique_ptr<Discovery> discovery_;
 };
