@@ -263,6 +263,9 @@ class UavAgent {
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
+    // The discovery figure of docs/deployment.md: from making the
+    // participant to every peer's endpoints matched.
+    spdlog::info("all {} peers matched {:.2f} s after joining", n, seconds_since(joined_));
     while (true) {
       if (Clock::now() > deadline || g_interrupted || mail_.stopped()) return Joined::kFailed;
       // Before the start it has sent no command yet: only its writer's
@@ -660,6 +663,7 @@ class UavAgent {
   planning::Radio radio_;
   // Declared before the node: DDS threads write into it until the node is gone.
   agent::Mailbox mail_;
+  Clock::time_point joined_ = Clock::now();  // just before the participant is made
   formation::dds::Node node_;
   planning::LocalPlanner planner_;
   std::unique_ptr<formation::dds::Writer<msg::UavState>> state_w_;

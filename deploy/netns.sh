@@ -12,6 +12,10 @@
 #                                     those to and from host J), with nftables
 #   deploy/netns.sh restore NAME I    host I passes everything again
 #   deploy/netns.sh count NAME I      bytes and packets host I dropped so far
+#   deploy/netns.sh meter NAME I      count host I's traffic on its link from now on
+#   deploy/netns.sh traffic NAME I    "BYTES_OUT BYTES_IN PACKETS_OUT PACKETS_IN" host I
+#                                     put on and took from its link since `meter` (UDP
+#                                     and IP headers included; counted before any drop)
 #
 # Addresses come from 198.18.0.0/15 (RFC 2544, benchmarking) only; traffic
 # never leaves this machine. Needs root (exit 77 otherwise, the ctest skip
@@ -19,7 +23,7 @@
 set -euo pipefail
 
 die() { echo "netns: $*" >&2; exit 2; }
-[ $# -ge 2 ] || die "usage: $0 up NAME N | down NAME | exec NAME I CMD... | addr NAME I | drop NAME I [J] | restore NAME I | count NAME I"
+[ $# -ge 2 ] || die "usage: $0 up NAME N | down NAME | exec NAME I CMD... | addr NAME I | drop NAME I [J] | restore NAME I | count NAME I | meter NAME I | traffic NAME I"
 verb="$1"; name="$2"; shift 2
 [[ "$name" =~ ^[A-Za-z0-9-]{1,8}$ ]] || die "NAME must be 1-8 letters, digits or '-', got '$name'"
 [ "$(id -u)" -eq 0 ] || { echo "netns: needs root (network namespaces)" >&2; exit 77; }
@@ -98,5 +102,25 @@ EOF
     index "$1"
     ip netns exec "$(host "$1")" nft list table inet formation_fault 2> /dev/null | grep -o 'packets [0-9]* bytes [0-9]*' || true
     ;;
-  *) die "unknown verb '$verb' (up, down, exec, addr, drop, restore, count)" ;;
+  meter)
+    [ $# -eq 1 ] || die "meter NAME I"
+    index "$1"; h="$(host "$1")"
+    ip netns exec "$h" nft delete table inet formation_meter 2> /dev/null || true
+    # Before the fault table (priority 0): what the host offers and what reaches it.
+    ip netns exec "$h" nft -f - << EOF
+table inet formation_meter {
+  chain in { type filter hook input priority -10; policy accept; iifname "eth0" counter; }
+  chain out { type filter hook output priority -10; policy accept; oifname "eth0" counter; }
+}
+EOF
+    ;;
+  traffic)
+    [ $# -eq 1 ] || die "traffic NAME I"
+    index "$1"
+    ip netns exec "$(host "$1")" nft list table inet formation_meter 2> /dev/null |
+      awk '/chain in/ {c = "in"} /chain out/ {c = "out"}
+           /counter packets/ {for (i = 1; i <= NF; i++) { if ($i == "packets") p[c] = $(i + 1); if ($i == "bytes") b[c] = $(i + 1) }}
+           END {print b["out"] + 0, b["in"] + 0, p["out"] + 0, p["in"] + 0}'
+    ;;
+  *) die "unknown verb '$verb' (up, down, exec, addr, drop, restore, count, meter, traffic)" ;;
 esac

@@ -6,7 +6,8 @@
 # station and discovery server 0 on host 0, UAV k on the next hosts in the
 # scenario's order, discovery server 1 beside the first UAV. Optionally cuts
 # one UAV off the network mid-mission with nftables and lets it back
-# (loss-of-link fault injection).
+# (loss-of-link fault injection). OUTDIR/wire.csv: every host's bytes and
+# packets on its link (nftables counters).
 #
 # Usage: deploy/run-netns.sh SCENARIO OUTDIR [--drop WHO AFTER FOR | --drop-link A B AFTER FOR] [--rounds R]
 #                            [--security]
@@ -63,7 +64,7 @@ if [ ${#drop[@]} -gt 0 ]; then
   fi
 fi
 mkdir -p "$out" 2> /dev/null && [ -w "$out" ] || { echo "error: $out: cannot create or write the output directory" >&2; exit 2; }
-rm -f "$out"/{results.json,trajectory.csv,connectivity.csv,events.csv,links.csv,netfaults.csv,hosts,ground_station.log}
+rm -f "$out"/{results.json,trajectory.csv,connectivity.csv,events.csv,links.csv,netfaults.csv,hosts,ground_station.log,wire.csv}
 
 name="f$(( $$ % 10000000 ))"
 keys=""
@@ -71,6 +72,8 @@ cleanup() { "$netns" down "$name" 2> /dev/null || true; [ -z "$keys" ] || rm -rf
 trap cleanup EXIT
 trap 'echo "interrupted" >&2; exit 130' INT TERM
 "$netns" up "$name" $(( ${#ids[@]} + 1 )) || exit 1
+# Every host's bytes on the wire, for OUTDIR/wire.csv.
+for i in $(seq 0 ${#ids[@]}); do "$netns" meter "$name" "$i" || exit 1; done
 domain=$(( (RANDOM % 200) + 1 ))
 mission=$(od -An -N8 -tx8 /dev/urandom | tr -d ' \n')
 # The hosts file of this rehearsal, as an operator would write one.
@@ -116,4 +119,13 @@ wait "$gs" || status=$?
 cat "$out/ground_station.log"
 # Agents end on the ground station's stop; netns.sh down stops any left.
 sleep 1
+# What each host put on its link and took from it, discovery, heartbeats and
+# acknowledgements included (UDP and IP headers too).
+{
+  echo "host,what,bytes_out,bytes_in,packets_out,packets_in"
+  for i in $(seq 0 ${#ids[@]}); do
+    what=station; [ "$i" -gt 0 ] && what="uav${ids[$(( i - 1 ))]}"
+    echo "h$i,$what,$("$netns" traffic "$name" "$i" | tr ' ' ',')"
+  done
+} > "$out/wire.csv"
 exit $status

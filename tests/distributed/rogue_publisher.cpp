@@ -73,6 +73,16 @@ int main(int argc, char** argv) {
     } catch (const dds::DdsError& e) {
       std::cout << "rogue: refused reading " << dds::state_topic(victim).name << ": " << e.what() << "\n";
     }
+    // The victim's plans addressed to each UAV: an identity may read only
+    // what is addressed to it (docs/security.md).
+    for (int to = 1; to <= uavs; ++to) {
+      if (to == victim) continue;
+      try {
+        node.reader(dds::plan_topic(victim, to), [](const msg::PredictedPlan&) {});
+      } catch (const dds::DdsError& e) {
+        std::cout << "rogue: refused reading " << dds::plan_topic(victim, to).name << ": " << e.what() << "\n";
+      }
+    }
     const auto write = [](auto& writer, const auto& sample) {
       if (writer) writer->write(sample);
     };

@@ -86,8 +86,9 @@ TEST(Security, ParticipantsWithoutAnIdentityOfTheCaGetAndInjectNothing) {
 
 // Insiders hold a valid identity but may write only what their signed
 // permissions grant: uav2 neither another UAV's topics nor the ground
-// station's; the ground station's identity may write formation/* (the
-// control: the check can tell the two apart) and no UAV's topics.
+// station's, and it may read only the plans addressed to it; the ground
+// station's identity may write formation/* (the control: the check can tell
+// the two apart) and no UAV's topics.
 TEST(Security, AnIdentityWritesOnlyTheTopicsItsPermissionsGrant) {
   const fs::path keys = keystore("keys-insiders");
   const int domain = 100 + (static_cast<int>(::getpid()) % 50);
@@ -101,6 +102,10 @@ TEST(Security, AnIdentityWritesOnlyTheTopicsItsPermissionsGrant) {
   const std::string uav2 = refusals("uav2");
   for (const char* topic : {"uav3/state:", "uav3/plan/uav1:", "uav3/prices/uav5:", "formation/threats:"})
     EXPECT_NE(uav2.find(std::string("rogue: refused ") + topic), std::string::npos) << topic << "\n" << uav2;
+  // It may read what UAV 3 addresses to it, and nothing UAV 3 addresses to another.
+  EXPECT_EQ(uav2.find("rogue: refused reading uav3/plan/uav2:"), std::string::npos) << uav2;
+  for (const char* topic : {"uav3/plan/uav1:", "uav3/plan/uav4:", "uav3/plan/uav6:"})
+    EXPECT_NE(uav2.find(std::string("rogue: refused reading ") + topic), std::string::npos) << topic << "\n" << uav2;
   const std::string station = refusals("ground_station");
   for (const char* topic : {"uav3/state:", "uav3/plan/uav2:", "uav3/prices/uav6:"})
     EXPECT_NE(station.find(std::string("rogue: refused ") + topic), std::string::npos) << topic << "\n" << station;

@@ -198,9 +198,18 @@ void expect_as_on_one_host(const std::string& name, const std::string& options) 
     EXPECT_EQ(r[figure], one[figure]) << figure;
   EXPECT_EQ(file_text(out / "trajectory.csv"), file_text(one_host / "trajectory.csv"));
   EXPECT_TRUE(fs::exists(out / "hosts"));
-  std::printf("[ figures ] %s: min separation %.1f m (one host %.1f), terrain clearance %.1f m, %s\n", name.c_str(),
-              r["min_separation_m"].get<double>(), one["min_separation_m"].get<double>(),
-              r["terrain_clearance_min_m"].get<double>(), r["comms"].dump().c_str());
+  // The nftables counters of every host: each put traffic on its link.
+  const Csv wire = read_csv(out / "wire.csv");
+  ASSERT_EQ(wire.rows.size(), 7u) << file_text(out / "wire.csv");
+  double wire_out = 0;
+  for (const auto& row : wire.rows) {
+    EXPECT_GT(std::stod(row[2]), 0) << row[0] << " put nothing on the wire";
+    wire_out += std::stod(row[2]);
+  }
+  std::printf("[ figures ] %s: min separation %.1f m (one host %.1f), terrain clearance %.1f m, %.0f bytes on the "
+              "wire per step, %s\n",
+              name.c_str(), r["min_separation_m"].get<double>(), one["min_separation_m"].get<double>(),
+              r["terrain_clearance_min_m"].get<double>(), wire_out / 20, r["comms"].dump().c_str());
 }
 
 TEST(NetnsHosts, TheMissionFliesAcrossHostsThroughDiscoveryServersAsOnOneHost) {
