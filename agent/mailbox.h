@@ -65,7 +65,6 @@ class Mailbox {
     h.plans.put(p);
     h.received = std::chrono::steady_clock::now();
     ++received_;
-    ++plan_price_received_;
     changed_.notify_all();
   }
   void put_prices(const msg::DualPrices& p) {
@@ -74,7 +73,18 @@ class Mailbox {
     h.prices.put(p);
     h.received = std::chrono::steady_clock::now();
     ++received_;
-    ++plan_price_received_;
+    changed_.notify_all();
+  }
+  // A round sample (checked: dds::check_round): its plan and its prices,
+  // kept apart, as the radio loses them apart (planning/radio.h).
+  void put_round(const msg::RoundData& r) {
+    std::lock_guard lock(mutex_);
+    Heard& h = heard_[r.id()];
+    h.plans.put(r.plan());
+    h.prices.put(r.prices());
+    h.received = std::chrono::steady_clock::now();
+    ++received_;
+    ++round_received_;
     changed_.notify_all();
   }
   // The ground station's track of one UAV (formation/tracks).
@@ -216,9 +226,9 @@ class Mailbox {
     std::lock_guard lock(mutex_);
     return received_;
   }
-  unsigned long long plan_price_received() {
+  unsigned long long round_received() {
     std::lock_guard lock(mutex_);
-    return plan_price_received_;
+    return round_received_;
   }
   unsigned long long refused_commands() {
     std::lock_guard lock(mutex_);
@@ -241,7 +251,7 @@ class Mailbox {
   std::chrono::steady_clock::time_point ground_station_heard_ = std::chrono::steady_clock::now();
   int latest_step_ = -1;
   bool stop_ = false;
-  unsigned long long received_ = 0, plan_price_received_ = 0;
+  unsigned long long received_ = 0, round_received_ = 0;
 };
 
 }  // namespace formation::agent

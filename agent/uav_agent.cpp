@@ -75,11 +75,8 @@ class UavAgent {
     // Plans and prices go to each neighbour on its own topic (neighbour-only
     // delivery): a writer per possible receiver, a reader per possible sender,
     // all made now so that none is still being discovered mid-mission.
-    for (const auto& uav : s_.uavs) {
-      if (uav.id == id) continue;
-      plan_to_[uav.id] = node_.writer(formation::dds::plan_topic(id, uav.id));
-      prices_to_[uav.id] = node_.writer(formation::dds::prices_topic(id, uav.id));
-    }
+    for (const auto& uav : s_.uavs)
+      if (uav.id != id) round_to_[uav.id] = node_.writer(formation::dds::round_topic(id, uav.id));
     // Every sample is checked on arrival by its one contract (conversions.h,
     // planning/messages.h); a refused sample is counted and never stored.
     const int K = s_.time.horizon;
@@ -89,12 +86,8 @@ class UavAgent {
       node_.reader(formation::dds::state_topic(other), [this, other](const msg::UavState& m) {
         if (accept(formation::dds::check_uav_state(m, other))) mail_.put_state(m);
       });
-      node_.reader(formation::dds::plan_topic(other, id), [this, other, K](const msg::PredictedPlan& m) {
-        if (accept(planning::check_plan(from_msg(m), other, K))) mail_.put_plan(m);
-      });
-      node_.reader(formation::dds::prices_topic(other, id), [this, other, K](const msg::DualPrices& m) {
-        const auto p = from_msg(m);
-        if (accept(p.prices ? planning::check_prices(*p.prices, other, K) : p.error)) mail_.put_prices(m);
+      node_.reader(formation::dds::round_topic(other, id), [this, other, K](const msg::RoundData& m) {
+        if (accept(formation::dds::check_round(m, other, K))) mail_.put_round(m);
       });
     }
     node_.reader(formation::dds::threat_topic(), [this](const msg::Threat& m) {
@@ -238,11 +231,11 @@ class UavAgent {
     const auto deadline = Clock::now() + std::chrono::seconds(60);
     const auto patience = Clock::now() + kJoinPatience;
     // Every writer matched: the state's by everyone (the ground station too),
-    // each plan and prices writer by its one receiver.
+    // each round writer by its one receiver.
     const auto peers_matched = [&] {
       int matched = n;
-      for (const auto& [to, w] : plan_to_)
-        if (w->matched() < 1 || prices_to_.at(to)->matched() < 1) --matched;
+      for (const auto& [to, w] : round_to_)
+        if (w->matched() < 1) --matched;
       return std::min(matched, state_w_->matched());
     };
     while (peers_matched() < n) {
@@ -436,7 +429,7 @@ class UavAgent {
     }
     m.sent(sent_ + 1);
     m.received(mail_.received());
-    m.plan_price_received(mail_.plan_price_received());
+    m.round_received(mail_.round_received());
     m.dropped(dropped_ + rejected_ + mail_.refused_commands());
     m.foreign(node_.foreign_samples());
     m.misses(misses_);
@@ -458,21 +451,19 @@ class UavAgent {
 
   unsigned long long bytes_sent() const {
     unsigned long long bytes = state_w_->bytes_written();
-    for (const auto& [to, w] : plan_to_) bytes += w->bytes_written() + prices_to_.at(to)->bytes_written();
+    for (const auto& [to, w] : round_to_) bytes += w->bytes_written();
     return bytes;
   }
 
   // To the planner's recipients of this step only; each gets the prices of
   // its own couplings with this UAV (the only ones it reads), not all of them.
   void publish_plan_and_prices(const planning::PlanMessage& plan, const planning::PriceMessage& prices) {
-    const msg::PredictedPlan plan_msg = formation::dds::to_msg(plan);
     for (int to : planner_.recipients()) {
-      const auto w = plan_to_.find(to);
-      if (w == plan_to_.end()) continue;
-      publish(w->second, plan_msg);
+      const auto w = round_to_.find(to);
+      if (w == round_to_.end()) continue;
       planning::PriceMessage theirs = prices;
       std::erase_if(theirs.couplings, [to](const planning::CouplingPrice& c) { return c.other != to; });
-      publish(prices_to_.at(to), formation::dds::to_msg(theirs));
+      publish(w->second, formation::dds::round_sample(plan, theirs));
     }
   }
 
@@ -667,8 +658,7 @@ class UavAgent {
   formation::dds::Node node_;
   planning::LocalPlanner planner_;
   std::unique_ptr<formation::dds::Writer<msg::UavState>> state_w_;
-  std::map<int, std::unique_ptr<formation::dds::Writer<msg::PredictedPlan>>> plan_to_;  // by receiver
-  std::map<int, std::unique_ptr<formation::dds::Writer<msg::DualPrices>>> prices_to_;
+  std::map<int, std::unique_ptr<formation::dds::Writer<msg::RoundData>>> round_to_;  // by receiver
   formation::dds::Reader<msg::Command>* command_reader_ = nullptr;
   std::map<int, double> link_table_;
   std::set<int> dead_;

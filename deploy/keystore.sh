@@ -113,7 +113,7 @@ write_permissions() {
     # Other UAVs' states (the radio picture), the plans and prices sent to
     # this UAV (uav<j>/plan/<name>), and the ground station's topics.
     subscribe="<topic>uav*/state</topic>"
-    subscribe+="<topic>uav*/plan/$name</topic><topic>uav*/prices/$name</topic><topic>formation/*</topic>"
+    subscribe+="<topic>uav*/round/$name</topic><topic>formation/*</topic>"
   fi
   cat > "$out" << EOF
 <?xml version="1.0" encoding="utf-8"?>

@@ -697,14 +697,14 @@ class GroundStation {
     // (stable: a step's rows keep the file's order, late ones after).
     std::stable_sort(rows_.begin(), rows_.end(), [](const auto& a, const auto& b) { return a.t < b.t; });
     // The last reports carry each agent's cumulative counters.
-    unsigned long long sent = 0, received = 0, plan_price = 0, bytes_in = 0, dropped = rejected_, misses = 0, holds = 0, shortfalls = 0, bytes = 0,
+    unsigned long long sent = 0, received = 0, rounds = 0, bytes_in = 0, dropped = rejected_, misses = 0, holds = 0, shortfalls = 0, bytes = 0,
                        foreign = 0;
     double max_shortfall = 0;
     double age = 0, solve = 0, wait = 0, publish = 0;
     for (const auto& [id, m] : last_) {
       sent += m.sent();
       received += m.received();
-      plan_price += m.plan_price_received();
+      rounds += m.round_received();
       dropped += m.dropped();
       misses += m.misses();
       holds += m.holds();
@@ -727,10 +727,10 @@ class GroundStation {
     nlohmann::json json = results.to_json();
     json["comms"] = {{"messages_sent", sent},
                      {"messages_received", received},
-                     // Neighbour-only delivery (docs/distributed.md): plans and
-                     // prices reach only the UAVs they are addressed to.
-                     {"plan_price_received", plan_price},
-                     {"plan_price_received_per_step", plan_price / steps},
+                     // Neighbour-only delivery (docs/distributed.md): a round
+                     // sample (plan and prices) reaches only the UAV it is addressed to.
+                     {"round_samples_received", rounds},
+                     {"round_samples_received_per_step", rounds / steps},
                      {"messages_dropped", dropped},
                      {"neighbour_misses", misses},
                      {"holds", holds},

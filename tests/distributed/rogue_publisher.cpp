@@ -55,13 +55,9 @@ int main(int argc, char** argv) {
       }
     };
     auto state = try_writer(dds::state_topic(victim));
-    std::vector<decltype(try_writer(dds::plan_topic(victim, 1)))> plans;
-    std::vector<decltype(try_writer(dds::prices_topic(victim, 1)))> prices;
-    for (int to = 1; to <= uavs; ++to) {
-      if (to == victim) continue;
-      plans.push_back(try_writer(dds::plan_topic(victim, to)));
-      prices.push_back(try_writer(dds::prices_topic(victim, to)));
-    }
+    std::vector<decltype(try_writer(dds::round_topic(victim, 1)))> rounds;
+    for (int to = 1; to <= uavs; ++to)
+      if (to != victim) rounds.push_back(try_writer(dds::round_topic(victim, to)));
     auto threats = try_writer(dds::threat_topic());
     auto commands = forge_stop ? try_writer(dds::command_topic()) : nullptr;
     std::atomic<int> heard{0};
@@ -78,9 +74,9 @@ int main(int argc, char** argv) {
     for (int to = 1; to <= uavs; ++to) {
       if (to == victim) continue;
       try {
-        node.reader(dds::plan_topic(victim, to), [](const msg::PredictedPlan&) {});
+        node.reader(dds::round_topic(victim, to), [](const msg::RoundData&) {});
       } catch (const dds::DdsError& e) {
-        std::cout << "rogue: refused reading " << dds::plan_topic(victim, to).name << ": " << e.what() << "\n";
+        std::cout << "rogue: refused reading " << dds::round_topic(victim, to).name << ": " << e.what() << "\n";
       }
     }
     const auto write = [](auto& writer, const auto& sample) {
@@ -103,20 +99,19 @@ int main(int argc, char** argv) {
       p.x(0);
       s.position(p);
       write(state, s);  // someone else's id on the victim's topic
-      msg::PredictedPlan pl;
-      pl.id(victim);
-      pl.step(step);
-      pl.positions().push_back(p);
-      pl.positions().back().y(nan);
-      for (auto& w : plans) write(w, pl);  // NaN and the wrong length
-      msg::DualPrices pr;
-      pr.id(victim);
-      pr.step(step);
+      msg::RoundData r;
+      r.id(victim);
+      r.plan().id(victim);
+      r.plan().step(step);
+      r.plan().positions().push_back(p);
+      r.plan().positions().back().y(nan);  // NaN and the wrong length
+      r.prices().id(victim);
+      r.prices().step(step);
       msg::CouplingPrice c;
       c.price({-1.0});
       c.share({0.5});
-      pr.couplings().push_back(c);
-      for (auto& w : prices) write(w, pr);  // a negative price
+      r.prices().couplings().push_back(c);  // a negative price
+      for (auto& w : rounds) write(w, r);
       msg::Threat t;
       t.id("rogue-" + std::to_string(step % 4));
       t.kind(step % 2 ? "laser" : "radar");

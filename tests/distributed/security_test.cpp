@@ -100,14 +100,14 @@ TEST(Security, AnIdentityWritesOnlyTheTopicsItsPermissionsGrant) {
     return file_text(log);
   };
   const std::string uav2 = refusals("uav2");
-  for (const char* topic : {"uav3/state:", "uav3/plan/uav1:", "uav3/prices/uav5:", "formation/threats:"})
+  for (const char* topic : {"uav3/state:", "uav3/round/uav1:", "uav3/round/uav5:", "formation/threats:"})
     EXPECT_NE(uav2.find(std::string("rogue: refused ") + topic), std::string::npos) << topic << "\n" << uav2;
   // It may read what UAV 3 addresses to it, and nothing UAV 3 addresses to another.
-  EXPECT_EQ(uav2.find("rogue: refused reading uav3/plan/uav2:"), std::string::npos) << uav2;
-  for (const char* topic : {"uav3/plan/uav1:", "uav3/plan/uav4:", "uav3/plan/uav6:"})
+  EXPECT_EQ(uav2.find("rogue: refused reading uav3/round/uav2:"), std::string::npos) << uav2;
+  for (const char* topic : {"uav3/round/uav1:", "uav3/round/uav4:", "uav3/round/uav6:"})
     EXPECT_NE(uav2.find(std::string("rogue: refused reading ") + topic), std::string::npos) << topic << "\n" << uav2;
   const std::string station = refusals("ground_station");
-  for (const char* topic : {"uav3/state:", "uav3/plan/uav2:", "uav3/prices/uav6:"})
+  for (const char* topic : {"uav3/state:", "uav3/round/uav2:", "uav3/round/uav6:"})
     EXPECT_NE(station.find(std::string("rogue: refused ") + topic), std::string::npos) << topic << "\n" << station;
   EXPECT_EQ(station.find("rogue: refused formation/threats"), std::string::npos) << station;
   // A UAV's identity may write its own topics.

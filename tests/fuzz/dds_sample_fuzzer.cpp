@@ -30,7 +30,7 @@ bool decode(const std::uint8_t* data, std::size_t size, T& sample) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 1) return 0;
-  const int kind = data[0] % 6;
+  const int kind = data[0] % 7;
   ++data;
   --size;
   constexpr int kHorizon = 20;
@@ -63,6 +63,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     case 4: {
       msg::Command m;
       if (decode<msg::Command, msg::CommandPubSubType>(data, size, m)) verdict = fd::check_command(m);
+      break;
+    }
+    case 6: {
+      msg::RoundData m;
+      if (decode<msg::RoundData, msg::RoundDataPubSubType>(data, size, m)) verdict = fd::check_round(m, m.id(), kHorizon);
       break;
     }
     default: {

@@ -150,6 +150,31 @@ msg::DualPrices to_msg(const planning::PriceMessage& p) {
   return m;
 }
 
+msg::RoundData round_sample(const planning::PlanMessage& plan, const planning::PriceMessage& prices) {
+  msg::RoundData m;
+  m.id(plan.id);
+  m.plan(to_msg(plan));
+  m.prices(to_msg(prices));
+  return m;
+}
+
+std::string check_round(const msg::RoundData& m, int sender, int horizon) {
+  const std::string of = "round sample of UAV " + std::to_string(sender);
+  const msg::PredictedPlan& plan = m.plan();
+  const msg::DualPrices& prices = m.prices();
+  if (m.id() != sender || plan.id() != sender || prices.id() != sender)
+    return of + ": names UAV " + std::to_string(m.id()) + " (plan " + std::to_string(plan.id()) + ", prices " +
+           std::to_string(prices.id()) + ")";
+  if (plan.step() != prices.step() || plan.round() != prices.round())
+    return of + ": its plan (step " + std::to_string(plan.step()) + " round " + std::to_string(plan.round()) +
+           ") and prices (step " + std::to_string(prices.step()) + " round " + std::to_string(prices.round()) +
+           ") are of different rounds";
+  if (auto e = planning::check_plan(from_msg(plan), sender, horizon); !e.empty()) return e;
+  const PricesOrError p = from_msg(prices);
+  if (!p.prices) return p.error;
+  return planning::check_prices(*p.prices, sender, horizon);
+}
+
 PricesOrError from_msg(const msg::DualPrices& m) {
   PricesOrError out;
   planning::PriceMessage p;

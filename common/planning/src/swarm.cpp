@@ -118,8 +118,8 @@ class Swarm {
       p->begin_step(others, radio);
       if (log) {
         const long long live_others = std::count_if(planners_.begin(), planners_.end(), [](const auto& q) { return q != nullptr; }) - 1;
-        log->deliveries += 2LL * options_.rounds * static_cast<long long>(p->recipients().size());
-        log->broadcast_deliveries += 2LL * options_.rounds * live_others;
+        log->deliveries += static_cast<long long>(options_.rounds) * static_cast<long long>(p->recipients().size());
+        log->broadcast_deliveries += static_cast<long long>(options_.rounds) * live_others;
         for (const auto& [id, d] : p->heard()) log->links.push_back({step * s_.time.dt, p->id(), id, d});
         log->other_epoch += p->heard_other_epoch();
       }

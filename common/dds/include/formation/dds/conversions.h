@@ -43,6 +43,12 @@ struct PricesOrError {
 };
 PricesOrError from_msg(const msg::DualPrices& m);
 
+// A round sample: the plan and the prices of one sender, with the ids, steps
+// and rounds of the two inner samples those of the sample. The one check of
+// it for the agents (and the fuzzer): empty, or why it cannot be used.
+msg::RoundData round_sample(const planning::PlanMessage& plan, const planning::PriceMessage& prices);
+std::string check_round(const msg::RoundData& m, int sender, int horizon);
+
 // The one check of a UavState sample, for the agents and the ground
 // station: the planner's state contract plus the report's applied control.
 std::string check_uav_state(const msg::UavState& m, int sender);

@@ -65,19 +65,18 @@ struct TopicSpec {
 using StateTopic = TopicSpec<msg::UavState, msg::UavStatePubSubType>;
 using PlanTopic = TopicSpec<msg::PredictedPlan, msg::PredictedPlanPubSubType>;
 using PricesTopic = TopicSpec<msg::DualPrices, msg::DualPricesPubSubType>;
+using RoundTopic = TopicSpec<msg::RoundData, msg::RoundDataPubSubType>;
 using ThreatTopic = TopicSpec<msg::Threat, msg::ThreatPubSubType>;
 using CommandTopic = TopicSpec<msg::Command, msg::CommandPubSubType>;
 using ConnectivityTopic = TopicSpec<msg::ConnectivityReport, msg::ConnectivityReportPubSubType>;
 
 inline StateTopic state_topic(int uav) { return {"uav" + std::to_string(uav) + "/state", "stream_writer", "stream_reader"}; }
-// Plans and prices go from one UAV to one neighbour (neighbour-only
-// delivery, docs/distributed.md): "uav<from>/plan/uav<to>", so only what is
-// addressed to a UAV reaches it, and only `to` may read it (docs/security.md).
-inline PlanTopic plan_topic(int from, int to) {
-  return {"uav" + std::to_string(from) + "/plan/uav" + std::to_string(to), "stream_writer", "stream_reader"};
-}
-inline PricesTopic prices_topic(int from, int to) {
-  return {"uav" + std::to_string(from) + "/prices/uav" + std::to_string(to), "stream_writer", "stream_reader"};
+// A UAV's plan and prices of a round go to one neighbour at a time
+// (neighbour-only delivery, docs/distributed.md): "uav<from>/round/uav<to>",
+// so only what is addressed to a UAV reaches it, and only `to` may read it
+// (docs/security.md).
+inline RoundTopic round_topic(int from, int to) {
+  return {"uav" + std::to_string(from) + "/round/uav" + std::to_string(to), "stream_writer", "stream_reader"};
 }
 inline ThreatTopic threat_topic() { return {"formation/threats", "latched_writer", "latched_reader"}; }
 inline CommandTopic command_topic() { return {"formation/commands", "latched_writer", "latched_reader"}; }

@@ -59,10 +59,10 @@ struct SwarmLog {
   long long link_shortfalls = 0;  // of them, those that missed a link split row
   double max_link_shortfall_m = 0;
   double max_split_shortfall_m = 0;
-  // Plan and price samples delivered under neighbour-only delivery
-  // (LocalPlanner::recipients), and what broadcasting them to every live UAV
-  // would have delivered: each sender's R publications of a step (round 0
-  // and rounds 1..R − 1), a plan and a prices sample each.
+  // Round samples (a plan and its prices) delivered under neighbour-only
+  // delivery (LocalPlanner::recipients), and what broadcasting them to every
+  // live UAV would have delivered: each sender's R publications of a step
+  // (round 0 and rounds 1..R − 1).
   long long deliveries = 0, broadcast_deliveries = 0;
   double wall_s = 0;
 };
