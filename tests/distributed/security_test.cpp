@@ -57,9 +57,10 @@ TEST(Security, ParticipantsWithoutAnIdentityOfTheCaGetAndInjectNothing) {
   const int domain = 150 + (static_cast<int>(::getpid()) % 50);
   const std::string common = " --domain " + std::to_string(domain) + " --mission 5eed --victim 2 --seconds 8 --forge-stop";
   const fs::path plain_log = kWork / "outsider-plain.log", foreign_log = kWork / "outsider-foreign.log";
-  ASSERT_EQ(shell(kRogue + common + " > " + plain_log.string() + " 2>&1 &"), 0);
+  // Verdicts on stdout, Fast DDS's log on stderr: in one file a log line could split a verdict.
+  ASSERT_EQ(shell(kRogue + common + " > " + plain_log.string() + " 2> " + plain_log.string() + ".err &"), 0);
   ASSERT_EQ(shell(kRogue + common + " --security " + foreign.string() + " --identity uav2 > " + foreign_log.string() +
-                  " 2>&1 &"),
+                  " 2> " + foreign_log.string() + ".err &"),
             0);
   const fs::path out = kWork / "outsiders";
   ASSERT_EQ(shell(run_local(scenario("paper-outsiders", 20), out,
@@ -92,10 +93,12 @@ TEST(Security, ParticipantsWithoutAnIdentityOfTheCaGetAndInjectNothing) {
 TEST(Security, AnIdentityWritesOnlyTheTopicsItsPermissionsGrant) {
   const fs::path keys = keystore("keys-insiders");
   const int domain = 100 + (static_cast<int>(::getpid()) % 50);
+  // The rogue's verdicts only (stdout): Fast DDS's own refusals go to stderr
+  // from another thread and, in one file, could split a verdict line.
   const auto refusals = [&](const std::string& identity) {
     const fs::path log = kWork / ("insider-" + identity + ".log");
     EXPECT_EQ(shell(kRogue + " --domain " + std::to_string(domain) + " --victim 3 --seconds 1 --security " +
-                    keys.string() + " --identity " + identity + " > " + log.string() + " 2>&1"),
+                    keys.string() + " --identity " + identity + " > " + log.string() + " 2> " + log.string() + ".err"),
               0);
     return file_text(log);
   };
@@ -113,7 +116,7 @@ TEST(Security, AnIdentityWritesOnlyTheTopicsItsPermissionsGrant) {
   // A UAV's identity may write its own topics.
   const fs::path own = kWork / "insider-own.log";
   EXPECT_EQ(shell(kRogue + " --domain " + std::to_string(domain) + " --victim 2 --seconds 1 --security " + keys.string() +
-                  " --identity uav2 > " + own.string() + " 2>&1"),
+                  " --identity uav2 > " + own.string() + " 2> " + own.string() + ".err"),
             0);
   EXPECT_EQ(count(file_text(own), "rogue: refused uav2/"), 0) << file_text(own);
 }
