@@ -59,22 +59,6 @@ class Mailbox {
     ++received_;
     changed_.notify_all();
   }
-  void put_plan(const msg::PredictedPlan& p) {
-    std::lock_guard lock(mutex_);
-    Heard& h = heard_[p.id()];
-    h.plans.put(p);
-    h.received = std::chrono::steady_clock::now();
-    ++received_;
-    changed_.notify_all();
-  }
-  void put_prices(const msg::DualPrices& p) {
-    std::lock_guard lock(mutex_);
-    Heard& h = heard_[p.id()];
-    h.prices.put(p);
-    h.received = std::chrono::steady_clock::now();
-    ++received_;
-    changed_.notify_all();
-  }
   // A round sample (checked: dds::check_round): its plan and its prices,
   // kept apart, as the radio loses them apart (planning/radio.h).
   void put_round(const msg::RoundData& r) {

@@ -52,6 +52,12 @@ struct Formation {
     }
     previous = now;
   }
+  // Step 0 over a radio that loses nothing.
+  void open_first_step() {
+    const Radio radio(s.safety.comm_range);
+    std::map<int, StateMessage> previous;
+    open(0, radio, previous);
+  }
   const LocalPlanner& of(int id) const { return *planners[s.uav_index(id)]; }
 };
 
@@ -81,9 +87,7 @@ TEST(Delivery, EveryAwaitedSenderSendsToTheReceiverAlsoUnderLoss) {
 
 TEST(Delivery, FarReconnaissancePairsExchangeNothingAndJammersReachEveryone) {
   Formation f(24, 400);
-  Radio radio(f.s.safety.comm_range);
-  std::map<int, StateMessage> previous;
-  f.open(0, radio, previous);
+  f.open_first_step();
   int far_pairs = 0;
   for (const auto& p : f.planners) {
     const bool jammer = f.s.uavs[p->index()].role != model::Role::kReconnaissance;
@@ -107,9 +111,7 @@ TEST(Delivery, FarReconnaissancePairsExchangeNothingAndJammersReachEveryone) {
 
 TEST(Delivery, TrafficGrowsWithCoupledNeighboursNotAllPairs) {
   Formation f(48, 400);
-  Radio radio(f.s.safety.comm_range);
-  std::map<int, StateMessage> previous;
-  f.open(0, radio, previous);
+  f.open_first_step();
   size_t sent = 0;
   for (const auto& p : f.planners) sent += p->recipients().size();
   const size_t all = f.planners.size() * (f.planners.size() - 1);
