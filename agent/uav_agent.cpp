@@ -238,7 +238,15 @@ class UavAgent {
         if (w->matched() < 1) --matched;
       return std::min(matched, state_w_->matched());
     };
+    bool all_participants = false;
+    const auto say_participants = [&] {
+      // The other n - 1 agents and the ground station.
+      if (all_participants || node_.mission_participants() < n) return;
+      all_participants = true;
+      spdlog::info("all {} participants discovered {:.2f} s after joining", n, seconds_since(joined_));
+    };
     while (peers_matched() < n) {
+      say_participants();
       if (Clock::now() > deadline || g_interrupted || mail_.stopped()) {
         spdlog::warn("peers not discovered within 60 s");
         return Joined::kFailed;
@@ -256,8 +264,10 @@ class UavAgent {
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
-    // The discovery figure of docs/deployment.md: from making the
-    // participant to every peer's endpoints matched.
+    // The discovery figures of docs/deployment.md: from making the
+    // participant to every other participant discovered, and to every
+    // peer's endpoints matched.
+    say_participants();
     spdlog::info("all {} peers matched {:.2f} s after joining", n, seconds_since(joined_));
     while (true) {
       if (Clock::now() > deadline || g_interrupted || mail_.stopped()) return Joined::kFailed;

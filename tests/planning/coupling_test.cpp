@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 
 namespace formation::planning {
@@ -47,20 +48,23 @@ Eigen::Vector3d into_cylinder(Eigen::Vector3d p, const Eigen::Vector3d& q, const
 
 TEST(CouplingSplit, AnyTwoPositionsMeetingTheirLinkRowsAreInRange) {
   std::mt19937 rng(11);
-  std::uniform_real_distribution<double> share(kShareMin, kShareMax), range(100.0, 3000.0);
+  std::uniform_real_distribution<double> share(kShareMin, kShareMax), range(100.0, 3000.0),
+      closing_draw(0.0, kLinkClosingMax);
   int checked = 0;
   for (int trial = 0; trial < 20000; ++trial) {
     const double r = range(rng), s = share(rng);
+    // Half the trials may ask the pair to close (a link at its limit kept movable).
+    const double closing = trial % 2 ? closing_draw(rng) : 0.0;
     // Previous plans inside, at and beyond the range (a link being recovered).
     const Eigen::Vector3d q_lo = random_point(rng, 1000), q_hi = q_lo + random_point(rng, r * 0.8);
-    const LinkSplit split = split_link(q_lo, q_hi, r, s);
+    const LinkSplit split = split_link(q_lo, q_hi, r, s, closing);
     const Eigen::Vector3d& n = split.normal;
     EXPECT_LE(split.lateral, kLateralTrust * r + 1e-9);
     EXPECT_GE(split.lateral, kLateralTrustMin);
-    // Never forced closer while within range: the along-n reach covers D.
+    // Never forced closer than `closing` while within range.
     const double D = (q_hi - q_lo).norm();
     if (D <= r - 1.0) {
-      EXPECT_GE(split.hi_max - split.lo_min, D - 1e-6 * r);
+      EXPECT_GE(split.hi_max - split.lo_min, D - closing - 1e-6 * r);
     }
     Eigen::Vector3d p_lo = into_half_space(q_lo + random_point(rng, r), -n, -split.lo_min, false);
     Eigen::Vector3d p_hi = into_half_space(q_hi + random_point(rng, r), n, split.hi_max, false);
@@ -75,6 +79,43 @@ TEST(CouplingSplit, AnyTwoPositionsMeetingTheirLinkRowsAreInRange) {
     ASSERT_LE((p_hi - p_lo).norm(), r * (1 + 1e-12)) << "trial " << trial;
   }
   EXPECT_GT(checked, 10000);
+}
+
+// A chain held at its range (stretched): at D = r the split used to leave
+// each end kLateralTrustMin of sideways room, so the chain could not change
+// its along-track motion between rounds. Closing by at most `closing` buys
+// ½√(r² − (r − closing)²) of it.
+TEST(CouplingSplit, ALinkAtItsLimitKeepsSidewaysRoomByClosingALittle) {
+  const double r = 900;
+  const Eigen::Vector3d q_lo(0, 0, 1500), q_hi(0, r, 1500);
+  const LinkSplit pinned = split_link(q_lo, q_hi, r, 0.5, 0.0);
+  EXPECT_DOUBLE_EQ(pinned.lateral, kLateralTrustMin);
+  const double closing = link_closing(2);
+  EXPECT_DOUBLE_EQ(closing, kLinkClosingMax);
+  const LinkSplit movable = split_link(q_lo, q_hi, r, 0.5, closing);
+  EXPECT_NEAR(movable.lateral, 0.5 * std::sqrt(r * r - (r - closing) * (r - closing)), 1e-9);
+  EXPECT_GT(movable.lateral, 20.0);
+  // What it costs: the two ends close by `closing`, no more, shared as the room is.
+  EXPECT_NEAR((movable.hi_max - movable.lo_min) - r, -closing, 1e-9);
+  EXPECT_NEAR(movable.lo_min - q_lo.y(), 0.5 * closing, 1e-9);
+  // A link with range to spare is not asked to close at all.
+  const Eigen::Vector3d q_near(0, 600, 1500);
+  const LinkSplit slack = split_link(q_lo, q_near, r, 0.5, closing);
+  EXPECT_GE(slack.hi_max - slack.lo_min, 600.0);
+  // The first stage, which the current state all but fixes, is never asked to close.
+  EXPECT_DOUBLE_EQ(link_closing(0), 0.0);
+  for (int k = 1; k < 30; ++k) {
+    EXPECT_GE(link_closing(k), link_closing(k - 1));
+    EXPECT_LE(link_closing(k), kLinkClosingMax);
+  }
+}
+
+TEST(CouplingUpdate, APriceIsNeverWorthMoreThanTheWholeLocalObjective) {
+  EXPECT_DOUBLE_EQ(price_cap(3.0), 3.0);
+  EXPECT_DOUBLE_EQ(price_cap(0.0), 0.0);
+  EXPECT_DOUBLE_EQ(price_cap(-2.0), 0.0);  // never a negative price
+  EXPECT_DOUBLE_EQ(price_cap(std::numeric_limits<double>::quiet_NaN()), 0.0);
+  EXPECT_DOUBLE_EQ(price_cap(std::numeric_limits<double>::infinity()), 0.0);
 }
 
 TEST(CouplingSplit, AllowancesAddUpToTheRoomAndGrowWithTheShare) {

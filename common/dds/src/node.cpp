@@ -73,8 +73,14 @@ class Node::Discovery : public fdds::DomainParticipantListener {
     anyone_ = true;
     const auto& bytes = info.info.m_userData.data_vec();
     const std::string data(bytes.begin(), bytes.end());
-    if (data.rfind(kUserDataPrefix, 0) != 0 || data == ours_) return;  // not a formation process, or ours
+    if (data.rfind(kUserDataPrefix, 0) != 0) return;  // not a formation process
     std::lock_guard<std::mutex> lock(mutex_);
+    if (data == ours_) {
+      std::ostringstream guid;
+      guid << info.info.m_guid;
+      ours_seen_.insert(guid.str());
+      return;
+    }
     others_.push_back(std::string(info.info.m_participantName.c_str()) + " of mission " +
                       data.substr(sizeof kUserDataPrefix - 1));
   }
@@ -96,6 +102,10 @@ class Node::Discovery : public fdds::DomainParticipantListener {
   }
 #endif
   bool anyone() const { return anyone_; }
+  int ours_seen() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return static_cast<int>(ours_seen_.size());
+  }
   std::vector<std::string> others() const {
     std::lock_guard<std::mutex> lock(mutex_);
     return others_;
@@ -106,11 +116,13 @@ class Node::Discovery : public fdds::DomainParticipantListener {
   mutable std::mutex mutex_;
   std::vector<std::string> others_;
   std::set<std::string> refused_;
+  std::set<std::string> ours_seen_;
   std::atomic<bool> anyone_{false};
 };
 
 std::vector<std::string> Node::other_missions() const { return discovery_->others(); }
 bool Node::discovered_anyone() const { return discovery_->anyone(); }
+int Node::mission_participants() const { return discovery_->ours_seen(); }
 
 std::optional<std::string> unreachable_discovery_servers(const Node& node, double waited_s) {
   const char* servers = std::getenv("ROS_DISCOVERY_SERVER");

@@ -33,19 +33,29 @@ CollisionSplit split_collision(const Eigen::Vector3d& q_lo, const Eigen::Vector3
   return out;
 }
 
-LinkSplit split_link(const Eigen::Vector3d& q_lo, const Eigen::Vector3d& q_hi, double range, double share_lo) {
+LinkSplit split_link(const Eigen::Vector3d& q_lo, const Eigen::Vector3d& q_hi, double range, double share_lo,
+                     double closing) {
   LinkSplit out;
   double D = 0;
   out.normal = direction(q_lo, q_hi, D);
-  // As much lateral room as the link has to spare, so that two previous
-  // plans within range are never forced closer: r' = √(r² − 4ρ²) ≥ D.
-  out.lateral = std::max(kLateralTrustMin, std::min(kLateralTrust * range, 0.5 * std::sqrt(std::max(0.0, range * range - D * D))));
+  // As much lateral room as the link has to spare, or as closing by
+  // `closing` buys at its limit: r' = √(r² − 4ρ²) = min(D, r − closing).
+  const double along = std::max(0.0, std::min(D, range - std::max(0.0, closing)));
+  out.lateral = std::max(kLateralTrustMin, std::min(kLateralTrust * range, 0.5 * std::sqrt(std::max(0.0, range * range - along * along))));
   const double reach = std::sqrt(std::max(0.0, range * range - 4.0 * out.lateral * out.lateral));
   const double room = reach - D;
   const double a_lo = allowance_lo(share_lo, room);
   out.lo_min = out.normal.dot(q_lo) - a_lo;
   out.hi_max = out.normal.dot(q_hi) + (room - a_lo);
   return out;
+}
+
+double link_closing(int stage) {
+  return std::min(kLinkClosingMax, kLinkClosingPerStage2 * stage * stage);
+}
+
+double price_cap(double local_objective) {
+  return std::isfinite(local_objective) ? std::max(0.0, local_objective) : 0.0;
 }
 
 double updated_share(double share_lo, double price_lo, double price_hi) {

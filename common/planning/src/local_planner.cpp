@@ -345,7 +345,7 @@ RoundReport LocalPlanner::plan_round(int round, const std::map<int, NeighbourRou
         coupling_row[{row.tag, k}] = key;
         data.rows.push_back(row);
       } else {
-        const LinkSplit sp = split_link(q_lo, q_hi, model::link_requirement(s_, d_prev, k), share_lo[k]);
+        const LinkSplit sp = split_link(q_lo, q_hi, model::link_requirement(s_, d_prev, k), share_lo[k], link_closing(k));
         // Along the link: lo may not fall back, hi may not run ahead, beyond its allowance.
         row.point = c.self_is_lo ? Eigen::Vector3d(-sp.normal) : sp.normal;
         row.bound = c.self_is_lo ? -sp.lo_min : sp.hi_max;
@@ -479,12 +479,13 @@ RoundReport LocalPlanner::plan_round(int round, const std::map<int, NeighbourRou
     shares_ = std::move(new_shares);
     for (auto& [key, v] : prices_) v.assign(K, 0.0);
     const auto& rows = problem->data().rows;
+    const double cap = price_cap(problem->vehicle_objective(result.solution.x, 0));
     for (size_t r = 0; r < rows.size(); ++r) {
       const auto of = coupling_row.find({rows[r].tag, rows[r].stage});
       if (of == coupling_row.end()) continue;
       const double lambda = result.solution.ineq_multipliers[static_cast<int>(r)];
       // Per metre of the unscaled constraint: the half-space row is divided by its scale.
-      prices_[of->second][rows[r].stage] = lambda / rows[r].scale;
+      prices_[of->second][rows[r].stage] = std::min(cap, lambda / rows[r].scale);
     }
     previous_ = std::move(problem);
     previous_solution_ = result.solution;

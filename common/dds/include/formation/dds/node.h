@@ -225,6 +225,8 @@ class Node {
   // Whether any participant at all was discovered (a discovery server
   // counts): false through a discovery server that never answered.
   bool discovered_anyone() const;
+  // Participants of this mission discovered so far (each counted once).
+  int mission_participants() const;
 
   template <class T, class PubSubType>
   std::unique_ptr<Writer<T>> writer(const TopicSpec<T, PubSubType>& topic) {

@@ -10,9 +10,10 @@
 //    n·p_hi ≥ c + d. Any two positions that meet their rows satisfy
 //    n·(p_hi − p_lo) ≥ d, hence ‖p_hi − p_lo‖ ≥ d.
 //  - link (g5), at each stage: with a lateral trust radius
-//    ρ = min(0.1 r, ½√(r² − D²)) (at least 0.5 m), the reach along n is
-//    r' = √(r² − 4ρ²) ≥ D; lo keeps n·p_lo ≥ n·q_lo − a_lo and
-//    hi keeps n·p_hi ≤ n·q_hi + a_hi (the room r' − D split as above), and
+//    ρ = min(0.1 r, ½√(r² − min(D, r − closing)²)) (at least 0.5 m), the
+//    reach along n is r' = √(r² − 4ρ²); lo keeps n·p_lo ≥ n·q_lo − a_lo and
+//    hi keeps n·p_hi ≤ n·q_hi + a_hi (the room r' − D split as above, at
+//    least −closing: a link at its limit closes a little to move), and
 //    each keeps ‖(I − nnᵀ)(p − q)‖ ≤ ρ around its own previous plan. Then
 //    n·(p_hi − p_lo) ≤ r' and the lateral difference is at most 2ρ, so
 //    ‖p_hi − p_lo‖ ≤ r whenever n·(p_hi − p_lo) ≥ −r' (the pair has not
@@ -20,8 +21,7 @@
 //    n·(p_hi − p_lo) ≥ d > 0; beyond the collision coupling range the two
 //    cannot reach each other within the horizon). Unlike two balls around
 //    one point, this lets a chain of UAVs at its range limit still move
-//    sideways together while it has range to spare (the balls pinned it to a
-//    point at the limit; this pins it only sideways, and only at the limit).
+//    sideways together (the balls pinned it to a point at the limit).
 // The room is D − d (collision) or r − D (link): how far the two previous
 // plans are inside the coupling. σ is lo's share of it and hi's is 1 − σ;
 // a side's allowance is how far it may move toward the other (negative: how
@@ -61,8 +61,7 @@ CollisionSplit split_collision(const Eigen::Vector3d& q_lo, const Eigen::Vector3
                                double share_lo);
 
 // The lateral trust radius of a link split: at most this fraction of its
-// range, and never below kLateralTrustMin [m] (a link at its limit pins
-// its two ends sideways to within that).
+// range, and never below kLateralTrustMin [m].
 constexpr double kLateralTrust = 0.1;
 constexpr double kLateralTrustMin = 0.5;
 
@@ -72,7 +71,26 @@ struct LinkSplit {
   double hi_max = 0;       // hi keeps normal·p_hi ≤ hi_max
   double lateral = 0;      // each keeps ‖(I − nnᵀ)(p − q)‖ ≤ lateral
 };
-LinkSplit split_link(const Eigen::Vector3d& q_lo, const Eigen::Vector3d& q_hi, double range, double share_lo);
+// `closing` [m]: how much closer than their previous plans the pair may be
+// asked to come at this stage to keep lateral room. A link at its limit
+// (D = r) leaves none: ρ = ½√(r² − D²) → 0 pins both ends sideways, so a
+// chain held at its range could not change its along-track motion from
+// round to round (the stretched scenario: plans chattered at the turn-rate
+// limits and links were lost, docs/distributed.md). With `closing` the
+// reach is r' = √(r² − 4ρ²) = min(D, r − closing): the pair closes by at
+// most `closing` (shared as the room is) and each end gets
+// ρ = ½√(r² − (r − closing)²) ≈ √(r·closing/2) of lateral room. 0 keeps
+// the previous plans feasible (room ≥ 0), as at the first stage.
+LinkSplit split_link(const Eigen::Vector3d& q_lo, const Eigen::Vector3d& q_hi, double range, double share_lo,
+                     double closing = 0.0);
+// The closing asked of a link at stage k: as the recovery bounds of
+// docs/model.md, 0.25 k² m (what a UAV turning at its rate limit gains
+// sideways), at most kLinkClosingMax. 0 at stage 0, whose position the
+// current state all but fixes; 1 m (≈ 21 m of lateral room on a 900 m link)
+// from stage 2 on, 0.1 % of the range: the price of keeping it movable.
+constexpr double kLinkClosingPerStage2 = 0.25;  // [m]
+constexpr double kLinkClosingMax = 1.0;         // [m]
+double link_closing(int stage);
 
 // Primal decomposition's master step (Boyd et al., "Notes on Decomposition
 // Methods", §3; Palomar & Chiang 2006, §IV-A): the value of the pair's two
@@ -81,6 +99,18 @@ LinkSplit split_link(const Eigen::Vector3d& q_lo, const Eigen::Vector3d& q_hi, d
 // prices. Written once and called by both sides with lo's share and the
 // two prices of the same round, so both get the same bits.
 double updated_share(double share_lo, double price_lo, double price_hi);
+
+// The most a side publishes as its price [per metre of room]: its own
+// local objective (tracking, effort, exposure, energy; the neighbours'
+// price terms left out). A metre of room cannot be worth more than all
+// the side has to gain. A larger multiplier is the barrier's μ/s of a row
+// whose feasible set is a sliver, not a sensitivity: a UAV in the middle of
+// a chain at its range, held from both sides by two links at their limits
+// (stretched), published 2.8·10⁴ where its objective was 3, the
+// neighbour's price term then dominated its whole cost, and the chain lost
+// links at 6 rounds per step (docs/distributed.md, "The prices in the
+// local costs").
+double price_cap(double local_objective);
 
 // A coupled neighbour whose round r − 1 plan or prices are missing (late,
 // lost or refused): the pair's split cannot be derived, but the neighbour
