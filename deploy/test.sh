@@ -11,13 +11,14 @@ if [ "${1:-}" != "--sanitize" ]; then
   exit 0
 fi
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-# Unit tests with every check on, but for three long ones that check the
+# Unit tests with every check on, but for four long ones that check the
 # method's numbers (a reconfiguration beating its ablation, two runs alike, a
-# file round trip): they run in the Release pass, and took 290 s of CPU here
-# under ASan, while the same code paths run under ASan in shorter tests.
+# file round trip, exposure against naive): they run in the Release pass, and
+# took 350 s of CPU here under ASan, while the same code paths run under ASan
+# in shorter tests (the joint mission in KeepsSeparationTerrainAndConnectivity).
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
   ctest --test-dir "$root/build-asan" --output-on-failure -j "$(nproc)" -L unit \
-    -E 'Swarm.KillingAJammerReconfiguresAndBeatsTheAblation|ReferenceMission.RepeatedRunsAreIdentical|ReferenceMission.TrajectoryFileRoundTripsToTheSameResults' 
+    -E 'Swarm.KillingAJammerReconfiguresAndBeatsTheAblation|ReferenceMission.RepeatedRunsAreIdentical|ReferenceMission.TrajectoryFileRoundTripsToTheSameResults|ReferenceMission.LowerRadarAndMissileExposureThanNaive' 
 # The real processes (agents, ground station) too. Fast DDS 2.9.1 itself
 # deletes its StatisticsReaderImpl through a pointer of another size
 # (new-delete-type-mismatch inside libfastrtps at participant deletion),
@@ -32,7 +33,11 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
 # files, not memory. Of the DDS Security tests, the two that fly whole
 # missions (the same trajectory with security on; outsiders during a
 # mission) run in the Release pass; the keystore checks and the permission
-# refusals, which run our OpenSSL checks and Fast DDS's crypto, stay.
+# refusals, which run our OpenSSL checks and Fast DDS's crypto, stay. Two
+# more whole missions run in the Release pass only (81 s here under ASan):
+# two missions on one host (the one-mission run, twice) and a foreign writer
+# keeping a dead UAV alive (the foreign-sample refusal runs under ASan in
+# AnotherMissionOnTheDomainIsRefusedAndNeverMixed).
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:new_delete_type_mismatch=0 \
   ctest --test-dir "$root/build-asan" --output-on-failure -j "$(nproc)" -L integration \
-    -E 'WithinTwoPercentOfTheCentralizedReference|ShortRadioWithinTwoPercentOfTheReference|TwoLockstepRunsGiveIdenticalResults|^web_|DdsRunMatchesTheInProcessSwarm(ThroughTheFallbacks|WithTwelveUavs|UnderLossAndAKill)|^install_from_prefix$|Security.TheMissionFliesTheSameWithSecurityOn|Security.ParticipantsWithoutAnIdentityOfTheCaGetAndInjectNothing'
+    -E 'WithinTwoPercentOfTheCentralizedReference|ShortRadioWithinTwoPercentOfTheReference|TwoLockstepRunsGiveIdenticalResults|^web_|DdsRunMatchesTheInProcessSwarm(ThroughTheFallbacks|WithTwelveUavs|UnderLossAndAKill)|^install_from_prefix$|Security.TheMissionFliesTheSameWithSecurityOn|Security.ParticipantsWithoutAnIdentityOfTheCaGetAndInjectNothing|TwoMissionsOnOneHostBothComplete|AForeignWriterDoesNotKeepADeadUavAlive'
