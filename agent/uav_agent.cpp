@@ -53,6 +53,7 @@ struct Options {
   std::string qos;  // --qos, else dds::default_qos_file()
   int rounds = 3;
   int timeout_ms = 2000;
+  int join_timeout_s = 60;  // discovery: every peer matched within this, or exit 1
   bool rejoin = false;
   formation::dds::Transport transport = formation::dds::Transport::kDefault;
   formation::dds::MissionId mission = 0;
@@ -228,7 +229,7 @@ class UavAgent {
   static constexpr auto kJoinPatience = std::chrono::seconds(8);
   Joined wait_for_peers() {
     const int n = static_cast<int>(s_.uavs.size());
-    const auto deadline = Clock::now() + std::chrono::seconds(60);
+    const auto deadline = Clock::now() + std::chrono::seconds(opt_.join_timeout_s);
     const auto patience = Clock::now() + kJoinPatience;
     // Every writer matched: the state's by everyone (the ground station too),
     // each round writer by its one receiver.
@@ -248,11 +249,11 @@ class UavAgent {
     while (peers_matched() < n) {
       say_participants();
       if (Clock::now() > deadline || g_interrupted || mail_.stopped()) {
-        spdlog::warn("peers not discovered within 60 s");
+        spdlog::warn("peers not discovered within {} s (--join-timeout-s)", opt_.join_timeout_s);
         return Joined::kFailed;
       }
       if (const auto why = formation::dds::unreachable_discovery_servers(
-              node_, 60.0 - std::chrono::duration<double>(deadline - Clock::now()).count())) {
+              node_, opt_.join_timeout_s - std::chrono::duration<double>(deadline - Clock::now()).count())) {
         spdlog::error("{}", *why);
         return Joined::kFailed;
       }
@@ -721,6 +722,11 @@ int main(int argc, char** argv) {
   app.add_option("--timeout-ms", opt.timeout_ms, "lockstep: wait per round before falling back")
       ->transform(formation::dds::decimal_integer())
       ->check(CLI::Range(1, 600000));
+  app.add_option("--join-timeout-s", opt.join_timeout_s,
+                 "wait this long for every peer to be discovered at start, else exit 1 (default 60)")
+      ->envname("FORMATION_JOIN_TIMEOUT_S")
+      ->transform(formation::dds::decimal_integer())
+      ->check(CLI::Range(1, 3600));
   std::string mission;
   app.add_option("--mission", mission,
                  "the mission's identity, 1-16 hex digits (default: derived from the scenario file's bytes); "

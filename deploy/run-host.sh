@@ -158,7 +158,9 @@ for i in "${mine_servers[@]}"; do
   # by an earlier mission would bring back its participants (seen: the
   # station then refused the domain as another mission's).
   d="$out/discovery-$i"; rm -rf "$d"; mkdir -p "$d"
-  # The server over UDP only, as every client: with Fast DDS's builtin
+  # The server over UDP only, as every client, with the clients' 4 MiB socket
+  # buffers (the default 208 KiB dropped 30 000 datagrams on each server host
+  # while 24 agents discovered each other): with Fast DDS's builtin
   # transports it would also listen on shared memory, which crosses network
   # namespaces, where any process on the machine could reach it. A profile given with -x replaces the command line's settings,
   # so it names them all: server id i (its GUID prefix, the one
@@ -168,7 +170,10 @@ for i in "${mine_servers[@]}"; do
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <transport_descriptors>
-      <transport_descriptor><transport_id>udp</transport_id><type>UDPv4</type></transport_descriptor>
+      <transport_descriptor>
+        <transport_id>udp</transport_id><type>UDPv4</type>
+        <sendBufferSize>4194304</sendBufferSize><receiveBufferSize>4194304</receiveBufferSize>
+      </transport_descriptor>
     </transport_descriptors>
     <participant profile_name="formation_discovery_server_$i" is_default_profile="true">
       <rtps>

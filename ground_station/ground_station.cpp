@@ -66,6 +66,7 @@ struct Options {
   int domain = 0;
   std::string qos;  // --qos, else dds::default_qos_file()
   int timeout_ms = 10000;
+  int join_timeout_s = 60;  // every agent heard within this at start, else exit 1
   double max_clock_skew_ms = 50;  // real time: refused above (docs/deployment.md, "Clocks")
   std::string commands = "-";  // "-": stdin; "": none
   bool reconfigure = true;
@@ -193,7 +194,7 @@ class GroundStation {
     // anything flies: refused (its samples would be refused one by one,
     // but two missions on one domain double every reader's load). A second
     // of discovery at least, so that a running mission has been seen.
-    const auto joined = Clock::now(), give_up = joined + std::chrono::seconds(60);
+    const auto joined = Clock::now(), give_up = joined + std::chrono::seconds(opt_.join_timeout_s);
     const auto other_mission = [&] { return !node_.other_missions().empty(); };
     const auto unreachable = [&] {
       return formation::dds::unreachable_discovery_servers(node_, std::chrono::duration<double>(Clock::now() - joined).count());
@@ -212,7 +213,8 @@ class GroundStation {
     }
     if (!ready()) {
       const char* servers = std::getenv("ROS_DISCOVERY_SERVER");
-      spdlog::error("only {} of {} agents appeared within 60 s{}", inbox_.hello_.size(), n,
+      spdlog::error("only {} of {} agents appeared within {} s (--join-timeout-s){}", inbox_.hello_.size(), n,
+                    opt_.join_timeout_s,
                     servers && *servers ? std::string(" (discovery through ROS_DISCOVERY_SERVER=") + servers +
                                               ": is a server reachable?)"
                                         : std::string());
@@ -872,6 +874,11 @@ int main(int argc, char** argv) {
   app.add_option("--timeout-ms", opt.timeout_ms, "lockstep: wait per step for the agents' reports")
       ->transform(formation::dds::decimal_integer())
       ->check(CLI::Range(1, 600000));
+  app.add_option("--join-timeout-s", opt.join_timeout_s,
+                 "wait this long for every agent to appear at start, else stop them and exit 1 (default 60)")
+      ->envname("FORMATION_JOIN_TIMEOUT_S")
+      ->transform(formation::dds::decimal_integer())
+      ->check(CLI::Range(1, 3600));
   app.add_flag("!--no-reconfigure", opt.reconfigure,
                "ablation: a lost UAV's slot and targets are not reassigned (docs/faults.md)");
   bool check_only = false;

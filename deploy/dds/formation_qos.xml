@@ -13,6 +13,14 @@
   <profiles>
     <participant profile_name="formation_participant">
       <rtps>
+        <!-- 4 MiB socket buffers (the kernel caps them at net.core.rmem_max /
+             wmem_max; docs/deployment.md). With the 208 KiB default, 24 agents
+             over UDP overflowed the discovery servers' sockets (30 000 datagrams
+             dropped on each server host during discovery) and discovery took
+             23-47 s, once more than 60 s. Node gives its UDP-only transport the
+             same sizes. -->
+        <sendSocketBufferSize>4194304</sendSocketBufferSize>
+        <listenSocketBufferSize>4194304</listenSocketBufferSize>
         <builtin>
           <discovery_config>
             <leaseDuration><sec>10</sec></leaseDuration>

@@ -148,7 +148,12 @@ Node::Node(const std::string& name, const std::string& qos_file, int domain, Mis
   qos.user_data().data_vec(std::vector<eprosima::fastrtps::rtps::octet>(user_data.begin(), user_data.end()));
   if (transport == Transport::kUdp) {
     qos.transport().use_builtin_transports = false;
-    qos.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
+    // The profile's socket buffer sizes, which Fast DDS applies to its
+    // builtin transports only.
+    auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+    udp->sendBufferSize = qos.transport().send_socket_buffer_size;
+    udp->receiveBufferSize = qos.transport().listen_socket_buffer_size;
+    qos.transport().user_transports.push_back(udp);
   }
   if (security) enable_security(*security, qos);
   participant_ = factory->create_participant(domain, qos, discovery_.get(), fdds::StatusMask::none());
