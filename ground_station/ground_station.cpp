@@ -227,6 +227,15 @@ class GroundStation {
       return kExitDomainInUse;
     }
     if (opt_.realtime) {
+      // The estimate is the smallest delay of each agent's hellos (100 ms
+      // apart), so it only falls with more of them. An agent that matched
+      // last under load may have sent one or two, late: seen on 24 namespace
+      // hosts on one machine, a clock "73 ms behind" where all share one
+      // clock. A real offset stays; a delay does not: refuse only if it
+      // stays above the limit for kClockSettle.
+      const auto settle = Clock::now() + kClockSettle;
+      while (clock_refusal() && Clock::now() < settle && !g_interrupted)
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
       if (const auto why = clock_refusal()) {
         spdlog::error("{}", *why);
         command(CommandKind::kStop, -1);
@@ -285,6 +294,7 @@ class GroundStation {
   // agent's clock behind the station's plus the delay, so it is refused
   // when beyond the limit either way (an agent ahead shows a negative
   // value). nullopt when every clock is within the limit.
+  static constexpr auto kClockSettle = std::chrono::seconds(3);
   std::optional<std::string> clock_refusal() {
     std::lock_guard lock(inbox_.mutex_);
     for (const auto& [id, up] : inbox_.up_delay_s_) {
