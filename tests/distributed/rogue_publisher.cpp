@@ -8,6 +8,8 @@
 // its permissions refuse is reported ("rogue: refused ...") and skipped.
 
 #include <CLI/CLI.hpp>
+#include <fastdds/dds/log/Log.hpp>
+#include <fastdds/dds/log/StdoutErrConsumer.hpp>
 #include <atomic>
 #include <optional>
 #include <chrono>
@@ -34,6 +36,17 @@ int main(int argc, char** argv) {
   bool forge_stop = false;
   app.add_flag("--forge-stop", forge_stop, "also publish a 'stop' command on formation/commands");
   CLI11_PARSE(app, argc, argv);
+  // The verdicts ("rogue: ...") are the only lines on stdout: Fast DDS's own
+  // log (its refusals under DDS Security) goes to stderr. Its default
+  // consumer writes to stdout from its logging thread, in pieces, and split a
+  // verdict line in the middle (CI failure of the insider test).
+  {
+    namespace fl = eprosima::fastdds::dds;
+    fl::Log::ClearConsumers();
+    auto to_stderr = std::make_unique<fl::StdoutErrConsumer>();
+    to_stderr->stderr_threshold(fl::Log::Kind::Info);
+    fl::Log::RegisterConsumer(std::move(to_stderr));
+  }
   using namespace formation;
   namespace dds = formation::dds;
   try {

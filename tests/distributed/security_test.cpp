@@ -93,8 +93,8 @@ TEST(Security, ParticipantsWithoutAnIdentityOfTheCaGetAndInjectNothing) {
 TEST(Security, AnIdentityWritesOnlyTheTopicsItsPermissionsGrant) {
   const fs::path keys = keystore("keys-insiders");
   const int domain = 100 + (static_cast<int>(::getpid()) % 50);
-  // The rogue's verdicts only (stdout): Fast DDS's own refusals go to stderr
-  // from another thread and, in one file, could split a verdict line.
+  // The rogue's verdicts only (stdout): it sends Fast DDS's own log, which
+  // writes from another thread in pieces, to stderr (rogue_publisher.cpp).
   const auto refusals = [&](const std::string& identity) {
     const fs::path log = kWork / ("insider-" + identity + ".log");
     EXPECT_EQ(shell(kRogue + " --domain " + std::to_string(domain) + " --victim 3 --seconds 1 --security " +
