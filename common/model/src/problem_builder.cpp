@@ -17,7 +17,6 @@ namespace {
 // Recovery grows like k² because a vehicle turning at its rate limit
 // moves sideways like that (v ω k² Δt² / 2 ≈ 0.7 k² m at 40 m/s, 2°/s).
 constexpr double kRecoveryPerStage2 = 0.25;  // [m]
-double recovery(int k) { return kRecoveryPerStage2 * k * k; }
 
 double reach(const Scenario& s) {
   return s.limits.v_max * s.time.horizon * s.time.dt + 500.0;
@@ -152,6 +151,8 @@ std::int64_t row_tag(RowKind kind, int a, int b) {
   return (static_cast<std::int64_t>(kind) << 42) | (static_cast<std::int64_t>(a & 0x1FFFFF) << 21) |
          static_cast<std::int64_t>(b & 0x1FFFFF);
 }
+
+double recovery(int k) { return kRecoveryPerStage2 * k * k; }
 
 double link_requirement(const Scenario& s, double d_prev, int k) {
   const double target = s.safety.comm_range - s.safety.link_margin;

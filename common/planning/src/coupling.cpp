@@ -1,5 +1,7 @@
 #include "formation/planning/coupling.h"
 
+#include "formation/model/problem_builder.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -51,7 +53,7 @@ LinkSplit split_link(const Eigen::Vector3d& q_lo, const Eigen::Vector3d& q_hi, d
 }
 
 double link_closing(int stage) {
-  return std::min(kLinkClosingMax, kLinkClosingPerStage2 * stage * stage);
+  return std::min(kLinkClosingMax, model::recovery(stage));
 }
 
 double price_cap(double local_objective) {

@@ -83,12 +83,11 @@ struct LinkSplit {
 // the previous plans feasible (room ≥ 0), as at the first stage.
 LinkSplit split_link(const Eigen::Vector3d& q_lo, const Eigen::Vector3d& q_hi, double range, double share_lo,
                      double closing = 0.0);
-// The closing asked of a link at stage k: as the recovery bounds of
-// docs/model.md, 0.25 k² m (what a UAV turning at its rate limit gains
+// The closing asked of a link at stage k: the recovery bound of
+// docs/model.md (model::recovery), 0.25 k² m (what a UAV turning at its rate limit gains
 // sideways), at most kLinkClosingMax. 0 at stage 0, whose position the
 // current state all but fixes; 1 m (≈ 21 m of lateral room on a 900 m link)
 // from stage 2 on, 0.1 % of the range: the price of keeping it movable.
-constexpr double kLinkClosingPerStage2 = 0.25;  // [m]
 constexpr double kLinkClosingMax = 1.0;         // [m]
 double link_closing(int stage);
 
