@@ -12,7 +12,9 @@ build_dir="$root/build"
 args=(-DCMAKE_BUILD_TYPE=Release)
 if [ "${1:-}" = "--sanitize" ]; then
   build_dir="$root/build-asan"
-  args=(-DCMAKE_BUILD_TYPE=Debug -DFORMATION_SANITIZE=ON -DFORMATION_BUILD_BENCHMARKS=OFF)
+  # -g1: line tables and function names, what a sanitizer's report shows,
+  # without the full debug information (a sixth of the compile time here).
+  args=(-DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-g1 -DFORMATION_SANITIZE=ON -DFORMATION_BUILD_BENCHMARKS=OFF)
 fi
 if [ "${CI:-}" = "true" ]; then args+=(-DFORMATION_WERROR=ON); fi
 

@@ -76,6 +76,7 @@ cleanup() { "$netns" down "$name" 2> /dev/null || true; [ -z "$keys" ] || rm -rf
 trap cleanup EXIT
 trap 'echo "interrupted" >&2; exit 130' INT TERM
 "$netns" up "$name" $(( ${#ids[@]} + 1 )) || exit 1
+echo "run-netns: hosts $name-0 .. $name-${#ids[@]} (removed at exit)" >&2
 # Every host's bytes on the wire, for OUTDIR/wire.csv.
 for i in $(seq 0 ${#ids[@]}); do "$netns" meter "$name" "$i" || exit 1; done
 domain=$(( (RANDOM % 200) + 1 ))

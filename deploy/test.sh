@@ -37,7 +37,10 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
 # more whole missions run in the Release pass only (81 s here under ASan):
 # two missions on one host (the one-mission run, twice) and a foreign writer
 # keeping a dead UAV alive (the foreign-sample refusal runs under ASan in
-# AnotherMissionOnTheDomainIsRefusedAndNeverMixed).
+# AnotherMissionOnTheDomainIsRefusedAndNeverMixed). The 40-step paper
+# mission's figures (CompletesSafelyAndConnected, 29 s here under ASan) are
+# checked in the Release pass; under ASan the same mission flies 20 steps
+# in DdsRunMatchesTheInProcessSwarmOnThePaperMission.
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:new_delete_type_mismatch=0 \
   ctest --test-dir "$root/build-asan" --output-on-failure -j "$(nproc)" -L integration \
-    -E 'WithinTwoPercentOfTheCentralizedReference|ShortRadioWithinTwoPercentOfTheReference|TwoLockstepRunsGiveIdenticalResults|^web_|DdsRunMatchesTheInProcessSwarm(ThroughTheFallbacks|WithTwelveUavs|UnderLossAndAKill)|^install_from_prefix$|Security.TheMissionFliesTheSameWithSecurityOn|Security.ParticipantsWithoutAnIdentityOfTheCaGetAndInjectNothing|TwoMissionsOnOneHostBothComplete|AForeignWriterDoesNotKeepADeadUavAlive'
+    -E 'WithinTwoPercentOfTheCentralizedReference|ShortRadioWithinTwoPercentOfTheReference|TwoLockstepRunsGiveIdenticalResults|^web_|DdsRunMatchesTheInProcessSwarm(ThroughTheFallbacks|WithTwelveUavs|UnderLossAndAKill)|^install_from_prefix$|Security.TheMissionFliesTheSameWithSecurityOn|Security.ParticipantsWithoutAnIdentityOfTheCaGetAndInjectNothing|TwoMissionsOnOneHostBothComplete|AForeignWriterDoesNotKeepADeadUavAlive|CompletesSafelyAndConnected'

@@ -10,6 +10,15 @@ target_include_directories(formation_test_problems PUBLIC ${CMAKE_CURRENT_SOURCE
 target_link_libraries(formation_test_problems
   PUBLIC formation::solver
   PRIVATE formation::compiler_options)
+if(FORMATION_SANITIZE)
+  # The Hock-Schittkowski problems' nested-AutoDiff evaluations are test
+  # fixtures, not product code: instrumented, this one file took 88 s of the
+  # sanitizer build (34 s without). The solver that calls them stays
+  # instrumented, and Eigen's own index assertions stay on (a Debug build).
+  # A source property, so that it comes after the target's -fsanitize= flags.
+  set_source_files_properties(problems/hs_problems.cpp TARGET_DIRECTORY formation_test_problems
+                              PROPERTIES COMPILE_OPTIONS -fno-sanitize=all)
+endif()
 
 if(FORMATION_BUILD_TESTS)
   add_executable(solver_tests
@@ -142,10 +151,20 @@ if(FORMATION_BUILD_TESTS)
   target_link_libraries(fault_tests PRIVATE
     formation::model nlohmann_json::nlohmann_json GTest::gtest_main formation::compiler_options)
   add_dependencies(fault_tests uav_agent ground_station)
-  gtest_discover_tests(fault_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-NetnsHosts.*"
+  # A real-time mission spends its wall time waiting for the clock (a few
+  # per cent of one core), so two of them may fly side by side, or beside
+  # one single-threaded unit test: each namespace rehearsal has its own
+  # namespaces, switch and domain, each local one its own mission id and
+  # work directory. The lockstep run (CPU-bound) and the clock measurement
+  # (which a loaded machine would skew) still run alone.
+  gtest_discover_tests(fault_tests DISCOVERY_TIMEOUT 60
+    TEST_FILTER "LockstepFaults.*:HostsFile.*:RealTimeFaults.AClockOffTheStationsIsMeasuredAndRefusedAboveTheLimit"
     PROPERTIES LABELS "faults" RUN_SERIAL TRUE TIMEOUT 240)
+  gtest_discover_tests(fault_tests DISCOVERY_TIMEOUT 60
+    TEST_FILTER "RealTimeFaults.*-RealTimeFaults.AClockOffTheStationsIsMeasuredAndRefusedAboveTheLimit"
+    PROPERTIES LABELS "faults" TIMEOUT 240)
   gtest_discover_tests(fault_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "NetnsHosts.*" TEST_PREFIX "root:"
-    PROPERTIES LABELS "netns" RUN_SERIAL TRUE TIMEOUT 240)
+    PROPERTIES LABELS "netns" TIMEOUT 240)
 endif()
 
 if(FORMATION_BUILD_TESTS)

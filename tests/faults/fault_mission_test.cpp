@@ -230,14 +230,15 @@ TEST(NetnsHosts, AUavCutOffTheNetworkIsFlownAroundAndTakenBack) {
   if (geteuid() != 0) GTEST_SKIP() << "needs root: network namespaces and nftables (CI runs as root)";
   const fs::path file = scenario("netns-drop", 40);
   const fs::path out = kWork / "netns-drop", log = kWork / "netns-drop.log";
-  const std::string before = [] {
-    shell("ip netns list > " + (kWork / "ns-before.txt").string());
-    return file_text(kWork / "ns-before.txt");
-  }();
   const int code = run_netns(file, out, "--drop 4 12 5", log);
   EXPECT_EQ(code, 0) << file_text(log);
-  shell("ip netns list > " + (kWork / "ns-after.txt").string());
-  EXPECT_EQ(file_text(kWork / "ns-after.txt"), before) << "namespaces left behind";
+  // Its own namespaces only: other rehearsals may be flying beside it.
+  const std::string text = file_text(log);
+  const std::size_t at = text.find("run-netns: hosts ");
+  ASSERT_NE(at, std::string::npos) << text;
+  const std::string name = text.substr(at + 17, text.find('-', at + 17) - (at + 17));
+  ASSERT_FALSE(name.empty()) << text;
+  EXPECT_NE(shell("ip netns list | grep -q '^" + name + "-'"), 0) << "namespaces " << name << "-* left behind";
   EXPECT_NE(file_text(log).find("packets,bytes dropped"), std::string::npos) << file_text(log);
   expect_complete_and_safe(out, 40, 6);
   const auto r = results(out);
