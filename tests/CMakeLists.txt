@@ -200,6 +200,12 @@ if(FORMATION_BUILD_TESTS)
     FORMATION_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
   target_link_libraries(planning_tests PRIVATE formation::planning GTest::gtest_main formation::compiler_options)
   gtest_discover_tests(planning_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
+  # One translation unit per suite: GoogleTest, Eigen and the model's
+  # headers are parsed once, not once per file (about 4 s each here, in
+  # each of CI's two builds). Not solver_tests: with its AutoDiff fixtures
+  # inlined into one unit, GCC's -Wnull-dereference reports Eigen false
+  # positives.
+  set_target_properties(model_tests planning_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
 endif()
 
 if(FORMATION_BUILD_TESTS)

@@ -16,13 +16,14 @@
 #include "formation/model/metrics.h"
 #include "formation/model/scenario.h"
 #include "formation/model/threat_geometry.h"
+#include "uniform_draw.h"
 
 namespace {
 
 namespace model = formation::model;
 constexpr double kPi = 3.14159265358979323846;
 
-double uniform(std::mt19937& rng, double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
+using formation::fixtures::uniform;
 
 model::Threat random_mountain(std::mt19937& rng, int k) {
   model::Threat m;

@@ -13,12 +13,13 @@
 #include "formation/model/reach.h"
 #include "formation/model/scenario.h"
 #include "formation/model/vehicle.h"
+#include "uniform_draw.h"
 
 namespace {
 
 namespace model = formation::model;
 
-double uniform(std::mt19937& rng, double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
+using formation::fixtures::uniform;
 
 model::Scenario paper_limits() {
   model::Scenario s;

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "paper_scenario.h"
+
 #include <algorithm>
 #include <numeric>
 #include <random>
@@ -11,9 +13,7 @@
 namespace formation::planning {
 namespace {
 
-model::Scenario paper() {
-  return model::load_scenario(std::string(FORMATION_SCENARIO_DIR) + "/paper-six-uav.yaml");
-}
+using fixtures::paper;
 
 double total(const Eigen::MatrixXd& c, const std::vector<int>& col) {
   double sum = 0;

@@ -5,12 +5,12 @@
 
 #include <gtest/gtest.h>
 
+#include "paper_scenario.h"
+
 namespace formation::planning {
 namespace {
 
-model::Scenario paper() {
-  return model::load_scenario(std::string(FORMATION_SCENARIO_DIR) + "/paper-six-uav.yaml");
-}
+using fixtures::paper;
 
 TEST(FaultState, RefusesWhatCannotApplyAndChangesNothing) {
   const model::Scenario s = paper();
