@@ -234,12 +234,14 @@ TEST(NetnsHosts, AUavCutOffTheNetworkIsFlownAroundAndTakenBack) {
   EXPECT_EQ(code, 0) << file_text(log);
   // Its own namespaces only: other rehearsals may be flying beside it.
   const std::string text = file_text(log);
-  const std::size_t at = text.find("run-netns: hosts ");
+  const std::string announced = "run-netns: hosts ";
+  const std::size_t at = text.find(announced);
   ASSERT_NE(at, std::string::npos) << text;
-  const std::string name = text.substr(at + 17, text.find('-', at + 17) - (at + 17));
+  const std::size_t from = at + announced.size();
+  const std::string name = text.substr(from, text.find('-', from) - from);
   ASSERT_FALSE(name.empty()) << text;
   EXPECT_NE(shell("ip netns list | grep -q '^" + name + "-'"), 0) << "namespaces " << name << "-* left behind";
-  EXPECT_NE(file_text(log).find("packets,bytes dropped"), std::string::npos) << file_text(log);
+  EXPECT_NE(text.find("packets,bytes dropped"), std::string::npos) << text;
   expect_complete_and_safe(out, 40, 6);
   const auto r = results(out);
   const Outage o = outage_of(out, 4);

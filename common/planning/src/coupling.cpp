@@ -1,9 +1,9 @@
 #include "formation/planning/coupling.h"
 
-#include "formation/model/problem_builder.h"
-
 #include <algorithm>
 #include <cmath>
+
+#include "formation/model/problem_builder.h"
 
 namespace formation::planning {
 

@@ -71,10 +71,10 @@ FormationProblemData build_local(const WorldSnapshot& world, int self, const std
 // previous plans reach there: d_min, relaxed while recovering from a
 // violation (docs/model.md). Used by both builders and the planner.
 double collision_requirement(const Scenario& s, double d_prev, int k);
-// The longest distance a backbone link may reach at stage k.
 // How far stage k of a plan may still be from a bound its previous plan
 // violated, 0.25 k² m (what a UAV turning at its rate limit gains sideways).
 double recovery(int k);
+// The longest distance a backbone link may reach at stage k.
 double link_requirement(const Scenario& s, double d_prev, int k);
 // The tag of a row between UAV ids a and b (or a and threat b), for warm starts.
 std::int64_t row_tag(RowKind kind, int a, int b);
