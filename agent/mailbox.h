@@ -9,6 +9,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <deque>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -57,7 +58,7 @@ class Mailbox {
     h.states.put(s);
     h.received = std::chrono::steady_clock::now();
     ++received_;
-    changed_.notify_all();
+    wake();
   }
   // A round sample (checked: dds::check_round): its plan and its prices,
   // kept apart, as the radio loses them apart (planning/radio.h).
@@ -69,17 +70,17 @@ class Mailbox {
     h.received = std::chrono::steady_clock::now();
     ++received_;
     ++round_received_;
-    changed_.notify_all();
+    wake();
   }
   // The ground station's track of one UAV (formation/tracks).
   void put_track(const msg::UavState& s) {
     std::lock_guard lock(mutex_);
     if (!track_ || s.step() > track_->step()) track_ = s;
-    changed_.notify_all();
+    wake();
   }
   std::optional<msg::UavState> wait_for_track(std::chrono::steady_clock::time_point deadline) {
     std::unique_lock lock(mutex_);
-    changed_.wait_until(lock, deadline, [&] { return track_.has_value() || stop_; });
+    wait(lock, deadline, [&] { return track_.has_value(); });
     return track_;
   }
   // The ground station republishes the whole map at every revision; a
@@ -93,7 +94,7 @@ class Mailbox {
       threat_revision_ = t.revision();
       ++threat_updates_;
     }
-    changed_.notify_all();
+    wake();
   }
   void put_command(const msg::Command& c) {
     std::lock_guard lock(mutex_);
@@ -126,14 +127,14 @@ class Mailbox {
       commands_.push_back({kind, c.step(), std::vector<int>(c.uavs().begin(), c.uavs().end()), c.value(),
                            c.assignment_epoch(), std::vector<int>(c.members().begin(), c.members().end())});
     }
-    changed_.notify_all();
+    wake();
   }
 
   // Waits until `ready(heard)` holds, a stop arrives, or the deadline passes.
   template <class Pred>
   bool wait_until(std::chrono::steady_clock::time_point deadline, Pred ready) {
     std::unique_lock lock(mutex_);
-    changed_.wait_until(lock, deadline, [&] { return stop_ || ready(heard_); });
+    wait(lock, deadline, [&] { return ready(heard_); });
     return ready(heard_);
   }
   // Lockstep: until the ground station has opened `step` and the threat map
@@ -145,14 +146,14 @@ class Mailbox {
       const auto it = required_revision_.find(step);
       return it == required_revision_.end() || threat_revision_ >= it->second;
     };
-    changed_.wait_until(lock, deadline, [&] { return open() || stop_; });
+    wait(lock, deadline, open);
     if (!open() || stop_) return false;
     required_revision_.erase(required_revision_.begin(), required_revision_.lower_bound(step));
     return true;
   }
   std::optional<long long> wait_for_epoch(std::chrono::steady_clock::time_point deadline) {
     std::unique_lock lock(mutex_);
-    changed_.wait_until(lock, deadline, [&] { return epoch_ns_.has_value() || stop_; });
+    wait(lock, deadline, [&] { return epoch_ns_.has_value(); });
     return stop_ ? std::nullopt : epoch_ns_;
   }
   bool stopped() {
@@ -220,8 +221,23 @@ class Mailbox {
   }
 
  private:
+  // The agent loop is the one thread that waits. The DDS threads wake it only
+  // once what it waits for holds, judged under the lock: at 24 UAVs each agent
+  // takes about 55 round samples a step, and waking the loop for each to find
+  // it still incomplete cost a context switch per sample on two cores.
+  template <class Ready>
+  void wait(std::unique_lock<std::mutex>& lock, std::chrono::steady_clock::time_point deadline, Ready ready) {
+    waiting_for_ = [&] { return stop_ || ready(); };
+    changed_.wait_until(lock, deadline, waiting_for_);
+    waiting_for_ = nullptr;
+  }
+  void wake() {
+    if (!waiting_for_ || waiting_for_()) changed_.notify_all();
+  }
+
   std::mutex mutex_;
   std::condition_variable changed_;
+  std::function<bool()> waiting_for_;  // set while the agent loop waits
   std::map<int, Heard> heard_;
   std::map<std::string, msg::Threat> threats_;
   int threat_revision_ = -1;

@@ -84,14 +84,19 @@ class UavAgent {
     for (const auto& uav : s_.uavs) {
       if (uav.id == id) continue;
       const int other = uav.id;
-      node_.reader(formation::dds::state_topic(other), [this, other](const msg::UavState& m) {
-        if (accept(formation::dds::check_uav_state(m, other))) mail_.put_state(m);
-      });
-      node_.reader(formation::dds::round_topic(other, id), [this, other, K](const msg::RoundData& m) {
+      // Only the states that name this UAV, filtered at the writer
+      // (planning/state_scope.h): the rest would be beyond radio range.
+      state_from_[other] = node_.reader(
+          formation::dds::state_topic(other),
+          [this, other](const msg::UavState& m) {
+            if (accept(formation::dds::check_uav_state(m, other))) mail_.put_state(m);
+          },
+          formation::dds::states_for(id));
+      round_from_[other] = node_.reader(formation::dds::round_topic(other, id), [this, other, K](const msg::RoundData& m) {
         if (accept(formation::dds::check_round(m, other, K))) mail_.put_round(m);
       });
     }
-    node_.reader(formation::dds::threat_topic(), [this](const msg::Threat& m) {
+    threat_reader_ = node_.reader(formation::dds::threat_topic(), [this](const msg::Threat& m) {
       const auto parsed = formation::dds::from_msg(m);
       if (!parsed.threat) {
         // Said a few times, then only counted: a flood must not flood the log.
@@ -232,11 +237,25 @@ class UavAgent {
     const auto deadline = Clock::now() + std::chrono::seconds(opt_.join_timeout_s);
     const auto patience = Clock::now() + kJoinPatience;
     // Every writer matched: the state's by everyone (the ground station too),
-    // each round writer by its one receiver.
+    // each round writer by its one receiver; and, on this side, every
+    // reader matched by its sender's writer. A peer counts once both of its
+    // streams to this agent and both of this agent's to it are matched here:
+    // the ground station starts the mission only when every agent says so,
+    // so no sample of step 0 reaches a reader that does not know its writer
+    // yet (it would be dropped, repaired only at the next heartbeat, 3 s
+    // later, and the round would have timed out: 105 neighbour misses at
+    // step 0 in one 24-UAV lockstep run before this check).
     const auto peers_matched = [&] {
       int matched = n;
-      for (const auto& [to, w] : round_to_)
-        if (w->matched() < 1) --matched;
+      for (const auto& [peer, w] : round_to_)
+        if (w->matched() < 1 || round_from_.at(peer)->matched() < 1 || state_from_.at(peer)->matched() < 1)
+          --matched;
+      // The ground station counts as matched once its commands and threats
+      // reach this agent: the step-0 command it sends on the last hello
+      // would otherwise wait for this side's discovery, and the others'
+      // step 0 would time out on this agent (seen: the last agent to join
+      // made 14 others miss its step-0 data, 2 s each).
+      if (command_reader_->matched() < 1 || threat_reader_->matched() < 1) --matched;
       return std::min(matched, state_w_->matched());
     };
     bool all_participants = false;
@@ -423,8 +442,12 @@ class UavAgent {
 
   // A state sample: round 0 (the state at the step's start), or the report
   // (round −1) with the control applied over the step and the counters.
-  void publish_state(const planning::StateMessage& state, const model::Control& applied) {
+  // `to`: the UAVs this state is for (nullopt: everyone); the ground
+  // station takes every state.
+  void publish_state(const planning::StateMessage& state, const model::Control& applied,
+                     const std::optional<std::set<int>>& to = std::nullopt) {
     msg::UavState m = formation::dds::to_msg(state);
+    m.recipients(formation::dds::recipients_text(to));
     const bool report = state.round < 0;
     m.sim_time(std::max(0, state.step) * s_.time.dt);
     if (report) m.speed(applied.v);
@@ -563,12 +586,16 @@ class UavAgent {
   // One control step through the planner's round protocol
   // (planning/local_planner.h): round 0, the radio, rounds 1..R, fly.
   bool fly_step(int step) {
+    // The states of this step are exchanged with the UAVs in scope only
+    // (planning/state_scope.h): both sides of a pair decide alike.
     std::set<int> expected;
     for (const auto& uav : s_.uavs)
-      if (uav.id != opt_.id && !dead_.count(uav.id)) expected.insert(uav.id);
+      if (uav.id != opt_.id && !dead_.count(uav.id) && planner_.exchanges_state(uav.id, step))
+        expected.insert(uav.id);
     step_opened_ = Clock::now();
+    const unsigned long long misses_before = misses_;
     const planning::LocalPlanner::Round0 r0 = planner_.open_step(step);
-    publish_state(r0.state, {});
+    publish_state(r0.state, {}, expected);
     wait_round(step, 0, Awaiting::kStates, expected, round_deadline(step, 0));
 
     // The newest state of everyone at or before round 0; the radio inside
@@ -644,6 +671,16 @@ class UavAgent {
       }
       return 0;
     });
+    // A miss makes the step differ from the in-process swarm's (lockstep) or
+    // flies on older data (real time): said for the first steps it happens
+    // in, then only counted (results.json, comms.neighbour_misses).
+    if (misses_ > misses_before && ++steps_with_misses_ <= 3) {
+      std::string who;
+      for (int id : late_) who += (who.empty() ? "uav " : ", uav ") + std::to_string(id);
+      spdlog::warn("step {}: {} neighbour samples missed their round{}{}{}", step, misses_ - misses_before,
+                   who.empty() ? "" : " (late: ", who, who.empty() ? "" : ")");
+      if (steps_with_misses_ == 3) spdlog::warn("further steps with misses only counted");
+    }
     // Fly the first control of the plan; report what was flown.
     planning::StateMessage report;
     report.id = opt_.id;
@@ -653,8 +690,13 @@ class UavAgent {
     report.heading = planner_.state().pose[3];
     report.alive = planner_.state().alive;
     report.epoch = planner_.epoch();
+    // The report goes where the next step's round-0 state goes: receivers
+    // fall back on it when that state is lost.
+    std::set<int> next;
+    for (const auto& uav : s_.uavs)
+      if (uav.id != opt_.id && planner_.exchanges_state(uav.id, step + 1)) next.insert(uav.id);
     const model::Control c = planner_.fly();
-    publish_state(report, c);
+    publish_state(report, c, next);
     return true;
   }
 
@@ -670,7 +712,10 @@ class UavAgent {
   planning::LocalPlanner planner_;
   std::unique_ptr<formation::dds::Writer<msg::UavState>> state_w_;
   std::map<int, std::unique_ptr<formation::dds::Writer<msg::RoundData>>> round_to_;  // by receiver
+  std::map<int, formation::dds::Reader<msg::RoundData>*> round_from_;  // by sender
+  std::map<int, formation::dds::Reader<msg::UavState>*> state_from_;   // by sender
   formation::dds::Reader<msg::Command>* command_reader_ = nullptr;
+  formation::dds::Reader<msg::Threat>* threat_reader_ = nullptr;
   std::map<int, double> link_table_;
   std::set<int> dead_;
   std::set<int> members_;  // of the assignment in force (every UAV of the file at first)
@@ -680,6 +725,7 @@ class UavAgent {
   int first_step_ = 0;
   bool killed_ = false;
   long long epoch_ns_ = 0;
+  int steps_with_misses_ = 0;
   unsigned long long sent_ = 0, dropped_ = 0, misses_ = 0, holds_ = 0, logged_refusals_ = 0, split_shortfalls_ = 0;
   double max_split_shortfall_m_ = 0;
   double solve_s_ = 0, wait_s_ = 0, publish_s_ = 0;

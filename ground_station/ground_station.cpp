@@ -199,9 +199,13 @@ class GroundStation {
     const auto unreachable = [&] {
       return formation::dds::unreachable_discovery_servers(node_, std::chrono::duration<double>(Clock::now() - joined).count());
     };
+    // Every agent heard, and every agent's command and threat readers
+    // matched on this side too (each agent checks its side before its
+    // hello): the step-0 command then reaches everyone at once.
     const auto ready = [&] {
       return other_mission() || unreachable() ||
-             (static_cast<int>(inbox_.hello_.size()) == n && Clock::now() - joined >= std::chrono::seconds(1));
+             (static_cast<int>(inbox_.hello_.size()) == n && commands_->matched() >= n && threats_->matched() >= n &&
+              Clock::now() - joined >= std::chrono::seconds(1));
     };
     // (Discovery does not wake the inbox: look again every 100 ms.)
     while (!ready() && !g_interrupted && Clock::now() < give_up)

@@ -1,7 +1,8 @@
 // The reach bound that decides which pairs get collision rows
 // (model/reach.h): every admissible control sequence stays inside it, it
 // is not vacuous, and the pair test is symmetric to the bit and never
-// leaves out a pair that random admissible flights bring together.
+// leaves out a pair that random admissible flights bring together; nor
+// does the range test of the state scope (could_be_within).
 
 #include <gtest/gtest.h>
 
@@ -157,6 +158,34 @@ TEST(Reach, TwoParallelVehiclesFarApartAreNotCoupledAndConvergingOnesAre) {
   // An older state of b is propagated for its age: it is coupled no later.
   b.pose << 0, 400, 2000, 0;
   EXPECT_LE(model::first_stage_within(sc, a, 0, b, 3, 80.0), first);
+}
+
+// Sound: two vehicles flying any admissible controls (saturated random
+// commands, as the autopilot flies them) are never within the distance
+// while could_be_within says they cannot be.
+TEST(Reach, CouldBeWithinHoldsForEveryAdmissibleFlight) {
+  const model::VehicleLimits limits;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> v(0, 100), w(-0.2, 0.2), vz(-20, 20), xy(-3000, 3000), psi(-M_PI, M_PI);
+  int close_calls = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    model::VehicleState a, b;
+    a.pose << xy(rng), xy(rng), 1000, psi(rng);
+    b.pose << xy(rng), xy(rng), 1000, psi(rng);
+    a.speed = 15 + v(rng) * 0.65;
+    b.speed = 15 + v(rng) * 0.65;
+    const model::VehicleState a0 = a, b0 = b;
+    for (int k = 1; k <= 60; ++k) {
+      a = model::step(a, model::saturate({v(rng), w(rng), vz(rng)}, a, limits), 1.0);
+      b = model::step(b, model::saturate({v(rng), w(rng), vz(rng)}, b, limits), 1.0);
+      const double apart = (a.position() - b.position()).norm();
+      if (apart <= 1000.0) {
+        ++close_calls;
+        ASSERT_TRUE(model::could_be_within(limits, 1.0, a0, b0, k, 1000.0)) << "trial " << trial << " step " << k;
+      }
+    }
+  }
+  EXPECT_GT(close_calls, 100);  // the test met the case it is about
 }
 
 }  // namespace

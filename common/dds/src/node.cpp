@@ -3,9 +3,13 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/log/Log.hpp>
+#include <fastdds/dds/topic/IContentFilter.hpp>
+#include <fastdds/dds/topic/IContentFilterFactory.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <spdlog/spdlog.h>
 
+
+#include <algorithm>
 #include <atomic>
 #include <cctype>
 #include <cstdlib>
@@ -131,6 +135,87 @@ std::optional<std::string> unreachable_discovery_servers(const Node& node, doubl
          " s at ROS_DISCOVERY_SERVER=" + servers + " (is the server running, and its address reachable from here?)";
 }
 
+namespace {
+
+// Fast DDS's filter interfaces have no virtual destructor; the filters are
+// deleted as what they are (RecipientsFilter), never through the interface.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wnon-virtual-dtor"
+// The recipients filter (states_for): takes a state that names the reader's
+// UAV, or "*". Fast DDS runs it at the writer for each matched reader that
+// announced it (the writer's participant has the same factory), so a state
+// not for a reader is not sent to it. A sample that does not deserialize
+// passes: the reader's own checks refuse it and count it.
+class RecipientsFilter final : public fdds::IContentFilter {
+ public:
+  explicit RecipientsFilter(const fdds::TopicDataType* type, const std::string& id)
+      : type_(type), needle_("," + id + ",") {}
+  bool evaluate(const SerializedPayload& payload, const FilterSampleInfo&, const GUID_t&) const override {
+    msg::UavState state;
+    try {
+      // Deserializing reads the payload and leaves it as it was; the
+      // interface hands it over const.
+      if (!const_cast<fdds::TopicDataType*>(type_)->deserialize(const_cast<SerializedPayload*>(&payload), &state))
+        return true;
+    } catch (const std::exception&) {
+      return true;
+    }
+    const std::string recipients = state.recipients().to_string();
+    return recipients == "*" || recipients.find(needle_) != std::string::npos;
+  }
+
+ private:
+  const fdds::TopicDataType* type_;
+  std::string needle_;
+};
+
+class RecipientsFilterFactory final : public fdds::IContentFilterFactory {
+ public:
+  ReturnCode_t create_content_filter(const char*, const char* type_name, const fdds::TopicDataType* type,
+                                     const char* expression, const ParameterSeq&,
+                                     fdds::IContentFilter*& filter) override {
+    const std::string id = expression ? expression : "";
+    const bool numeric = !id.empty() && id.size() <= 10 &&
+                         std::all_of(id.begin(), id.end(), [](unsigned char c) { return std::isdigit(c); });
+    if (!type || std::string(type_name) != msg::UavStatePubSubType().getName() || !numeric)
+      return ReturnCode_t::RETCODE_BAD_PARAMETER;
+    delete static_cast<RecipientsFilter*>(filter);  // an update replaces the previous instance
+    filter = new RecipientsFilter(type, id);
+    return ReturnCode_t::RETCODE_OK;
+  }
+  ReturnCode_t delete_content_filter(const char*, fdds::IContentFilter* filter) override {
+    delete static_cast<RecipientsFilter*>(filter);
+    return ReturnCode_t::RETCODE_OK;
+  }
+};
+#pragma GCC diagnostic pop
+
+RecipientsFilterFactory g_recipients_filter;
+
+}  // namespace
+
+std::string recipients_text(const std::optional<std::set<int>>& to) {
+  if (!to) return "*";
+  std::string text = ",";
+  for (int id : *to) text += std::to_string(id) + ",";
+  // The IDL's bound (string<2048>): a longer list goes to everyone.
+  return text.size() <= 2048 ? text : "*";
+}
+
+ContentFilter states_for(int id) { return {kRecipientsFilter, std::to_string(id), {}}; }
+
+fdds::ContentFilteredTopic* Node::filtered(const std::string& name, const ContentFilter& filter) {
+  // One filter per topic and participant: the filtered topic's name is
+  // announced to the writers with the expression, and must be unique here.
+  const auto it = filtered_.find(name);
+  if (it != filtered_.end()) return it->second;
+  fdds::ContentFilteredTopic* topic = participant_->create_contentfilteredtopic(
+      name + "/filtered", topics_.at(name), filter.expression, filter.parameters, filter.filter_class.c_str());
+  if (!topic) throw DdsError("cannot filter topic " + name + " by " + filter.expression);
+  filtered_[name] = topic;
+  return topic;
+}
+
 Node::Node(const std::string& name, const std::string& qos_file, int domain, MissionId mission, Transport transport,
            const std::optional<Credentials>& security)
     : transport_(transport), secure_(security.has_value()), mission_(mission), discovery_(std::make_unique<Discovery>(mission)) {
@@ -161,6 +246,10 @@ Node::Node(const std::string& name, const std::string& qos_file, int domain, Mis
     throw DdsError("cannot create the DDS participant on domain " + std::to_string(domain) +
                    (security ? " with DDS Security (Fast DDS refused the credentials " + security->certificate + ")"
                              : std::string()));
+  // Every process has the filters, so a writer filters for its readers.
+  if (participant_->register_content_filter_factory(kRecipientsFilter, &g_recipients_filter) !=
+      ReturnCode_t::RETCODE_OK)
+    throw DdsError("cannot register the content filter " + std::string(kRecipientsFilter));
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (!publisher_ || !subscriber_) throw DdsError("cannot create the publisher or subscriber");

@@ -62,6 +62,14 @@ int first_stage_within(const Scenario& s, const VehicleState& a, int age_a, cons
   return -1;
 }
 
+bool could_be_within(const VehicleLimits& limits, double dt, const VehicleState& a, const VehicleState& b,
+                     int steps, double distance) {
+  const int n = std::max(0, steps);
+  const double apart = (straight_line_position(a, dt, n) - straight_line_position(b, dt, n)).norm();
+  return apart <= distance + (straight_line_deviation(limits, dt, a.speed, n) +
+                              straight_line_deviation(limits, dt, b.speed, n));
+}
+
 double collision_coupling_distance(const Scenario& s) { return 2.0 * s.safety.d_min; }
 
 }  // namespace formation::model

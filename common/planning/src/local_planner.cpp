@@ -72,7 +72,8 @@ std::int64_t split_tag(CouplingKind kind, int self, int other) {
 
 LocalPlanner::LocalPlanner(const model::Scenario& scenario, int id, PlannerSettings settings)
     : s_(scenario), id_(id), self_(scenario.uav_index(id)), settings_(std::move(settings)),
-      solver_(settings_.solver) {
+      solver_(settings_.solver),
+      scope_(scenario.limits, scenario.time.dt, scenario.safety.comm_range) {
   if (self_ < 0) throw std::invalid_argument("no UAV with id " + std::to_string(id) + " in the scenario");
   for (const auto& uav : s_.uavs) states_.push_back(model::initial_state(uav));
   for (const auto& st : states_) plans_.push_back(model::extrapolate(st, 0, s_.time.horizon, s_.time.dt));
@@ -127,6 +128,7 @@ LocalPlanner::Round0 LocalPlanner::open_step(int step) {
   out.state.speed = v.speed;
   out.state.alive = v.alive;
   out.state.epoch = epoch_;
+  own_state_ = out.state;
   plan_msg_ = {id_, step, 0, epoch_, plans_[self_].positions};
   price_msg_ = make_price_message(0);
   out.plan = plan_msg_;
@@ -141,9 +143,24 @@ std::vector<int> LocalPlanner::begin_step(const std::map<int, StateMessage>& sta
   heard_other_epoch_ = 0;
   neighbour_age_.clear();
   const Eigen::Vector3d here = states_[self_].position();
+  // Who exchanges states this step, decided before this step's states are
+  // held: the pairs out of scope sent none, and a stale state of theirs
+  // must not be heard in place of the fresh one the radio would have
+  // refused (state_scope.h).
+  in_scope_.clear();
+  for (const auto& uav : s_.uavs) {
+    if (uav.id == id_) continue;
+    if (radio.is_dead(uav.id)) scope_.forget(uav.id);
+    if (scope_.exchanges(uav.id, step_)) in_scope_.insert(uav.id);
+  }
   for (const auto& [id, st] : states) {
     const int u = s_.uav_index(id);
-    if (u < 0 || u == self_ || !check_state(st, id).empty()) continue;
+    if (u < 0 || u == self_ || !in_scope_.count(id) || !check_state(st, id).empty()) continue;
+    // Both round-0 states of this step reached both sides: the pair's next
+    // scope decisions start from them (the radio's losses are the same
+    // function on either side).
+    if (st.step == step_ && st.round == 0 && !radio.drops(id, id_, Channel::kState, step_, 0))
+      scope_.held(step_, own_state_, st);
     // Older than a horizon: whatever plan it flew is over; not heard.
     if (step_ - st.step > s_.time.horizon) continue;
     if (!radio.hears(id_, here, st)) {
@@ -226,7 +243,8 @@ void LocalPlanner::decide_delivery(const std::map<int, StateMessage>& states, co
   const bool self_lost = lost_into(id_);
   const bool jammer = is_jammer(s_.uavs[self_]);
   for (const auto& uav : s_.uavs) {
-    if (uav.id == id_ || radio.is_dead(uav.id)) continue;
+    // Out of scope: it is not listening to us this step (state_scope.h).
+    if (uav.id == id_ || radio.is_dead(uav.id) || !in_scope_.count(uav.id)) continue;
     const auto st = states.find(uav.id);
     const bool exact = st != states.end() && st->second.step == step_ && st->second.round == 0;
     if (exact && !st->second.alive) continue;  // it reported itself lost

@@ -11,6 +11,7 @@
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/ContentFilteredTopic.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <atomic>
@@ -19,6 +20,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -163,12 +165,23 @@ class Reader : public fdds::DataReaderListener {
     if (status.alive_count > 0) ever_alive_ = true;
   }
   int alive_writers() const { return alive_writers_; }
+  // Writers this reader has matched. A writer's own match count does not
+  // imply this side's: discovery runs on both sides apart, and a sample that
+  // arrives before its reader knows the writer is dropped and only repaired
+  // at the writer's next heartbeat (3 s by default).
+  int matched() const {
+    fdds::SubscriptionMatchedStatus status;
+    reader_->get_subscription_matched_status(status);
+    return status.current_count;
+  }
+  void bind(fdds::DataReader* reader) { reader_ = reader; }
   // A writer was alive once: a count of 0 now means it went silent.
   bool ever_alive() const { return ever_alive_; }
   // Deadline periods (per instance) in which no sample arrived.
   int deadline_misses() const { return deadline_misses_; }
 
  private:
+  fdds::DataReader* reader_ = nullptr;
   Callback on_sample_;
   MissionId mission_;
   std::atomic<unsigned long long>* foreign_;
@@ -178,6 +191,24 @@ class Reader : public fdds::DataReaderListener {
   std::atomic<bool> ever_alive_{false};
   std::atomic<int> deadline_misses_{0};
 };
+
+// A reader's content filter: a filter class registered by every Node, its
+// expression and parameters. Fast DDS evaluates it at the writer, so a
+// sample the reader would not take is not sent to it. (Fast DDS's own SQL
+// filters need the types' TypeObject code, which Debian's fastddsgen 2.9.1
+// generates but its fastcdr headers do not compile against.)
+inline constexpr const char* kRecipientsFilter = "FORMATION_RECIPIENTS";
+struct ContentFilter {
+  std::string filter_class;
+  std::string expression;
+  std::vector<std::string> parameters;
+};
+
+// A state's recipients on the wire (UavState::recipients): ",3,7," for UAVs
+// 3 and 7, "*" for everyone (nullopt, or a list too long for the field).
+std::string recipients_text(const std::optional<std::set<int>>& to);
+// The filter of UAV `id`'s state readers: the states that name it.
+ContentFilter states_for(int id);
 
 // kDefault: Fast DDS's builtin transports (shared memory and data sharing
 // between processes of one host, UDP otherwise). kUdp: UDPv4 only, data
@@ -233,13 +264,15 @@ class Node {
     return make_writer<T, PubSubType>(topic.name, topic.writer_profile);
   }
   template <class T, class PubSubType>
-  Reader<T>* reader(const TopicSpec<T, PubSubType>& topic, typename Reader<T>::Callback on_sample) {
-    return make_reader<T, PubSubType>(topic.name, topic.reader_profile, std::move(on_sample));
+  Reader<T>* reader(const TopicSpec<T, PubSubType>& topic, typename Reader<T>::Callback on_sample,
+                    const std::optional<ContentFilter>& filter = std::nullopt) {
+    return make_reader<T, PubSubType>(topic.name, topic.reader_profile, std::move(on_sample), filter);
   }
 
   template <class T, class PubSubType>
   Reader<T>* make_reader(const std::string& topic, const std::string& profile,
-                         typename Reader<T>::Callback on_sample) {
+                         typename Reader<T>::Callback on_sample,
+                         const std::optional<ContentFilter>& filter = std::nullopt) {
     auto size = [type = std::make_shared<PubSubType>()](T& sample) { return type->getSerializedSizeProvider(&sample)(); };
     auto listener = std::make_unique<Reader<T>>(std::move(on_sample), mission_, &foreign_, size, &bytes_received_);
     fdds::DataReaderQos qos;
@@ -247,9 +280,12 @@ class Node {
       throw DdsError("no data_reader profile " + profile + " in the QoS file");
     raise_deadline(qos.deadline());
     if (transport_ == Transport::kUdp || secure_) qos.data_sharing().off();
-    fdds::DataReader* r = subscriber_->create_datareader(topic_for<PubSubType>(topic), qos, listener.get());
+    fdds::TopicDescription* description = topic_for<PubSubType>(topic);
+    if (filter) description = filtered(topic, *filter);
+    fdds::DataReader* r = subscriber_->create_datareader(description, qos, listener.get());
     if (!r) throw DdsError("cannot create a reader on " + topic + " with profile " + profile);
     Reader<T>* raw = listener.get();
+    raw->bind(r);
     listeners_.push_back(std::move(listener));
     return raw;
   }
@@ -260,6 +296,9 @@ class Node {
     if (deadline.period.to_ns() < static_cast<int64_t>(minimum_deadline_s_ * 1e9))
       deadline.period = eprosima::fastrtps::Duration_t(minimum_deadline_s_);
   }
+
+  // The topic `name` as seen through `filter` (its topic made first).
+  fdds::ContentFilteredTopic* filtered(const std::string& name, const ContentFilter& filter);
 
   template <class PubSubType>
   fdds::Topic* topic_for(const std::string& name) {
@@ -278,6 +317,7 @@ class Node {
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;
   std::map<std::string, fdds::Topic*> topics_;
+  std::map<std::string, fdds::ContentFilteredTopic*> filtered_;  // by the topic's name
   std::vector<std::unique_ptr<fdds::DataReaderListener>> listeners_;
   double minimum_deadline_s_ = 0;
   Transport transport_ = Transport::kDefault;

@@ -36,6 +36,13 @@ double straight_line_deviation(const VehicleLimits& limits, double dt, double sp
 int first_stage_within(const Scenario& s, const VehicleState& a, int age_a, const VehicleState& b, int age_b,
                        double distance);
 
+// Whether vehicles a and b, two states of the same instant, could be within
+// `distance` of each other `steps` steps later (0: now). Symmetric in (a, b)
+// to the bit, as first_stage_within: the test that decides which pairs
+// exchange their states (planning/state_scope.h).
+bool could_be_within(const VehicleLimits& limits, double dt, const VehicleState& a, const VehicleState& b,
+                     int steps, double distance);
+
 // The distance under which a pair is coupled for collision: d_min and a
 // margin of d_min for what the plan's own feasibility tolerance and the
 // guard slack may take.

@@ -31,6 +31,7 @@
 #include "formation/planning/assignment.h"
 #include "formation/planning/messages.h"
 #include "formation/planning/radio.h"
+#include "formation/planning/state_scope.h"
 #include "formation/solver/interior_point_solver.h"
 #include "formation/solver/settings.h"
 
@@ -156,6 +157,12 @@ class LocalPlanner {
   // everyone alive. Every awaited sender sends: both sides of a pair decide
   // its couplings from the same two states when neither lost one.
   const std::set<int>& awaited() const { return awaited_; }
+  // Whether this UAV's state of `step` goes to `peer` and `peer`'s is
+  // awaited (state_scope.h): for `step` up to the one begun, and the next
+  // (whose records are complete once this step's states are held), so for
+  // the report that ends this step too. A UAV out of scope is left out of
+  // begin_step as if unheard, and out of recipients().
+  bool exchanges_state(int peer, int step) const { return scope_.exchanges(peer, step); }
   const std::vector<int>& recipients() const { return recipients_; }
   RoundReport plan_round(int round, const std::map<int, NeighbourRound>& heard);
   // The messages of the last round planned.
@@ -193,6 +200,9 @@ class LocalPlanner {
   std::map<int, int> neighbour_age_;  // scenario index → steps since its state used was made
   std::map<CouplingKey, Coupling> couplings_;
   std::set<int> awaited_;        // ids
+  StateScope scope_;
+  StateMessage own_state_;       // the round-0 state of the step opened
+  std::set<int> in_scope_;       // ids exchanging states this step
   std::vector<int> recipients_;  // ids, ascending
   // What this UAV published for the current round: the share σ_self it
   // used and the multipliers of its rows, per coupling and stage.
