@@ -58,6 +58,7 @@ class Mailbox {
     h.states.put(s);
     h.received = std::chrono::steady_clock::now();
     ++received_;
+    if (s.step() >= 0) ++state_received_;
     wake();
   }
   // A round sample (checked: dds::check_round): its plan and its prices,
@@ -215,6 +216,10 @@ class Mailbox {
     std::lock_guard lock(mutex_);
     return round_received_;
   }
+  unsigned long long state_received() {
+    std::lock_guard lock(mutex_);
+    return state_received_;
+  }
   unsigned long long refused_commands() {
     std::lock_guard lock(mutex_);
     return refused_commands_;
@@ -251,7 +256,7 @@ class Mailbox {
   std::chrono::steady_clock::time_point ground_station_heard_ = std::chrono::steady_clock::now();
   int latest_step_ = -1;
   bool stop_ = false;
-  unsigned long long received_ = 0, round_received_ = 0;
+  unsigned long long received_ = 0, round_received_ = 0, state_received_ = 0;
 };
 
 }  // namespace formation::agent

@@ -238,13 +238,10 @@ class UavAgent {
     const auto patience = Clock::now() + kJoinPatience;
     // Every writer matched: the state's by everyone (the ground station too),
     // each round writer by its one receiver; and, on this side, every
-    // reader matched by its sender's writer. A peer counts once both of its
-    // streams to this agent and both of this agent's to it are matched here:
-    // the ground station starts the mission only when every agent says so,
-    // so no sample of step 0 reaches a reader that does not know its writer
-    // yet (it would be dropped, repaired only at the next heartbeat, 3 s
-    // later, and the round would have timed out: 105 neighbour misses at
-    // step 0 in one 24-UAV lockstep run before this check).
+    // reader matched by its sender's writer (discovery runs on the two sides
+    // apart, and a sample reaching a reader that does not know its writer
+    // yet is dropped). The ground station starts the mission only when
+    // every agent says so.
     const auto peers_matched = [&] {
       int matched = n;
       for (const auto& [peer, w] : round_to_)
@@ -253,8 +250,10 @@ class UavAgent {
       // The ground station counts as matched once its commands and threats
       // reach this agent: the step-0 command it sends on the last hello
       // would otherwise wait for this side's discovery, and the others'
-      // step 0 would time out on this agent (seen: the last agent to join
-      // made 14 others miss its step-0 data, 2 s each).
+      // step 0 would time out on this agent. Seen before this check in 4 of
+      // 45 24-UAV lockstep runs: the runs parted from the swarm's at step 0,
+      // and in the one that named it, the late agent was the last to join,
+      // its hello sent the moment its own endpoints matched.
       if (command_reader_->matched() < 1 || threat_reader_->matched() < 1) --matched;
       return std::min(matched, state_w_->matched());
     };
@@ -464,6 +463,7 @@ class UavAgent {
     m.sent(sent_ + 1);
     m.received(mail_.received());
     m.round_received(mail_.round_received());
+    m.state_received(mail_.state_received());
     m.dropped(dropped_ + rejected_ + mail_.refused_commands());
     m.foreign(node_.foreign_samples());
     m.misses(misses_);

@@ -713,7 +713,7 @@ class GroundStation {
     // (stable: a step's rows keep the file's order, late ones after).
     std::stable_sort(rows_.begin(), rows_.end(), [](const auto& a, const auto& b) { return a.t < b.t; });
     // The last reports carry each agent's cumulative counters.
-    unsigned long long sent = 0, received = 0, rounds = 0, bytes_in = 0, dropped = rejected_, misses = 0, holds = 0, shortfalls = 0, bytes = 0,
+    unsigned long long sent = 0, received = 0, rounds = 0, states = 0, bytes_in = 0, dropped = rejected_, misses = 0, holds = 0, shortfalls = 0, bytes = 0,
                        foreign = 0;
     double max_shortfall = 0;
     double age = 0, solve = 0, wait = 0, publish = 0;
@@ -721,6 +721,7 @@ class GroundStation {
       sent += m.sent();
       received += m.received();
       rounds += m.round_received();
+      states += m.state_received();
       dropped += m.dropped();
       misses += m.misses();
       holds += m.holds();
@@ -747,6 +748,10 @@ class GroundStation {
                      // sample (plan and prices) reaches only the UAV it is addressed to.
                      {"round_samples_received", rounds},
                      {"round_samples_received_per_step", rounds / steps},
+                     // States reach only the UAVs that could be within
+                     // radio range (planning/state_scope.h); hellos not counted.
+                     {"state_samples_received", states},
+                     {"state_samples_received_per_step", states / steps},
                      {"messages_dropped", dropped},
                      {"neighbour_misses", misses},
                      {"holds", holds},

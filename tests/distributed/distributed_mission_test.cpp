@@ -226,11 +226,13 @@ TEST(DistributedMission, BadDdsSamplesAreRefused) {
 // Liveliness is judged per UAV from its own samples: another participant
 // that merely holds a writer on uav4/state (and sends only refused samples)
 // must not keep UAV 4 alive once its agent is dead. Main waited the full
-// step timeout for it at every step (one step every ~6 s): 60 steps would
-// not fit in this test's timeout.
+// step timeout for it at every step (one step every ~6 s): 120 steps would
+// not fit in this test's timeout. The kill comes 0.3 s after the start,
+// at whatever step the mission is at by then (steps 15 to 30 here): UAV 4
+// must have reported none of the second half.
 TEST(DistributedMission, AForeignWriterDoesNotKeepADeadUavAlive) {
   const int domain = 100 + (static_cast<int>(::getpid()) % 50);
-  const fs::path file = scenario("paper-foreign-writer", 60), out = kWork / "foreign-writer";
+  const fs::path file = scenario("paper-foreign-writer", 120), out = kWork / "foreign-writer";
   const fs::path log = kWork / "foreign-writer.log", rc = kWork / "foreign-writer.rc";
   fs::remove(rc);
   ASSERT_EQ(shell(std::string(FORMATION_ROGUE_BIN) + " --domain " + std::to_string(domain) +
@@ -252,9 +254,9 @@ TEST(DistributedMission, AForeignWriterDoesNotKeepADeadUavAlive) {
   shell("kill $(cat " + (kWork / "rogue.pid").string() + ") 2> /dev/null");
   ASSERT_TRUE(fs::exists(rc)) << file_text(log);
   const auto r = results(out);
-  EXPECT_EQ(r["steps"].get<int>(), 60);
+  EXPECT_EQ(r["steps"].get<int>(), 120);
   EXPECT_EQ(r["lost_uavs"], nlohmann::json::array({4}));
-  EXPECT_GT(r["faults"]["outage_steps"]["4"].get<int>(), 30);
+  EXPECT_GT(r["faults"]["outage_steps"]["4"].get<int>(), 60);
   EXPECT_EQ(r["faults"]["assignment_epoch"].get<int>(), 1) << "lost once, reconfigured once";
   EXPECT_EQ(r["collisions"].get<int>(), 0);
 }
@@ -477,6 +479,14 @@ TEST(DistributedMission, DdsRunMatchesTheInProcessSwarmThroughTheFallbacks) {
       file_text(fs::path(FORMATION_PAPER_SCENARIO).parent_path() / "crossing-radio-600.yaml"),
       std::regex("duration: 120"), "duration: 25");
   expect_dds_run_matches_swarm(crossing);
+  // Its strangers start beyond each other's radio: their states are not
+  // sent (planning/state_scope.h), so the agents take fewer than the two
+  // per step from every other UAV that broadcast would give them.
+  const auto d = results(kWork / "dds-crossing-600");
+  const Csv t = read_csv(kWork / "dds-crossing-600" / "trajectory.csv");
+  int n = 0;
+  for (const auto& row : t.rows) n += row[t.column("t")] == "0";
+  EXPECT_LT(d["comms"]["state_samples_received_per_step"].get<double>(), 0.95 * 2.0 * n * (n - 1)) << n << " UAVs";
 }
 
 // Message loss on every link, a cut and a kill with its reconfiguration:
