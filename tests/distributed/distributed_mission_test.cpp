@@ -567,12 +567,26 @@ TEST(DistributedMission, BadFaultCommandsAreRefusedInTheEventLog) {
 // flown, says the run was interrupted, marks nobody lost, exits non-zero.
 TEST(DistributedMission, AnInterruptedRunKeepsItsData) {
   const fs::path file = scenario("paper-long", 2000);
-  const fs::path out = kWork / "interrupted", rc = kWork / "interrupted.rc";
+  const fs::path out = kWork / "interrupted", rc = kWork / "interrupted.rc", pid = kWork / "interrupted.pid";
+  const fs::path log = kWork / "interrupted.log";
   fs::remove(rc);
-  const std::string cmd = "(" + run_local(file, out) + " > " + (kWork / "interrupted.log").string() +
-                          " 2>&1 & pid=$!; sleep 6; kill -TERM $pid; wait $pid; echo $? > " + rc.string() + ")";
-  shell(cmd);
-  EXPECT_EQ(file_text(rc), "130\n") << file_text(kWork / "interrupted.log");
+  fs::remove(pid);
+  ASSERT_EQ(shell("(" + run_local(file, out) + " > " + log.string() + " 2>&1 & pid=$!; echo $pid > " + pid.string() +
+                  "; wait $pid; echo $? > " + rc.string() + ") &"),
+            0);
+  // Interrupted once it flies (discovery alone takes seconds under the
+  // sanitizers), a second into the mission.
+  bool started = false;
+  for (int i = 0; i < 900 && !started; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    started = file_text(log).find("mission start") != std::string::npos;
+  }
+  ASSERT_TRUE(started) << file_text(log);
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  shell("kill -TERM $(cat " + pid.string() + ")");
+  for (int i = 0; i < 600 && !fs::exists(rc); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // its one line written
+  EXPECT_EQ(file_text(rc), "130\n") << file_text(log);
   ASSERT_TRUE(fs::exists(out / "results.json")) << file_text(kWork / "interrupted.log");
   const auto r = results(out);
   EXPECT_TRUE(r["interrupted"].get<bool>());
