@@ -583,15 +583,19 @@ class UavAgent {
                                   0.8 * s_.time.dt * (round + 1) / opt_.rounds));
   }
 
+  // The live UAVs this one exchanges its states of `step` with
+  // (planning/state_scope.h): both sides of a pair decide alike.
+  std::set<int> state_scope(int step) const {
+    std::set<int> scope;
+    for (const auto& uav : s_.uavs)
+      if (uav.id != opt_.id && !dead_.count(uav.id) && planner_.exchanges_state(uav.id, step)) scope.insert(uav.id);
+    return scope;
+  }
+
   // One control step through the planner's round protocol
   // (planning/local_planner.h): round 0, the radio, rounds 1..R, fly.
   bool fly_step(int step) {
-    // The states of this step are exchanged with the UAVs in scope only
-    // (planning/state_scope.h): both sides of a pair decide alike.
-    std::set<int> expected;
-    for (const auto& uav : s_.uavs)
-      if (uav.id != opt_.id && !dead_.count(uav.id) && planner_.exchanges_state(uav.id, step))
-        expected.insert(uav.id);
+    const std::set<int> expected = state_scope(step);
     step_opened_ = Clock::now();
     const unsigned long long misses_before = misses_;
     const planning::LocalPlanner::Round0 r0 = planner_.open_step(step);
@@ -692,9 +696,7 @@ class UavAgent {
     report.epoch = planner_.epoch();
     // The report goes where the next step's round-0 state goes: receivers
     // fall back on it when that state is lost.
-    std::set<int> next;
-    for (const auto& uav : s_.uavs)
-      if (uav.id != opt_.id && planner_.exchanges_state(uav.id, step + 1)) next.insert(uav.id);
+    const std::set<int> next = state_scope(step + 1);
     const model::Control c = planner_.fly();
     publish_state(report, c, next);
     return true;

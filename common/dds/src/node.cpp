@@ -8,7 +8,6 @@
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <spdlog/spdlog.h>
 
-
 #include <algorithm>
 #include <atomic>
 #include <cctype>
@@ -202,7 +201,7 @@ std::string recipients_text(const std::optional<std::set<int>>& to) {
   return text.size() <= 2048 ? text : "*";
 }
 
-ContentFilter states_for(int id) { return {kRecipientsFilter, std::to_string(id), {}}; }
+ContentFilter states_for(int id) { return {kRecipientsFilter, std::to_string(id)}; }
 
 fdds::ContentFilteredTopic* Node::filtered(const std::string& name, const ContentFilter& filter) {
   // One filter per topic and participant: the filtered topic's name is
@@ -210,7 +209,7 @@ fdds::ContentFilteredTopic* Node::filtered(const std::string& name, const Conten
   const auto it = filtered_.find(name);
   if (it != filtered_.end()) return it->second;
   fdds::ContentFilteredTopic* topic = participant_->create_contentfilteredtopic(
-      name + "/filtered", topics_.at(name), filter.expression, filter.parameters, filter.filter_class.c_str());
+      name + "/filtered", topics_.at(name), filter.expression, {}, filter.filter_class.c_str());
   if (!topic) throw DdsError("cannot filter topic " + name + " by " + filter.expression);
   filtered_[name] = topic;
   return topic;

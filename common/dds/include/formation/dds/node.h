@@ -167,8 +167,8 @@ class Reader : public fdds::DataReaderListener {
   int alive_writers() const { return alive_writers_; }
   // Writers this reader has matched. A writer's own match count does not
   // imply this side's: discovery runs on both sides apart, and a sample that
-  // arrives before its reader knows the writer is dropped and only repaired
-  // at the writer's next heartbeat (3 s by default).
+  // arrives before its reader knows the writer is dropped, left to the
+  // reliability protocol to repair.
   int matched() const {
     fdds::SubscriptionMatchedStatus status;
     reader_->get_subscription_matched_status(status);
@@ -192,8 +192,8 @@ class Reader : public fdds::DataReaderListener {
   std::atomic<int> deadline_misses_{0};
 };
 
-// A reader's content filter: a filter class registered by every Node, its
-// expression and parameters. Fast DDS evaluates it at the writer, so a
+// A reader's content filter: a filter class registered by every Node and its
+// expression. Fast DDS evaluates it at the writer, so a
 // sample the reader would not take is not sent to it. (Fast DDS's own SQL
 // filters need the types' TypeObject code, which Debian's fastddsgen 2.9.1
 // generates but its fastcdr headers do not compile against.)
@@ -201,7 +201,6 @@ inline constexpr const char* kRecipientsFilter = "FORMATION_RECIPIENTS";
 struct ContentFilter {
   std::string filter_class;
   std::string expression;
-  std::vector<std::string> parameters;
 };
 
 // A state's recipients on the wire (UavState::recipients): ",3,7," for UAVs
