@@ -235,6 +235,7 @@ TEST(DistributedMission, AForeignWriterDoesNotKeepADeadUavAlive) {
   const fs::path file = scenario("paper-foreign-writer", 120), out = kWork / "foreign-writer";
   const fs::path log = kWork / "foreign-writer.log", rc = kWork / "foreign-writer.rc";
   fs::remove(rc);
+  fs::remove(log);  // a previous run's "mission start" must not count
   ASSERT_EQ(shell(std::string(FORMATION_ROGUE_BIN) + " --domain " + std::to_string(domain) +
                   " --mission 5eed --victim 4 --seconds 150 > /dev/null 2>&1 & echo $! > " +
                   (kWork / "rogue.pid").string()),
@@ -242,12 +243,7 @@ TEST(DistributedMission, AForeignWriterDoesNotKeepADeadUavAlive) {
   ASSERT_EQ(shell("(" + run_local(file, out, "--domain " + std::to_string(domain) + " --mission 5eed") + " > " + log.string() +
                   " 2>&1; echo $? > " + rc.string() + ") &"),
             0);
-  bool started = false;
-  for (int i = 0; i < 600 && !started; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    started = file_text(log).find("mission start") != std::string::npos;
-  }
-  ASSERT_TRUE(started) << file_text(log);
+  ASSERT_TRUE(wait_for_text(log, "mission start", 60)) << file_text(log);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   shell("pkill -KILL -f '[u]av_agent --scenario " + file.string() + " --id 4 '");
   for (int i = 0; i < 1500 && !fs::exists(rc); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
@@ -571,17 +567,13 @@ TEST(DistributedMission, AnInterruptedRunKeepsItsData) {
   const fs::path log = kWork / "interrupted.log";
   fs::remove(rc);
   fs::remove(pid);
+  fs::remove(log);  // a previous run's "mission start" must not count
   ASSERT_EQ(shell("(" + run_local(file, out) + " > " + log.string() + " 2>&1 & pid=$!; echo $pid > " + pid.string() +
                   "; wait $pid; echo $? > " + rc.string() + ") &"),
             0);
   // Interrupted once it flies (discovery alone takes seconds under the
   // sanitizers), a second into the mission.
-  bool started = false;
-  for (int i = 0; i < 900 && !started; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    started = file_text(log).find("mission start") != std::string::npos;
-  }
-  ASSERT_TRUE(started) << file_text(log);
+  ASSERT_TRUE(wait_for_text(log, "mission start", 90)) << file_text(log);
   std::this_thread::sleep_for(std::chrono::seconds(1));
   shell("kill -TERM $(cat " + pid.string() + ")");
   for (int i = 0; i < 600 && !fs::exists(rc); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +13,7 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "formation/model/metrics.h"
@@ -77,6 +79,15 @@ inline std::string file_text(const fs::path& path) {  // empty when missing
   std::stringstream text;
   text << in.rdbuf();
   return text.str();
+}
+
+// Whether `text` appears in the file at `log` within `seconds` (polled).
+inline bool wait_for_text(const fs::path& log, const std::string& text, int seconds) {
+  for (int i = 0; i < seconds * 10; ++i) {
+    if (file_text(log).find(text) != std::string::npos) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  return false;
 }
 
 inline std::string run_local(const fs::path& scenario_file, const fs::path& out, const std::string& options = "") {

@@ -28,14 +28,6 @@ int agent_pid(const fs::path& file, int id) {
   return pid;
 }
 
-bool wait_for_text(const fs::path& log, const std::string& text, int seconds) {
-  for (int i = 0; i < seconds * 10; ++i) {
-    if (file_text(log).find(text) != std::string::npos) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
-  return false;
-}
-
 // Launches `command` in the background; returns the file its exit code goes to.
 fs::path launch(const std::string& name, const std::string& command) {
   const fs::path rc = kWork / (name + ".rc");
