@@ -1,11 +1,14 @@
 #pragma once
 // What an agent has heard from the others, filled from the DDS threads and
-// read by the agent loop. Every state, plan and price sample is kept under
-// its (step, round) for the last few steps, so the agent uses exactly the
-// round it asks for even when a faster neighbour has already published the
-// next one: that is what makes two lockstep runs identical.
+// read by the agent loop. Every state, plan and price sample arrives here
+// decoded and checked (dds_exchange.cpp: a refused sample never gets this
+// far) and is kept under its (step, round) for the last few steps, so the
+// agent uses exactly the round it asks for even when a faster neighbour has
+// already published the next one: that is what makes two lockstep runs
+// identical.
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <deque>
@@ -18,13 +21,7 @@
 #include "formation.h"
 #include "formation/dds/conversions.h"
 #include "formation/planning/history.h"
-
-namespace formation::msg {
-// The stamps planning::History orders the wire samples by.
-inline planning::Stamp stamp_of(const UavState& m) { return {m.step(), m.round()}; }
-inline planning::Stamp stamp_of(const PredictedPlan& m) { return {m.step(), m.round()}; }
-inline planning::Stamp stamp_of(const DualPrices& m) { return {m.step(), m.round()}; }
-}  // namespace formation::msg
+#include "formation/planning/messages.h"
 
 namespace formation::agent {
 
@@ -32,9 +29,9 @@ using planning::History;
 using planning::Stamp;
 
 struct Heard {
-  History<msg::UavState> states;
-  History<msg::PredictedPlan> plans;
-  History<msg::DualPrices> prices;
+  History<planning::StateMessage> states;
+  History<planning::PlanMessage> plans;
+  History<planning::PriceMessage> prices;
   std::chrono::steady_clock::time_point received;
 };
 
@@ -52,27 +49,30 @@ class Mailbox {
  public:
   // `received` is the time of the newest sample of any kind from that UAV:
   // how its silence is judged, from its own samples only.
-  void put_state(const msg::UavState& s) {
+  void put_state(const planning::StateMessage& s) {
     std::lock_guard lock(mutex_);
-    Heard& h = heard_[s.id()];
+    Heard& h = heard_[s.id];
     h.states.put(s);
     h.received = std::chrono::steady_clock::now();
     ++received_;
-    if (s.step() >= 0) ++state_received_;
+    if (s.step >= 0) ++state_received_;
     wake();
   }
-  // A round sample (checked: dds::check_round): its plan and its prices,
-  // kept apart, as the radio loses them apart (planning/radio.h).
-  void put_round(const msg::RoundData& r) {
+  // A round sample: its plan and its prices, kept apart, as the radio loses
+  // them apart (planning/radio.h).
+  void put_round(const planning::PlanMessage& plan, const planning::PriceMessage& prices) {
     std::lock_guard lock(mutex_);
-    Heard& h = heard_[r.id()];
-    h.plans.put(r.plan());
-    h.prices.put(r.prices());
+    Heard& h = heard_[plan.id];
+    h.plans.put(plan);
+    h.prices.put(prices);
     h.received = std::chrono::steady_clock::now();
     ++received_;
     ++round_received_;
     wake();
   }
+  // A state or round sample refused on arrival (counted, never stored).
+  void refuse() { ++refused_samples_; }
+  unsigned long long refused_samples() const { return refused_samples_.load(); }
   // The ground station's track of one UAV (formation/tracks).
   void put_track(const msg::UavState& s) {
     std::lock_guard lock(mutex_);
@@ -247,6 +247,7 @@ class Mailbox {
   std::map<std::string, msg::Threat> threats_;
   int threat_revision_ = -1;
   unsigned long long refused_commands_ = 0;
+  std::atomic<unsigned long long> refused_samples_{0};
   unsigned long long threat_updates_ = 0, threat_updates_seen_ = 0;
   std::map<int, int> required_revision_;
   std::deque<PendingCommand> commands_;

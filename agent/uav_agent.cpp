@@ -28,17 +28,14 @@
 #include "formation/model/vehicle.h"
 #include "formation/planning/local_planner.h"
 #include "formation/planning/radio.h"
+#include "formation/planning/step_runner.h"
+#include "dds_exchange.h"
 #include "mailbox.h"
 
 namespace {
 
 using namespace formation;
 using Clock = std::chrono::steady_clock;
-using agent::Heard;
-using agent::Stamp;
-using formation::dds::finite;
-using formation::dds::from_msg;
-using formation::dds::to_msg;
 
 std::atomic<bool> g_interrupted{false};
 void on_signal(int) { g_interrupted = true; }
@@ -72,30 +69,10 @@ class UavAgent {
     for (const auto& uav : s_.uavs) members_.insert(uav.id);
     for (const auto& pair : s_.links.pairs) radio_.set_loss(pair.a, pair.b, pair.loss);
     node_.set_minimum_deadline(3.0 * s_.time.dt);
-    state_w_ = node_.writer(formation::dds::state_topic(id));
-    // Plans and prices go to each neighbour on its own topic (neighbour-only
-    // delivery): a writer per possible receiver, a reader per possible sender,
-    // all made now so that none is still being discovered mid-mission.
-    for (const auto& uav : s_.uavs)
-      if (uav.id != id) round_to_[uav.id] = node_.writer(formation::dds::round_topic(id, uav.id));
-    // Every sample is checked on arrival by its one contract (conversions.h,
-    // planning/messages.h); a refused sample is counted and never stored.
-    const int K = s_.time.horizon;
-    for (const auto& uav : s_.uavs) {
-      if (uav.id == id) continue;
-      const int other = uav.id;
-      // Only the states that name this UAV, filtered at the writer
-      // (planning/state_scope.h): the rest would be beyond radio range.
-      state_from_[other] = node_.reader(
-          formation::dds::state_topic(other),
-          [this, other](const msg::UavState& m) {
-            if (accept(formation::dds::check_uav_state(m, other))) mail_.put_state(m);
-          },
-          formation::dds::states_for(id));
-      round_from_[other] = node_.reader(formation::dds::round_topic(other, id), [this, other, K](const msg::RoundData& m) {
-        if (accept(formation::dds::check_round(m, other, K))) mail_.put_round(m);
-      });
-    }
+    exchange_ = std::make_unique<agent::DdsExchange>(
+        node_, mail_, s_, id, [this](int step, int round) { return round_deadline(step, round); }, silence());
+    exchange_->decorate_states([this](msg::UavState& m) { fill_report(m); });
+    runner_ = std::make_unique<planning::StepRunner>(planner_, *exchange_, radio_);
     threat_reader_ = node_.reader(formation::dds::threat_topic(), [this](const msg::Threat& m) {
       const auto parsed = formation::dds::from_msg(m);
       if (!parsed.threat) {
@@ -184,12 +161,6 @@ class UavAgent {
     return settings;
   }
 
-  bool accept(const std::string& refusal) {
-    if (refusal.empty()) return true;
-    ++rejected_;
-    return false;
-  }
-
   // This machine's system clock (shifted by --clock-offset-ms, the fault
   // injection of a clock that is not synchronised).
   std::chrono::system_clock::time_point system_now() const {
@@ -243,10 +214,7 @@ class UavAgent {
     // yet is dropped). The ground station starts the mission only when
     // every agent says so.
     const auto peers_matched = [&] {
-      int matched = n;
-      for (const auto& [peer, w] : round_to_)
-        if (w->matched() < 1 || round_from_.at(peer)->matched() < 1 || state_from_.at(peer)->matched() < 1)
-          --matched;
+      int matched = exchange_->peers_matched() + 1;
       // The ground station counts as matched once its commands and threats
       // reach this agent: the step-0 command it sends on the last hello
       // would otherwise wait for this side's discovery, and the others'
@@ -255,7 +223,7 @@ class UavAgent {
       // and in the one that named it, the late agent was the last to join,
       // its hello sent the moment its own endpoints matched.
       if (command_reader_->matched() < 1 || threat_reader_->matched() < 1) --matched;
-      return std::min(matched, state_w_->matched());
+      return std::min(matched, exchange_->state_readers());
     };
     bool all_participants = false;
     const auto say_participants = [&] {
@@ -296,13 +264,7 @@ class UavAgent {
         spdlog::warn("ground station lost before the start; stopping");
         return Joined::kFailed;
       }
-      planning::StateMessage hello;
-      hello.id = opt_.id;
-      hello.step = -1;
-      hello.position = planner_.state().position();
-      hello.heading = planner_.state().pose[3];
-      hello.speed = planner_.state().speed;
-      publish_state(hello, {});
+      exchange_->send_state(runner_->hello(), model::Control{}, std::nullopt);
       const auto poll = Clock::now() + std::chrono::milliseconds(100);
       if (opt_.realtime) {
         if (const auto epoch = mail_.wait_for_epoch(poll)) {
@@ -332,10 +294,7 @@ class UavAgent {
     now = std::min(now, s_.time.steps());
     spdlog::warn("{} steps behind at step {}, flying them on the last plan", now - step,
                  step);
-    for (int k = step; k < now; ++k) {
-      planner_.open_step(k);
-      planner_.fly();
-    }
+    for (int k = step; k < now; ++k) runner_->coast(k);
     return now;
   }
 
@@ -403,7 +362,6 @@ class UavAgent {
     for (const auto& c : mail_.take_commands(step)) {
       if (c.kind == CommandKind::kKill) {
         if (c.uavs[0] == opt_.id) killed_ = true;
-        dead_.insert(c.uavs[0]);
         radio_.kill(c.uavs[0]);
       } else if (c.kind == CommandKind::kCut) {
         radio_.cut(c.uavs[0], c.uavs[1]);
@@ -431,80 +389,37 @@ class UavAgent {
     planner_.set_threats(std::move(threats));
   }
 
-  bool publish(auto& writer, const auto& sample) {
-    const auto t0 = Clock::now();
-    const bool ok = writer->write(sample);
-    if (ok) ++sent_;
-    publish_s_ += seconds_since(t0);
-    return ok;
-  }
-
-  // A state sample: round 0 (the state at the step's start), or the report
-  // (round −1) with the control applied over the step and the counters.
-  // `to`: the UAVs this state is for (nullopt: everyone); the ground
-  // station takes every state.
-  void publish_state(const planning::StateMessage& state, const model::Control& applied,
-                     const std::optional<std::set<int>>& to = std::nullopt) {
-    msg::UavState m = formation::dds::to_msg(state);
-    m.recipients(formation::dds::recipients_text(to));
-    const bool report = state.round < 0;
-    m.sim_time(std::max(0, state.step) * s_.time.dt);
-    if (report) m.speed(applied.v);
-    m.omega(applied.omega);
-    m.vz(applied.vz);
+  // The report fields of a state sample: this UAV's figures so far
+  // (planning/telemetry.h) and the transport's, summed by the ground station.
+  void fill_report(msg::UavState& m) {
+    const planning::Telemetry& t = runner_->telemetry();
     m.role(model::to_string(s_.uavs[planner_.index()].role));
-    for (const auto& [other, d] : link_table_) {
+    for (const auto& [other, d] : planner_.heard()) {
       msg::LinkEntry e;
       e.neighbour(other);
       e.distance(d);
       e.usable(true);
       m.links().push_back(e);
     }
-    m.sent(sent_ + 1);
     m.received(mail_.received());
     m.round_received(mail_.round_received());
     m.state_received(mail_.state_received());
-    m.dropped(dropped_ + rejected_ + mail_.refused_commands());
+    m.dropped(dropped_ + rejected_ + exchange_->refused() + t.refused + mail_.refused_commands());
     m.foreign(node_.foreign_samples());
-    m.misses(misses_);
-    m.holds(holds_);
-    m.split_shortfalls(split_shortfalls_);
-    m.max_split_shortfall_m(max_split_shortfall_m_);
-    m.mean_age_s(age_n_ ? age_sum_ / age_n_ : 0.0);
-    m.solve_ms(last_solve_ms_);
-    m.solver_status(last_status_);
-    m.solve_s(solve_s_);
-    m.wait_s(wait_s_);
-    m.publish_s(publish_s_);
-    m.bytes_sent(bytes_sent());
+    m.misses(t.misses());
+    m.holds(t.holds);
+    m.split_shortfalls(t.split_shortfalls);
+    m.max_split_shortfall_m(t.max_split_shortfall_m);
+    m.mean_age_s(exchange_->mean_age_s());
+    m.solve_ms(t.last_solve_ms);
+    m.solver_status(t.last_status);
+    m.solve_s(t.plan_s);
+    m.wait_s(wait_s_ + exchange_->wait_s());
+    m.publish_s(exchange_->publish_s());
+    m.bytes_sent(exchange_->bytes_sent());
     m.bytes_received(node_.bytes_received());
     m.station_delay_s(station_delay_s_.load());
     m.sent_unix_ns(system_now_ns());
-    publish(state_w_, m);
-  }
-
-  unsigned long long bytes_sent() const {
-    unsigned long long bytes = state_w_->bytes_written();
-    for (const auto& [to, w] : round_to_) bytes += w->bytes_written();
-    return bytes;
-  }
-
-  // To the planner's recipients of this step only; each gets the prices of
-  // its own couplings with this UAV (the only ones it reads), not all of them.
-  void publish_plan_and_prices(const planning::PlanMessage& plan, const planning::PriceMessage& prices) {
-    for (int to : planner_.recipients()) {
-      const auto w = round_to_.find(to);
-      if (w == round_to_.end()) continue;
-      planning::PriceMessage theirs = prices;
-      std::erase_if(theirs.couplings, [to](const planning::CouplingPrice& c) { return c.other != to; });
-      publish(w->second, formation::dds::round_sample(plan, theirs));
-    }
-  }
-
-  // Message loss (planning/radio.h): a sample the radio loses is passed over
-  // for the newest older one, exactly as the in-process swarm does.
-  auto kept_by_radio(int sender, planning::Channel channel) const {
-    return [this, sender, channel](Stamp at) { return !radio_.drops(opt_.id, sender, channel, at.step, at.round); };
   }
 
   // Lockstep: the ground station's command writer was alive and is not any
@@ -520,60 +435,9 @@ class UavAgent {
   }
   static constexpr auto kGroundStationGrace = std::chrono::seconds(5);
 
-  // A UAV is silent when none of its own samples arrived for the silence
-  // time, counted from its last sample or the start of this step, whichever
-  // is later (after a pause of the whole formation nobody is silent yet).
-  // Judged from its samples, not from DDS writer liveliness: another
-  // participant's writer on its topic must not keep it alive.
-  bool silent_in(const std::map<int, Heard>& heard, int id) const {
-    const auto it = heard.find(id);
-    if (it == heard.end()) return false;
-    return Clock::now() - std::max(it->second.received, step_opened_) > silence();
-  }
   Clock::duration silence() const {
     const double s = opt_.realtime ? std::max(1.0, 3.0 * s_.time.dt) : std::max(1.0, opt_.timeout_ms / 1000.0);
     return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
-  }
-
-  // Waits until every UAV in `who` has published its data of (step, round)
-  // (its state of round 0, or its plan and prices of the round), or the
-  // deadline passes; what is missing is then replaced by older data.
-  enum class Awaiting { kStates, kPlansAndPrices };
-  void wait_round(int step, int round, Awaiting what, const std::set<int>& who, Clock::time_point deadline) {
-    const auto t0 = Clock::now();
-    const Stamp want = Stamp::of(step, round);
-    const auto delivered = [&](const std::map<int, Heard>& heard, int id) {
-      const auto it = heard.find(id);
-      if (it == heard.end()) return false;
-      const Heard& h = it->second;
-      if (what == Awaiting::kStates) return h.states.reached(want);
-      return h.plans.reached(want) && h.prices.reached(want);
-    };
-    // A UAV that made a wait expire, or is silent, is late: it is not waited
-    // for again until it has caught up (reported the previous step), so a
-    // paused or slow agent costs the others one round deadline, not one per
-    // round.
-    mail_.with_heard([&](const std::map<int, Heard>& heard) {
-      for (auto it = late_.begin(); it != late_.end();) {
-        const auto h = heard.find(*it);
-        const bool caught_up = h != heard.end() && h->second.states.reached(Stamp::of(step - 1, -1));
-        it = caught_up ? late_.erase(it) : std::next(it);
-      }
-      for (int id : who)
-        if (!delivered(heard, id) && silent_in(heard, id)) late_.insert(id);
-      return 0;
-    });
-    mail_.wait_until(deadline, [&](const std::map<int, Heard>& heard) {
-      for (int id : who)
-        if (!late_.count(id) && !delivered(heard, id)) return false;
-      return true;
-    });
-    mail_.with_heard([&](const std::map<int, Heard>& heard) {
-      for (int id : who)
-        if (!delivered(heard, id)) late_.insert(id);
-      return 0;
-    });
-    wait_s_ += seconds_since(t0);
   }
 
   Clock::time_point round_deadline(int step, int round) const {
@@ -583,122 +447,30 @@ class UavAgent {
                                   0.8 * s_.time.dt * (round + 1) / opt_.rounds));
   }
 
-  // The live UAVs this one exchanges its states of `step` with
-  // (planning/state_scope.h): both sides of a pair decide alike.
-  std::set<int> state_scope(int step) const {
-    std::set<int> scope;
-    for (const auto& uav : s_.uavs)
-      if (uav.id != opt_.id && !dead_.count(uav.id) && planner_.exchanges_state(uav.id, step)) scope.insert(uav.id);
-    return scope;
-  }
-
-  // One control step through the planner's round protocol
-  // (planning/local_planner.h): round 0, the radio, rounds 1..R, fly.
+  // One control step through the round protocol (planning/step_runner.h),
+  // then what the agent logs of it.
   bool fly_step(int step) {
-    const std::set<int> expected = state_scope(step);
-    step_opened_ = Clock::now();
-    const unsigned long long misses_before = misses_;
-    const planning::LocalPlanner::Round0 r0 = planner_.open_step(step);
-    publish_state(r0.state, {}, expected);
-    wait_round(step, 0, Awaiting::kStates, expected, round_deadline(step, 0));
-
-    // The newest state of everyone at or before round 0; the radio inside
-    // the planner decides who is heard, the rest of their samples of this
-    // step are discarded as a radio would lose them.
-    std::map<int, planning::StateMessage> states;
-    mail_.with_heard([&](const std::map<int, Heard>& heard) {
-      for (const auto& [id, h] : heard) {
-        const msg::UavState* st = h.states.at_or_before(Stamp::of(step, 0), kept_by_radio(id, planning::Channel::kState));
-        if (!st || dead_.count(id)) continue;
-        states[id] = from_msg(*st);
-      }
-      return 0;
-    });
-    const std::vector<int> unheard = planner_.begin_step(states, radio_);
-    link_table_ = planner_.heard();
-    for (const auto& [id, d] : link_table_)
-      if (states.at(id).step != step || states.at(id).round != 0) ++misses_;
-    // Round 0's plan and prices (fixed by open_step) go out once the planner
-    // knows whom to send them to; the couplings' senders are awaited.
-    const std::set<int>& awaited = planner_.awaited();
-    publish_plan_and_prices(r0.plan, r0.prices);
-    wait_round(step, 0, Awaiting::kPlansAndPrices, awaited, round_deadline(step, 0));
-
-    for (int round = 1; round <= opt_.rounds; ++round) {
-      // Exactly the neighbours' round − 1 (or, if late, their newest older data).
-      const Stamp want = Stamp::of(step, round - 1);
-      std::map<int, planning::PlanMessage> plans;
-      std::map<int, planning::PriceMessage> prices;
-      mail_.with_heard([&](const std::map<int, Heard>& heard) {
-        for (int id : awaited) {
-          const auto it = heard.find(id);
-          if (it == heard.end()) continue;
-          const Heard& h = it->second;
-          if (const msg::PredictedPlan* plan = h.plans.at_or_before(want, kept_by_radio(id, planning::Channel::kPlan)))
-            plans[id] = from_msg(*plan);
-          if (const msg::DualPrices* price = h.prices.at_or_before(want, kept_by_radio(id, planning::Channel::kPrices)))
-            if (auto p = from_msg(*price).prices) prices[id] = std::move(*p);
-          age_sum_ += std::chrono::duration<double>(Clock::now() - h.received).count();
-          ++age_n_;
-        }
-        return 0;
-      });
-      std::map<int, planning::NeighbourRound> inputs;
-      for (const auto& [id, plan] : plans) inputs[id].plan = &plan;
-      for (const auto& [id, price] : prices) inputs[id].prices = &price;
-      const auto solve_start = Clock::now();
-      const planning::RoundReport report = planner_.plan_round(round, inputs);
-      solve_s_ += seconds_since(solve_start);
-      misses_ += report.stale;
-      rejected_ += report.refused;
-      holds_ += report.held;
-      if (report.split_shortfall_m > 1e-3) {
-        ++split_shortfalls_;
-        max_split_shortfall_m_ = std::max(max_split_shortfall_m_, report.split_shortfall_m);
-        spdlog::warn("step {} round {}: plan misses a collision split row by {:.2f} m",
-                     step, round, report.split_shortfall_m);
-      }
-      for (const auto& why : report.refusals)
-        if (++logged_refusals_ <= 3) spdlog::warn("input refused: {}", why);
-      last_solve_ms_ = report.solve_ms;
-      last_status_ = report.solved ? static_cast<int>(report.outcome) : 0;
-      if (round < opt_.rounds) {
-        publish_plan_and_prices(planner_.plan_message(), planner_.price_message());
-        wait_round(step, round, Awaiting::kPlansAndPrices, awaited, round_deadline(step, round));
-      }
-    }
+    const planning::StepReport& report = runner_->run(step, opt_.rounds);
     // What the radio lost this step (the samples that arrived by now).
-    mail_.with_heard([&](const std::map<int, Heard>& heard) {
-      for (int id : unheard) {
-        const Heard& h = heard.at(id);
-        dropped_ += h.states.count_step(step) + h.plans.count_step(step) + h.prices.count_step(step);
-      }
-      return 0;
-    });
+    for (int id : report.unheard) dropped_ += exchange_->samples_of_step(id, step);
+    int misses = report.state_misses;
+    for (const planning::RoundReport& round : report.rounds) {
+      misses += round.stale;
+      if (round.split_shortfall_m > planning::kShortfallTolerance_m)
+        spdlog::warn("step {}: plan misses a collision split row by {:.2f} m", step, round.split_shortfall_m);
+      for (const auto& why : round.refusals)
+        if (++logged_refusals_ <= 3) spdlog::warn("input refused: {}", why);
+    }
     // A miss makes the step differ from the in-process swarm's (lockstep) or
     // flies on older data (real time): said for the first steps it happens
     // in, then only counted (results.json, comms.neighbour_misses).
-    if (misses_ > misses_before && ++steps_with_misses_ <= 3) {
+    if (misses > 0 && ++steps_with_misses_ <= 3) {
       std::string who;
-      for (int id : late_) who += (who.empty() ? "uav " : ", uav ") + std::to_string(id);
-      spdlog::warn("step {}: {} neighbour samples missed their round{}{}{}", step, misses_ - misses_before,
+      for (int id : exchange_->late()) who += (who.empty() ? "uav " : ", uav ") + std::to_string(id);
+      spdlog::warn("step {}: {} neighbour samples missed their round{}{}{}", step, misses,
                    who.empty() ? "" : " (late: ", who, who.empty() ? "" : ")");
       if (steps_with_misses_ == 3) spdlog::warn("further steps with misses only counted");
     }
-    // Fly the first control of the plan; report what was flown.
-    planning::StateMessage report;
-    report.id = opt_.id;
-    report.step = step;
-    report.round = -1;
-    report.position = planner_.state().position();
-    report.heading = planner_.state().pose[3];
-    report.alive = planner_.state().alive;
-    report.epoch = planner_.epoch();
-    // The report goes where the next step's round-0 state goes: receivers
-    // fall back on it when that state is lost.
-    const std::set<int> next = state_scope(step + 1);
-    const model::Control c = planner_.fly();
-    publish_state(report, c, next);
     return true;
   }
 
@@ -712,30 +484,20 @@ class UavAgent {
   Clock::time_point joined_ = Clock::now();  // just before the participant is made
   formation::dds::Node node_;
   planning::LocalPlanner planner_;
-  std::unique_ptr<formation::dds::Writer<msg::UavState>> state_w_;
-  std::map<int, std::unique_ptr<formation::dds::Writer<msg::RoundData>>> round_to_;  // by receiver
-  std::map<int, formation::dds::Reader<msg::RoundData>*> round_from_;  // by sender
-  std::map<int, formation::dds::Reader<msg::UavState>*> state_from_;   // by sender
+  // After the node: its writers and readers go before the participant.
+  std::unique_ptr<agent::DdsExchange> exchange_;
+  std::unique_ptr<planning::StepRunner> runner_;
   formation::dds::Reader<msg::Command>* command_reader_ = nullptr;
   formation::dds::Reader<msg::Threat>* threat_reader_ = nullptr;
-  std::map<int, double> link_table_;
-  std::set<int> dead_;
   std::set<int> members_;  // of the assignment in force (every UAV of the file at first)
-  std::set<int> late_;     // UAVs that made a wait expire and have not caught up since
-  Clock::time_point step_opened_ = Clock::now();
   bool ground_station_away_ = false;
   int first_step_ = 0;
   bool killed_ = false;
   long long epoch_ns_ = 0;
   int steps_with_misses_ = 0;
-  unsigned long long sent_ = 0, dropped_ = 0, misses_ = 0, holds_ = 0, logged_refusals_ = 0, split_shortfalls_ = 0;
-  double max_split_shortfall_m_ = 0;
-  double solve_s_ = 0, wait_s_ = 0, publish_s_ = 0;
-  double age_sum_ = 0, last_solve_ms_ = 0;
-  long age_n_ = 0;
-  int last_status_ = 0;
+  unsigned long long dropped_ = 0, logged_refusals_ = 0;
+  double wait_s_ = 0;  // waiting for the ground station's steps (the exchange counts its own)
 };
-
 }  // namespace
 
 int main(int argc, char** argv) {

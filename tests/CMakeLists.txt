@@ -196,6 +196,7 @@ if(FORMATION_BUILD_TESTS)
     planning/local_planner_test.cpp
     planning/messages_test.cpp
     planning/state_scope_test.cpp
+    planning/step_runner_test.cpp
     planning/swarm_test.cpp)
   target_compile_definitions(planning_tests PRIVATE
     FORMATION_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")

@@ -8,7 +8,9 @@ add_library(formation_planning STATIC
   src/local_planner.cpp
   src/messages.cpp
   src/radio.cpp
+  src/memory_exchange.cpp
   src/state_scope.cpp
+  src/step_runner.cpp
   src/swarm.cpp)
 add_library(formation::planning ALIAS formation_planning)
 target_include_directories(formation_planning

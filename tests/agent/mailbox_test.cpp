@@ -13,44 +13,44 @@ using formation::agent::Mailbox;
 using formation::agent::Stamp;
 namespace msg = formation::msg;
 
-msg::PredictedPlan plan(int id, int step, int round) {
-  msg::PredictedPlan p;
-  p.id(id);
-  p.step(step);
-  p.round(round);
+formation::planning::PlanMessage plan(int id, int step, int round) {
+  formation::planning::PlanMessage p;
+  p.id = id;
+  p.step = step;
+  p.round = round;
   return p;
 }
 
 TEST(Mailbox, ARoundReadsExactlyTheRoundItAsksFor) {
-  History<msg::PredictedPlan> h;
+  History<formation::planning::PlanMessage> h;
   for (int round = 0; round < 3; ++round) h.put(plan(2, 5, round));
   // A faster neighbour has already published round 2: round 1 is still there.
   const auto* p = h.at_or_before(Stamp::of(5, 1));
   ASSERT_NE(p, nullptr);
-  EXPECT_EQ(p->round(), 1);
+  EXPECT_EQ(p->round, 1);
   EXPECT_TRUE(h.reached(Stamp::of(5, 2)));
   EXPECT_FALSE(h.reached(Stamp::of(6, 0)));
 }
 
 TEST(Mailbox, ALateNeighbourFallsBackToItsNewestOlderSample) {
-  History<msg::PredictedPlan> h;
+  History<formation::planning::PlanMessage> h;
   h.put(plan(2, 4, 1));
   const auto* p = h.at_or_before(Stamp::of(5, 2));
   ASSERT_NE(p, nullptr);
-  EXPECT_EQ(p->step(), 4);
+  EXPECT_EQ(p->step, 4);
   EXPECT_EQ(h.at_or_before(Stamp::of(3, 0)), nullptr);
 }
 
 TEST(Mailbox, TheReportEndsItsStep) {
-  History<msg::PredictedPlan> h;
+  History<formation::planning::PlanMessage> h;
   h.put(plan(2, 5, -1));  // round −1: after every exchange round of step 5
   h.put(plan(2, 5, 2));
-  EXPECT_EQ(h.at_or_before(Stamp::of(5, 2))->round(), 2);
-  EXPECT_EQ(h.at_or_before(Stamp::of(6, 0))->round(), -1);
+  EXPECT_EQ(h.at_or_before(Stamp::of(5, 2))->round, 2);
+  EXPECT_EQ(h.at_or_before(Stamp::of(6, 0))->round, -1);
 }
 
 TEST(Mailbox, OldStepsAreForgotten) {
-  History<msg::PredictedPlan> h;
+  History<formation::planning::PlanMessage> h;
   for (int step = 0; step < 10; ++step) h.put(plan(2, step, 0));
   EXPECT_EQ(h.count_step(9), 1);
   EXPECT_EQ(h.count_step(2), 0);  // more than kSteps behind the newest

@@ -13,7 +13,9 @@
 
 #include "formation/model/formation_problem.h"
 #include "formation/planning/fault_state.h"
-#include "formation/planning/history.h"
+#include "formation/planning/memory_exchange.h"
+#include "formation/planning/step_runner.h"
+#include "formation/planning/telemetry.h"
 
 namespace formation::planning {
 
@@ -21,17 +23,10 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-
-// What a receiver keeps of one sender (history.h), as the agents' mailbox does.
-struct Heard {
-  History<StateMessage> states;
-  History<PlanMessage> plans;
-  History<PriceMessage> prices;
-};
-
-// The swarm's state between steps: planners by scenario index (null once
-// killed), the faults (radio and membership, as the ground station keeps
-// them) and what every sender has published, for the last few steps.
+// The swarm's state between steps: one planner and its step runner per
+// UAV by scenario index (null once killed), the faults (radio and
+// membership, as the ground station keeps them) and the in-memory network
+// every runner sends into.
 class Swarm {
  public:
   Swarm(const model::Scenario& s, const SwarmOptions& options)
@@ -39,18 +34,17 @@ class Swarm {
     PlannerSettings settings;
     settings.solver = solver_settings_for(s);
     settings.price_weight = options.price_weight;
-    for (const auto& uav : s.uavs) planners_.push_back(std::make_unique<LocalPlanner>(s, uav.id, settings));
+    for (const auto& uav : s.uavs) {
+      Member m;
+      m.planner = std::make_unique<LocalPlanner>(s, uav.id, settings);
+      m.runner = std::make_unique<StepRunner>(*m.planner, network_.port(uav.id), faults_.radio());
+      members_.push_back(std::move(m));
+    }
     for (const auto& t : s.threats) was_active_.push_back(t.active_at(0));
     // The agents' hello (step −1), which a receiver keeps like any state.
-    for (auto& p : planners_) {
-      StateMessage hello;
-      hello.id = p->id();
-      hello.step = -1;
-      hello.position = p->state().position();
-      hello.heading = p->state().pose[3];
-      hello.speed = p->state().speed;
-      heard_[p->id()].states.put(hello);
-    }
+    for (auto& m : members_)
+      network_.port(m.planner->id()).send_state(m.runner->hello(), model::Control{}, std::nullopt);
+    network_.deliver();
   }
 
   // Faults fall due as the ground station applies them: at the first step
@@ -63,12 +57,12 @@ class Swarm {
       if (applied_.count(f) || fault.at > t + 1e-9) continue;
       applied_.insert(f);
       const std::string refusal = faults_.apply(fault);
-      if (refusal.empty() && fault.kind == "kill_uav") planners_[s_.uav_index(fault.uavs[0])].reset();
+      if (refusal.empty() && fault.kind == "kill_uav") retire(s_.uav_index(fault.uavs[0]));
       if (log) log->events.push_back({t, step, "scenario", describe(fault), refusal.empty() ? "applied" : "refused: " + refusal});
     }
     if (auto a = faults_.take_new_assignment()) {
-      for (auto& p : planners_)
-        if (p) p->set_assignment(*a);
+      for (auto& m : members_)
+        if (m.planner) m.planner->set_assignment(*a);
       if (log) {
         ++log->reconfigurations;
         log->events.push_back({t, step, "reconfiguration", "epoch " + std::to_string(a->epoch), describe(*a)});
@@ -88,162 +82,137 @@ class Swarm {
       was_active_[i] = active;
     }
     if (!changed || s_.threats.empty()) return;
-    for (auto& p : planners_)
-      if (p) p->set_threats(s_.threats);
+    for (auto& m : members_)
+      if (m.planner) m.planner->set_threats(s_.threats);
   }
 
-  // Round 0 and the radio: everyone publishes; each hears the newest state
-  // of every other at or before round 0 that its radio did not lose.
-  void open_step(int step, SwarmLog* log) {
-    step_ = step;
-    for (auto& p : planners_) {
-      if (!p) continue;
-      auto r0 = p->open_step(step);
-      Heard& h = heard_[p->id()];
-      h.states.put(r0.state);
-      h.plans.put(r0.plan);
-      h.prices.put(r0.prices);
-    }
-    const Radio& radio = faults_.radio();
-    for (auto& p : planners_) {
-      if (!p) continue;
-      std::map<int, StateMessage> others;
-      for (const auto& [sender, h] : heard_) {
-        const int id = sender;  // (a structured binding cannot be captured by clang 14)
-        if (id == p->id()) continue;
-        const StateMessage* st = h.states.at_or_before(
-            Stamp::of(step, 0), [&](Stamp at) { return !radio.drops(p->id(), id, Channel::kState, at.step, at.round); });
-        if (st) others[id] = *st;
-      }
-      p->begin_step(others, radio);
-      if (log) {
-        const long long live_others = std::count_if(planners_.begin(), planners_.end(), [](const auto& q) { return q != nullptr; }) - 1;
-        log->deliveries += static_cast<long long>(options_.rounds) * static_cast<long long>(p->recipients().size());
-        log->broadcast_deliveries += static_cast<long long>(options_.rounds) * live_others;
-        for (const auto& [id, d] : p->heard()) log->links.push_back({step * s_.time.dt, p->id(), id, d});
-        log->other_epoch += p->heard_other_epoch();
-      }
-    }
+  // Starts `step` on every live UAV's runner.
+  void start(int step, int rounds, bool send_last) {
+    for (StepRunner* r : live()) r->start(step, rounds, send_last);
   }
-
-  // One exchange round: every planner reads its neighbours' previous round
-  // (or, lost, their newest older data), then all publish together (Jacobi).
-  // `publish`: the agents publish every round but a step's last (nobody
-  // reads it); the open-loop study publishes every round it runs.
-  void round(int r, bool publish, SwarmLog* log, std::vector<double>* solve_ms, std::vector<RoundReport>* last) {
-    // The planners of a round are independent (each reads the exchange,
-    // which nobody writes until all have planned): they run on
-    // options_.threads threads, and the outcome does not depend on how many.
-    std::vector<LocalPlanner*> live;
-    for (auto& p : planners_)
-      if (p) live.push_back(p.get());
-    std::vector<RoundReport> reports(live.size());
-    const Radio& radio = faults_.radio();
-    const Stamp want = Stamp::of(step_, r - 1);
-    const auto plan = [&](size_t i) {
-      const int self = live[i]->id();
-      std::map<int, NeighbourRound> heard;
-      for (const auto& entry : live[i]->heard()) {
-        const int id = entry.first;  // (a structured binding cannot be captured by clang 14)
-        const Heard& h = heard_.at(id);
-        NeighbourRound& n = heard[id];
-        const auto kept = [&](Channel channel) {
-          return [&, channel](Stamp at) { return !radio.drops(self, id, channel, at.step, at.round); };
-        };
-        n.plan = h.plans.at_or_before(want, kept(Channel::kPlan));
-        n.prices = h.prices.at_or_before(want, kept(Channel::kPrices));
-      }
-      reports[i] = live[i]->plan_round(r, heard);
-    };
-    const int threads = std::max(1, std::min<int>(options_.threads, static_cast<int>(live.size())));
+  // One phase of the step on every live UAV, then delivery. The runners
+  // of a phase are independent (each reads only what was delivered before
+  // it): they run on options_.threads threads, and the outcome does not
+  // depend on how many. False once the step is done.
+  bool advance() {
+    const std::vector<StepRunner*> runners = live();
+    std::vector<char> more(runners.size(), 0);
+    const auto one = [&](size_t i) { more[i] = runners[i]->advance(); };
+    const int threads = std::max(1, std::min<int>(options_.threads, static_cast<int>(runners.size())));
     if (threads == 1) {
-      for (size_t i = 0; i < live.size(); ++i) plan(i);
+      for (size_t i = 0; i < runners.size(); ++i) one(i);
     } else {
       std::atomic<size_t> next{0};
       std::vector<std::thread> pool;
       for (int t = 0; t < threads; ++t)
         pool.emplace_back([&] {
-          for (size_t i = next++; i < live.size(); i = next++) plan(i);
+          for (size_t i = next++; i < runners.size(); i = next++) one(i);
         });
       for (auto& t : pool) t.join();
     }
-    if (last) last->clear();
-    for (size_t i = 0; i < live.size(); ++i) {
-      const RoundReport& rep = reports[i];
-      if (log) {
-        log->holds += rep.held;
-        log->guarded += rep.guarded;
-        log->stale += rep.stale;
-        log->refused += rep.refused;
-        log->one_sided += rep.one_sided;
-        log->rounds_solved += rep.solved;
-        log->link_fallbacks += rep.solved && rep.usable && rep.fallback == 2;
-        log->elastic_fallbacks += rep.solved && rep.usable && rep.fallback == 3;
-        if (rep.split_shortfall_m > 1e-3) ++log->split_shortfalls;
-        log->max_split_shortfall_m = std::max(log->max_split_shortfall_m, rep.split_shortfall_m);
-        if (rep.link_shortfall_m > 1e-3) ++log->link_shortfalls;
-        log->max_link_shortfall_m = std::max(log->max_link_shortfall_m, rep.link_shortfall_m);
-      }
-      if (solve_ms) (*solve_ms)[live[i]->index()] += rep.solve_ms;
-      if (last) last->push_back(rep);
-    }
-    // Published together once everyone has read: the exchange holds round r
-    // now. The agents publish every round but the last (nobody reads it).
-    if (publish)
-      for (LocalPlanner* p : live) {
-        heard_[p->id()].plans.put(p->plan_message());
-        heard_[p->id()].prices.put(p->price_message());
-      }
+    network_.deliver();
+    return std::any_of(more.begin(), more.end(), [](char m) { return m != 0; });
   }
 
-  // Flies every live UAV and logs what was flown, as the ground station does.
-  void fly(int step, SwarmLog& log) {
-    for (auto& p : planners_) {
-      if (!p) continue;
+  // What each live UAV's step did, logged as the ground station logs it.
+  void log_step(int step, SwarmLog& log) const {
+    const double t = step * s_.time.dt;
+    const long long live_others = static_cast<long long>(live().size()) - 1;
+    for (const auto& m : members_) {
+      if (!m.runner) continue;
+      const StepReport& rep = m.runner->report();
+      const LocalPlanner& p = *m.planner;
+      log.deliveries += static_cast<long long>(options_.rounds) * rep.recipients;
+      log.broadcast_deliveries += static_cast<long long>(options_.rounds) * live_others;
+      for (const auto& [id, d] : rep.heard) log.links.push_back({t, p.id(), id, d});
+      log.other_epoch += rep.heard_other_epoch;
+      // The ground station's solver figures: the last round's solve per agent-step.
+      if (!rep.rounds.empty()) {
+        const RoundReport& last = rep.rounds.back();
+        log.solver.solve_ms.push_back(last.solve_ms);
+        if (last.solved && last.outcome == SolveOutcome::kStoppedShort) ++log.solver.max_iter_hits;
+        if (last.solved && last.outcome == SolveOutcome::kFailed) ++log.solver.failures;
+      }
+      log.step_solve_ms.push_back(rep.solve_ms());
       model::TrajectoryRow row;
-      const model::VehicleState before = p->state();
-      row.t = step * s_.time.dt;
-      row.id = p->id();
-      row.p = before.position();
-      row.psi = before.pose[3];
-      row.role = s_.uavs[p->index()].role;
-      row.alive = before.alive;
-      record_assignment(p->scenario().uavs[p->index()], p->epoch(), row);
-      const model::Control c = p->fly();
-      row.v = c.v;
-      row.omega = c.omega;
-      row.vz = c.vz;
+      row.t = t;
+      row.id = p.id();
+      row.p = rep.before.position();
+      row.psi = rep.before.pose[3];
+      row.role = s_.uavs[p.index()].role;
+      row.alive = rep.before.alive;
+      record_assignment(p.scenario().uavs[p.index()], p.epoch(), row);
+      row.v = rep.applied.v;
+      row.omega = rep.applied.omega;
+      row.vz = rep.applied.vz;
       log.trajectory.push_back(row);
-      // The report after the step (round −1), which receivers keep as a state.
-      StateMessage report;
-      report.id = p->id();
-      report.step = step;
-      report.round = -1;
-      report.epoch = p->epoch();
-      report.position = before.position();
-      report.heading = before.pose[3];
-      report.speed = c.v;
-      report.alive = before.alive;
-      heard_[p->id()].states.put(report);
     }
   }
 
-  bool any_alive() const {
-    for (const auto& p : planners_)
-      if (p) return true;
-    return false;
+  // The mission's planning figures: every UAV's, killed ones included.
+  Telemetry telemetry() const {
+    std::vector<Telemetry> all = retired_;
+    for (const auto& m : members_)
+      if (m.runner) all.push_back(m.runner->telemetry());
+    Telemetry sum;
+    for (const Telemetry& t : all) {
+      sum.stale += t.stale;
+      sum.holds += t.holds;
+      sum.guarded += t.guarded;
+      sum.one_sided += t.one_sided;
+      sum.refused += t.refused;
+      sum.rounds_solved += t.rounds_solved;
+      sum.link_fallbacks += t.link_fallbacks;
+      sum.elastic_fallbacks += t.elastic_fallbacks;
+      sum.split_shortfalls += t.split_shortfalls;
+      sum.link_shortfalls += t.link_shortfalls;
+      sum.max_split_shortfall_m = std::max(sum.max_split_shortfall_m, t.max_split_shortfall_m);
+      sum.max_link_shortfall_m = std::max(sum.max_link_shortfall_m, t.max_link_shortfall_m);
+    }
+    return sum;
   }
-  std::vector<std::unique_ptr<LocalPlanner>>& planners() { return planners_; }
+
+  int alive() const { return static_cast<int>(live().size()); }
+  // Of the live UAVs, those whose last round planned kept its previous plan.
+  int holds_in_last_round() const {
+    int holds = 0;
+    for (const StepRunner* r : live()) holds += !r->report().rounds.empty() && r->report().rounds.back().held;
+    return holds;
+  }
+  std::vector<const LocalPlanner*> planners() const {
+    std::vector<const LocalPlanner*> out;
+    for (const auto& m : members_)
+      if (m.planner) out.push_back(m.planner.get());
+    return out;
+  }
 
  private:
+  struct Member {
+    std::unique_ptr<LocalPlanner> planner;
+    std::unique_ptr<StepRunner> runner;
+  };
+  std::vector<StepRunner*> live() const {
+    std::vector<StepRunner*> out;
+    for (const auto& m : members_)
+      if (m.runner) out.push_back(m.runner.get());
+    return out;
+  }
+  void retire(int index) {
+    Member& m = members_[index];
+    if (!m.runner) return;
+    retired_.push_back(m.runner->telemetry());
+    m.runner.reset();
+    m.planner.reset();
+  }
+
   const model::Scenario& s_;
   SwarmOptions options_;
   FaultState faults_;
-  std::vector<std::unique_ptr<LocalPlanner>> planners_;
+  MemoryNetwork network_;
+  std::vector<Member> members_;
+  std::vector<Telemetry> retired_;
   std::set<size_t> applied_;
   std::vector<bool> was_active_;
-  std::map<int, Heard> heard_;  // by sender id
-  int step_ = 0;
 };
 
 int steps_of(const model::Scenario& s, int max_steps) {
@@ -257,31 +226,30 @@ SwarmLog run_swarm_mission(const model::Scenario& s, const SwarmOptions& options
   SwarmLog log;
   Swarm swarm(s, options);
   const int steps = steps_of(s, options.max_steps);
-  std::vector<RoundReport> last;
   for (int step = 0; step < steps; ++step) {
     swarm.apply_faults(step, &log);
-    if (!swarm.any_alive()) break;
-    if (options.progress) {
-      int alive = 0;
-      for (const auto& p : swarm.planners()) alive += p != nullptr;
-      options.progress(step, alive);
-    }
+    if (swarm.alive() == 0) break;
+    if (options.progress) options.progress(step, swarm.alive());
     swarm.refresh_threats(step);
-    swarm.open_step(step, &log);
-    std::vector<double> solve_ms(s.uavs.size(), 0.0);
-    for (int r = 1; r <= options.rounds; ++r) swarm.round(r, r < options.rounds, &log, &solve_ms, &last);
-    // The ground station's solver figures: the last round's solve per agent-step.
-    for (const RoundReport& rep : last) {
-      log.solver.solve_ms.push_back(rep.solve_ms);
-      if (rep.solved && rep.outcome == SolveOutcome::kStoppedShort) ++log.solver.max_iter_hits;
-      if (rep.solved && rep.outcome == SolveOutcome::kFailed) ++log.solver.failures;
+    swarm.start(step, options.rounds, false);
+    while (swarm.advance()) {
     }
-    int live = 0;
-    for (const auto& p : swarm.planners())
-      if (p) log.step_solve_ms.push_back(solve_ms[p->index()]), ++live;
-    if (options.verbose) spdlog::debug("step {}: {} UAVs, holds so far {}", step, live, log.holds);
-    swarm.fly(step, log);
+    swarm.log_step(step, log);
+    if (options.verbose) spdlog::debug("step {}: {} UAVs, holds so far {}", step, swarm.alive(), swarm.telemetry().holds);
   }
+  const Telemetry t = swarm.telemetry();
+  log.holds = static_cast<long long>(t.holds);
+  log.guarded = static_cast<long long>(t.guarded);
+  log.stale = static_cast<long long>(t.stale);
+  log.refused = static_cast<long long>(t.refused);
+  log.one_sided = static_cast<long long>(t.one_sided);
+  log.rounds_solved = static_cast<long long>(t.rounds_solved);
+  log.link_fallbacks = static_cast<long long>(t.link_fallbacks);
+  log.elastic_fallbacks = static_cast<long long>(t.elastic_fallbacks);
+  log.split_shortfalls = static_cast<long long>(t.split_shortfalls);
+  log.link_shortfalls = static_cast<long long>(t.link_shortfalls);
+  log.max_split_shortfall_m = t.max_split_shortfall_m;
+  log.max_link_shortfall_m = t.max_link_shortfall_m;
   log.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
   return log;
 }
@@ -290,13 +258,12 @@ OpenLoopStudy study_rounds(const model::Scenario& s, int step, int rounds, const
   OpenLoopStudy study;
   study.step = step;
   Swarm swarm(s, options);
-  SwarmLog log;
   for (int k = 0; k < step; ++k) {
     swarm.apply_faults(k, nullptr);
     swarm.refresh_threats(k);
-    swarm.open_step(k, nullptr);
-    for (int r = 1; r <= options.rounds; ++r) swarm.round(r, r < options.rounds, nullptr, nullptr, nullptr);
-    swarm.fly(k, log);
+    swarm.start(k, options.rounds, false);
+    while (swarm.advance()) {
+    }
   }
   swarm.apply_faults(step, nullptr);
   swarm.refresh_threats(step);
@@ -309,12 +276,14 @@ OpenLoopStudy study_rounds(const model::Scenario& s, int step, int rounds, const
     world.states.back().alive = false;
     world.plans.emplace_back();
   }
-  for (const auto& p : swarm.planners()) {
-    if (!p) continue;
+  for (const LocalPlanner* p : swarm.planners()) {
     world.states[p->index()] = p->state();
     world.plans[p->index()] = p->plan();
   }
-  swarm.open_step(step, nullptr);
+  // Round 0 and the radio; every round after it goes out, to be judged.
+  swarm.start(step, rounds, true);
+  swarm.advance();
+  swarm.advance();
   // The joint problem of the snapshot, solved twice: cold, and from the
   // planners' own starting point (each one's previous-step solution,
   // shifted, as its first round starts); the better answer is the
@@ -326,8 +295,8 @@ OpenLoopStudy study_rounds(const model::Scenario& s, int step, int rounds, const
   solver::InteriorPointSolver solver(solver_settings_for(s));
   Eigen::VectorXd start(joint.dimensions().num_variables);
   joint.initial_point(start);
-  for (const auto& p : swarm.planners()) {
-    if (!p || !p->last_problem()) continue;
+  for (const LocalPlanner* p : swarm.planners()) {
+    if (!p->last_problem()) continue;
     const solver::PrimalDualPoint mapped =
         model::map_warm_start(*p->last_problem(), p->last_solution(), joint, 1);
     const int i = joint_vehicle.at(p->id());
@@ -369,16 +338,15 @@ OpenLoopStudy study_rounds(const model::Scenario& s, int step, int rounds, const
     }
   }
 
-  std::vector<RoundReport> last;
   for (int r = 1; r <= rounds; ++r) {
-    swarm.round(r, true, nullptr, nullptr, &last);
+    swarm.advance();
     OpenLoopRound out;
     out.round = r;
-    for (const auto& rep : last) out.holds += rep.held;
+    out.holds = swarm.holds_in_last_round();
     // The joint plan the rounds reached, from each planner's last solution.
     Eigen::VectorXd x = joint_result.solution.x;
-    for (const auto& p : swarm.planners()) {
-      if (!p || !p->last_problem()) continue;
+    for (const LocalPlanner* p : swarm.planners()) {
+      if (!p->last_problem()) continue;
       const model::FormationProblem& local = *p->last_problem();
       const int i = joint_vehicle.at(p->id());
       for (int k = 0; k < joint.horizon(); ++k)

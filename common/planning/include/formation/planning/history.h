@@ -37,18 +37,19 @@ class History {
     while (!samples_.empty() && stamp_of(samples_.begin()->second).step < s.step - kSteps)
       samples_.erase(samples_.begin());
   }
-  // The newest sample made at or before `s` that `keep` accepts (the radio
-  // has not lost it); none when there is no such sample.
+  // The newest sample made at or before `s` that `keep(sample)` accepts
+  // (the radio has not lost it, it was addressed to the receiver); none
+  // when there is no such sample.
   template <class Keep>
   const M* at_or_before(Stamp s, Keep keep) const {
     for (auto it = samples_.upper_bound(s.order()); it != samples_.begin();) {
       --it;
-      if (keep(stamp_of(it->second))) return &it->second;
+      if (keep(it->second)) return &it->second;
     }
     return nullptr;
   }
   const M* at_or_before(Stamp s) const {
-    return at_or_before(s, [](Stamp) { return true; });
+    return at_or_before(s, [](const M&) { return true; });
   }
   int count_step(int step) const {
     int n = 0;

@@ -1,0 +1,191 @@
+#include "dds_exchange.h"
+
+#include <algorithm>
+
+#include "formation/dds/conversions.h"
+
+namespace formation::agent {
+
+namespace {
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+}  // namespace
+
+DdsExchange::DdsExchange(dds::Node& node, Mailbox& mail, const model::Scenario& scenario, int self,
+                         Deadline deadline, Clock::duration silence)
+    : mail_(mail), s_(scenario), self_(self), deadline_(std::move(deadline)), silence_(silence) {
+  state_w_ = node.writer(dds::state_topic(self));
+  // Plans and prices go to each neighbour on its own topic (neighbour-only
+  // delivery): a writer per possible receiver, a reader per possible sender.
+  for (const auto& uav : s_.uavs)
+    if (uav.id != self) round_to_[uav.id] = node.writer(dds::round_topic(self, uav.id));
+  // The callbacks run on DDS threads until the node is gone, after this
+  // exchange: they touch only the mailbox, which outlives the node.
+  const int K = s_.time.horizon;
+  Mailbox& box = mail_;
+  for (const auto& uav : s_.uavs) {
+    if (uav.id == self) continue;
+    const int other = uav.id;
+    // Only the states that name this UAV, filtered at the writer
+    // (planning/state_scope.h): the rest would be beyond radio range.
+    state_from_[other] = node.reader(
+        dds::state_topic(other),
+        [&box, other](const msg::UavState& m) {
+          if (dds::check_uav_state(m, other).empty()) box.put_state(dds::from_msg(m));
+          else box.refuse();
+        },
+        dds::states_for(self));
+    round_from_[other] = node.reader(dds::round_topic(other, self), [&box, other, K](const msg::RoundData& m) {
+      // check_round decoded both halves: the prices are known to decode.
+      if (dds::check_round(m, other, K).empty()) box.put_round(dds::from_msg(m.plan()), *dds::from_msg(m.prices()).prices);
+      else box.refuse();
+    });
+  }
+}
+
+template <class W, class S>
+void DdsExchange::write(W& writer, const S& sample) {
+  const auto t0 = Clock::now();
+  if (writer->write(sample)) ++sent_;
+  publish_s_ += seconds_since(t0);
+}
+
+void DdsExchange::send_state(const planning::StateMessage& state, const model::Control& applied,
+                             const std::optional<std::set<int>>& to) {
+  if (state.step >= 0 && state.round == 0) step_opened_ = Clock::now();
+  msg::UavState m = dds::to_msg(state);
+  m.recipients(dds::recipients_text(to));
+  m.sim_time(std::max(0, state.step) * s_.time.dt);
+  // The report (round −1) carries the control applied over the step.
+  if (state.round < 0) m.speed(applied.v);
+  m.omega(applied.omega);
+  m.vz(applied.vz);
+  m.sent(sent_ + 1);
+  if (decorate_) decorate_(m);
+  write(state_w_, m);
+}
+
+void DdsExchange::send_round(const planning::PlanMessage& plan, const planning::PriceMessage& prices,
+                             const std::vector<int>& to) {
+  // Each receiver gets the prices of its own couplings with this UAV (the
+  // only ones it reads), not all of them.
+  for (int receiver : to) {
+    const auto w = round_to_.find(receiver);
+    if (w == round_to_.end()) continue;
+    planning::PriceMessage theirs = prices;
+    std::erase_if(theirs.couplings, [receiver](const planning::CouplingPrice& c) { return c.other != receiver; });
+    write(w->second, dds::round_sample(plan, theirs));
+  }
+}
+
+bool DdsExchange::delivered(const std::map<int, Heard>& heard, int id, planning::Awaited what,
+                            planning::Stamp at) const {
+  const auto it = heard.find(id);
+  if (it == heard.end()) return false;
+  const Heard& h = it->second;
+  if (what == planning::Awaited::kStates) return h.states.reached(at);
+  return h.plans.reached(at) && h.prices.reached(at);
+}
+
+// A UAV is silent when none of its own samples arrived for the silence
+// time, counted from its last sample or the start of this step, whichever
+// is later (after a pause of the whole formation nobody is silent yet).
+// Judged from its samples, not from DDS writer liveliness: another
+// participant's writer on its topic must not keep it alive.
+bool DdsExchange::silent_in(const std::map<int, Heard>& heard, int id) const {
+  const auto it = heard.find(id);
+  if (it == heard.end()) return false;
+  return Clock::now() - std::max(it->second.received, step_opened_) > silence_;
+}
+
+void DdsExchange::await(planning::Awaited what, planning::Stamp at, const std::set<int>& from) {
+  const auto t0 = Clock::now();
+  const Clock::time_point deadline = deadline_(at.step, at.round);
+  // A late UAV is not waited for again until it has caught up (reported
+  // the previous step), so a paused or slow agent costs the others one
+  // round deadline, not one per round.
+  mail_.with_heard([&](const std::map<int, Heard>& heard) {
+    for (auto it = late_.begin(); it != late_.end();) {
+      const auto h = heard.find(*it);
+      const bool caught_up = h != heard.end() && h->second.states.reached(planning::Stamp::of(at.step - 1, -1));
+      it = caught_up ? late_.erase(it) : std::next(it);
+    }
+    for (int id : from)
+      if (!delivered(heard, id, what, at) && silent_in(heard, id)) late_.insert(id);
+    return 0;
+  });
+  mail_.wait_until(deadline, [&](const std::map<int, Heard>& heard) {
+    for (int id : from)
+      if (!late_.count(id) && !delivered(heard, id, what, at)) return false;
+    return true;
+  });
+  mail_.with_heard([&](const std::map<int, Heard>& heard) {
+    for (int id : from)
+      if (!delivered(heard, id, what, at)) late_.insert(id);
+    return 0;
+  });
+  wait_s_ += seconds_since(t0);
+}
+
+std::map<int, planning::StateMessage> DdsExchange::states(planning::Stamp at, const Keep& keep) {
+  std::map<int, planning::StateMessage> out;
+  mail_.with_heard([&](const std::map<int, Heard>& heard) {
+    for (const auto& [id, h] : heard) {
+      const int sender = id;
+      const auto* st = h.states.at_or_before(at, [&](const planning::StateMessage& m) {
+        return keep(sender, planning::Channel::kState, planning::stamp_of(m));
+      });
+      if (st) out[sender] = *st;
+    }
+    return 0;
+  });
+  return out;
+}
+
+std::map<int, planning::RoundInputs> DdsExchange::rounds(const std::set<int>& from, planning::Stamp at,
+                                                         const Keep& keep) {
+  std::map<int, planning::RoundInputs> out;
+  mail_.with_heard([&](const std::map<int, Heard>& heard) {
+    for (int sender : from) {
+      const auto it = heard.find(sender);
+      if (it == heard.end()) continue;
+      const Heard& h = it->second;
+      const auto kept = [&](planning::Channel channel) {
+        return [&, channel](const auto& m) { return keep(sender, channel, planning::stamp_of(m)); };
+      };
+      planning::RoundInputs in;
+      if (const auto* p = h.plans.at_or_before(at, kept(planning::Channel::kPlan))) in.plan = *p;
+      if (const auto* p = h.prices.at_or_before(at, kept(planning::Channel::kPrices))) in.prices = *p;
+      age_sum_ += seconds_since(h.received);
+      ++age_n_;
+      if (in.plan || in.prices) out[sender] = std::move(in);
+    }
+    return 0;
+  });
+  return out;
+}
+
+int DdsExchange::peers_matched() const {
+  int matched = 0;
+  for (const auto& [peer, w] : round_to_)
+    matched += w->matched() >= 1 && round_from_.at(peer)->matched() >= 1 && state_from_.at(peer)->matched() >= 1;
+  return matched;
+}
+
+int DdsExchange::samples_of_step(int sender, int step) {
+  return mail_.with_heard([&](const std::map<int, Heard>& heard) {
+    const auto it = heard.find(sender);
+    if (it == heard.end()) return 0;
+    const Heard& h = it->second;
+    return h.states.count_step(step) + h.plans.count_step(step) + h.prices.count_step(step);
+  });
+}
+
+unsigned long long DdsExchange::bytes_sent() const {
+  unsigned long long bytes = state_w_->bytes_written();
+  for (const auto& [to, w] : round_to_) bytes += w->bytes_written();
+  return bytes;
+}
+
+}  // namespace formation::agent

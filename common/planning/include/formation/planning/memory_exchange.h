@@ -1,0 +1,57 @@
+#pragma once
+// The in-process transport (exchange.h): every sample a UAV sends is held
+// in its sender's history (history.h) with the UAVs it is addressed to, and
+// becomes visible to them when the network delivers, between two phases of
+// a step (step_runner.h). Within a phase nothing changes under a reader, so
+// the UAVs of a phase can be planned on several threads. A wait never
+// blocks: what was sent before the last delivery has arrived.
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <set>
+#include <vector>
+
+#include "formation/planning/exchange.h"
+#include "formation/planning/history.h"
+
+namespace formation::planning {
+
+// A sample and the UAVs it is addressed to (none: everyone).
+template <class M>
+struct Addressed {
+  M message;
+  std::optional<std::set<int>> to;
+  bool for_(int receiver) const { return !to || to->count(receiver) > 0; }
+};
+template <class M>
+Stamp stamp_of(const Addressed<M>& a) {
+  return stamp_of(a.message);
+}
+
+class MemoryPort;
+
+class MemoryNetwork {
+ public:
+  MemoryNetwork();
+  ~MemoryNetwork();
+  MemoryNetwork(const MemoryNetwork&) = delete;
+  MemoryNetwork& operator=(const MemoryNetwork&) = delete;
+
+  // The exchange of UAV `id`; made on first use, valid while the network is.
+  Exchange& port(int id);
+  // Everything sent since the last delivery reaches its receivers.
+  void deliver();
+
+ private:
+  friend class MemoryPort;
+  struct Sent {
+    History<Addressed<StateMessage>> states;
+    History<Addressed<PlanMessage>> plans;
+    History<Addressed<PriceMessage>> prices;
+  };
+  std::map<int, Sent> sent_;  // by sender, delivered
+  std::map<int, std::unique_ptr<MemoryPort>> ports_;
+};
+
+}  // namespace formation::planning

@@ -1,0 +1,173 @@
+#include "formation/planning/step_runner.h"
+
+#include <algorithm>
+#include <chrono>
+
+namespace formation::planning {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+}  // namespace
+
+void Telemetry::add(const RoundReport& round, double seconds) {
+  stale += round.stale;
+  holds += round.held;
+  guarded += round.guarded;
+  one_sided += round.one_sided;
+  refused += round.refused;
+  rounds_solved += round.solved;
+  link_fallbacks += round.solved && round.usable && round.fallback == 2;
+  elastic_fallbacks += round.solved && round.usable && round.fallback == 3;
+  if (round.split_shortfall_m > kShortfallTolerance_m) {
+    ++split_shortfalls;
+    max_split_shortfall_m = std::max(max_split_shortfall_m, round.split_shortfall_m);
+  }
+  if (round.link_shortfall_m > kShortfallTolerance_m) {
+    ++link_shortfalls;
+    max_link_shortfall_m = std::max(max_link_shortfall_m, round.link_shortfall_m);
+  }
+  plan_s += seconds;
+  last_solve_ms = round.solve_ms;
+  last_status = round.solved ? static_cast<int>(round.outcome) : 0;
+}
+
+double StepReport::solve_ms() const {
+  double ms = 0;
+  for (const RoundReport& r : rounds) ms += r.solve_ms;
+  return ms;
+}
+
+StepRunner::StepRunner(LocalPlanner& planner, Exchange& exchange, const Radio& radio)
+    : planner_(planner), exchange_(exchange), radio_(radio) {}
+
+void StepRunner::start(int step, int rounds, bool send_last) {
+  step_ = step;
+  rounds_ = rounds;
+  round_ = 0;
+  send_last_ = send_last;
+  report_ = StepReport{};
+  report_.step = step;
+  phase_ = Phase::kOpen;
+}
+
+bool StepRunner::advance() {
+  switch (phase_) {
+    case Phase::kOpen:
+      open();
+      phase_ = Phase::kBegin;
+      break;
+    case Phase::kBegin:
+      begin();
+      phase_ = rounds_ > 0 ? Phase::kRound : Phase::kFly;
+      break;
+    case Phase::kRound:
+      plan(++round_);
+      if (round_ == rounds_) phase_ = Phase::kFly;
+      break;
+    case Phase::kFly:
+      fly();
+      phase_ = Phase::kDone;
+      break;
+    case Phase::kDone:
+      break;
+  }
+  return phase_ != Phase::kDone;
+}
+
+std::set<int> StepRunner::state_scope(int step) const {
+  std::set<int> scope;
+  for (const auto& uav : planner_.scenario().uavs)
+    if (uav.id != planner_.id() && !radio_.is_dead(uav.id) && planner_.exchanges_state(uav.id, step))
+      scope.insert(uav.id);
+  return scope;
+}
+
+StateMessage StepRunner::hello() const {
+  StateMessage hello;
+  hello.id = planner_.id();
+  hello.step = -1;
+  hello.position = planner_.state().position();
+  hello.heading = planner_.state().pose[3];
+  hello.speed = planner_.state().speed;
+  return hello;
+}
+
+Exchange::Keep StepRunner::kept_by_radio() const {
+  return [this](int sender, Channel channel, Stamp at) {
+    return !radio_.drops(planner_.id(), sender, channel, at.step, at.round);
+  };
+}
+
+void StepRunner::open() {
+  const std::set<int> scope = state_scope(step_);
+  const LocalPlanner::Round0 r0 = planner_.open_step(step_);
+  exchange_.send_state(r0.state, model::Control{}, scope);
+  exchange_.await(Awaited::kStates, Stamp::of(step_, 0), scope);
+}
+
+void StepRunner::begin() {
+  // The newest state of everyone alive at or before round 0; the radio
+  // inside the planner decides who is heard.
+  std::map<int, StateMessage> states = exchange_.states(Stamp::of(step_, 0), kept_by_radio());
+  std::erase_if(states, [&](const auto& entry) { return radio_.is_dead(entry.first); });
+  report_.unheard = planner_.begin_step(states, radio_);
+  report_.heard = planner_.heard();
+  report_.heard_other_epoch = planner_.heard_other_epoch();
+  report_.recipients = static_cast<int>(planner_.recipients().size());
+  for (const auto& [id, distance] : report_.heard) {
+    const StateMessage& st = states.at(id);
+    if (st.step != step_ || st.round != 0) ++report_.state_misses;
+  }
+  telemetry_.state_misses += report_.state_misses;
+  // Round 0's plan and prices (fixed by open_step) go out once the planner
+  // knows whom to send them to; the couplings' senders are awaited.
+  exchange_.send_round(planner_.plan_message(), planner_.price_message(), planner_.recipients());
+  exchange_.await(Awaited::kPlansAndPrices, Stamp::of(step_, 0), planner_.awaited());
+}
+
+void StepRunner::plan(int round) {
+  // Exactly the neighbours' round − 1 (or, if late, their newest older data).
+  const std::map<int, RoundInputs> inputs =
+      exchange_.rounds(planner_.awaited(), Stamp::of(step_, round - 1), kept_by_radio());
+  std::map<int, NeighbourRound> heard;
+  for (const auto& [id, in] : inputs) {
+    NeighbourRound& n = heard[id];
+    if (in.plan) n.plan = &*in.plan;
+    if (in.prices) n.prices = &*in.prices;
+  }
+  const auto t0 = Clock::now();
+  report_.rounds.push_back(planner_.plan_round(round, heard));
+  const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  report_.plan_s += seconds;
+  telemetry_.add(report_.rounds.back(), seconds);
+  if (round < rounds_ || send_last_) {
+    exchange_.send_round(planner_.plan_message(), planner_.price_message(), planner_.recipients());
+    if (round < rounds_) exchange_.await(Awaited::kPlansAndPrices, Stamp::of(step_, round), planner_.awaited());
+  }
+}
+
+void StepRunner::fly() {
+  report_.before = planner_.state();
+  StateMessage end;
+  end.id = planner_.id();
+  end.step = step_;
+  end.round = -1;
+  end.epoch = planner_.epoch();
+  end.position = report_.before.position();
+  end.heading = report_.before.pose[3];
+  end.alive = report_.before.alive;
+  // The report goes where the next step's round-0 state goes: receivers
+  // fall back on it when that state is lost.
+  const std::set<int> next = state_scope(step_ + 1);
+  report_.applied = planner_.fly();
+  end.speed = report_.applied.v;
+  report_.flown = true;
+  exchange_.send_state(end, report_.applied, next);
+}
+
+void StepRunner::coast(int step) {
+  planner_.open_step(step);
+  planner_.fly();
+}
+
+}  // namespace formation::planning
