@@ -41,7 +41,7 @@
 #include "formation/model/scenario.h"
 #include "formation/planning/assignment.h"
 #include "formation/planning/fault_state.h"
-#include "formation/planning/local_planner.h"
+#include "formation/planning/solve_outcome.h"
 #include "formation/model/scenario_timeline.h"
 #include "formation/report/report.h"
 #include "dashboard.h"
@@ -101,7 +101,6 @@ class Inbox {
     return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
         .count();
   }
-  void poke() { changed_.notify_all(); }
   template <class Pred>
   bool wait(Clock::time_point deadline, Pred pred) {
     std::unique_lock lock(mutex_);
@@ -504,7 +503,7 @@ class GroundStation {
             {"steps", s.time.steps()},
             {"dt", s.time.dt},
             {"limits", {{"d_min", s.safety.d_min}, {"comm_range", s.safety.comm_range},
-                        {"link_limit", s.safety.comm_range - s.safety.link_margin}}},
+                        {"link_limit", s.safety.link_limit()}}},
             {"uavs", uavs},
             {"bounds", bounds}};
   }
@@ -522,7 +521,7 @@ class GroundStation {
                       {"x", r.p.x()}, {"y", r.p.y()}, {"z", r.p.z()}});
       alive += r.alive;
     }
-    const double link_limit = s.safety.comm_range - s.safety.link_margin;
+    const double link_limit = s.safety.link_limit();
     for (size_t a = 0; a < step_rows_.size(); ++a)
       for (size_t b = a + 1; b < step_rows_.size(); ++b) {
         const auto &ra = step_rows_[a], &rb = step_rows_[b];
@@ -671,9 +670,8 @@ class GroundStation {
       rows_.push_back(r);
       now.push_back(r);
       step_rows_.push_back(r);
-      solver_.solve_ms.push_back(m.solve_ms());
-      if (m.solver_status() == static_cast<int>(planning::SolveOutcome::kStoppedShort)) ++solver_.max_iter_hits;
-      if (m.solver_status() == static_cast<int>(planning::SolveOutcome::kFailed)) ++solver_.failures;
+      planning::count_solve(solver_, m.solve_ms(),
+                            planning::solve_outcome_from_wire(m.solver_status()).value_or(planning::SolveOutcome::kConverged));
       last_[uav.id] = m;
       tracks_->write(m);
       for (const auto& l : m.links()) links_.push_back({t, uav.id, l.neighbour(), l.distance()});

@@ -195,6 +195,7 @@ if(FORMATION_BUILD_TESTS)
     planning/fault_state_test.cpp
     planning/local_planner_test.cpp
     planning/messages_test.cpp
+    planning/round_problem_test.cpp
     planning/state_scope_test.cpp
     planning/step_runner_test.cpp
     planning/swarm_test.cpp)

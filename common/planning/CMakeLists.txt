@@ -8,6 +8,8 @@ add_library(formation_planning STATIC
   src/local_planner.cpp
   src/messages.cpp
   src/radio.cpp
+  src/round_problem.cpp
+  src/solve_outcome.cpp
   src/memory_exchange.cpp
   src/state_scope.cpp
   src/step_runner.cpp

@@ -83,11 +83,9 @@ MissionLog run_reference_mission(const model::Scenario& s, const MissionOptions&
     solver::PrimalDualPoint warm;
     if (previous) warm = model::map_warm_start(*previous, previous_solution, *problem, 1);
     const solver::SolverResult result = solver.solve(*problem, previous ? &warm : nullptr);
-    log.solver.solve_ms.push_back(result.timings.total_s * 1e3);
     const planning::SolveOutcome outcome = planning::outcome_of(result);
-    if (outcome == planning::SolveOutcome::kStoppedShort) ++log.solver.max_iter_hits;
+    planning::count_solve(log.solver, result.timings.total_s * 1e3, outcome);
     const bool ok = outcome != planning::SolveOutcome::kFailed;
-    if (!ok) ++log.solver.failures;
     if (options.verbose) {
       spdlog::debug("t={:6.1f} {}", t, result.brief_report());
       report_violations(*problem, result.solution.x);

@@ -147,15 +147,10 @@ FormationProblemData base_data(const Scenario& s) {
 constexpr double kWarmMu = 1e-3;
 }  // namespace
 
-std::int64_t row_tag(RowKind kind, int a, int b) {
-  return (static_cast<std::int64_t>(kind) << 42) | (static_cast<std::int64_t>(a & 0x1FFFFF) << 21) |
-         static_cast<std::int64_t>(b & 0x1FFFFF);
-}
-
 double recovery(int k) { return kRecoveryPerStage2 * k * k; }
 
 double link_requirement(const Scenario& s, double d_prev, int k) {
-  const double target = s.safety.comm_range - s.safety.link_margin;
+  const double target = s.safety.link_limit();
   if (d_prev <= target) return target;
   return std::min(s.safety.comm_range, std::max(target, d_prev - recovery(k)));
 }
@@ -318,7 +313,7 @@ solver::PrimalDualPoint map_warm_start(const FormationProblem& from,
   ws.x = ws.x.cwiseMax(lo).cwiseMin(hi);
   to.fit_elastic(ws.x);
 
-  std::map<std::pair<std::int64_t, int>, int> from_row;
+  std::map<std::pair<RowTag, int>, int> from_row;
   const auto& frows = from.data().rows;
   for (size_t r = 0; r < frows.size(); ++r) from_row[{frows[r].tag, frows[r].stage}] = static_cast<int>(r);
   Eigen::VectorXd g(dims.num_inequalities);

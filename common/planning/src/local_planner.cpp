@@ -6,6 +6,7 @@
 #include "formation/model/communication_graph.h"
 #include "formation/model/reach.h"
 #include "formation/planning/coupling.h"
+#include "formation/planning/round_problem.h"
 
 namespace formation::planning {
 
@@ -15,18 +16,6 @@ solver::SolverSettings solver_settings_for(const model::Scenario& scenario) {
   settings.tolerance = scenario.solver.tol;
   settings.acceptable_tolerance = std::max(settings.acceptable_tolerance, scenario.solver.tol);
   return settings;
-}
-
-bool plan_usable(const solver::SolverResult& r) {
-  if (solver::succeeded(r.status)) return true;
-  return (r.status == solver::SolverStatus::kMaxIterations || r.status == solver::SolverStatus::kTimeLimit ||
-          r.status == solver::SolverStatus::kNumericalError) &&
-         r.primal_residual < 1e-2;
-}
-
-SolveOutcome outcome_of(const solver::SolverResult& r) {
-  if (solver::succeeded(r.status)) return SolveOutcome::kConverged;
-  return plan_usable(r) ? SolveOutcome::kStoppedShort : SolveOutcome::kFailed;
 }
 
 namespace {
@@ -62,8 +51,9 @@ void shift_stages(std::vector<double>& v) {
 }
 
 // Tags of the rows a coupling puts in a local problem (warm starts match
-// rows by tag and stage): the link's half-space row borrows kBall's code.
-std::int64_t split_tag(CouplingKind kind, int self, int other) {
+// rows by tag and stage): the link's half-space row is of kBall's family
+// (model::RowTag), so a pair's guard ball and its split share multipliers.
+model::RowTag split_tag(CouplingKind kind, int self, int other) {
   return model::row_tag(kind == CouplingKind::kCollision ? model::RowKind::kHalfSpace : model::RowKind::kBall, self,
                         other);
 }
@@ -268,13 +258,12 @@ std::vector<double> LocalPlanner::pair_share(const CouplingKey& key, const Price
   return share;
 }
 
-RoundReport LocalPlanner::plan_round(int round, const std::map<int, NeighbourRound>& heard) {
-  RoundReport report;
+LocalPlanner::AcceptedRound LocalPlanner::accept_round(int round, const std::map<int, NeighbourRound>& heard,
+                                                       RoundReport& report) const {
+  AcceptedRound in;
   const int K = s_.time.horizon;
   const double dt = s_.time.dt;
   const int want_step = step_, want_round = round - 1;
-  std::map<int, const PriceMessage*> exact_prices;  // by scenario index
-  std::set<int> exact_plans;
   const auto refuse = [&](std::string why) {
     ++report.refused;
     report.refusals.push_back(std::move(why));
@@ -295,8 +284,8 @@ RoundReport LocalPlanner::plan_round(int round, const std::map<int, NeighbourRou
       if (!why.empty()) {
         refuse(why);
       } else {
-        plans_[u] = plan_as_of(p, step_, dt);
-        if (is_round(p.step, p.round, want_step, want_round)) exact_plans.insert(u);
+        in.plans[u] = plan_as_of(p, step_, dt);
+        if (is_round(p.step, p.round, want_step, want_round)) in.exact_plans.insert(u);
       }
     }
     if (n && n->prices) {
@@ -309,204 +298,152 @@ RoundReport LocalPlanner::plan_round(int round, const std::map<int, NeighbourRou
         for (const auto& c : m.couplings)
           if (c.other == id_ && !couplings_.count({id, c.kind})) ++report.one_sided;
       if (!why.empty()) refuse(why);
-      else if (is_round(m.step, m.round, want_step, want_round)) exact_prices[u] = &m;
+      else if (is_round(m.step, m.round, want_step, want_round)) in.exact_prices[u] = &m;
     }
-    if (!exact_plans.count(u) || !exact_prices.count(u)) ++report.stale;
+    if (!in.exact(u)) ++report.stale;
   }
+  return in;
+}
+
+void LocalPlanner::add_split_rows(const CouplingKey& key, const Coupling& c, const PriceMessage* theirs,
+                                  RoundProblem& problem, std::vector<double>& own_share) const {
+  const int K = s_.time.horizon;
+  const std::vector<Eigen::Vector3d>& q_self = plan_msg_.positions;  // round r − 1's own plan
+  const PriceMessage& own_previous = price_msg_;  // round r − 1's, replaced only once this round is planned
+  const std::vector<double> share_lo =
+      pair_share(key, c.self_is_lo ? &own_previous : theirs, c.self_is_lo ? theirs : &own_previous);
+  const CouplingPrice* their_price = find_coupling(theirs, id_, key.kind);
+  own_share.resize(K);
+  for (int k = 0; k < K; ++k) {
+    const Eigen::Vector3d& qj = plans_[c.neighbour].positions[k];
+    const Eigen::Vector3d& q_lo = c.self_is_lo ? q_self[k] : qj;
+    const Eigen::Vector3d& q_hi = c.self_is_lo ? qj : q_self[k];
+    const double d_prev = (q_hi - q_lo).norm();
+    own_share[k] = c.self_is_lo ? share_lo[k] : 1.0 - share_lo[k];
+    if (k < c.first_stage) continue;  // the pair cannot meet before this stage: no row, no price
+    model::InequalityRow row;
+    row.kind = model::RowKind::kHalfSpace;
+    row.stage = k;
+    row.vehicle = 0;
+    row.tag = split_tag(key.kind, id_, key.other);
+    row.scale = s_.safety.d_min;
+    if (key.kind == CouplingKind::kCollision) {
+      const CollisionSplit sp = split_collision(q_lo, q_hi, model::collision_requirement(s_, d_prev, k), share_lo[k]);
+      row.point = c.self_is_lo ? sp.normal : Eigen::Vector3d(-sp.normal);
+      row.bound = c.self_is_lo ? sp.plane : -(sp.plane + sp.separation);
+      problem.coupling_row[{row.tag, k}] = key;
+      problem.data.rows.push_back(row);
+    } else {
+      const LinkSplit sp = split_link(q_lo, q_hi, model::link_requirement(s_, d_prev, k), share_lo[k], link_closing(k));
+      // Along the link: lo may not fall back, hi may not run ahead, beyond its allowance.
+      row.point = c.self_is_lo ? Eigen::Vector3d(-sp.normal) : sp.normal;
+      row.bound = c.self_is_lo ? -sp.lo_min : sp.hi_max;
+      problem.coupling_row[{row.tag, k}] = key;
+      problem.link_rows.insert(problem.data.rows.size());
+      problem.data.rows.push_back(row);
+      // Across it: a trust region around its own previous plan.
+      model::InequalityRow across;
+      across.kind = model::RowKind::kLateral;
+      across.stage = k;
+      across.vehicle = 0;
+      across.point = c.self_is_lo ? q_lo : q_hi;
+      across.axis = sp.normal;
+      across.bound = sp.lateral;
+      across.tag = model::row_tag(model::RowKind::kLateral, id_, key.other);
+      problem.link_rows.insert(problem.data.rows.size());
+      problem.data.rows.push_back(across);
+    }
+    const double lambda = settings_.price_weight * (their_price ? their_price->price[k] : 0.0);
+    if (lambda > 0)
+      problem.data.linear_costs.push_back({k, 0, lambda * coupling_gradient(key.kind, c.self_is_lo, q_lo, q_hi)});
+  }
+}
+
+void LocalPlanner::add_guard_rows(int u, model::FormationProblemData& data) const {
+  const int K = s_.time.horizon;
+  const int other = s_.uavs[u].id;
+  const std::vector<Eigen::Vector3d>& q_self = plan_msg_.positions;
+  const bool collision = couplings_.count({other, CouplingKind::kCollision}) > 0;
+  const bool link = couplings_.count({other, CouplingKind::kLink}) > 0;
+  const Eigen::Vector3d& x = states_[u].position();
+  for (int k = 0; k < K; ++k) {
+    const double reach =
+        neighbour_reach(s_.limits.v_max, s_.limits.climb_rate_max, s_.time.dt, k, neighbour_age_.at(u));
+    const GuardRow gc =
+        collision ? guard_stage(CouplingKind::kCollision, q_self[k], x, reach, s_.safety.d_min) : GuardRow{false};
+    const GuardRow gl =
+        link ? guard_stage(CouplingKind::kLink, q_self[k], x, reach, s_.safety.link_limit()) : GuardRow{false};
+    model::InequalityRow row;
+    row.stage = k;
+    row.vehicle = 0;
+    if (gc.pinned || gl.pinned) {
+      row.kind = model::RowKind::kBall;
+      row.point = q_self[k];
+      row.bound = kPinRadius;
+      row.tag = model::row_tag(model::RowKind::kBall, id_, other);
+      data.rows.push_back(row);
+      continue;
+    }
+    if (collision) {
+      row.kind = model::RowKind::kHalfSpace;
+      row.point = -gc.normal;
+      row.bound = -gc.bound;
+      row.scale = s_.safety.d_min;
+      row.tag = split_tag(CouplingKind::kCollision, id_, other);
+      data.rows.push_back(row);
+    }
+    if (link) {
+      row.kind = model::RowKind::kBall;
+      row.point = x;
+      row.bound = gl.bound;
+      row.tag = model::row_tag(model::RowKind::kBall, id_, other);
+      data.rows.push_back(row);
+    }
+  }
+}
+
+RoundReport LocalPlanner::plan_round(int round, const std::map<int, NeighbourRound>& heard) {
+  RoundReport report;
+  const AcceptedRound in = accept_round(round, heard, report);
+  for (const auto& [u, plan] : in.plans) plans_[u] = plan;
 
   // A coupled neighbour without its round r − 1 plan and prices: the pair's
   // split cannot be derived, so its stages are guarded instead, from the
   // neighbour's reach (coupling.h, guard_stage): safe whatever it plans.
   std::set<int> guarded;  // scenario indices
   for (const auto& [key, c] : couplings_)
-    if (!exact_plans.count(c.neighbour) || !exact_prices.count(c.neighbour)) guarded.insert(c.neighbour);
+    if (!in.exact(c.neighbour)) guarded.insert(c.neighbour);
   report.guarded = static_cast<int>(guarded.size());
 
-  const double t = step_ * dt;
-  model::WorldSnapshot world{&s_, t, states_, plans_};
-  model::FormationProblemData data = model::build_local(world, self_, neighbours_, settings_.policy);
+  const double t = step_ * s_.time.dt;
+  RoundProblem problem;
+  problem.data = model::build_local(model::WorldSnapshot{&s_, t, states_, plans_}, self_, neighbours_,
+                                    settings_.policy);
   // Coupling rows from the two round r − 1 plans, and the neighbour's price on its side.
-  std::map<std::pair<std::int64_t, int>, CouplingKey> coupling_row;  // (tag, stage) → coupling
-  std::set<size_t> link_costs;  // linear costs that price a link
-  std::set<size_t> link_rows;   // rows of the link splits
-  const PriceMessage& own_previous = price_msg_;  // round r − 1's, replaced only once this round is planned
-  const std::vector<Eigen::Vector3d>& q_self = plan_msg_.positions;
   std::map<CouplingKey, std::vector<double>> new_shares;
   for (const auto& [key, c] : couplings_) {
-    if (guarded.count(c.neighbour)) {
-      new_shares[key] = shares_.at(key);  // unchanged until the pair hears each other again
-      continue;
-    }
-    const PriceMessage* theirs = exact_prices.at(c.neighbour);
-    const std::vector<double> share_lo =
-        pair_share(key, c.self_is_lo ? &own_previous : theirs, c.self_is_lo ? theirs : &own_previous);
-    const CouplingPrice* their_price = find_coupling(theirs, id_, key.kind);
-    std::vector<double>& own_share = new_shares[key];
-    own_share.resize(K);
-    for (int k = 0; k < K; ++k) {
-      const Eigen::Vector3d& qj = plans_[c.neighbour].positions[k];
-      const Eigen::Vector3d& q_lo = c.self_is_lo ? q_self[k] : qj;
-      const Eigen::Vector3d& q_hi = c.self_is_lo ? qj : q_self[k];
-      const double d_prev = (q_hi - q_lo).norm();
-      own_share[k] = c.self_is_lo ? share_lo[k] : 1.0 - share_lo[k];
-      if (k < c.first_stage) continue;  // the pair cannot meet before this stage: no row, no price
-      model::InequalityRow row;
-      row.kind = model::RowKind::kHalfSpace;
-      row.stage = k;
-      row.vehicle = 0;
-      row.tag = split_tag(key.kind, id_, key.other);
-      if (key.kind == CouplingKind::kCollision) {
-        const CollisionSplit sp = split_collision(q_lo, q_hi, model::collision_requirement(s_, d_prev, k), share_lo[k]);
-        row.point = c.self_is_lo ? sp.normal : Eigen::Vector3d(-sp.normal);
-        row.bound = c.self_is_lo ? sp.plane : -(sp.plane + sp.separation);
-        row.scale = s_.safety.d_min;
-        coupling_row[{row.tag, k}] = key;
-        data.rows.push_back(row);
-      } else {
-        const LinkSplit sp = split_link(q_lo, q_hi, model::link_requirement(s_, d_prev, k), share_lo[k], link_closing(k));
-        // Along the link: lo may not fall back, hi may not run ahead, beyond its allowance.
-        row.point = c.self_is_lo ? Eigen::Vector3d(-sp.normal) : sp.normal;
-        row.bound = c.self_is_lo ? -sp.lo_min : sp.hi_max;
-        row.scale = s_.safety.d_min;
-        coupling_row[{row.tag, k}] = key;
-        link_rows.insert(data.rows.size());
-        data.rows.push_back(row);
-        // Across it: a trust region around its own previous plan.
-        model::InequalityRow across;
-        across.kind = model::RowKind::kLateral;
-        across.stage = k;
-        across.vehicle = 0;
-        across.point = c.self_is_lo ? q_lo : q_hi;
-        across.axis = sp.normal;
-        across.bound = sp.lateral;
-        across.tag = model::row_tag(model::RowKind::kLateral, id_, key.other);
-        link_rows.insert(data.rows.size());
-        data.rows.push_back(across);
-      }
-      const double lambda = settings_.price_weight * (their_price ? their_price->price[k] : 0.0);
-      if (lambda > 0) {
-        if (key.kind == CouplingKind::kLink) link_costs.insert(data.linear_costs.size());
-        data.linear_costs.push_back({k, 0, lambda * coupling_gradient(key.kind, c.self_is_lo, q_lo, q_hi)});
-      }
-    }
+    if (guarded.count(c.neighbour)) new_shares[key] = shares_.at(key);  // kept until the pair hears each other again
+    else add_split_rows(key, c, in.exact_prices.at(c.neighbour), problem, new_shares[key]);
   }
+  for (int u : guarded) add_guard_rows(u, problem.data);
 
-  for (int u : guarded) {
-    const int other = s_.uavs[u].id;
-    const bool collision = couplings_.count({other, CouplingKind::kCollision}) > 0;
-    const bool link = couplings_.count({other, CouplingKind::kLink}) > 0;
-    const Eigen::Vector3d& x = states_[u].position();
-    for (int k = 0; k < K; ++k) {
-      const double reach =
-          neighbour_reach(s_.limits.v_max, s_.limits.climb_rate_max, dt, k, neighbour_age_.at(u));
-      const GuardRow gc = collision ? guard_stage(CouplingKind::kCollision, q_self[k], x, reach, s_.safety.d_min)
-                                    : GuardRow{false};
-      const GuardRow gl = link ? guard_stage(CouplingKind::kLink, q_self[k], x, reach,
-                                             s_.safety.comm_range - s_.safety.link_margin)
-                               : GuardRow{false};
-      model::InequalityRow row;
-      row.stage = k;
-      row.vehicle = 0;
-      if (gc.pinned || gl.pinned) {
-        row.kind = model::RowKind::kBall;
-        row.point = q_self[k];
-        row.bound = kPinRadius;
-        row.tag = model::row_tag(model::RowKind::kBall, id_, other);
-        data.rows.push_back(row);
-        continue;
-      }
-      if (collision) {
-        row.kind = model::RowKind::kHalfSpace;
-        row.point = -gc.normal;
-        row.bound = -gc.bound;
-        row.scale = s_.safety.d_min;
-        row.tag = split_tag(CouplingKind::kCollision, id_, other);
-        data.rows.push_back(row);
-      }
-      if (link) {
-        row.kind = model::RowKind::kBall;
-        row.point = x;
-        row.bound = gl.bound;
-        row.tag = model::row_tag(model::RowKind::kBall, id_, other);
-        data.rows.push_back(row);
-      }
-    }
-  }
-
-  // The solve, with three fallbacks before holding: a cold start (a warm
-  // start from a problem with other rows can stall); then with the link
-  // rows elastic (an exact ℓ1 penalty: connectivity yields to feasibility,
-  // say a UAV in the middle of a chain whose two links both need
-  // shortening, which only the chain's ends can do); then with the
-  // collision rows elastic as well (a UAV that cannot meet its share of
-  // every separation, say two neighbours converging on it from both sides,
-  // gives up as little of it as it can rather than flying its old plan into
-  // them). What the plan then misses is measured and reported.
-  const bool has_links = !link_rows.empty();
-  // The link's lateral trust rows stay in the first elastic fallback (without
-  // them a squeezed chain drifts sideways and its next rounds start further
-  // out of range) and go in the last (at a link's limit they pin hard).
-  const auto attempt_data = [&](int attempt) {
-    if (attempt < 2) return data;
-    model::FormationProblemData d = data;
-    d.rows.clear();
-    for (size_t r = 0; r < data.rows.size(); ++r) {
-      model::InequalityRow row = data.rows[r];
-      if (row.kind == model::RowKind::kLateral && attempt == 3) continue;
-      if (row.kind == model::RowKind::kHalfSpace) row.elastic = link_rows.count(r) > 0 || attempt == 3;
-      d.rows.push_back(row);
-    }
-    return d;
-  };
-  std::unique_ptr<model::FormationProblem> problem;
-  solver::SolverResult result;
   const int shift = step_ - previous_step_;
+  const WarmStart warm{previous_.get(), &previous_solution_, shift};
   const bool can_warm = previous_ && (shift == 0 || shift == 1);
-  for (int attempt = 0; attempt < 4 && !report.usable; ++attempt) {
-    if (attempt == 1 && !can_warm) continue;  // the first one was cold already
-    if (attempt == 2 && !has_links) continue;
-    problem = std::make_unique<model::FormationProblem>(attempt_data(attempt));
-    solver::PrimalDualPoint warm;
-    const bool warm_ok = attempt == 0 && can_warm;
-    if (warm_ok) warm = model::map_warm_start(*previous_, previous_solution_, *problem, shift);
-    result = solver_.solve(*problem, warm_ok ? &warm : nullptr);
-    report.solved = true;
-    report.status = result.status;
-    report.iterations += result.iterations;
-    report.solve_ms += result.timings.total_s * 1e3;
-    report.outcome = outcome_of(result);
-    report.usable = report.outcome != SolveOutcome::kFailed;
-    report.fallback = attempt;
-  }
+  LadderSolve solved = solve_with_fallbacks(solver_, problem, can_warm ? &warm : nullptr, report);
   if (report.usable && report.fallback >= 2) {
-    // How far the plan falls short of its split rows [m]: never silent.
-    Eigen::VectorXd g(problem->dimensions().num_inequalities);
-    Eigen::VectorXd x = result.solution.x;
-    for (int k = 0; k < K; ++k) x[problem->var(k, 0) + model::FormationProblem::kE] = 0;
-    problem->inequalities(x, g);
-    const auto& rows = problem->data().rows;
-    for (size_t r = 0; r < rows.size(); ++r) {
-      if (rows[r].kind != model::RowKind::kHalfSpace) continue;
-      const bool link = (rows[r].tag >> 42) == static_cast<std::int64_t>(model::RowKind::kBall);
-      double& worst = link ? report.link_shortfall_m : report.split_shortfall_m;
-      worst = std::max(worst, g[static_cast<int>(r)] * rows[r].scale);
-    }
+    // What the plan falls short of its split rows: never silent.
+    const SplitShortfall missed = split_shortfall(*solved.problem, solved.result.solution.x);
+    report.split_shortfall_m = missed.collision_m;
+    report.link_shortfall_m = missed.link_m;
   }
   if (report.usable) {
-    plans_[self_] = model::plan_of(*problem, result.solution.x, 0, t);
+    plans_[self_] = model::plan_of(*solved.problem, solved.result.solution.x, 0, t);
     shares_ = std::move(new_shares);
-    for (auto& [key, v] : prices_) v.assign(K, 0.0);
-    const auto& rows = problem->data().rows;
-    const double cap = price_cap(problem->vehicle_objective(result.solution.x, 0));
-    for (size_t r = 0; r < rows.size(); ++r) {
-      const auto of = coupling_row.find({rows[r].tag, rows[r].stage});
-      if (of == coupling_row.end()) continue;
-      const double lambda = result.solution.ineq_multipliers[static_cast<int>(r)];
-      // Per metre of the unscaled constraint: the half-space row is divided by its scale.
-      prices_[of->second][rows[r].stage] = std::min(cap, lambda / rows[r].scale);
-    }
-    previous_ = std::move(problem);
-    previous_solution_ = result.solution;
+    const double cap = price_cap(solved.problem->vehicle_objective(solved.result.solution.x, 0));
+    read_prices(*solved.problem, solved.result.solution, problem, cap, prices_);
+    previous_ = std::move(solved.problem);
+    previous_solution_ = solved.result.solution;
     previous_step_ = step_;
   } else {
     previous_.reset();  // the plan of round r − 1 is kept: it met its rows

@@ -129,9 +129,7 @@ class Swarm {
       // The ground station's solver figures: the last round's solve per agent-step.
       if (!rep.rounds.empty()) {
         const RoundReport& last = rep.rounds.back();
-        log.solver.solve_ms.push_back(last.solve_ms);
-        if (last.solved && last.outcome == SolveOutcome::kStoppedShort) ++log.solver.max_iter_hits;
-        if (last.solved && last.outcome == SolveOutcome::kFailed) ++log.solver.failures;
+        count_solve(log.solver, last.solve_ms, last.solved ? last.outcome : SolveOutcome::kConverged);
       }
       log.step_solve_ms.push_back(rep.solve_ms());
       model::TrajectoryRow row;

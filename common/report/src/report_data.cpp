@@ -138,7 +138,7 @@ json report_data(const RunRecord& run) {
   data["limits"] = {{"dt", s.time.dt},
                     {"d_min", s.safety.d_min},
                     {"comm_range", s.safety.comm_range},
-                    {"link_limit", s.safety.comm_range - s.safety.link_margin},
+                    {"link_limit", s.safety.link_limit()},
                     {"terrain_clearance", s.safety.terrain_clearance}};
   json uavs = json::array();
   std::map<int, size_t> column;  // UAV id -> index in the per-UAV arrays

@@ -36,7 +36,6 @@ class LdlFactorization {
   void solve(Eigen::Ref<Eigen::VectorXd> rhs);
 
   int dimension() const { return n_; }
-  int factor_nonzeros() const { return n_ == 0 ? 0 : lp_[n_]; }
 
  private:
   int n_ = 0;

@@ -167,16 +167,4 @@ void ProblemData::hess_times(const Eigen::VectorXd& d, Eigen::VectorXd& out) con
   }
 }
 
-void ProblemData::jac_eq_times(const Eigen::VectorXd& d, Eigen::VectorXd& out) const {
-  out.setZero(m_eq_);
-  const auto& p = jac_eq_pattern_;
-  for (int k = 0; k < p.nonzeros(); ++k) out[p.rows[k]] += jac_eq_values_[k] * d[p.cols[k]];
-}
-
-void ProblemData::jac_ineq_times(const Eigen::VectorXd& d, Eigen::VectorXd& out) const {
-  out.setZero(m_ineq_);
-  const auto& p = jac_ineq_pattern_;
-  for (int k = 0; k < p.nonzeros(); ++k) out[p.rows[k]] += jac_ineq_values_[k] * d[p.cols[k]];
-}
-
 }  // namespace formation::solver

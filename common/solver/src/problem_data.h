@@ -51,8 +51,6 @@ class ProblemData {
   void add_jac_ineq_transpose_times(const Eigen::VectorXd& y, Eigen::VectorXd& out) const;
   // out = H d, with H the last evaluated Hessian of the Lagrangian.
   void hess_times(const Eigen::VectorXd& d, Eigen::VectorXd& out) const;
-  void jac_eq_times(const Eigen::VectorXd& d, Eigen::VectorXd& out) const;
-  void jac_ineq_times(const Eigen::VectorXd& d, Eigen::VectorXd& out) const;
 
   double evaluation_seconds() const { return evaluation_s_; }
   const std::string& last_evaluation_error() const { return evaluation_error_; }

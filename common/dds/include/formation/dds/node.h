@@ -65,8 +65,6 @@ struct TopicSpec {
   const char* reader_profile;
 };
 using StateTopic = TopicSpec<msg::UavState, msg::UavStatePubSubType>;
-using PlanTopic = TopicSpec<msg::PredictedPlan, msg::PredictedPlanPubSubType>;
-using PricesTopic = TopicSpec<msg::DualPrices, msg::DualPricesPubSubType>;
 using RoundTopic = TopicSpec<msg::RoundData, msg::RoundDataPubSubType>;
 using ThreatTopic = TopicSpec<msg::Threat, msg::ThreatPubSubType>;
 using CommandTopic = TopicSpec<msg::Command, msg::CommandPubSubType>;

@@ -52,6 +52,18 @@ enum class RowKind : std::uint8_t {
 };
 const char* to_string(RowKind kind);
 
+// Identifies a row across solves (warm starts match rows by tag and stage):
+// a kind and the two ids the row is between (UAV ids, or a UAV id and a
+// threat index). The tag's kind names the row's warm-start family, which
+// is not always the row's own kind: a link split is a half-space row
+// tagged kBall, like the guard ball of the same pair, so a pair that goes
+// from guarded to split or back keeps its multipliers.
+struct RowTag {
+  RowKind kind = RowKind::kKeepOut;
+  int a = 0, b = 0;
+  auto operator<=>(const RowTag&) const = default;
+};
+
 struct InequalityRow {
   RowKind kind = RowKind::kKeepOut;
   int stage = 0;        // k: the row constrains x_{k+1} (or v_k)
@@ -61,9 +73,7 @@ struct InequalityRow {
   double bound = 1;
   double scale = 1;     // half-space only
   int mountain = -1;    // index into FormationProblemData::mountains
-  // Identifies the row across solves (warm start): kind, the UAV ids or
-  // threat index involved; the stage is kept separately.
-  std::int64_t tag = 0;
+  RowTag tag;  // the stage is kept separately
   // A half-space row made elastic (g <= e, as terrain and keep-out rows
   // always are): the planner's last fallback when its split rows cannot
   // all be met (common/planning/local_planner.cpp).

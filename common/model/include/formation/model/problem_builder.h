@@ -77,7 +77,7 @@ double recovery(int k);
 // The longest distance a backbone link may reach at stage k.
 double link_requirement(const Scenario& s, double d_prev, int k);
 // The tag of a row between UAV ids a and b (or a and threat b), for warm starts.
-std::int64_t row_tag(RowKind kind, int a, int b);
+inline RowTag row_tag(RowKind kind, int a, int b) { return {kind, a, b}; }
 
 // Plan of vehicle i of a solved problem.
 Plan plan_of(const FormationProblem& problem, const Eigen::VectorXd& x, int vehicle, double t0);

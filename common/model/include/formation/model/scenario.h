@@ -43,6 +43,9 @@ struct SafetyMargins {
   double link_margin = 500;        // backbone links keep ‖p_i − p_j‖ <= R_comm − margin
   double terrain_clearance = 100;  // altitude kept above a mountain top [m]
   double terrain_buffer = 200;     // horizontal buffer around a footprint [m]
+  // The longest a backbone link may be, R_comm − margin [m]: the margin
+  // keeps a link in range while the pair's next plans still move.
+  double link_limit() const { return comm_range - link_margin; }
 };
 
 struct SolverLimits {

@@ -31,6 +31,9 @@
 #include "formation/planning/assignment.h"
 #include "formation/planning/messages.h"
 #include "formation/planning/radio.h"
+#include "formation/planning/round_problem.h"
+#include "formation/planning/round_report.h"
+#include "formation/planning/solve_outcome.h"
 #include "formation/planning/state_scope.h"
 #include "formation/solver/interior_point_solver.h"
 #include "formation/solver/settings.h"
@@ -51,61 +54,6 @@ struct PlannerSettings {
 
 // The paper preset with the scenario's C and ξ (shared with the reference).
 solver::SolverSettings solver_settings_for(const model::Scenario& scenario);
-// A plan is flown if the solve converged, or stopped (iteration or time
-// limit, stalled line search) with the dynamics and constraints nearly met.
-bool plan_usable(const solver::SolverResult& result);
-// The one meaning of a solve's outcome for the reference, the agents (the
-// wire's UavState::solver_status is this enum's value), the ground station
-// and the swarm: results.json's solver.max_iter_hits counts kStoppedShort
-// (an iteration or time limit or a stall, the plan flown all the same),
-// solver.failures counts kFailed (the plan not flown).
-enum class SolveOutcome : int { kConverged = 0, kStoppedShort = 1, kFailed = 2 };
-SolveOutcome outcome_of(const solver::SolverResult& result);
-
-// One coupling of this UAV with a neighbour.
-struct CouplingKey {
-  int other = 0;
-  CouplingKind kind = CouplingKind::kCollision;
-  bool operator<(const CouplingKey& o) const {
-    return other != o.other ? other < o.other : static_cast<int>(kind) < static_cast<int>(o.kind);
-  }
-};
-
-// A neighbour's messages of the round asked for: the newest the transport
-// has at or before it (null when it has none). Borrowed for the call.
-struct NeighbourRound {
-  const PlanMessage* plan = nullptr;
-  const PriceMessage* prices = nullptr;
-};
-
-struct RoundReport {
-  // Coupled neighbours whose round r − 1 plan or prices were missing: their
-  // pair rows were guarded stage by stage instead of split (coupling.h).
-  int guarded = 0;
-  bool held = false;   // guarded, and no attempt solved: the round r − 1 plan was kept
-  bool solved = false;
-  bool usable = false; // the solve's plan was taken (else the previous plan was kept)
-  solver::SolverStatus status = solver::SolverStatus::kSolved;
-  SolveOutcome outcome = SolveOutcome::kConverged;  // of the last attempt (kConverged when not solved)
-  // 0: the warm-started solve; 1: retried cold; 2: retried with the link
-  // rows elastic (collision rows hard: safety before connectivity); 3: with
-  // the collision rows elastic too.
-  int fallback = 0;
-  // Fallbacks 2 and 3: the largest amount by which the plan misses one of
-  // its collision split rows, or one of its link split rows [m] (0: met).
-  double split_shortfall_m = 0;
-  double link_shortfall_m = 0;
-  int iterations = 0;   // over every attempt
-  double solve_ms = 0;  // over every attempt
-  int stale = 0;       // neighbours whose newest data was older than round r − 1
-  // Couplings a neighbour's prices name that this UAV does not hold: under
-  // message loss one side may couple a pair from an older state (begin_step)
-  // and the other not. Ignored, not refused: the side without the coupling
-  // decided from an exact state that the pair cannot meet within the horizon.
-  int one_sided = 0;
-  int refused = 0;     // inputs refused as inconsistent (never used)
-  std::vector<std::string> refusals;  // their reasons
-};
 
 class LocalPlanner {
  public:
@@ -181,6 +129,27 @@ class LocalPlanner {
     bool self_is_lo = true;
     int first_stage = 0;  // collision: the first stage the pair could meet at (model/reach.h)
   };
+  // What plan_round takes of the neighbours' round r − 1 (by scenario
+  // index): the plans it accepted (as of this step), and which neighbours
+  // sent exactly round r − 1's plan and prices.
+  struct AcceptedRound {
+    std::map<int, model::Plan> plans;
+    std::set<int> exact_plans;
+    std::map<int, const PriceMessage*> exact_prices;
+    bool exact(int u) const { return exact_plans.count(u) && exact_prices.count(u); }
+  };
+  // Input acceptance: each awaited neighbour's plan and prices checked by
+  // their contracts (messages.h) and against the round asked for; refusals,
+  // staleness and one-sided couplings go to the report.
+  AcceptedRound accept_round(int round, const std::map<int, NeighbourRound>& heard, RoundReport& report) const;
+  // A coupling's split rows at every stage it can bind, from the two round
+  // r − 1 plans, and the neighbour's price of it as a linear cost
+  // (coupling.h); `own_share` gets this side's share σ of each stage.
+  void add_split_rows(const CouplingKey& key, const Coupling& c, const PriceMessage* theirs, RoundProblem& problem,
+                      std::vector<double>& own_share) const;
+  // The guard rows of neighbour `u` (scenario index) whose data is missing:
+  // safe against whatever it can reach (coupling.h, guard_stage).
+  void add_guard_rows(int u, model::FormationProblemData& data) const;
   PriceMessage make_price_message(int round) const;
   void decide_delivery(const std::map<int, StateMessage>& states, const Radio& radio);
   // The pair's share σ_lo for this round, from lo's and hi's round r − 1

@@ -33,7 +33,6 @@ class Radio {
   void cut(int a, int b) { cuts_.insert(ordered(a, b)); }
   void restore(int a, int b) { cuts_.erase(ordered(a, b)); }
   void kill(int id) { dead_.insert(id); }
-  void revive(int id) { dead_.erase(id); }
   // Loss probability of one link, or of every link (which clears the
   // links set one by one). Both in [0, 1] (std::invalid_argument otherwise).
   void set_loss(int a, int b, double p);
