@@ -30,6 +30,7 @@ find_package(CLI11 REQUIRED)
 add_subdirectory(common)
 add_subdirectory(agent)
 add_subdirectory(ground_station)
+add_subdirectory(tools)
 
 # cmake --install: the programs, the launcher, the QoS profiles and the
 # scenarios under one prefix; an installed program finds the profiles in

@@ -30,6 +30,6 @@ run() {
 }
 run paper-six-uav "$root/deploy/scenarios/paper-six-uav.yaml" 6
 for n in "${sizes[@]}"; do
-  "$bin/common/reference/formation_scenario" --uavs "$n" --out "$out/generated-$n.yaml" >/dev/null
+  "$bin/tools/formation_scenario" --uavs "$n" --out "$out/generated-$n.yaml" >/dev/null
   run "generated-$n" "$out/generated-$n.yaml" "$n"
 done

@@ -25,16 +25,16 @@ while [ $# -gt 0 ]; do
   esac
 done
 [ -f "$scenario" ] || { echo "error: $scenario: cannot open file" >&2; exit 2; }
-[ -x "$bin/common/reference/formation_compare" ] || "$root/deploy/build.sh"
+[ -x "$bin/tools/formation_compare" ] || "$root/deploy/build.sh"
 mkdir -p "$out"
 # Exit 3 is a mission flown to its end with a safety violation (the
 # verdict is in its results.json): still compared; any other failure stops.
 flown() { "$@" || { rc=$?; [ "$rc" -eq 3 ] || exit "$rc"; }; }
-flown "$bin/common/reference/formation_reference" --scenario "$scenario" --out "$out/reference" >/dev/null
+flown "$bin/tools/formation_reference" --scenario "$scenario" --out "$out/reference" >/dev/null
 if [ "$in_process" = 1 ]; then
-  flown "$bin/common/reference/formation_reference" --scenario "$scenario" --policy distributed --rounds "$rounds" \
+  flown "$bin/tools/formation_reference" --scenario "$scenario" --policy distributed --rounds "$rounds" \
     --out "$out/distributed" >/dev/null
 else
   flown "$root/deploy/run-local.sh" "$scenario" "$out/distributed" --rounds "$rounds" </dev/null >/dev/null
 fi
-"$bin/common/reference/formation_compare" --scenario "$scenario" "$out/reference" "$out/distributed"
+"$bin/tools/formation_compare" --scenario "$scenario" "$out/reference" "$out/distributed"

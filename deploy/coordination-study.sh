@@ -10,7 +10,7 @@ bin="${FORMATION_BIN_DIR:-$root/build}"
 out="${1:-$root/out/coordination}"
 rounds="${2:-20}"
 [[ "$rounds" =~ ^[0-9]+$ && "$rounds" -ge 1 && "$rounds" -le 100 ]] || { echo "error: ROUNDS must be in [1, 100]" >&2; exit 2; }
-[ -x "$bin/common/reference/formation_rounds" ] || "$root/deploy/build.sh"
+[ -x "$bin/tools/formation_rounds" ] || "$root/deploy/build.sh"
 mkdir -p "$out"
 sc="$root/deploy/scenarios"
 # case:steps — links bind (short radios, a stretched line), d_min binds
@@ -26,7 +26,7 @@ echo "scenario,step,round,objective,joint_objective,gap,max_violation_m,holds" >
 : > "$out/rounds.txt"
 for c in "${cases[@]}"; do
   name="${c%%:*}"; steps="${c##*:}"
-  "$bin/common/reference/formation_rounds" --scenario "$sc/$name.yaml" --steps "$steps" --rounds "$rounds" \
+  "$bin/tools/formation_rounds" --scenario "$sc/$name.yaml" --steps "$steps" --rounds "$rounds" \
     --out "$out/$name.csv" | tee -a "$out/rounds.txt"
   tail -n +2 "$out/$name.csv" >> "$out/rounds.csv"
 done

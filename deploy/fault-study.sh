@@ -17,7 +17,7 @@ bin="${FORMATION_BIN_DIR:-$root/build}"
 out="$1"; shift
 parts=("$@"); [ ${#parts[@]} -gt 0 ] || parts=(kills loss stops realtime-stops)
 mkdir -p "$out" || exit 2
-ref="$bin/common/reference/formation_reference"
+ref="$bin/tools/formation_reference"
 paper="$root/deploy/scenarios/paper-six-uav.yaml"
 json() { python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print($2)" "$3"; }
 with_faults() {  # SCENARIO NAME YAML-LINES... -> file with the faults: list replaced
@@ -57,8 +57,8 @@ for part in "${parts[@]}"; do
     loss)
       csv="$out/loss.csv"
       echo "scenario,loss,p_r,p_m,collisions,min_separation_m,terrain_clearance_min_m,connected_fraction,guarded_pairs,holds,wall_s" > "$csv"
-      "$bin/common/reference/formation_scenario" --uavs 12 --out "$out/scenarios/generated-12.yaml" > /dev/null 2>&1 ||
-        { mkdir -p "$out/scenarios"; "$bin/common/reference/formation_scenario" --uavs 12 --out "$out/scenarios/generated-12.yaml" > /dev/null; }
+      "$bin/tools/formation_scenario" --uavs 12 --out "$out/scenarios/generated-12.yaml" > /dev/null 2>&1 ||
+        { mkdir -p "$out/scenarios"; "$bin/tools/formation_scenario" --uavs 12 --out "$out/scenarios/generated-12.yaml" > /dev/null; }
       for sc in "$paper" "$out/scenarios/generated-12.yaml"; do
         name=$(basename "$sc" .yaml)
         for p in 0 0.1 0.3 0.5; do

@@ -23,8 +23,8 @@ for a in "$@"; do
     *) out="$a" ;;
   esac
 done
-[ -x "$bin/common/reference/formation_reference" ] || "$root/deploy/build.sh"
-ref="$bin/common/reference/formation_reference"
+[ -x "$bin/tools/formation_reference" ] || "$root/deploy/build.sh"
+ref="$bin/tools/formation_reference"
 sc="$root/deploy/scenarios"
 steps=(); shares=(0.05 0.14 0.23 0.32 0.41 0.5 0.59 0.68 0.77 0.86 0.95)
 energies=(0 1e-4 3e-4 1e-3 3e-3 1e-2 3e-2 0.1 0.3 1 3)

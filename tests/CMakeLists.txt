@@ -197,18 +197,23 @@ if(FORMATION_BUILD_TESTS)
     planning/messages_test.cpp
     planning/round_problem_test.cpp
     planning/state_scope_test.cpp
-    planning/step_runner_test.cpp
-    planning/swarm_test.cpp)
+    planning/step_runner_test.cpp)
   target_compile_definitions(planning_tests PRIVATE
     FORMATION_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
-  target_link_libraries(planning_tests PRIVATE formation::planning GTest::gtest_main formation::compiler_options)
+  target_link_libraries(planning_tests PRIVATE formation::planning formation::sim GTest::gtest_main formation::compiler_options)
   gtest_discover_tests(planning_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
+  # The in-process simulation (common/sim/).
+  add_executable(sim_tests sim/swarm_test.cpp sim/memory_exchange_test.cpp)
+  target_compile_definitions(sim_tests PRIVATE FORMATION_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
+  target_include_directories(sim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/planning)
+  target_link_libraries(sim_tests PRIVATE formation::sim GTest::gtest_main formation::compiler_options)
+  gtest_discover_tests(sim_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
   # One translation unit per suite: GoogleTest, Eigen and the model's
   # headers are parsed once, not once per file (about 4 s each here, in
   # each of CI's two builds). Not solver_tests: with its AutoDiff fixtures
   # inlined into one unit, GCC's -Wnull-dereference reports Eigen false
   # positives.
-  set_target_properties(model_tests planning_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
+  set_target_properties(model_tests planning_tests sim_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
 endif()
 
 if(FORMATION_BUILD_TESTS)

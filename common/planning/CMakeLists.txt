@@ -1,6 +1,6 @@
 # The distributed method without a transport (docs/distributed.md): the
 # messages a planner exchanges, the pair split of the couplings, the radio,
-# one UAV's local planner, and the in-process swarm that runs N of them.
+# one UAV's local planner and the step protocol that drives it.
 add_library(formation_planning STATIC
   src/assignment.cpp
   src/coupling.cpp
@@ -10,14 +10,11 @@ add_library(formation_planning STATIC
   src/radio.cpp
   src/round_problem.cpp
   src/solve_outcome.cpp
-  src/memory_exchange.cpp
   src/state_scope.cpp
-  src/step_runner.cpp
-  src/swarm.cpp)
+  src/step_runner.cpp)
 add_library(formation::planning ALIAS formation_planning)
 target_include_directories(formation_planning
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-find_package(Threads REQUIRED)
 target_link_libraries(formation_planning
-  PUBLIC formation::model formation::solver formation::log Threads::Threads
+  PUBLIC formation::model formation::solver formation::log
   PRIVATE formation::compiler_options)

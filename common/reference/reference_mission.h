@@ -10,7 +10,7 @@
 #include "formation/model/metrics.h"
 #include "formation/model/problem_builder.h"
 #include "formation/model/scenario.h"
-#include "formation/planning/swarm.h"
+#include "formation/planning/fault_state.h"
 #include "formation/solver/result.h"
 #include "formation/solver/settings.h"
 

@@ -27,7 +27,3 @@ add_library(formation::report ALIAS formation_report)
 target_include_directories(formation_report PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(formation_report PUBLIC formation::model formation::planning PRIVATE formation::compiler_options)
-
-add_executable(formation_report_tool formation_report_main.cpp)
-set_target_properties(formation_report_tool PROPERTIES OUTPUT_NAME formation_report)
-target_link_libraries(formation_report_tool PRIVATE formation::report CLI11::CLI11 formation::log formation::compiler_options)

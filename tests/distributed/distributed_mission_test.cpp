@@ -461,7 +461,7 @@ TEST(DistributedMission, DdsRunMatchesTheInProcessSwarmOnThePaperMission) {
 
 TEST(DistributedMission, DdsRunMatchesTheInProcessSwarmWithTwelveUavs) {
   const fs::path generated = kWork / "generated-12.yaml";
-  ASSERT_EQ(shell(std::string(FORMATION_BUILD_DIR) + "/common/reference/formation_scenario --uavs 12 --duration 10 --out " +
+  ASSERT_EQ(shell(std::string(FORMATION_BUILD_DIR) + "/tools/formation_scenario --uavs 12 --duration 10 --out " +
                   generated.string() + " > /dev/null"),
             0);
   expect_dds_run_matches_swarm(generated);

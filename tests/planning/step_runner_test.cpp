@@ -1,6 +1,6 @@
-// The round protocol of one step (step_runner.h), watched at its transport:
-// what goes out, to whom, and what is waited for, in which order; and the
-// in-memory transport that the swarm runs it over (memory_exchange.h).
+// The round protocol of one step (step_runner.h), watched at its transport
+// (the swarm's in-memory one, wrapped): what goes out, to whom, and what is
+// waited for, in which order.
 #include "formation/planning/step_runner.h"
 
 #include <gtest/gtest.h>
@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "formation/planning/memory_exchange.h"
+#include "formation/sim/memory_exchange.h"
 #include "paper_scenario.h"
 
 namespace formation::planning {
@@ -73,7 +73,7 @@ struct Formation {
   }
   model::Scenario scenario;
   Radio radio;
-  MemoryNetwork network;
+  sim::MemoryNetwork network;
   std::vector<std::unique_ptr<LocalPlanner>> planners;
   std::vector<std::unique_ptr<RecordingExchange>> ports;
   std::vector<std::unique_ptr<StepRunner>> runners;
@@ -154,55 +154,6 @@ TEST(StepRunner, AKilledUavsStateIsNotHeard) {
   f.step(1, 1);
   for (const auto& r : f.runners) EXPECT_EQ(r->report().heard.count(s.uavs[3].id), 0u);
   EXPECT_EQ(f.runners[0]->state_scope(2).count(s.uavs[3].id), 0u);
-}
-
-StateMessage state(int id, int step, int round) {
-  StateMessage m;
-  m.id = id;
-  m.step = step;
-  m.round = round;
-  return m;
-}
-
-const Exchange::Keep kKeepAll = [](int, Channel, Stamp) { return true; };
-
-TEST(MemoryNetwork, NothingArrivesBeforeTheNetworkDelivers) {
-  MemoryNetwork net;
-  Exchange& a = net.port(1);
-  Exchange& b = net.port(2);
-  a.send_state(state(1, 0, 0), model::Control{}, std::nullopt);
-  EXPECT_TRUE(b.states(Stamp::of(0, 0), kKeepAll).empty());
-  net.deliver();
-  const auto got = b.states(Stamp::of(0, 0), kKeepAll);
-  ASSERT_EQ(got.count(1), 1u);
-  EXPECT_EQ(got.at(1).step, 0);
-  EXPECT_TRUE(a.states(Stamp::of(0, 0), kKeepAll).empty()) << "a sender does not hear itself";
-}
-
-TEST(MemoryNetwork, ASampleReachesOnlyTheUavsItIsAddressedTo) {
-  MemoryNetwork net;
-  net.port(3);
-  net.port(1).send_state(state(1, 0, 0), model::Control{}, std::set<int>{2});
-  PlanMessage plan;
-  plan.id = 1;
-  net.port(1).send_round(plan, PriceMessage{1, 0, 0, 0, {}}, {3});
-  net.deliver();
-  EXPECT_EQ(net.port(2).states(Stamp::of(0, 0), kKeepAll).count(1), 1u);
-  EXPECT_EQ(net.port(3).states(Stamp::of(0, 0), kKeepAll).count(1), 0u);
-  EXPECT_TRUE(net.port(2).rounds({1}, Stamp::of(0, 0), kKeepAll).empty());
-  EXPECT_EQ(net.port(3).rounds({1}, Stamp::of(0, 0), kKeepAll).count(1), 1u);
-}
-
-TEST(MemoryNetwork, ASampleTheRadioLosesIsReplacedByTheNewestOlderOne) {
-  MemoryNetwork net;
-  net.port(1).send_state(state(1, 4, -1), model::Control{}, std::nullopt);
-  net.port(1).send_state(state(1, 5, 0), model::Control{}, std::nullopt);
-  net.deliver();
-  const Exchange::Keep lose_round_0 = [](int, Channel, Stamp at) { return at.round != 0; };
-  const auto got = net.port(2).states(Stamp::of(5, 0), lose_round_0);
-  ASSERT_EQ(got.count(1), 1u);
-  EXPECT_EQ(got.at(1).step, 4);
-  EXPECT_EQ(got.at(1).round, -1);
 }
 
 }  // namespace

@@ -2,7 +2,7 @@
 // One UAV's part of the distributed method, free of any transport: typed
 // messages in (its neighbours' states, plans and prices of a round), its
 // own plan and prices out. The DDS agent (agent/) and the in-process swarm
-// (swarm.h) drive the same planner through the same round protocol:
+// (sim/swarm.h) drive the same planner through the same round protocol:
 //
 //   open_step(k)          → round-0 messages: state, the shifted plan, prices
 //   begin_step(heard)     ← the neighbours' round-0 states; the radio decides

@@ -15,7 +15,11 @@
 #include "formation/planning/exchange.h"
 #include "formation/planning/history.h"
 
-namespace formation::planning {
+namespace formation::sim {
+
+using planning::Exchange;
+using planning::Stamp;
+
 
 // A sample and the UAVs it is addressed to (none: everyone).
 template <class M>
@@ -46,12 +50,12 @@ class MemoryNetwork {
  private:
   friend class MemoryPort;
   struct Sent {
-    History<Addressed<StateMessage>> states;
-    History<Addressed<PlanMessage>> plans;
-    History<Addressed<PriceMessage>> prices;
+    planning::History<Addressed<planning::StateMessage>> states;
+    planning::History<Addressed<planning::PlanMessage>> plans;
+    planning::History<Addressed<planning::PriceMessage>> prices;
   };
   std::map<int, Sent> sent_;  // by sender, delivered
   std::map<int, std::unique_ptr<MemoryPort>> ports_;
 };
 
-}  // namespace formation::planning
+}  // namespace formation::sim

@@ -1,12 +1,12 @@
 // The in-process swarm on scenarios where the couplings bind, its faults,
 // and its determinism. Figures are recomputed from the flown trajectory.
-#include "formation/planning/swarm.h"
+#include "formation/sim/swarm.h"
 
 #include <gtest/gtest.h>
 
 #include "formation/model/metrics.h"
 
-namespace formation::planning {
+namespace formation::sim {
 namespace {
 
 model::Scenario scenario(const std::string& name) {
@@ -161,4 +161,4 @@ TEST(Swarm, RefusedFaultsAreLoggedAndChangeNothing) {
 }
 
 }  // namespace
-}  // namespace formation::planning
+}  // namespace formation::sim

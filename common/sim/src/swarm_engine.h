@@ -1,27 +1,40 @@
-#include <spdlog/spdlog.h>
-#include "formation/planning/swarm.h"
+#pragma once
+// The swarm's engine, shared by the closed-loop mission (swarm.cpp) and the
+// open-loop round study (round_study.cpp): one planner and step runner per
+// UAV, the faults as the ground station applies them, and the in-memory
+// network every runner sends into.
 
+#include <algorithm>
 #include <atomic>
-#include <chrono>
-#include <thread>
-#include <cmath>
-#include <cstdio>
-#include <limits>
-#include <cstdlib>
-#include <map>
 #include <memory>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
 
-#include "formation/model/formation_problem.h"
+#include "formation/model/metrics.h"
+#include "formation/model/scenario.h"
 #include "formation/planning/fault_state.h"
-#include "formation/planning/memory_exchange.h"
+#include "formation/planning/local_planner.h"
 #include "formation/planning/step_runner.h"
 #include "formation/planning/telemetry.h"
+#include "formation/sim/memory_exchange.h"
+#include "formation/sim/swarm.h"
 
-namespace formation::planning {
+namespace formation::sim {
 
-namespace {
-
-using Clock = std::chrono::steady_clock;
+using planning::describe;
+using planning::FaultState;
+using planning::LocalPlanner;
+using planning::PlannerSettings;
+using planning::record_assignment;
+using planning::RoundReport;
+using planning::SolveOutcome;
+using planning::solver_settings_for;
+using planning::count_solve;
+using planning::StepReport;
+using planning::StepRunner;
+using planning::Telemetry;
 
 // The swarm's state between steps: one planner and its step runner per
 // UAV by scenario index (null once killed), the faults (radio and
@@ -213,153 +226,4 @@ class Swarm {
   std::vector<bool> was_active_;
 };
 
-int steps_of(const model::Scenario& s, int max_steps) {
-  return max_steps >= 0 ? std::min(max_steps, s.time.steps()) : s.time.steps();
-}
-
-}  // namespace
-
-SwarmLog run_swarm_mission(const model::Scenario& s, const SwarmOptions& options) {
-  const auto start = Clock::now();
-  SwarmLog log;
-  Swarm swarm(s, options);
-  const int steps = steps_of(s, options.max_steps);
-  for (int step = 0; step < steps; ++step) {
-    swarm.apply_faults(step, &log);
-    if (swarm.alive() == 0) break;
-    if (options.progress) options.progress(step, swarm.alive());
-    swarm.refresh_threats(step);
-    swarm.start(step, options.rounds, false);
-    while (swarm.advance()) {
-    }
-    swarm.log_step(step, log);
-    if (options.verbose) spdlog::debug("step {}: {} UAVs, holds so far {}", step, swarm.alive(), swarm.telemetry().holds);
-  }
-  const Telemetry t = swarm.telemetry();
-  log.holds = static_cast<long long>(t.holds);
-  log.guarded = static_cast<long long>(t.guarded);
-  log.stale = static_cast<long long>(t.stale);
-  log.refused = static_cast<long long>(t.refused);
-  log.one_sided = static_cast<long long>(t.one_sided);
-  log.rounds_solved = static_cast<long long>(t.rounds_solved);
-  log.link_fallbacks = static_cast<long long>(t.link_fallbacks);
-  log.elastic_fallbacks = static_cast<long long>(t.elastic_fallbacks);
-  log.split_shortfalls = static_cast<long long>(t.split_shortfalls);
-  log.link_shortfalls = static_cast<long long>(t.link_shortfalls);
-  log.max_split_shortfall_m = t.max_split_shortfall_m;
-  log.max_link_shortfall_m = t.max_link_shortfall_m;
-  log.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
-  return log;
-}
-
-OpenLoopStudy study_rounds(const model::Scenario& s, int step, int rounds, const SwarmOptions& options) {
-  OpenLoopStudy study;
-  study.step = step;
-  Swarm swarm(s, options);
-  for (int k = 0; k < step; ++k) {
-    swarm.apply_faults(k, nullptr);
-    swarm.refresh_threats(k);
-    swarm.start(k, options.rounds, false);
-    while (swarm.advance()) {
-    }
-  }
-  swarm.apply_faults(step, nullptr);
-  swarm.refresh_threats(step);
-  // The snapshot: every live UAV's state and round-0 (shifted) plan.
-  model::WorldSnapshot world;
-  world.scenario = &s;
-  world.t = step * s.time.dt;
-  for (const auto& uav : s.uavs) {
-    world.states.push_back(model::initial_state(uav));
-    world.states.back().alive = false;
-    world.plans.emplace_back();
-  }
-  for (const LocalPlanner* p : swarm.planners()) {
-    world.states[p->index()] = p->state();
-    world.plans[p->index()] = p->plan();
-  }
-  // Round 0 and the radio; every round after it goes out, to be judged.
-  swarm.start(step, rounds, true);
-  swarm.advance();
-  swarm.advance();
-  // The joint problem of the snapshot, solved twice: cold, and from the
-  // planners' own starting point (each one's previous-step solution,
-  // shifted, as its first round starts); the better answer is the
-  // reference, so a bad cold start of the nonconvex joint problem does not
-  // flatter the rounds.
-  model::FormationProblem joint(model::build_centralized(world, model::Policy::kFormation));
-  std::map<int, int> joint_vehicle;  // UAV id → vehicle of the joint problem
-  for (int i = 0; i < joint.num_vehicles(); ++i) joint_vehicle[joint.data().vehicles[i].id] = i;
-  solver::InteriorPointSolver solver(solver_settings_for(s));
-  Eigen::VectorXd start(joint.dimensions().num_variables);
-  joint.initial_point(start);
-  for (const LocalPlanner* p : swarm.planners()) {
-    if (!p->last_problem()) continue;
-    const solver::PrimalDualPoint mapped =
-        model::map_warm_start(*p->last_problem(), p->last_solution(), joint, 1);
-    const int i = joint_vehicle.at(p->id());
-    for (int k = 0; k < joint.horizon(); ++k)
-      start.segment<model::FormationProblem::kVarsPerStage>(joint.var(k, i)) =
-          mapped.x.segment<model::FormationProblem::kVarsPerStage>(joint.var(k, i));
-  }
-  solver::PrimalDualPoint warm = model::primal_warm_start(joint, start);
-  solver::SolverResult joint_result = solver.solve(joint, nullptr);
-  const solver::SolverResult from_plans = solver.solve(joint, &warm);
-  const auto judged = [&](const solver::SolverResult& r) {
-    // Both answers are judged alike: the formation's cost with the exact ℓ1
-    // penalty of the elastic rows (an interior point carries e slightly above it).
-    Eigen::VectorXd x = r.solution.x;
-    joint.fit_elastic(x, 0.0);
-    double f = 0;
-    joint.objective(x, f);
-    return plan_usable(r) ? f : std::numeric_limits<double>::infinity();
-  };
-  if (judged(from_plans) < judged(joint_result)) joint_result = from_plans;
-  study.joint_converged = solver::succeeded(joint_result.status);
-  study.joint_objective = judged(joint_result);
-
-  const auto& rows = joint.data().rows;
-  Eigen::VectorXd g(joint.dimensions().num_inequalities);
-  joint.inequalities(joint_result.solution.x, g);
-  // How far a pair row is from its bound at x, in metres (> 0: violated).
-  const auto pair_excess = [&](const Eigen::VectorXd& x, const model::InequalityRow& row) {
-    const double d = (joint.position(x, row.stage, row.vehicle) - joint.position(x, row.stage, row.other)).norm();
-    return row.kind == model::RowKind::kPairCollision ? row.bound - d : d - row.bound;
-  };
-  for (const auto& row : rows) {
-    if (row.kind == model::RowKind::kPairCollision) {
-      ++study.collision_rows;
-      study.binding_collision += pair_excess(joint_result.solution.x, row) > -1.0;
-    } else if (row.kind == model::RowKind::kPairLink) {
-      ++study.link_rows;
-      study.binding_link += pair_excess(joint_result.solution.x, row) > -1.0;
-    }
-  }
-
-  for (int r = 1; r <= rounds; ++r) {
-    swarm.advance();
-    OpenLoopRound out;
-    out.round = r;
-    out.holds = swarm.holds_in_last_round();
-    // The joint plan the rounds reached, from each planner's last solution.
-    Eigen::VectorXd x = joint_result.solution.x;
-    for (const LocalPlanner* p : swarm.planners()) {
-      if (!p->last_problem()) continue;
-      const model::FormationProblem& local = *p->last_problem();
-      const int i = joint_vehicle.at(p->id());
-      for (int k = 0; k < joint.horizon(); ++k)
-        x.segment<model::FormationProblem::kVarsPerStage>(joint.var(k, i)) =
-            p->last_solution().x.segment<model::FormationProblem::kVarsPerStage>(local.var(k, 0));
-    }
-    joint.fit_elastic(x, 0.0);
-    joint.objective(x, out.objective);
-    out.gap = (out.objective - study.joint_objective) / std::max(1e-12, std::abs(study.joint_objective));
-    for (const auto& row : rows)
-      if (row.kind == model::RowKind::kPairCollision || row.kind == model::RowKind::kPairLink)
-        out.max_violation_m = std::max(out.max_violation_m, pair_excess(x, row));
-    study.rounds.push_back(out);
-  }
-  return study;
-}
-
-}  // namespace formation::planning
+}  // namespace formation::sim

@@ -16,7 +16,7 @@
 #include "formation/log/log.h"
 #include "formation/model/metrics.h"
 #include "formation/model/scenario.h"
-#include "formation/planning/swarm.h"
+#include "formation/sim/round_study.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"Open-loop study of the exchange rounds against the joint solve"};
@@ -56,13 +56,13 @@ int main(int argc, char** argv) {
       spdlog::error("--steps {}: the mission has {} steps", step, s.time.steps());
       return 2;
     }
-  planning::SwarmOptions options;
+  sim::SwarmOptions options;
   options.rounds = closed_loop_rounds;
   options.price_weight = price_weight;
   std::ostringstream csv;
   csv << "scenario,step,round,objective,joint_objective,gap,max_violation_m,holds\n";
   for (int step : steps) {
-    const planning::OpenLoopStudy st = planning::study_rounds(s, step, rounds, options);
+    const sim::OpenLoopStudy st = sim::study_rounds(s, step, rounds, options);
     std::printf("%s step %d: joint objective %.6g (%s), pair rows %d collision (%d active) / %d link (%d active)\n",
                 s.name.c_str(), step, st.joint_objective, st.joint_converged ? "converged" : "NOT converged",
                 st.collision_rows, st.binding_collision, st.link_rows, st.binding_link);

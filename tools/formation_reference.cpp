@@ -1,7 +1,7 @@
 // formation_reference --scenario FILE --out DIR [--policy formation|naive|distributed]
 // The centralized reference run (formation, naive), or the in-process swarm
 // of local planners (distributed: the agents' method without processes or
-// DDS, common/planning/swarm.h): writes DIR/trajectory.csv,
+// DDS, common/sim/swarm.h): writes DIR/trajectory.csv,
 // DIR/connectivity.csv, DIR/results.json, DIR/events.csv (faults and
 // reconfigurations; both apply the scenario's faults), DIR/links.csv for the
 // swarm, and DIR/report.html with what formation_report needs to draw it
@@ -25,7 +25,7 @@
 #include "formation/model/output_dir.h"
 #include "formation/model/scenario.h"
 #include "formation/model/scenario_overrides.h"
-#include "formation/planning/swarm.h"
+#include "formation/sim/swarm.h"
 #include "formation/report/report.h"
 #include "reference_mission.h"
 
@@ -115,7 +115,7 @@ int main(int argc, char** argv) {
                            scenario.time.dt);
     spdlog::info("{}: {} UAVs, {} steps, policy {}", scenario.name, n_uavs, scenario.time.steps(), policy);
     if (policy == "distributed") {
-      planning::SwarmOptions options;
+      sim::SwarmOptions options;
       options.rounds = rounds;
       options.threads = threads;
       options.max_steps = max_steps;
@@ -123,7 +123,7 @@ int main(int argc, char** argv) {
       options.verbose = verbose;
       options.reconfigure = reconfigure;
       options.progress = [&](int done, int alive) { progress.update(done, alive, n_uavs); };
-      const planning::SwarmLog log = planning::run_swarm_mission(scenario, options);
+      const sim::SwarmLog log = sim::run_swarm_mission(scenario, options);
       planning::write_events_csv((out / "events.csv").string(), log.events);
       results = model::compute_results(scenario, log.trajectory, log.solver, log.wall_s, policy);
       std::vector<double> per_step = log.step_solve_ms;

@@ -1,8 +1,16 @@
-#include "formation/planning/memory_exchange.h"
+#include "formation/sim/memory_exchange.h"
 
 #include <utility>
 
-namespace formation::planning {
+namespace formation::sim {
+
+using planning::Awaited;
+using planning::Channel;
+using planning::PlanMessage;
+using planning::PriceMessage;
+using planning::RoundInputs;
+using planning::StateMessage;
+
 
 // One UAV's side of the network: what it sends waits in its outbox until
 // the network delivers; what it looks up is what was delivered.
@@ -82,4 +90,4 @@ void MemoryNetwork::deliver() {
   for (auto& [id, port] : ports_) port->flush(sent_[id]);
 }
 
-}  // namespace formation::planning
+}  // namespace formation::sim

@@ -7,23 +7,21 @@
 // studied at 100+ UAVs and round by round.
 
 #include <algorithm>
+#include <functional>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "formation/model/metrics.h"
-#include <functional>
-
 #include "formation/model/scenario.h"
 #include "formation/planning/fault_state.h"
-#include "formation/planning/local_planner.h"
 
-namespace formation::planning {
+namespace formation::sim {
 
 struct SwarmOptions {
   int rounds = 3;         // exchange rounds per control step
   int max_steps = -1;     // < 0: the scenario's duration
-  double price_weight = 0.5;  // PlannerSettings::price_weight
+  double price_weight = 0.5;  // planning::PlannerSettings::price_weight
   bool verbose = false;   // one line per step on the log (debug level)
   // Called before each step with the steps flown so far and the UAVs alive.
   std::function<void(int done, int alive)> progress;
@@ -43,9 +41,9 @@ struct LinkUse {
 
 struct SwarmLog {
   std::vector<model::TrajectoryRow> trajectory;
-  std::vector<MissionEvent> events;  // faults applied or refused, reconfigurations
+  std::vector<planning::MissionEvent> events;  // faults applied or refused, reconfigurations
   int reconfigurations = 0;
-  long long guarded = 0;       // neighbour-rounds guarded for missing data (RoundReport::guarded)
+  long long guarded = 0;       // neighbour-rounds guarded for missing data (planning::RoundReport::guarded)
   long long one_sided = 0;     // coupling entries only the sender held (RoundReport::one_sided)
   long long other_epoch = 0;   // neighbour states heard with another epoch than the receiver's
   model::SolverStats solver;        // the last round's solve of every agent-step (as the ground station counts)
@@ -69,25 +67,4 @@ struct SwarmLog {
 
 SwarmLog run_swarm_mission(const model::Scenario& scenario, const SwarmOptions& options);
 
-// The coordination itself, open loop: fly the swarm (closed loop, `options`)
-// up to `step`, then run rounds 1..`rounds` at that step from the same
-// states and compare each round's plans with the joint solve of the same
-// snapshot (build_centralized from the same states and round-0 plans).
-struct OpenLoopRound {
-  int round = 0;
-  double objective = 0;      // the formation's cost of the joint plan the rounds reached
-  double gap = 0;            // (objective − joint) / |joint|
-  double max_violation_m = 0;  // largest violation of the true pair rows (collision, link) [m]
-  int holds = 0;
-};
-struct OpenLoopStudy {
-  int step = 0;
-  double joint_objective = 0;
-  bool joint_converged = false;
-  int collision_rows = 0, link_rows = 0;       // pair rows of the joint problem
-  int binding_collision = 0, binding_link = 0; // of them, active at the joint solution (< 1 m slack)
-  std::vector<OpenLoopRound> rounds;
-};
-OpenLoopStudy study_rounds(const model::Scenario& scenario, int step, int rounds, const SwarmOptions& options);
-
-}  // namespace formation::planning
+}  // namespace formation::sim
