@@ -1,5 +1,5 @@
-// The project's main job until the six-UAV mission lands (issue #4): one
-// UAV flies the MPC-shaped benchmark scenario in closed loop. Every step it
+// One UAV flies the MPC-shaped benchmark scenario in closed loop: the
+// solver alone, without the formation. Every step it
 // solves its K-stage problem with the interior-point solver, warm-started
 // from the previous plan shifted by one stage, applies the first control,
 // and moves on. Prints one line per step and writes what was flown.

@@ -1,4 +1,4 @@
-// Every bad-scenario case of issue #3: formation_reference exits with code
+// Every bad-scenario case: formation_reference exits with code
 // 2, names the file, the key path and what is wrong, and writes nothing.
 
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
 #pragma once
-// The MPC-shaped benchmark problem of issue #2: K stages of the paper's
+// The MPC-shaped benchmark problem: K stages of the paper's
 // discrete unicycle-plus-altitude kinematics (§3),
 //   state (px, py, pz, ψ), control (v, ω, v_z),
 //   x_{k+1} = x_k + Δt (v_k cos ψ_k, v_k sin ψ_k, v_z,k, ω_k),
