@@ -27,7 +27,20 @@ target_include_directories(formation_dashboard PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(formation_dashboard PUBLIC nlohmann_json::nlohmann_json Threads::Threads
                       PRIVATE PkgConfig::HTTPLIB formation::compiler_options)
 
-add_executable(ground_station ground_station.cpp)
+# The station's parts that need no DDS entity, unit-tested alone: the
+# report collector, the clock check, the sums of the agents' reports.
+add_library(formation_station_parts STATIC clocks.cpp comms_totals.cpp report_collector.cpp)
+target_include_directories(formation_station_parts PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(formation_station_parts PUBLIC formation::dds nlohmann_json::nlohmann_json
+                      PRIVATE formation::compiler_options)
+
+add_executable(ground_station
+  main.cpp
+  command_scheduler.cpp
+  results_writer.cpp
+  start_gate.cpp
+  station.cpp
+  station_dashboard.cpp)
 target_link_libraries(ground_station PRIVATE
-  formation::dds formation_operator_commands formation_dashboard formation::model formation::report CLI11::CLI11 formation::log
+  formation_station_parts formation::dds formation_operator_commands formation_dashboard formation::model formation::report CLI11::CLI11 formation::log
   formation::compiler_options)

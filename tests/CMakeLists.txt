@@ -66,11 +66,11 @@ if(FORMATION_BUILD_TESTS)
 endif()
 
 if(FORMATION_BUILD_TESTS)
-  add_executable(ground_station_tests ground_station/operator_commands_test.cpp)
+  add_executable(ground_station_tests ground_station/operator_commands_test.cpp ground_station/station_parts_test.cpp)
   target_compile_definitions(ground_station_tests PRIVATE
     FORMATION_PAPER_SCENARIO="${PROJECT_SOURCE_DIR}/deploy/scenarios/paper-six-uav.yaml")
   target_link_libraries(ground_station_tests PRIVATE
-    formation_operator_commands formation::model GTest::gtest_main formation::compiler_options)
+    formation_operator_commands formation_station_parts formation::model GTest::gtest_main formation::compiler_options)
   gtest_discover_tests(ground_station_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
 endif()
 

@@ -1,0 +1,166 @@
+// ground_station --scenario FILE --out DIR [--lockstep | --realtime] [--commands FILE|-]
+//
+// Publishes the threat map, drives simulated time in lockstep (or gives the
+// start epoch and observes in real time), takes operator commands (inject,
+// move or remove threats; kill a UAV; cut or restore a link) on stdin or
+// from a file, logs every UAV's reported state and the connectivity of the
+// formation, and writes DIR/trajectory.csv, DIR/connectivity.csv,
+// DIR/events.csv (operator and scenario commands with their outcome),
+// DIR/links.csv (whose data each agent used at each step),
+// DIR/results.json with the metrics module of formation_reference, and
+// DIR/report.html (with scenario.yaml, threats.json and solver.csv, what
+// formation_report needs to draw it again). Exit codes: 0 done, 2 bad input, 1 failure (agents
+// never appeared or a UAV was lost without a kill command), 130 interrupted.
+
+#include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "formation/dds/command_line.h"
+#include "formation/dds/qos_file.h"
+#include "formation/log/log.h"
+#include "formation/model/flight_record.h"
+#include "formation/model/output_dir.h"
+#include "station.h"
+
+namespace {
+
+namespace model = formation::model;
+std::atomic<bool> g_interrupted{false};
+void on_signal(int) { g_interrupted = true; }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Ground station: threats, operator commands, lockstep clock, connectivity and trajectory logs"};
+  formation::ground_station::Options opt;
+  bool lockstep = false;
+  app.add_option("--scenario", opt.scenario, "scenario YAML file")->required();
+  app.add_option("--out", opt.out, "output directory")->required();
+  auto* ls = app.add_flag("--lockstep", lockstep, "drive simulated time (default)");
+  app.add_flag("--realtime", opt.realtime, "agents run on the wall clock; only observe")->excludes(ls);
+  app.add_option("--domain", opt.domain, "DDS domain id (default: $ROS_DOMAIN_ID, else 0)")
+      ->envname("ROS_DOMAIN_ID")
+      ->transform(formation::dds::decimal_integer())
+      ->check(CLI::Range(0, 232));
+  app.add_option("--qos", opt.qos,
+                 "QoS profiles XML (default: $FASTRTPS_DEFAULT_PROFILES_FILE, else the installed "
+                 "share/uav_formation/dds/formation_qos.xml)")
+      ->check(CLI::ExistingFile);
+  std::string transport = "default";
+  app.add_option("--transport", transport,
+                 "default (shared memory on one host, UDP across) or udp (UDPv4 only, no data sharing: "
+                 "as between machines)")
+      ->check(CLI::IsMember({"default", "udp"}));
+  app.add_option("--max-clock-skew-ms", opt.max_clock_skew_ms,
+                 "real time: refuse to start when an agent's clock is off the station's by more (default 50)")
+      ->check(CLI::Range(0.1, 60000.0));
+  app.add_option("--timeout-ms", opt.timeout_ms, "lockstep: wait per step for the agents' reports")
+      ->transform(formation::dds::decimal_integer())
+      ->check(CLI::Range(1, 600000));
+  app.add_option("--join-timeout-s", opt.join_timeout_s,
+                 "wait this long for every agent to appear at start, else stop them and exit 1 (default 60)")
+      ->envname("FORMATION_JOIN_TIMEOUT_S")
+      ->transform(formation::dds::decimal_integer())
+      ->check(CLI::Range(1, 3600));
+  app.add_flag("!--no-reconfigure", opt.reconfigure,
+               "ablation: a lost UAV's slot and targets are not reassigned (docs/faults.md)");
+  bool check_only = false;
+  app.add_flag("--check", check_only, "only check the scenario and the options, start nothing");
+  app.add_option("--commands", opt.commands,
+                 "operator commands, one per line: '-' stdin (default), a file, or '' for none");
+  app.add_flag("!--no-dashboard", opt.dashboard, "serve no dashboard");
+  app.add_option("--dashboard-host", opt.dashboard_options.host,
+                 "address the dashboard listens on (default 127.0.0.1; any other needs a token)");
+  app.add_option("--dashboard-port", opt.dashboard_options.port, "its port (default 0: any free one, printed at start)")
+      ->transform(formation::dds::decimal_integer())
+      ->check(CLI::Range(0, 65535));
+  app.add_option("--dashboard-token", opt.dashboard_options.token,
+                 "a token every dashboard request must carry (default: $FORMATION_DASHBOARD_TOKEN)")
+      ->envname("FORMATION_DASHBOARD_TOKEN");
+  std::string mission;
+  app.add_option("--mission", mission,
+                 "the mission's identity, 1-16 hex digits (default: derived from the scenario file's bytes); "
+                 "samples of another mission are refused, and a domain another mission uses is refused");
+  std::string keystore;
+  formation::dds::add_security_option(app, keystore);
+  std::string log_level = "info";
+  formation::log::add_log_level_option(app, log_level);
+  formation::log::add_version_flag(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  formation::log::init("ground_station", log_level);
+  if (!formation::dds::load_security_option(keystore, "ground_station", opt.security)) return 2;
+  if (opt.qos.empty()) {
+    try {
+      opt.qos = formation::dds::default_qos_file();
+    } catch (const std::runtime_error& e) {
+      spdlog::error("{}", e.what());
+      return 2;
+    }
+  }
+  if (const auto id = formation::dds::mission_option(mission, opt.scenario)) {
+    opt.mission = *id;
+  } else {
+    spdlog::error("--mission {}: expected 1 to 16 hex digits", mission);
+    return 2;
+  }
+  if (transport == "udp") opt.transport = formation::dds::Transport::kUdp;
+  if (opt.dashboard)
+    if (const auto refusal = formation::ground_station::check_dashboard_options(opt.dashboard_options)) {
+      spdlog::error("{}", *refusal);
+      return 2;
+    }
+  model::Scenario scenario;
+  try {
+    scenario = model::load_scenario(opt.scenario);
+    opt.scenario_text = model::read_text_file(opt.scenario);
+  } catch (const model::ScenarioError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  } catch (const std::runtime_error& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  }
+  std::ifstream command_file;
+  if (!opt.commands.empty() && opt.commands != "-") {
+    command_file.open(opt.commands);
+    if (!command_file) {
+      spdlog::error("--commands {}: cannot open file", opt.commands);
+      return 2;
+    }
+  }
+  if (check_only) {
+    // One summary line, then the UAV ids as the parser read them: the
+    // launcher takes them from here rather than from the YAML text.
+    std::printf("%s: %zu UAVs, %g s, %zu threats, %zu faults\n", scenario.name.c_str(), scenario.uavs.size(),
+                scenario.time.duration, scenario.threats.size(), scenario.faults.size());
+    std::printf("uav_ids:");
+    for (const auto& uav : scenario.uavs) std::printf(" %d", uav.id);
+    std::printf("\n");
+    return 0;
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  try {
+    std::filesystem::create_directories(opt.out);
+    formation::ground_station::GroundStation station(scenario, opt, g_interrupted);
+    if (opt.commands == "-") station.read_commands_from(std::cin, true);
+    else if (!opt.commands.empty()) station.read_commands_from(command_file, false);
+    const int rc = station.run();
+    formation::dds::exit_code_if_leaving_hangs(rc);
+    return rc;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
+}
