@@ -571,10 +571,11 @@ TEST(DistributedMission, AnInterruptedRunKeepsItsData) {
   ASSERT_EQ(shell("(" + run_local(file, out) + " > " + log.string() + " 2>&1 & pid=$!; echo $pid > " + pid.string() +
                   "; wait $pid; echo $? > " + rc.string() + ") &"),
             0);
-  // Interrupted once it flies (discovery alone takes seconds under the
-  // sanitizers), a second into the mission.
-  ASSERT_TRUE(wait_for_text(log, "mission start", 90)) << file_text(log);
-  std::this_thread::sleep_for(std::chrono::seconds(1));
+  // Interrupted once steps were flown: the station's first progress line
+  // comes after its first steps (discovery alone takes seconds under the
+  // sanitizers, and a step of seven sanitized processes on a loaded
+  // machine can take longer than a second).
+  ASSERT_TRUE(wait_for_text(log, "progress: step", 120)) << file_text(log);
   shell("kill -TERM $(cat " + pid.string() + ")");
   for (int i = 0; i < 600 && !fs::exists(rc); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
   std::this_thread::sleep_for(std::chrono::milliseconds(100));  // its one line written
