@@ -85,12 +85,13 @@ class Mailbox {
     return track_;
   }
   // The ground station republishes the whole map at every revision; a
-  // revision counts once all of its samples are here.
-  void put_threat(const msg::Threat& t) {
+  // revision counts once all of its samples are here. `threat`: the
+  // sample decoded and checked (dds::from_msg), kept as it is.
+  void put_threat(const msg::Threat& t, model::Threat threat) {
     std::lock_guard lock(mutex_);
-    threats_[t.id().to_string()] = t;
+    threats_[t.id().to_string()] = {t.revision(), t.order(), std::move(threat)};
     int of_revision = 0;
-    for (const auto& [id, m] : threats_) of_revision += m.revision() == t.revision();
+    for (const auto& [id, m] : threats_) of_revision += m.revision == t.revision();
     if (t.revision() > threat_revision_ && of_revision >= t.map_size()) {
       threat_revision_ = t.revision();
       ++threat_updates_;
@@ -175,14 +176,19 @@ class Mailbox {
     }
     return due;
   }
-  // The newest complete threat map if it changed since the last call.
-  std::optional<std::vector<msg::Threat>> threats_if_changed() {
+  // The newest complete threat map, in the ground station's order, if it
+  // changed since the last call.
+  std::optional<std::vector<model::Threat>> threats_if_changed() {
     std::lock_guard lock(mutex_);
     if (threat_updates_ == threat_updates_seen_) return std::nullopt;
     threat_updates_seen_ = threat_updates_;
-    std::vector<msg::Threat> map;
+    std::vector<const HeldThreat*> of_revision;
     for (const auto& [id, m] : threats_)
-      if (m.revision() == threat_revision_) map.push_back(m);
+      if (m.revision == threat_revision_) of_revision.push_back(&m);
+    std::stable_sort(of_revision.begin(), of_revision.end(),
+                     [](const HeldThreat* a, const HeldThreat* b) { return a->order < b->order; });
+    std::vector<model::Threat> map;
+    for (const HeldThreat* m : of_revision) map.push_back(m->threat);
     return map;
   }
   template <class F>
@@ -244,7 +250,12 @@ class Mailbox {
   std::condition_variable changed_;
   std::function<bool()> waiting_for_;  // set while the agent loop waits
   std::map<int, Heard> heard_;
-  std::map<std::string, msg::Threat> threats_;
+  struct HeldThreat {
+    int revision = 0;
+    int order = 0;
+    model::Threat threat;
+  };
+  std::map<std::string, HeldThreat> threats_;  // by id
   int threat_revision_ = -1;
   unsigned long long refused_commands_ = 0;
   std::atomic<unsigned long long> refused_samples_{0};

@@ -41,7 +41,7 @@ UavAgent::UavAgent(const model::Scenario& scenario, const Options& options, cons
       ++rejected_;
       return;
     }
-    mail_.put_threat(m);
+    mail_.put_threat(m, std::move(*parsed.threat));
   });
   command_reader_ = node_.reader(formation::dds::command_topic(), [this](const msg::Command& c) {
     note_station_clock(c);
@@ -321,17 +321,7 @@ void UavAgent::apply_commands(int step) {
 
 // The ground station's threat map replaces the file's, in its order.
 void UavAgent::apply_threats() {
-  auto map = mail_.threats_if_changed();
-  if (!map) return;
-  std::vector<std::pair<int, model::Threat>> ordered;
-  for (const auto& m : *map) {
-    const auto parsed = formation::dds::from_msg(m);
-    if (parsed.threat) ordered.emplace_back(m.order(), *parsed.threat);
-  }
-  std::sort(ordered.begin(), ordered.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  std::vector<model::Threat> threats;
-  for (auto& [order, threat] : ordered) threats.push_back(std::move(threat));
-  planner_.set_threats(std::move(threats));
+  if (auto map = mail_.threats_if_changed()) planner_.set_threats(std::move(*map));
 }
 
 // The report fields of a state sample: this UAV's figures so far

@@ -72,9 +72,9 @@ TEST(Mailbox, AThreatRevisionCountsOnlyWhenComplete) {
   a.map_size(2);
   b = a;
   b.id("b");
-  box.put_threat(a);
+  box.put_threat(a, formation::model::Threat{});
   EXPECT_FALSE(box.threats_if_changed()) << "half a map is not a map";
-  box.put_threat(b);
+  box.put_threat(b, formation::model::Threat{});
   EXPECT_TRUE(box.wait_for_step(0, std::chrono::steady_clock::now() + std::chrono::milliseconds(10)));
   const auto map = box.threats_if_changed();
   ASSERT_TRUE(map);
