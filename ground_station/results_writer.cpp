@@ -68,7 +68,7 @@ bool GroundStation::write_results(int completed, double wall) {
   json["step_time_ms"] = totals.step_time_json(completed);
   json["real_time_factor"] = wall > 0 ? completed * s0.time.dt / wall : 0.0;
   json["mode"] = opt_.realtime ? "realtime" : "lockstep";
-  json["clocks"] = clock_figures(inbox_.clock_samples(), opt_.max_clock_skew_ms);
+  json["clocks"] = clock_figures(reports_.clock_samples(), opt_.max_clock_skew_ms);
   if (opt_.realtime && json["clocks"]["max_abs_offset_ms"].get<double>() > opt_.max_clock_skew_ms)
     spdlog::warn("a clock drifted beyond the limit during the mission: {}", json["clocks"].dump());
   // Real time: step k began at start_unix_s + k dt (system clock), so

@@ -17,7 +17,7 @@ namespace formation::ground_station {
 using formation::dds::CommandKind;
 
 GroundStation::GroundStation(const model::Scenario& s, const Options& opt, const std::atomic<bool>& interrupted)
-    : opt_(opt), timeline_(s), interrupted_(interrupted), inbox_(interrupted),
+    : opt_(opt), timeline_(s), interrupted_(interrupted), reports_(interrupted),
       node_("ground_station", opt.qos, opt.domain, opt.mission, opt.transport, opt.security),
       faults_(timeline_.initial(), opt.reconfigure) {
   flown_[0] = timeline_.initial();
@@ -29,7 +29,7 @@ GroundStation::GroundStation(const model::Scenario& s, const Options& opt, const
   for (const auto& uav : s.uavs) {
     const int id = uav.id;
     readers_[id] = node_.reader(formation::dds::state_topic(id), [this, id](const msg::UavState& m) {
-          if (valid(m, id)) inbox_.put(m);
+          if (valid(m, id)) reports_.put(m);
           else ++rejected_;
         });
   }
@@ -66,7 +66,7 @@ int GroundStation::run() {
                opt_.domain);
   const auto joined = Clock::now();
   const StartVerdict verdict = wait_for_start(
-      node_, inbox_, [this] { return std::min(commands_->matched(), threats_->matched()); },
+      node_, reports_, [this] { return std::min(commands_->matched(), threats_->matched()); },
       {n, opt_.join_timeout_s, opt_.realtime, opt_.max_clock_skew_ms, opt_.domain}, joined, interrupted_);
   if (!verdict.start()) {
     spdlog::error("{}", verdict.why);
@@ -76,7 +76,7 @@ int GroundStation::run() {
   const auto start = Clock::now();
   // (The hellos came within the second of discovery the station waits at least.)
   spdlog::info("mission start: {} agents heard; the last hello {:.2f} s after the station joined", n,
-               std::chrono::duration<double>(inbox_.last_hello() - joined).count());
+               std::chrono::duration<double>(reports_.last_hello() - joined).count());
   if (opt_.realtime) {
     // Step 0 starts half a second from now on everyone's system clock.
     epoch_ = std::chrono::system_clock::now() + std::chrono::milliseconds(500);
@@ -184,7 +184,7 @@ bool GroundStation::collect_step(int step, double t) {
   } else {
     deadline = Clock::now() + std::chrono::milliseconds(opt_.timeout_ms);
   }
-  inbox_.wait_until(deadline, [&](const ReportCollector::View& heard) {
+  reports_.wait_until(deadline, [&](const ReportCollector::View& heard) {
     int have = heard.reports(step);
     for (const auto& uav : s.uavs)
       // A lost UAV is waited for again (bounded by the deadline) only once
@@ -196,7 +196,7 @@ bool GroundStation::collect_step(int step, double t) {
     return have >= n;
   });
   if (interrupted_) return false;
-  const ReportCollector::Collected collected = inbox_.take(step);
+  const ReportCollector::Collected collected = reports_.take(step);
   const auto& reports = collected.now;
   std::vector<model::TrajectoryRow> now;
   step_rows_.clear();

@@ -156,7 +156,7 @@ class GroundStation {
   model::ScenarioTimeline timeline_;
   const std::atomic<bool>& interrupted_;
   // The collector outlives the node: DDS threads write into it until the node is gone.
-  ReportCollector inbox_;
+  ReportCollector reports_;
   std::atomic<unsigned long long> rejected_{0};
   std::shared_ptr<CommandQueue> queue_ = std::make_shared<CommandQueue>();
   formation::dds::Node node_;
