@@ -13,6 +13,7 @@
 #include "formation/dds/qos_file.h"
 #include "formation/log/log.h"
 #include "formation/model/scenario.h"
+#include "formation/model/scenario_file.h"
 #include "uav_agent.h"
 
 namespace {

@@ -27,6 +27,7 @@
 #include "formation/log/log.h"
 #include "formation/model/flight_record.h"
 #include "formation/model/output_dir.h"
+#include "formation/model/scenario_file.h"
 #include "station.h"
 
 namespace {

@@ -2,6 +2,7 @@
 
 #include "formation/model/limits.h"
 #include "formation/model/threat_geometry.h"
+#include "formation/model/scenario_file.h"
 
 #include <cmath>
 #include <map>

@@ -16,6 +16,7 @@
 #include "formation/log/log.h"
 #include "formation/model/metrics.h"
 #include "formation/model/scenario.h"
+#include "formation/model/scenario_file.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"Compare a reference run and a distributed run of the same scenario"};

@@ -24,6 +24,7 @@
 #include "formation/model/metrics.h"
 #include "formation/model/output_dir.h"
 #include "formation/model/scenario.h"
+#include "formation/model/scenario_file.h"
 #include "formation/model/scenario_overrides.h"
 #include "formation/sim/swarm.h"
 #include "formation/report/report.h"

@@ -11,6 +11,7 @@
 #include "formation/log/log.h"
 #include "formation/model/metrics.h"
 #include "formation/model/scenario.h"
+#include "formation/model/scenario_file.h"
 #include "formation/model/scenario_generator.h"
 
 int main(int argc, char** argv) {

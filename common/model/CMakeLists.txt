@@ -11,6 +11,7 @@ add_library(formation_model
   src/output_dir.cpp
   src/safety.cpp
   src/scenario.cpp
+  src/scenario_file.cpp
   src/scenario_generator.cpp
   src/scenario_overrides.cpp
   src/scenario_timeline.cpp

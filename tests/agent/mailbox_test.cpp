@@ -5,6 +5,7 @@
 #include "mailbox.h"
 
 #include <gtest/gtest.h>
+#include "formation/model/scenario_file.h"
 
 namespace {
 

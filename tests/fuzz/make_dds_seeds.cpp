@@ -10,6 +10,7 @@
 
 #include "formation/dds/conversions.h"
 #include "formation/dds/node.h"
+#include "formation/model/scenario_file.h"
 
 namespace {
 

@@ -9,6 +9,7 @@
 
 #include "formation/model/limits.h"
 #include "formation/model/scenario.h"
+#include "formation/model/scenario_file.h"
 #include "operator_commands.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -9,6 +9,7 @@
 
 #include "formation/model/limits.h"
 #include "formation/model/scenario.h"
+#include "formation/model/scenario_file.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   namespace model = formation::model;

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "formation/model/scenario_timeline.h"
+#include "formation/model/scenario_file.h"
 
 namespace {
 

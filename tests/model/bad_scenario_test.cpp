@@ -12,6 +12,7 @@
 #include <string>
 
 #include "formation/model/scenario.h"
+#include "formation/model/scenario_file.h"
 
 namespace {
 

@@ -10,6 +10,7 @@
 #include "formation/model/formation_problem.h"
 #include "formation/model/problem_builder.h"
 #include "formation/model/scenario.h"
+#include "formation/model/scenario_file.h"
 #include "formation/model/threat_geometry.h"
 #include "formation/solver/derivative_checker.h"
 

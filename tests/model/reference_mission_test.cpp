@@ -8,6 +8,7 @@
 
 #include "formation/model/metrics.h"
 #include "formation/model/scenario.h"
+#include "formation/model/scenario_file.h"
 #include "reference_mission.h"
 
 namespace formation {

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "formation/model/scenario.h"
+#include "formation/model/scenario_file.h"
 
 namespace {
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "formation/model/scenario.h"
+#include "formation/model/scenario_file.h"
 #include "formation/model/scenario_generator.h"
 #include "formation/planning/local_planner.h"
 #include "formation/planning/radio.h"

@@ -7,6 +7,7 @@
 
 #include "formation/model/formation_problem.h"
 #include "formation/planning/coupling.h"
+#include "formation/model/scenario_file.h"
 
 namespace formation::planning {
 namespace {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "formation/model/metrics.h"
+#include "formation/model/scenario_file.h"
 
 namespace formation::sim {
 namespace {

@@ -224,7 +224,9 @@ MissionResults compute_results(const ScenarioTimeline& timeline, const std::vect
   res.disconnected_steps = static_cast<int>(series.size()) - connected;
   if (!std::isfinite(res.min_separation_m)) res.min_separation_m = 0;
   if (!std::isfinite(res.terrain_clearance_min_m)) res.terrain_clearance_min_m = 0;
-  res.safety = judge_safety(s0, res);
+  res.safety = judge_safety({s0.safety.d_min, res.min_separation_m, res.collisions, res.terrain_clearance_min_m,
+                             res.terrain_incursions, res.connected_fraction, res.disconnected_steps,
+                             res.solver.failures, res.clearance_margin_shortfalls});
   return res;
 }
 

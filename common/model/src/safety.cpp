@@ -2,8 +2,6 @@
 
 #include <sstream>
 
-#include "formation/model/metrics.h"
-#include "formation/model/scenario.h"
 
 namespace formation::model {
 
@@ -17,12 +15,12 @@ std::string fixed(double v, int digits) {
 }
 }  // namespace
 
-SafetyVerdict judge_safety(const Scenario& s, const MissionResults& r) {
+SafetyVerdict judge_safety(const SafetyFigures& r) {
   SafetyVerdict v;
   if (r.collisions > 0)
-    v.violations.push_back({"min_separation_m", r.min_separation_m, s.safety.d_min, r.collisions,
-                            "separation " + fixed(r.min_separation_m, 1) + " m below d_min " +
-                                fixed(s.safety.d_min, 1) + " m (" + std::to_string(r.collisions) + " pair-steps)"});
+    v.violations.push_back({"min_separation_m", r.min_separation_m, r.d_min, r.collisions,
+                            "separation " + fixed(r.min_separation_m, 1) + " m below d_min " + fixed(r.d_min, 1) +
+                                " m (" + std::to_string(r.collisions) + " pair-steps)"});
   if (r.terrain_incursions > 0)
     v.violations.push_back({"terrain_clearance_min_m", r.terrain_clearance_min_m, 0.0, r.terrain_incursions,
                             "inside terrain: clearance " + fixed(r.terrain_clearance_min_m, 1) + " m below 0 m (" +
@@ -31,9 +29,9 @@ SafetyVerdict judge_safety(const Scenario& s, const MissionResults& r) {
     v.violations.push_back({"connected_fraction", r.connected_fraction, 1.0, r.disconnected_steps,
                             "backbone disconnected at " + std::to_string(r.disconnected_steps) +
                                 " steps (connected " + fixed(r.connected_fraction, 3) + " of steps)"});
-  if (r.solver.failures > 0)
-    v.violations.push_back({"solver.failures", static_cast<double>(r.solver.failures), 0.0, r.solver.failures,
-                            std::to_string(r.solver.failures) + " solves failed (their plans not used)"});
+  if (r.solver_failures > 0)
+    v.violations.push_back({"solver.failures", static_cast<double>(r.solver_failures), 0.0, r.solver_failures,
+                            std::to_string(r.solver_failures) + " solves failed (their plans not used)"});
   v.ok = v.violations.empty();
   v.clearance_margin_shortfalls = r.clearance_margin_shortfalls;
   return v;

@@ -5,6 +5,7 @@
 #include <map>
 
 #include "formation/model/scenario.h"
+#include "formation/model/scenario_file.h"
 
 namespace formation::model {
 

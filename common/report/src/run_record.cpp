@@ -7,6 +7,7 @@
 
 #include "formation/model/flight_record.h"
 #include "formation/model/scenario.h"
+#include "formation/model/scenario_file.h"
 
 namespace formation::report {
 

@@ -1,6 +1,7 @@
 #pragma once
 // The run's safety verdict: which safety figure was violated, by how much,
-// from the figures of metrics.h alone, so trajectory.csv recomputes it. A
+// from the figures of a run alone (metrics.h fills them in from
+// trajectory.csv, so the verdict is recomputed from it). A
 // run that violates any is never reported as a plain success: the summary
 // line says so, results.json carries `safety: {ok: false, violations}`, and
 // the programs exit with kExitSafetyViolated. Definitions: docs/model.md,
@@ -11,9 +12,6 @@
 #include <vector>
 
 namespace formation::model {
-
-struct MissionResults;
-struct Scenario;
 
 // A mission that was flown to its end but broke a safety figure. (0: all
 // held; 1: a run-time error; 2: bad input.)
@@ -40,9 +38,22 @@ struct SafetyVerdict {
   std::string summary() const;
 };
 
+// The figures a verdict is judged on (results.json's keys in the comments).
+struct SafetyFigures {
+  double d_min = 0;                    // the scenario's safety.d_min [m]
+  double min_separation_m = 0;         // min_separation_m
+  int collisions = 0;                  // pair-steps closer than d_min
+  double terrain_clearance_min_m = 0;  // terrain_clearance_min_m
+  int terrain_incursions = 0;          // UAV-steps inside terrain
+  double connected_fraction = 1;       // connected_fraction
+  int disconnected_steps = 0;          // steps with a disconnected backbone
+  int solver_failures = 0;             // solver.failures: plans not used
+  int clearance_margin_shortfalls = 0;
+};
+
 // Judged on: separation below d_min (any pair-step), terrain clearance
 // below zero (inside terrain), a disconnected backbone at any step, and
 // any solve whose plan could not be used.
-SafetyVerdict judge_safety(const Scenario& scenario, const MissionResults& results);
+SafetyVerdict judge_safety(const SafetyFigures& figures);
 
 }  // namespace formation::model

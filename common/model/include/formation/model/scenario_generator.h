@@ -7,6 +7,7 @@
 // loads with load_scenario.
 
 #include <string>
+#include "formation/model/scenario_file.h"
 
 namespace formation::model {
 

@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 #include <vector>
+#include "formation/model/scenario_file.h"
 
 namespace formation::model {
 
