@@ -31,6 +31,23 @@ void Telemetry::add(const RoundReport& round, double seconds) {
   last_status = round.solved ? static_cast<int>(round.outcome) : 0;
 }
 
+void Telemetry::merge(const Telemetry& o) {
+  state_misses += o.state_misses;
+  stale += o.stale;
+  holds += o.holds;
+  guarded += o.guarded;
+  one_sided += o.one_sided;
+  refused += o.refused;
+  rounds_solved += o.rounds_solved;
+  link_fallbacks += o.link_fallbacks;
+  elastic_fallbacks += o.elastic_fallbacks;
+  split_shortfalls += o.split_shortfalls;
+  link_shortfalls += o.link_shortfalls;
+  max_split_shortfall_m = std::max(max_split_shortfall_m, o.max_split_shortfall_m);
+  max_link_shortfall_m = std::max(max_link_shortfall_m, o.max_link_shortfall_m);
+  plan_s += o.plan_s;
+}
+
 double StepReport::solve_ms() const {
   double ms = 0;
   for (const RoundReport& r : rounds) ms += r.solve_ms;

@@ -166,20 +166,7 @@ class Swarm {
     for (const auto& m : members_)
       if (m.runner) all.push_back(m.runner->telemetry());
     Telemetry sum;
-    for (const Telemetry& t : all) {
-      sum.stale += t.stale;
-      sum.holds += t.holds;
-      sum.guarded += t.guarded;
-      sum.one_sided += t.one_sided;
-      sum.refused += t.refused;
-      sum.rounds_solved += t.rounds_solved;
-      sum.link_fallbacks += t.link_fallbacks;
-      sum.elastic_fallbacks += t.elastic_fallbacks;
-      sum.split_shortfalls += t.split_shortfalls;
-      sum.link_shortfalls += t.link_shortfalls;
-      sum.max_split_shortfall_m = std::max(sum.max_split_shortfall_m, t.max_split_shortfall_m);
-      sum.max_link_shortfall_m = std::max(sum.max_link_shortfall_m, t.max_link_shortfall_m);
-    }
+    for (const Telemetry& t : all) sum.merge(t);
     return sum;
   }
 

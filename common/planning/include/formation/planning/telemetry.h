@@ -32,6 +32,9 @@ struct Telemetry {
   int last_status = 0;
 
   void add(const RoundReport& round, double plan_s);
+  // Another UAV's figures into these (the formation's totals): counts add
+  // up, maxima are taken; the last round's fields are left alone.
+  void merge(const Telemetry& other);
 };
 
 // A split row missed by more than this [m] counts as a shortfall.
