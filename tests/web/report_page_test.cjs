@@ -11,7 +11,7 @@ const path = require('path');
 const { launch, watchedPage, check, root } = require('./browser.cjs');
 
 const build = path.resolve(process.argv[2] || path.join(root, 'build'));
-const bin = (name) => path.join(build, 'common', 'reference', name);
+const bin = (name) => path.join(build, 'tools', name);
 const shots = path.join(build, 'tests', 'web-out');
 const CHARTS = ['altitude', 'separation', 'backbone', 'lambda2', 'radar', 'missile', 'solver'];
 
