@@ -3,6 +3,8 @@
 'use strict';
 const fs = require('fs');
 const path = require('path');
+const os = require('os');
+const { execFileSync } = require('child_process');
 
 const [runs, md, data, energyList, shareList] = process.argv.slice(2);
 const energies = energyList.split(' '), shares = shareList.split(' ');
@@ -22,6 +24,14 @@ const POLICIES = ['distributed', 'formation', 'naive', 'no-links', 'no-jamming']
 const NAMES = { distributed: 'distributed (agents, in process)', formation: 'centralized (joint solve)', naive: 'naive (slots, no threats, no links)',
                 'no-links': 'ablation: no link rows', 'no-jamming': 'ablation: no jamming' };
 const ablationRows = [];
+// Where and when the tables were made: a figure is only comparable with others of the same run.
+const commit = (() => {
+  try { return execFileSync('git', ['-C', path.join(__dirname, '..'), 'rev-parse', '--short', 'HEAD'], { encoding: 'utf8' }).trim(); }
+  catch (e) { return 'unknown'; }
+})();
+const cpu = (os.cpus()[0] || { model: 'unknown CPU' }).model.trim();
+lines.push(`Generated ${new Date().toISOString().slice(0, 10)} by \`deploy/paper-tables.sh\` at commit ${commit}, ` +
+           `on ${os.cpus().length} cores (${cpu}), ${Math.round(os.totalmem() / 2 ** 30)} GiB, ${os.type()} ${os.release()}.`, '');
 lines.push('## Ablations', '');
 for (const [s, title] of Object.entries(SCENARIOS)) {
   lines.push(`### ${s}: ${title}`, '');
