@@ -4,6 +4,7 @@ add_library(formation_model
   src/communication_graph.cpp
   src/flight_record.cpp
   src/formation_problem.cpp
+  src/formation_constraints.cpp
   src/metrics.cpp
   src/problem_builder.cpp
   src/reach.cpp

@@ -126,6 +126,92 @@ json histogram(const std::vector<double>& v) {
   return out;
 }
 
+// The page's per-step series: one entry per step, and per UAV one entry per
+// step (null where the UAV has no row).
+struct StepSeries {
+  explicit StepSeries(size_t n_uavs)
+      : x(n_uavs, json::array()), y(x), z(x), terrain(x), role(x), detected(x), exposed(x) {}
+
+  // Step f of `rows` (that step's trajectory rows), UAV id -> column in `column`.
+  void add(const model::Scenario& s, const model::StepFigures& f, const std::vector<model::TrajectoryRow>& rows,
+           const std::map<int, size_t>& column, const ConnectivityRow* connectivity) {
+    t.push_back(f.t);
+    min_sep.push_back(finite_or_null(cm(f.min_separation)));
+    backbone_max.push_back(cm(f.longest_backbone));
+    std::vector<bool> seen(x.size(), false);
+    std::vector<Eigen::Vector3d> p;
+    std::vector<bool> alive;
+    for (size_t r = 0; r < rows.size(); ++r) {
+      const size_t c = column.at(rows[r].id);
+      seen[c] = true;
+      x[c].push_back(cm(rows[r].p.x()));
+      y[c].push_back(cm(rows[r].p.y()));
+      z[c].push_back(cm(rows[r].p.z()));
+      role[c].push_back(rows[r].alive ? role_index(rows[r].role) : -1);
+      terrain[c].push_back(f.uavs[r].terrain);
+      detected[c].push_back(f.uavs[r].detected ? 1 : 0);
+      exposed[c].push_back(f.uavs[r].exposed ? 1 : 0);
+      p.push_back(rows[r].p);
+      alive.push_back(rows[r].alive);
+      if (rows[r].alive) where[f.t][rows[r].id] = rows[r].p;
+    }
+    for (size_t c = 0; c < x.size(); ++c)
+      if (!seen[c])
+        for (auto* a : {&x, &y, &z, &role, &terrain, &detected, &exposed}) (*a)[c].push_back(nullptr);
+    json links = json::array();
+    for (const auto& l : model::backbone_links(p, model::links_in_range(p, alive, s.safety.comm_range)))
+      links.push_back({rows[l.a].id, rows[l.b].id});
+    backbone.push_back(links);
+    json sec = json::array();
+    for (const auto& q : f.sectors)
+      sec.push_back({q.jammer, q.threat, cm(q.site.x()), cm(q.site.y()), q.bearing, q.half_angle, cm(q.inner),
+                     cm(q.outer)});
+    sectors.push_back(sec);
+    lambda2.push_back(connectivity ? json(connectivity->lambda2) : json(nullptr));
+    components.push_back(connectivity ? json(connectivity->components) : json(nullptr));
+    edges.push_back(connectivity ? json(connectivity->edges) : json(nullptr));
+  }
+
+  void write_to(json& data) const {
+    data["t"] = t;
+    json per = json::object();
+    for (const auto& [name, a] : std::map<std::string, const std::vector<json>*>{{"x", &x},
+                                                                              {"y", &y},
+                                                                              {"z", &z},
+                                                                              {"role", &role},
+                                                                              {"terrain", &terrain},
+                                                                              {"detected", &detected},
+                                                                              {"exposed", &exposed}})
+      per[name] = *a;
+    data["per_uav"] = per;
+    data["min_separation"] = min_sep;
+    data["longest_backbone"] = backbone_max;
+    data["backbone"] = backbone;
+    data["sectors"] = sectors;
+    data["lambda2"] = lambda2;
+    data["components"] = components;
+    data["edges"] = edges;
+  }
+
+  std::vector<json> x, y, z, terrain, role, detected, exposed;
+  json t = json::array(), min_sep = json::array(), backbone_max = json::array(), backbone = json::array(),
+       sectors = json::array(), lambda2 = json::array(), components = json::array(), edges = json::array();
+  std::map<double, std::map<int, Eigen::Vector3d>> where;  // the alive UAVs' positions by time (markers)
+};
+
+// Every version of the threat map, the first one from the start (null).
+json threat_versions_of(const RunRecord& run) {
+  json versions = json::array();
+  bool first = true;
+  for (const auto& [from, version] : run.timeline.versions()) {
+    json threats = json::array();
+    for (const auto& threat : version.threats) threats.push_back(map_threat(threat));
+    versions.push_back({{"from", first ? json(nullptr) : json(from)}, {"threats", threats}});
+    first = false;
+  }
+  return versions;
+}
+
 }  // namespace
 
 json report_data(const RunRecord& run) {
@@ -147,88 +233,21 @@ json report_data(const RunRecord& run) {
     uavs.push_back({{"id", u.id}, {"role", role_index(u.role)}});
   }
   data["uavs"] = uavs;
-  const size_t n = s.uavs.size(), k = steps.size();
-  // Per UAV, one entry per step (null where the UAV has no row).
-  std::vector<json> x(n, json::array()), y(n, json::array()), z(n, json::array()), terrain(n, json::array()),
-      role(n, json::array()), detected(n, json::array()), exposed(n, json::array());
-  json t = json::array(), min_sep = json::array(), backbone_max = json::array(), backbone = json::array(),
-       sectors = json::array(), lambda2 = json::array(), components = json::array(), edges = json::array();
-  std::map<double, std::map<int, Eigen::Vector3d>> where;
   std::map<long long, ConnectivityRow> connectivity;
   const auto key = [&](double time) { return std::llround(time / s.time.dt); };
   for (const auto& c : run.connectivity) connectivity[key(c.t)] = c;
-  for (size_t i = 0; i < k; ++i) {
-    const auto& f = steps[i];
-    const auto& rows = by_step[i];
-    t.push_back(f.t);
-    min_sep.push_back(finite_or_null(cm(f.min_separation)));
-    backbone_max.push_back(cm(f.longest_backbone));
-    std::vector<bool> seen(n, false);
-    std::vector<Eigen::Vector3d> p;
-    std::vector<bool> alive;
-    for (size_t r = 0; r < rows.size(); ++r) {
-      const size_t c = column.at(rows[r].id);
-      seen[c] = true;
-      x[c].push_back(cm(rows[r].p.x()));
-      y[c].push_back(cm(rows[r].p.y()));
-      z[c].push_back(cm(rows[r].p.z()));
-      role[c].push_back(rows[r].alive ? role_index(rows[r].role) : -1);
-      terrain[c].push_back(f.uavs[r].terrain);
-      detected[c].push_back(f.uavs[r].detected ? 1 : 0);
-      exposed[c].push_back(f.uavs[r].exposed ? 1 : 0);
-      p.push_back(rows[r].p);
-      alive.push_back(rows[r].alive);
-      if (rows[r].alive) where[f.t][rows[r].id] = rows[r].p;
-    }
-    for (size_t c = 0; c < n; ++c)
-      if (!seen[c])
-        for (auto* a : {&x, &y, &z, &role, &terrain, &detected, &exposed}) (*a)[c].push_back(nullptr);
-    json links = json::array();
-    for (const auto& l : model::backbone_links(p, model::links_in_range(p, alive, s.safety.comm_range)))
-      links.push_back({rows[l.a].id, rows[l.b].id});
-    backbone.push_back(links);
-    json sec = json::array();
-    for (const auto& q : f.sectors)
-      sec.push_back({q.jammer, q.threat, cm(q.site.x()), cm(q.site.y()), q.bearing, q.half_angle, cm(q.inner),
-                     cm(q.outer)});
-    sectors.push_back(sec);
-    const auto c = connectivity.find(key(f.t));
-    lambda2.push_back(c == connectivity.end() ? json(nullptr) : json(c->second.lambda2));
-    components.push_back(c == connectivity.end() ? json(nullptr) : json(c->second.components));
-    edges.push_back(c == connectivity.end() ? json(nullptr) : json(c->second.edges));
+  StepSeries series(s.uavs.size());
+  for (size_t i = 0; i < steps.size(); ++i) {
+    const auto c = connectivity.find(key(steps[i].t));
+    series.add(s, steps[i], by_step[i], column, c == connectivity.end() ? nullptr : &c->second);
   }
-  data["t"] = t;
-  json per = json::object();
-  for (const auto& [name, a] : std::map<std::string, std::vector<json>*>{{"x", &x},
-                                                                        {"y", &y},
-                                                                        {"z", &z},
-                                                                        {"role", &role},
-                                                                        {"terrain", &terrain},
-                                                                        {"detected", &detected},
-                                                                        {"exposed", &exposed}})
-    per[name] = *a;
-  data["per_uav"] = per;
-  data["min_separation"] = min_sep;
-  data["longest_backbone"] = backbone_max;
-  data["backbone"] = backbone;
-  data["sectors"] = sectors;
-  data["lambda2"] = lambda2;
-  data["components"] = components;
-  data["edges"] = edges;
-  json versions = json::array();
-  bool first = true;
-  for (const auto& [from, version] : run.timeline.versions()) {
-    json threats = json::array();
-    for (const auto& threat : version.threats) threats.push_back(map_threat(threat));
-    versions.push_back({{"from", first ? json(nullptr) : json(from)}, {"threats", threats}});
-    first = false;
-  }
-  data["threat_versions"] = versions;
+  series.write_to(data);
+  data["threat_versions"] = threat_versions_of(run);
   json events = json::array();
   for (const auto& e : run.events)
     events.push_back({{"t", e.t}, {"step", e.step}, {"source", e.source}, {"command", e.command}, {"outcome", e.outcome}});
   data["events"] = events;
-  data["markers"] = markers_of(run, where);
+  data["markers"] = markers_of(run, series.where);
   data["solve_ms"] = histogram(run.solve_ms);
   return data;
 }

@@ -66,6 +66,12 @@ class SolveRun {
   using Clock = std::chrono::steady_clock;
 
   StartStatus initialize(const PrimalDualPoint* warm_start, std::string* error);
+  // The pieces of initialize(): the warm start's sizes, x (warm or the
+  // problem's own, pushed into its bounds), and the slacks and multipliers.
+  bool warm_start_sizes_match(const PrimalDualPoint& warm, std::string* error) const;
+  bool initial_primal(const PrimalDualPoint* warm, double push, std::string* error);
+  bool initial_duals_warm(const PrimalDualPoint& warm, double push, std::string* error);
+  void initial_duals_cold();
   // Step 1: converged, acceptable, diverging, locally infeasible, or out of
   // iterations or time; none while the run goes on. `error0` gets the
   // unperturbed optimality error.

@@ -1,10 +1,16 @@
 #pragma once
-// Command-line numbers as people write them. CLI11 reads integers with
+// The command-line vocabulary shared by the programs that join a mission.
+//
+// Numbers as people write them. CLI11 reads integers with
 // base 0, so `--id 010` would be UAV 8 and `--id 0x1` UAV 1: an id must be
 // decimal digits (010 is 10, as the scenario parser reads it).
 
 #include <CLI/CLI.hpp>
+#include <optional>
 #include <string>
+
+#include "formation/dds/node.h"
+#include "formation/dds/security.h"
 
 namespace formation::dds {
 
@@ -28,5 +34,34 @@ inline CLI::Option* add_security_option(CLI::App& app, std::string& keystore) {
                   "what this participant's signed permissions allow (default: $FORMATION_SECURITY, else off)")
       ->envname("FORMATION_SECURITY");
 }
+
+// The options every program that joins the mission's domain takes (the
+// agent and the ground station), as typed.
+struct ParticipantOptions {
+  int domain = 0;
+  std::string qos, transport = "default", mission, keystore;
+};
+
+// --domain, --qos, --transport, --mission and --security, with their
+// environment defaults. `mission_help` says what this program does with a
+// mission that is not its own.
+void add_participant_options(CLI::App& app, ParticipantOptions& options, const std::string& mission_help);
+
+// What those options resolve to.
+struct Participation {
+  int domain = 0;
+  std::string qos;  // --qos, else default_qos_file()
+  Transport transport = Transport::kDefault;
+  MissionId mission = 0;
+  std::optional<Credentials> security;
+};
+
+// The QoS file (the installed default when --qos is not given), the mission
+// id (given, else derived from the scenario file), the transport and
+// `participant`'s credentials in the keystore. nullopt with the refusal
+// logged, for the program to exit 2.
+std::optional<Participation> resolve_participant_options(const ParticipantOptions& options,
+                                                         const std::string& participant,
+                                                         const std::string& scenario_path);
 
 }  // namespace formation::dds
