@@ -2,7 +2,10 @@
 
 #include <httplib.h>
 
+#include <sys/random.h>
+
 #include <chrono>
+#include <cstdio>
 #include <stdexcept>
 #include <thread>
 
@@ -36,6 +39,24 @@ bool same_secret(const std::string& a, const std::string& b) {
   return diff == 0;
 }
 
+// 128 bits from the kernel's random source, as 32 hex digits.
+std::string random_token() {
+  unsigned char bytes[16];
+  size_t got = 0;
+  while (got < sizeof bytes) {
+    const ssize_t n = getrandom(bytes + got, sizeof bytes - got, 0);
+    if (n < 0) throw std::runtime_error("dashboard: no random bytes for its token");
+    got += static_cast<size_t>(n);
+  }
+  std::string hex;
+  char two[3];
+  for (unsigned char b : bytes) {
+    std::snprintf(two, sizeof two, "%02x", b);
+    hex += two;
+  }
+  return hex;
+}
+
 std::string json_error(const std::string& key, const std::string& text) {
   return nlohmann::json({{key, text}}).dump();
 }
@@ -49,10 +70,10 @@ bool is_loopback(const std::string& host) {
 std::optional<std::string> check_dashboard_options(const DashboardOptions& o) {
   if (o.port < 0 || o.port > 65535) return "--dashboard-port " + std::to_string(o.port) + ": expected 0 to 65535";
   if (o.host.empty()) return std::string("--dashboard-host: empty");
-  if (!is_loopback(o.host) && o.token.empty())
-    return "--dashboard-host " + o.host +
-           ": not a loopback address, so the dashboard needs a token (--dashboard-token or "
-           "FORMATION_DASHBOARD_TOKEN): anyone who reaches it could command the mission";
+  if (o.open && !o.token.empty()) return std::string("--dashboard-open and --dashboard-token: choose one");
+  if (o.open && !is_loopback(o.host))
+    return "--dashboard-open with --dashboard-host " + o.host +
+           ": not a loopback address, and anyone who reaches it could command the mission";
   for (char c : o.token)
     if (c <= ' ' || c > '~') return std::string("--dashboard-token: printable ASCII without spaces only");
   return std::nullopt;
@@ -60,12 +81,20 @@ std::optional<std::string> check_dashboard_options(const DashboardOptions& o) {
 
 Dashboard::Dashboard(const DashboardOptions& options, nlohmann::json scenario, CommandSink sink)
     : options_(options), scenario_(scenario.dump()), sink_(std::move(sink)), server_(std::make_unique<httplib::Server>()) {
+  if (options_.token.empty() && !options_.open) options_.token = random_token();
   auto& s = *server_;
   // Few threads: one page or two poll it, and the station's own work comes first.
   s.new_task_queue = [] { return new httplib::ThreadPool(3); };
   s.set_payload_max_length(kMaxCommandBytes);
   s.set_keep_alive_max_count(100);
   s.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+    const std::string foreign = foreign_request(req.get_header_value("Host"), req.get_header_value("Origin"),
+                                                req.get_header_value("Sec-Fetch-Site"));
+    if (!foreign.empty()) {
+      res.status = 403;
+      res.set_content(json_error("error", foreign), "application/json");
+      return httplib::Server::HandlerResponse::Handled;
+    }
     if (authorised(req.get_header_value("Authorization"), req.get_param_value("token")))
       return httplib::Server::HandlerResponse::Unhandled;
     res.status = 401;
@@ -125,6 +154,25 @@ bool Dashboard::authorised(const std::string& header, const std::string& query) 
   return same_secret(query, options_.token);
 }
 
+std::string Dashboard::foreign_request(const std::string& host, const std::string& origin,
+                                       const std::string& fetch_site) const {
+  // The names this server answers to: its address, and for loopback the
+  // usual loopback names, each with its port.
+  const std::string port = ":" + std::to_string(port_);
+  std::vector<std::string> names{(options_.host.find(':') != std::string::npos ? "[" + options_.host + "]" : options_.host) +
+                                 port};
+  if (is_loopback(options_.host))
+    for (const char* name : {"127.0.0.1", "localhost", "[::1]"}) names.push_back(name + port);
+  bool known = false;
+  for (const auto& name : names) known = known || host == name;
+  if (!known) return "Host '" + host + "' is not this dashboard's address";
+  if (!origin.empty() && origin != "http://" + host)
+    return "a request from another web page (Origin " + origin + ") is refused";
+  if (fetch_site == "cross-site" || fetch_site == "same-site")
+    return "a request from another web page (Sec-Fetch-Site " + fetch_site + ") is refused";
+  return {};
+}
+
 void Dashboard::publish(nlohmann::json state) {
   std::string text = state.dump();
   std::lock_guard lock(mutex_);
@@ -135,5 +183,7 @@ std::string Dashboard::url() const {
   const bool v6 = options_.host.find(':') != std::string::npos;
   return "http://" + (v6 ? "[" + options_.host + "]" : options_.host) + ":" + std::to_string(port_) + "/";
 }
+
+std::string Dashboard::page_url() const { return options_.token.empty() ? url() : url() + "?token=" + options_.token; }
 
 }  // namespace formation::ground_station

@@ -4,9 +4,17 @@
 // events, step and real-time factor, and a command line whose text goes to
 // the same parser and queue as stdin (docs/report.md, "Dashboard").
 //
-// Bound to 127.0.0.1 unless asked otherwise; any other address needs a
-// token. With a token every request must carry it (`Authorization: Bearer
-// T`, or `?token=T` for the page itself): without it, 401 and nothing changes.
+// Bound to 127.0.0.1 unless asked otherwise. Every request must carry the
+// dashboard's secret (`Authorization: Bearer T`, or `?token=T` for the page
+// itself): without it, 401 and nothing changes. The secret is the
+// operator's --dashboard-token, else a random one made per run and printed
+// in the page's address in the log (as Jupyter does); only an explicit
+// --dashboard-open on a loopback address serves without one. Whatever the
+// secret, a request must name this server in its Host header (a page that
+// rebinds its own name to 127.0.0.1 is refused) and, when it comes from a
+// browser page, come from the dashboard's own origin (Origin, Sec-Fetch-Site):
+// another web page open in the operator's browser can neither command the
+// mission nor read its state.
 
 #include <functional>
 #include <memory>
@@ -25,7 +33,8 @@ namespace formation::ground_station {
 struct DashboardOptions {
   std::string host = "127.0.0.1";
   int port = 0;        // 0: any free port (printed at start)
-  std::string token;   // empty: none (loopback only)
+  std::string token;   // empty: a random one per run, unless `open`
+  bool open = false;   // serve without a secret (loopback only, asked for explicitly)
 };
 
 bool is_loopback(const std::string& host);
@@ -47,9 +56,14 @@ class Dashboard {
   // The state the page shows from now on (one per step).
   void publish(nlohmann::json state);
   std::string url() const;
+  // The address to open: url() with ?token= when there is a secret.
+  std::string page_url() const;
+  const std::string& token() const { return options_.token; }
 
  private:
   bool authorised(const std::string& header, const std::string& query) const;
+  // Why a request must be refused before any route sees it (403), or "".
+  std::string foreign_request(const std::string& host, const std::string& origin, const std::string& fetch_site) const;
 
   DashboardOptions options_;
   int port_ = 0;

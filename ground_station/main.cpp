@@ -23,7 +23,6 @@
 #include <iostream>
 
 #include "formation/dds/command_line.h"
-#include "formation/dds/qos_file.h"
 #include "formation/log/log.h"
 #include "formation/model/flight_record.h"
 #include "formation/model/output_dir.h"
@@ -33,32 +32,27 @@
 namespace {
 
 namespace model = formation::model;
+using formation::ground_station::Options;
+
 std::atomic<bool> g_interrupted{false};
 void on_signal(int) { g_interrupted = true; }
 
-}  // namespace
+// The command line as typed.
+struct CommandLine {
+  Options station;
+  formation::dds::ParticipantOptions participant;
+  bool lockstep = false, check_only = false;
+  std::string log_level = "info";
+};
 
-int main(int argc, char** argv) {
-  CLI::App app{"Ground station: threats, operator commands, lockstep clock, connectivity and trajectory logs"};
-  formation::ground_station::Options opt;
-  bool lockstep = false;
+void add_options(CLI::App& app, CommandLine& cli) {
+  Options& opt = cli.station;
   app.add_option("--scenario", opt.scenario, "scenario YAML file")->required();
   app.add_option("--out", opt.out, "output directory")->required();
-  auto* ls = app.add_flag("--lockstep", lockstep, "drive simulated time (default)");
+  auto* ls = app.add_flag("--lockstep", cli.lockstep, "drive simulated time (default)");
   app.add_flag("--realtime", opt.realtime, "agents run on the wall clock; only observe")->excludes(ls);
-  app.add_option("--domain", opt.domain, "DDS domain id (default: $ROS_DOMAIN_ID, else 0)")
-      ->envname("ROS_DOMAIN_ID")
-      ->transform(formation::dds::decimal_integer())
-      ->check(CLI::Range(0, 232));
-  app.add_option("--qos", opt.qos,
-                 "QoS profiles XML (default: $FASTRTPS_DEFAULT_PROFILES_FILE, else the installed "
-                 "share/uav_formation/dds/formation_qos.xml)")
-      ->check(CLI::ExistingFile);
-  std::string transport = "default";
-  app.add_option("--transport", transport,
-                 "default (shared memory on one host, UDP across) or udp (UDPv4 only, no data sharing: "
-                 "as between machines)")
-      ->check(CLI::IsMember({"default", "udp"}));
+  formation::dds::add_participant_options(app, cli.participant,
+                               "samples of another mission are refused, and a domain another mission uses is refused");
   app.add_option("--max-clock-skew-ms", opt.max_clock_skew_ms,
                  "real time: refuse to start when an agent's clock is off the station's by more (default 50)")
       ->check(CLI::Range(0.1, 60000.0));
@@ -72,50 +66,56 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 3600));
   app.add_flag("!--no-reconfigure", opt.reconfigure,
                "ablation: a lost UAV's slot and targets are not reassigned (docs/faults.md)");
-  bool check_only = false;
-  app.add_flag("--check", check_only, "only check the scenario and the options, start nothing");
+  app.add_flag("--check", cli.check_only, "only check the scenario and the options, start nothing");
   app.add_option("--commands", opt.commands,
                  "operator commands, one per line: '-' stdin (default), a file, or '' for none");
   app.add_flag("!--no-dashboard", opt.dashboard, "serve no dashboard");
   app.add_option("--dashboard-host", opt.dashboard_options.host,
-                 "address the dashboard listens on (default 127.0.0.1; any other needs a token)");
+                 "address the dashboard listens on (default 127.0.0.1)");
   app.add_option("--dashboard-port", opt.dashboard_options.port, "its port (default 0: any free one, printed at start)")
       ->transform(formation::dds::decimal_integer())
       ->check(CLI::Range(0, 65535));
   app.add_option("--dashboard-token", opt.dashboard_options.token,
-                 "a token every dashboard request must carry (default: $FORMATION_DASHBOARD_TOKEN)")
+                 "the secret every dashboard request must carry (default: $FORMATION_DASHBOARD_TOKEN, else a "
+                 "random one per run, printed in the page's address in the log)")
       ->envname("FORMATION_DASHBOARD_TOKEN");
-  std::string mission;
-  app.add_option("--mission", mission,
-                 "the mission's identity, 1-16 hex digits (default: derived from the scenario file's bytes); "
-                 "samples of another mission are refused, and a domain another mission uses is refused");
-  std::string keystore;
-  formation::dds::add_security_option(app, keystore);
-  std::string log_level = "info";
-  formation::log::add_log_level_option(app, log_level);
+  app.add_flag("--dashboard-open", opt.dashboard_options.open,
+               "serve the dashboard without a secret (loopback addresses only): any program on this machine "
+               "can then command the mission");
+  formation::log::add_log_level_option(app, cli.log_level);
   formation::log::add_version_flag(app);
+}
+
+// --check: one summary line, then the UAV ids as the parser read them (the
+// launcher takes them from here rather than from the YAML text).
+void print_check(const model::Scenario& scenario) {
+  std::printf("%s: %zu UAVs, %g s, %zu threats, %zu faults\n", scenario.name.c_str(), scenario.uavs.size(),
+              scenario.time.duration, scenario.threats.size(), scenario.faults.size());
+  std::printf("uav_ids:");
+  for (const auto& uav : scenario.uavs) std::printf(" %d", uav.id);
+  std::printf("\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Ground station: threats, operator commands, lockstep clock, connectivity and trajectory logs"};
+  CommandLine cli;
+  add_options(app, cli);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
-  formation::log::init("ground_station", log_level);
-  if (!formation::dds::load_security_option(keystore, "ground_station", opt.security)) return 2;
-  if (opt.qos.empty()) {
-    try {
-      opt.qos = formation::dds::default_qos_file();
-    } catch (const std::runtime_error& e) {
-      spdlog::error("{}", e.what());
-      return 2;
-    }
-  }
-  if (const auto id = formation::dds::mission_option(mission, opt.scenario)) {
-    opt.mission = *id;
-  } else {
-    spdlog::error("--mission {}: expected 1 to 16 hex digits", mission);
-    return 2;
-  }
-  if (transport == "udp") opt.transport = formation::dds::Transport::kUdp;
+  formation::log::init("ground_station", cli.log_level);
+  Options& opt = cli.station;
+  const auto joined = formation::dds::resolve_participant_options(cli.participant, "ground_station", opt.scenario);
+  if (!joined) return 2;
+  opt.domain = joined->domain;
+  opt.qos = joined->qos;
+  opt.transport = joined->transport;
+  opt.mission = joined->mission;
+  opt.security = joined->security;
   if (opt.dashboard)
     if (const auto refusal = formation::ground_station::check_dashboard_options(opt.dashboard_options)) {
       spdlog::error("{}", *refusal);
@@ -125,10 +125,7 @@ int main(int argc, char** argv) {
   try {
     scenario = model::load_scenario(opt.scenario);
     opt.scenario_text = model::read_text_file(opt.scenario);
-  } catch (const model::ScenarioError& e) {
-    spdlog::error("{}", e.what());
-    return 2;
-  } catch (const std::runtime_error& e) {
+  } catch (const std::runtime_error& e) {  // ScenarioError included
     spdlog::error("{}", e.what());
     return 2;
   }
@@ -140,14 +137,8 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  if (check_only) {
-    // One summary line, then the UAV ids as the parser read them: the
-    // launcher takes them from here rather than from the YAML text.
-    std::printf("%s: %zu UAVs, %g s, %zu threats, %zu faults\n", scenario.name.c_str(), scenario.uavs.size(),
-                scenario.time.duration, scenario.threats.size(), scenario.faults.size());
-    std::printf("uav_ids:");
-    for (const auto& uav : scenario.uavs) std::printf(" %d", uav.id);
-    std::printf("\n");
+  if (cli.check_only) {
+    print_check(scenario);
     return 0;
   }
   std::signal(SIGINT, on_signal);

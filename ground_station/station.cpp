@@ -58,8 +58,10 @@ int GroundStation::run() {
     dashboard_ = std::make_unique<Dashboard>(
         opt_.dashboard_options, dashboard_scenario(), [this](const std::string& line) { return from_dashboard(line); });
     dashboard_->publish({{"step", -1}});
-    spdlog::info("dashboard {}{}", dashboard_->url(),
-                 opt_.dashboard_options.token.empty() ? "" : " (token required: ?token=...)");
+    // The secret is printed only when the station made it: an operator's
+    // own token is theirs to keep out of the log.
+    if (opt_.dashboard_options.token.empty()) spdlog::info("dashboard {}", dashboard_->page_url());
+    else spdlog::info("dashboard {} (the token given with --dashboard-token is required)", dashboard_->url());
   }
   publish_threat_map(0.0);
   spdlog::info("mission {} on DDS domain {}", formation::dds::to_hex(opt_.mission),

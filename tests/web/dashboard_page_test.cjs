@@ -2,11 +2,15 @@
 // real time (seven processes over DDS, deploy/run-local.sh, 20 s): the
 // page loads, shows the scenario's UAVs, follows the steps, and commands
 // typed into it land in events.csv: one applied, one refused by the parser
-// (with its reason on the page), one refused when applied.
+// (with its reason on the page), one refused when applied. A page of another
+// origin open in the same browser posts commands (with and without the
+// dashboard's secret) and tries to read its state: nothing is applied and
+// nothing is read.
 // Prints "[ figures ]" lines: the steps the page showed and its lag.
 // Usage: node dashboard_page_test.cjs BUILD_DIR
 'use strict';
 const { spawn } = require('child_process');
+const http = require('http');
 const fs = require('fs');
 const os = require('os');
 const path = require('path');
@@ -29,6 +33,46 @@ function csvCells(line) {
   return out;
 }
 
+// Another web page in the operator's browser (its own origin, served here
+// on another port) knows the dashboard's address, and even its secret.
+async function attackFromAnotherOrigin(browser, dashboard, token) {
+  const server = http.createServer((req, res) => { res.writeHead(200, { 'Content-Type': 'text/html' }); res.end('<p>elsewhere</p>'); });
+  await new Promise((r) => server.listen(0, '127.0.0.1', r));
+  const context = await browser.newContext();
+  try {
+    const page = await context.newPage();
+    await page.goto(`http://127.0.0.1:${server.address().port}/`);
+    const seen = await page.evaluate(async ({ dashboard, token }) => {
+      const out = {};
+      const post = async (query, body) => {
+        try { await fetch(dashboard + '/api/command' + query, { method: 'POST', mode: 'no-cors', body }); return 'sent'; }
+        catch (e) { return 'failed'; }
+      };
+      out.without = await post('', 'kill 3');
+      out.with = await post('?token=' + token, 'kill 4');
+      // A form post, the oldest way across origins (text/plain body "kill 5=").
+      const form = document.createElement('form');
+      form.method = 'POST'; form.enctype = 'text/plain'; form.target = 'sink';
+      form.action = dashboard + '/api/command?token=' + token;
+      const field = document.createElement('input'); field.name = 'kill 5'; field.value = '';
+      form.appendChild(field);
+      const sink = document.createElement('iframe'); sink.name = 'sink'; document.body.appendChild(sink);
+      document.body.appendChild(form);
+      form.submit();
+      await new Promise((r) => setTimeout(r, 500));
+      try { out.read = await (await fetch(dashboard + '/api/state?token=' + token)).text(); }
+      catch (e) { out.read = 'blocked'; }
+      return out;
+    }, { dashboard, token });
+    check(seen.read === 'blocked', `another web page cannot read the dashboard's state (${String(seen.read).slice(0, 60)})`);
+    // Its posts may leave the browser (no-cors): the station must refuse them, which events.csv shows at the end.
+    console.log(`ok: another web page posted kill 3 (no secret: ${seen.without}) and kill 4 (with the secret: ${seen.with})`);
+  } finally {
+    await context.close();
+    server.close();
+  }
+}
+
 (async () => {
   const work = fs.mkdtempSync(path.join(os.tmpdir(), 'formation-dashboard-page-'));
   const scenario = path.join(work, 'paper-20s.yaml'), out = path.join(work, 'out');
@@ -47,12 +91,13 @@ function csvCells(line) {
   try {
     let url = null;
     for (let waited = 0; !url && waited < 30000; waited += 100) {
-      const m = log.match(/dashboard (http:\/\/127\.0\.0\.1:\d+\/)/);
+      const m = log.match(/dashboard (http:\/\/127\.0\.0\.1:\d+\/\?token=[0-9a-f]{32})/);
       if (m) url = m[1]; else await new Promise((r) => setTimeout(r, 100));
     }
     check(url != null, `the ground station printed its dashboard address (${url})`);
     browser = await launch();
-    const origin = url.replace(/\/$/, '');
+    const origin = url.replace(/\/\?token=.*$/, '');
+    const token = url.replace(/^.*\?token=/, '');
     const { page, problems } = await watchedPage(browser, origin);
     await page.goto(url);
     await page.waitForFunction(() => Number(document.getElementById('status').dataset.step) >= 0, null, { timeout: 30000 });
@@ -66,7 +111,8 @@ function csvCells(line) {
     for (;;) {
       const s = await page.evaluate(() => ({ step: Number(document.getElementById('status').dataset.step),
                                              finished: document.getElementById('status').dataset.finished === 'true' }));
-      const state = await page.evaluate(async () => (await fetch('api/state')).json()).catch(() => null);
+      const state = await page.evaluate(async (t) => (await fetch('api/state', { headers: { Authorization: 'Bearer ' + t } })).json(),
+                                        token).catch(() => null);
       if (state && state.start_unix_s > 0) {
         // The newest step the station could have collected by now.
         const newest = Math.floor(Date.now() / 1000 - state.start_unix_s);
@@ -83,6 +129,7 @@ function csvCells(line) {
           check(reply.startsWith(expect), `"${line}" typed into the page: ${reply}`);
         }
         await page.waitForSelector('#events td:text("cut 1 2")', { timeout: 10000 });
+        await attackFromAnotherOrigin(browser, origin, token);
         fs.mkdirSync(shots, { recursive: true });
         await page.screenshot({ path: path.join(shots, 'dashboard.png'), fullPage: true });
       }
@@ -102,6 +149,8 @@ function csvCells(line) {
     check(row('cut 1 2') && row('cut 1 2')[2] === 'dashboard' && row('cut 1 2')[4] === 'applied', 'events.csv: dashboard,"cut 1 2",applied');
     check(row('kill x') && /^refused: dashboard command 2: kill/.test(row('kill x')[4]), `events.csv: "kill x" refused by the parser (${row('kill x') && row('kill x')[4]})`);
     check(row('kill 99') && /^refused: .*no UAV with id 99/.test(row('kill 99')[4]), `events.csv: "kill 99" refused when applied (${row('kill 99') && row('kill 99')[4]})`);
+    for (const cmd of ['kill 3', 'kill 4', 'kill 5=', 'kill 5'])
+      check(!row(cmd), `events.csv: "${cmd}" from another web page never reached the station`);
     check(problems.length === 0, `no page error and no request off the station (${problems.join('; ') || 'none'})`);
     console.log('dashboard page: all checks passed');
   } finally {
