@@ -134,7 +134,7 @@ std::map<int, planning::StateMessage> DdsExchange::states(planning::Stamp at, co
     for (const auto& [id, h] : heard) {
       const int sender = id;
       const auto* st = h.states.at_or_before(at, [&](const planning::StateMessage& m) {
-        return keep(sender, planning::Channel::kState, planning::stamp_of(m));
+        return keep(sender, mission::Channel::kState, planning::stamp_of(m));
       });
       if (st) out[sender] = *st;
     }
@@ -151,12 +151,12 @@ std::map<int, planning::RoundInputs> DdsExchange::rounds(const std::set<int>& fr
       const auto it = heard.find(sender);
       if (it == heard.end()) continue;
       const Heard& h = it->second;
-      const auto kept = [&](planning::Channel channel) {
+      const auto kept = [&](mission::Channel channel) {
         return [&, channel](const auto& m) { return keep(sender, channel, planning::stamp_of(m)); };
       };
       planning::RoundInputs in;
-      if (const auto* p = h.plans.at_or_before(at, kept(planning::Channel::kPlan))) in.plan = *p;
-      if (const auto* p = h.prices.at_or_before(at, kept(planning::Channel::kPrices))) in.prices = *p;
+      if (const auto* p = h.plans.at_or_before(at, kept(mission::Channel::kPlan))) in.plan = *p;
+      if (const auto* p = h.prices.at_or_before(at, kept(mission::Channel::kPrices))) in.prices = *p;
       age_sum_ += seconds_since(h.received);
       ++age_n_;
       if (in.plan || in.prices) out[sender] = std::move(in);

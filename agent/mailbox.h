@@ -59,7 +59,7 @@ class Mailbox {
     wake();
   }
   // A round sample: its plan and its prices, kept apart, as the radio loses
-  // them apart (planning/radio.h).
+  // them apart (mission/radio.h).
   void put_round(const planning::PlanMessage& plan, const planning::PriceMessage& prices) {
     std::lock_guard lock(mutex_);
     Heard& h = heard_[plan.id];

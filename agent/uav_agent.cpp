@@ -8,7 +8,7 @@
 #include "formation/dds/conversions.h"
 #include "formation/dds/qos_file.h"
 #include "formation/model/vehicle.h"
-#include "formation/planning/assignment.h"
+#include "formation/mission/assignment.h"
 
 namespace formation::agent {
 
@@ -244,12 +244,12 @@ int UavAgent::catch_up(int step) {
 }
 
 // The newest assignment the ground station announced: every agent
-// computes the same formation from its members (planning/assignment.h).
+// computes the same formation from its members (mission/assignment.h).
 void UavAgent::apply_assignment() {
   const auto a = mail_.assignment();
   if (a.epoch <= planner_.epoch()) return;
   members_ = std::set<int>(a.members.begin(), a.members.end());
-  planner_.set_assignment(planning::assign(s_, members_, a.epoch));
+  planner_.set_assignment(mission::assign(s_, members_, a.epoch));
 }
 
 // Real time: a lost ground station does not stop the formation; it flies
@@ -301,7 +301,7 @@ bool UavAgent::rejoin() {
 }
 
 // Every agent keeps the whole radio picture (all cuts, all kills): the
-// couplings two UAVs derive from it must agree (planning/radio.h).
+// couplings two UAVs derive from it must agree (mission/radio.h).
 void UavAgent::apply_commands(int step) {
   using formation::dds::CommandKind;
   for (const auto& c : mail_.take_commands(step)) {

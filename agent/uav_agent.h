@@ -20,7 +20,7 @@
 #include "formation/dds/security.h"
 #include "formation/model/scenario.h"
 #include "formation/planning/local_planner.h"
-#include "formation/planning/radio.h"
+#include "formation/mission/radio.h"
 #include "formation/planning/step_runner.h"
 #include "mailbox.h"
 
@@ -90,7 +90,7 @@ class UavAgent {
   int catch_up(int step);
 
   // The newest assignment the ground station announced: every agent
-  // computes the same formation from its members (planning/assignment.h).
+  // computes the same formation from its members (mission/assignment.h).
   void apply_assignment();
 
   // Real time: a lost ground station does not stop the formation; it flies
@@ -104,7 +104,7 @@ class UavAgent {
   bool rejoin();
 
   // Every agent keeps the whole radio picture (all cuts, all kills): the
-  // couplings two UAVs derive from it must agree (planning/radio.h).
+  // couplings two UAVs derive from it must agree (mission/radio.h).
   void apply_commands(int step);
 
   // The ground station's threat map replaces the file's, in its order.
@@ -136,7 +136,7 @@ class UavAgent {
   const std::atomic<bool>& interrupted_;
   std::atomic<unsigned long long> rejected_{0}, rejected_threats_{0};
   std::atomic<double> station_delay_s_{std::nan("")};
-  planning::Radio radio_;
+  mission::Radio radio_;
   // Declared before the node: DDS threads write into it until the node is gone.
   Mailbox mail_;
   Clock::time_point joined_ = Clock::now();  // just before the participant is made

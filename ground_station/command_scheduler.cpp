@@ -4,7 +4,7 @@
 // assignment epochs a change of membership starts.
 #include <spdlog/spdlog.h>
 
-#include "formation/planning/assignment.h"
+#include "formation/mission/assignment.h"
 #include "station.h"
 
 namespace formation::ground_station {
@@ -18,15 +18,15 @@ void GroundStation::announce_assignment(int step, double t, const std::string& c
   if (!a) return;
   command(CommandKind::kAssign, step);
   model::Scenario flown = timeline_.initial();
-  planning::apply_assignment(*a, flown);
+  mission::apply_assignment(*a, flown);
   flown_[a->epoch] = flown;
   model::Scenario next = timeline_.current();
-  planning::apply_assignment(*a, next);
+  mission::apply_assignment(*a, next);
   timeline_.change_at(t, next);
   events_.push_back({t, step, "reconfiguration", "epoch " + std::to_string(a->epoch) + " (" + cause + ")",
-                     planning::describe(*a)});
+                     mission::describe(*a)});
   spdlog::info("t = {} s: epoch {} ({}): {}", t, a->epoch, cause,
-               planning::describe(*a));
+               mission::describe(*a));
 }
 
 // Every threat of the current map, as revision `revision_`.

@@ -36,7 +36,7 @@ void GroundStation::write_logs(const nlohmann::json& results) const {
   const model::Scenario& s0 = timeline_.initial();
   model::write_trajectory_csv((out / "trajectory.csv").string(), rows_);
   model::write_connectivity_csv((out / "connectivity.csv").string(), model::connectivity_series(s0, rows_));
-  planning::write_events_csv((out / "events.csv").string(), events_);
+  mission::write_events_csv((out / "events.csv").string(), events_);
   std::ostringstream links;
   links << "t,id,neighbour,distance\n";
   for (const auto& l : links_) links << l.t << "," << l.id << "," << l.neighbour << "," << l.distance << "\n";

@@ -8,7 +8,7 @@
 
 #include "formation/log/progress.h"
 #include "formation/model/communication_graph.h"
-#include "formation/planning/assignment.h"
+#include "formation/mission/assignment.h"
 #include "formation/planning/solve_outcome.h"
 #include "start_gate.h"
 
@@ -152,7 +152,7 @@ model::TrajectoryRow GroundStation::row_of(const msg::UavState& m, const model::
   // The formation it says it flew; an epoch the station never announced
   // (a forged or corrupt sample) is recorded as the current one.
   const auto flown = flown_.count(m.epoch()) ? flown_.find(m.epoch()) : std::prev(flown_.end());
-  planning::record_assignment(flown->second.uavs[timeline_.initial().uav_index(uav.id)], flown->first, r);
+  mission::record_assignment(flown->second.uavs[timeline_.initial().uav_index(uav.id)], flown->first, r);
   return r;
 }
 

@@ -29,7 +29,7 @@
 #include "formation/model/metrics.h"
 #include "formation/model/scenario.h"
 #include "formation/model/scenario_timeline.h"
-#include "formation/planning/fault_state.h"
+#include "formation/mission/fault_state.h"
 #include "operator_commands.h"
 #include "report_collector.h"
 
@@ -167,7 +167,7 @@ class GroundStation {
   long long epoch_ns_ = 0;
   std::map<int, formation::dds::Reader<msg::UavState>*> readers_;
   std::vector<OperatorCommand> scheduled_;
-  std::vector<planning::MissionEvent> events_;
+  std::vector<mission::MissionEvent> events_;
   std::map<std::string, bool> was_active_;
   std::vector<model::TrajectoryRow> rows_;
   std::map<int, msg::UavState> last_;
@@ -178,7 +178,7 @@ class GroundStation {
   };
   std::vector<LinkUse> links_;  // whose data each agent used, per step
   model::SolverStats solver_;
-  planning::FaultState faults_;
+  mission::FaultState faults_;
   std::map<int, model::Scenario> flown_;  // the file's scenario under each epoch's assignment
   std::vector<std::pair<int, bool>> membership_news_;  // (id, back) seen while collecting a step
   std::set<int> ever_lost_;

@@ -187,12 +187,16 @@ if(FORMATION_BUILD_TESTS)
 endif()
 
 if(FORMATION_BUILD_TESTS)
+  # The mission's services (common/mission/).
+  add_executable(mission_tests mission/assignment_test.cpp mission/fault_state_test.cpp)
+  target_compile_definitions(mission_tests PRIVATE FORMATION_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
+  target_include_directories(mission_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/planning)
+  target_link_libraries(mission_tests PRIVATE formation::mission GTest::gtest_main formation::compiler_options)
+  gtest_discover_tests(mission_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
   # The distributed method without a transport (common/planning/).
   add_executable(planning_tests
-    planning/assignment_test.cpp
     planning/coupling_test.cpp
     planning/delivery_test.cpp
-    planning/fault_state_test.cpp
     planning/local_planner_test.cpp
     planning/messages_test.cpp
     planning/round_problem_test.cpp

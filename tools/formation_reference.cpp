@@ -144,7 +144,7 @@ nlohmann::json fly_swarm(const Options& o, const model::Scenario& scenario, log:
   options.reconfigure = o.reconfigure;
   options.progress = [&](int done, int alive) { progress.update(done, alive, n_uavs); };
   const sim::SwarmLog log = sim::run_swarm_mission(scenario, options);
-  planning::write_events_csv((out / "events.csv").string(), log.events);
+  mission::write_events_csv((out / "events.csv").string(), log.events);
   results = model::compute_results(scenario, log.trajectory, log.solver, log.wall_s, o.policy);
   model::write_trajectory_csv((out / "trajectory.csv").string(), log.trajectory);
   std::ostringstream links;
@@ -170,7 +170,7 @@ void fly_reference(const Options& o, const model::Scenario& scenario, log::Progr
   options.reconfigure = o.reconfigure;
   options.progress = [&](int done, int alive) { progress.update(done, alive, n_uavs); };
   const reference::MissionLog log = reference::run_reference_mission(scenario, options);
-  planning::write_events_csv((out / "events.csv").string(), log.events);
+  mission::write_events_csv((out / "events.csv").string(), log.events);
   results = model::compute_results(scenario, log.trajectory, log.solver, log.wall_s, o.policy);
   model::write_trajectory_csv((out / "trajectory.csv").string(), log.trajectory);
 }

@@ -1,13 +1,10 @@
 # The distributed method without a transport (docs/distributed.md): the
-# messages a planner exchanges, the pair split of the couplings, the radio,
-# one UAV's local planner and the step protocol that drives it.
+# messages a planner exchanges, the pair split of the couplings, one UAV's
+# local planner and the step protocol that drives it.
 add_library(formation_planning STATIC
-  src/assignment.cpp
   src/coupling.cpp
-  src/fault_state.cpp
   src/local_planner.cpp
   src/messages.cpp
-  src/radio.cpp
   src/round_problem.cpp
   src/solve_outcome.cpp
   src/state_scope.cpp
@@ -16,5 +13,5 @@ add_library(formation::planning ALIAS formation_planning)
 target_include_directories(formation_planning
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(formation_planning
-  PUBLIC formation::model formation::solver formation::log
+  PUBLIC formation::model formation::mission formation::solver formation::log
   PRIVATE formation::compiler_options)

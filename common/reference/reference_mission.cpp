@@ -7,7 +7,7 @@
 
 #include "formation/model/formation_problem.h"
 #include "formation/model/vehicle.h"
-#include "formation/planning/fault_state.h"
+#include "formation/mission/fault_state.h"
 #include "formation/planning/local_planner.h"
 #include "formation/solver/interior_point_solver.h"
 
@@ -52,7 +52,7 @@ MissionLog run_reference_mission(const model::Scenario& s, const MissionOptions&
   solver::InteriorPointSolver solver(planning::solver_settings_for(s));
   std::unique_ptr<model::FormationProblem> previous;
   solver::PrimalDualPoint previous_solution;
-  planning::FaultState faults(s, options.reconfigure);
+  mission::FaultState faults(s, options.reconfigure);
   model::Scenario flown = s;  // under the assignment in force
   std::vector<bool> applied(s.faults.size(), false);
 
@@ -68,16 +68,16 @@ MissionLog run_reference_mission(const model::Scenario& s, const MissionOptions&
       applied[f] = true;
       const std::string refusal = faults.apply(s.faults[f]);
       if (refusal.empty() && s.faults[f].kind == "kill_uav") states[s.uav_index(s.faults[f].uavs[0])].alive = false;
-      log.events.push_back({t, step, "scenario", planning::describe(s.faults[f]),
+      log.events.push_back({t, step, "scenario", mission::describe(s.faults[f]),
                             refusal.empty() ? "applied" : "refused: " + refusal});
     }
     if (auto a = faults.take_new_assignment()) {
-      planning::apply_assignment(*a, flown);
-      log.events.push_back({t, step, "reconfiguration", "epoch " + std::to_string(a->epoch), planning::describe(*a)});
+      mission::apply_assignment(*a, flown);
+      log.events.push_back({t, step, "reconfiguration", "epoch " + std::to_string(a->epoch), mission::describe(*a)});
       previous.reset();  // other vehicles, other rows
     }
     model::WorldSnapshot world{&flown, t, states, plans};
-    const planning::Radio& radio = faults.radio();
+    const mission::Radio& radio = faults.radio();
     auto problem = std::make_unique<model::FormationProblem>(model::build_centralized(
         world, options.policy, [&](int a, int b) { return !radio.is_cut(a, b); }));
     solver::PrimalDualPoint warm;
@@ -104,7 +104,7 @@ MissionLog run_reference_mission(const model::Scenario& s, const MissionOptions&
       row.psi = states[u].pose[3];
       row.role = s.uavs[u].role;
       row.alive = states[u].alive;
-      planning::record_assignment(flown.uavs[u], faults.assignment().epoch, row);
+      mission::record_assignment(flown.uavs[u], faults.assignment().epoch, row);
       const model::Control c = model::saturate(plans[u].controls.front(), states[u], s.limits);
       row.v = c.v;
       row.omega = c.omega;

@@ -10,7 +10,7 @@
 #include "formation/model/metrics.h"
 #include "formation/model/problem_builder.h"
 #include "formation/model/scenario.h"
-#include "formation/planning/fault_state.h"
+#include "formation/mission/fault_state.h"
 #include "formation/solver/result.h"
 #include "formation/solver/settings.h"
 
@@ -23,7 +23,7 @@ struct MissionOptions {
   // Called before each step with the steps flown so far and the UAVs alive.
   std::function<void(int done, int alive)> progress;
   // The scenario's faults are applied as the ground station applies them
-  // (planning/fault_state.h): a killed UAV leaves, a cut link is no
+  // (mission/fault_state.h): a killed UAV leaves, a cut link is no
   // backbone edge, and the formation reconfigures (false: the ablation).
   // Message loss has no meaning for a joint solve and is ignored.
   bool reconfigure = true;
@@ -31,7 +31,7 @@ struct MissionOptions {
 
 struct MissionLog {
   std::vector<model::TrajectoryRow> trajectory;
-  std::vector<planning::MissionEvent> events;
+  std::vector<mission::MissionEvent> events;
   model::SolverStats solver;
   double wall_s = 0;
 };

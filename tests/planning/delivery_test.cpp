@@ -14,14 +14,14 @@
 #include "formation/model/scenario_file.h"
 #include "formation/model/scenario_generator.h"
 #include "formation/planning/local_planner.h"
-#include "formation/planning/radio.h"
+#include "formation/mission/radio.h"
 
 namespace {
 
 using namespace formation;
-using planning::Channel;
+using mission::Channel;
 using planning::LocalPlanner;
-using planning::Radio;
+using mission::Radio;
 using planning::StateMessage;
 
 struct Formation {

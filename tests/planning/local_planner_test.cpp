@@ -29,7 +29,7 @@ faults: []
 
 struct Pair {
   model::Scenario s = model::parse_scenario(kConverging, "converging-pair");
-  Radio radio{s.safety.comm_range};
+  mission::Radio radio{s.safety.comm_range};
   LocalPlanner a{s, 1, settings()}, b{s, 2, settings()};
   PlanMessage plan_a, plan_b;
   PriceMessage prices_a, prices_b;
@@ -164,7 +164,7 @@ TEST(LocalPlanner, PricesForACouplingOnlyTheSenderHoldsAreIgnored) {
   std::string yaml = kConverging;
   yaml.replace(yaml.find("[0, 150, 1500]"), 14, "[0, 5000, 1500]");
   const model::Scenario s = model::parse_scenario(yaml, "far-pair");
-  const Radio radio(s.safety.comm_range);
+  const mission::Radio radio(s.safety.comm_range);
   LocalPlanner a(s, 1, Pair::settings()), b(s, 2, Pair::settings());
   const auto ra = a.open_step(0), rb = b.open_step(0);
   a.begin_step({{2, rb.state}}, radio);
@@ -195,7 +195,7 @@ TEST(LocalPlanner, AStateFromAnEarlierStepCouplesThePairConservatively) {
   std::string yaml = kConverging;
   yaml.replace(yaml.find("[0, 150, 1500]"), 14, "[0, 2200, 1500]");
   const model::Scenario s = model::parse_scenario(yaml, "far-pair");
-  const Radio radio(s.safety.comm_range);
+  const mission::Radio radio(s.safety.comm_range);
   LocalPlanner a(s, 1, Pair::settings()), b(s, 2, Pair::settings());
   auto rb = b.open_step(0);
   a.open_step(0);

@@ -14,7 +14,7 @@
 #include "formation/model/scenario_file.h"
 #include "formation/model/scenario_generator.h"
 #include "formation/planning/local_planner.h"
-#include "formation/planning/radio.h"
+#include "formation/mission/radio.h"
 #include "formation/planning/state_scope.h"
 
 namespace {
@@ -96,7 +96,7 @@ TEST(StateScope, PlannersLeaveOutOnlyUavsBeyondRadioRange) {
   settings.solver = planning::solver_settings_for(s);
   std::vector<std::unique_ptr<planning::LocalPlanner>> planners;
   for (const auto& uav : s.uavs) planners.push_back(std::make_unique<planning::LocalPlanner>(s, uav.id, settings));
-  const planning::Radio radio(s.safety.comm_range);
+  const mission::Radio radio(s.safety.comm_range);
   int left_out = 0;
   for (int step = 0; step < 6; ++step) {
     std::map<int, StateMessage> now;

@@ -72,7 +72,7 @@ struct Formation {
     return phases;
   }
   model::Scenario scenario;
-  Radio radio;
+  mission::Radio radio;
   sim::MemoryNetwork network;
   std::vector<std::unique_ptr<LocalPlanner>> planners;
   std::vector<std::unique_ptr<RecordingExchange>> ports;

@@ -8,7 +8,7 @@
 namespace formation::sim {
 namespace {
 
-using planning::Channel;
+using mission::Channel;
 using planning::PlanMessage;
 using planning::PriceMessage;
 using planning::StateMessage;

@@ -82,8 +82,8 @@ void LocalPlanner::resume(const model::VehicleState& state, int step) {
   step_ = step;
 }
 
-void LocalPlanner::set_assignment(const Assignment& assignment) {
-  apply_assignment(assignment, s_);
+void LocalPlanner::set_assignment(const mission::Assignment& assignment) {
+  mission::apply_assignment(assignment, s_);
   epoch_ = assignment.epoch;
 }
 
@@ -126,7 +126,7 @@ LocalPlanner::Round0 LocalPlanner::open_step(int step) {
   return out;
 }
 
-std::vector<int> LocalPlanner::begin_step(const std::map<int, StateMessage>& states, const Radio& radio) {
+std::vector<int> LocalPlanner::begin_step(const std::map<int, StateMessage>& states, const mission::Radio& radio) {
   std::vector<int> unheard;
   heard_.clear();
   neighbours_.clear();
@@ -149,11 +149,11 @@ std::vector<int> LocalPlanner::begin_step(const std::map<int, StateMessage>& sta
     // Both round-0 states of this step reached both sides: the pair's next
     // scope decisions start from them (the radio's losses are the same
     // function on either side).
-    if (st.step == step_ && st.round == 0 && !radio.drops(id, id_, Channel::kState, step_, 0))
+    if (st.step == step_ && st.round == 0 && !radio.drops(id, id_, mission::Channel::kState, step_, 0))
       scope_.held(step_, own_state_, st);
     // Older than a horizon: whatever plan it flew is over; not heard.
     if (step_ - st.step > s_.time.horizon) continue;
-    if (!radio.hears(id_, here, st)) {
+    if (!radio.hears(id_, here, st.id, st.alive, st.position)) {
       unheard.push_back(id);
       continue;
     }
@@ -209,7 +209,7 @@ namespace {
 bool is_jammer(const model::UavSpec& uav) { return uav.role != model::Role::kReconnaissance; }
 }  // namespace
 
-void LocalPlanner::decide_delivery(const std::map<int, StateMessage>& states, const Radio& radio) {
+void LocalPlanner::decide_delivery(const std::map<int, StateMessage>& states, const mission::Radio& radio) {
   awaited_.clear();
   recipients_.clear();
   for (int u : neighbours_) {
@@ -226,7 +226,7 @@ void LocalPlanner::decide_delivery(const std::map<int, StateMessage>& states, co
   const auto lost_into = [&](int receiver) {
     if (lossless) return false;
     for (const auto& uav : s_.uavs)
-      if (uav.id != receiver && !radio.is_dead(uav.id) && radio.drops(receiver, uav.id, Channel::kState, step_, 0))
+      if (uav.id != receiver && !radio.is_dead(uav.id) && radio.drops(receiver, uav.id, mission::Channel::kState, step_, 0))
         return true;
     return false;
   };

@@ -54,7 +54,7 @@ double StepReport::solve_ms() const {
   return ms;
 }
 
-StepRunner::StepRunner(LocalPlanner& planner, Exchange& exchange, const Radio& radio)
+StepRunner::StepRunner(LocalPlanner& planner, Exchange& exchange, const mission::Radio& radio)
     : planner_(planner), exchange_(exchange), radio_(radio) {}
 
 void StepRunner::start(int step, int rounds, bool send_last) {
@@ -110,7 +110,7 @@ StateMessage StepRunner::hello() const {
 }
 
 Exchange::Keep StepRunner::kept_by_radio() const {
-  return [this](int sender, Channel channel, Stamp at) {
+  return [this](int sender, mission::Channel channel, Stamp at) {
     return !radio_.drops(planner_.id(), sender, channel, at.step, at.round);
   };
 }

@@ -67,8 +67,8 @@ std::vector<ConnectivityRow> read_connectivity(const std::string& path) {
   return out;
 }
 
-std::vector<planning::MissionEvent> read_events(const std::string& path) {
-  std::vector<planning::MissionEvent> out;
+std::vector<mission::MissionEvent> read_events(const std::string& path) {
+  std::vector<mission::MissionEvent> out;
   size_t number_of_line = 1;
   for (const auto& line : lines_of(path, "t,step,source,command,outcome")) {
     ++number_of_line;

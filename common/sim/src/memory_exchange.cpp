@@ -5,7 +5,7 @@
 namespace formation::sim {
 
 using planning::Awaited;
-using planning::Channel;
+using mission::Channel;
 using planning::PlanMessage;
 using planning::PriceMessage;
 using planning::RoundInputs;

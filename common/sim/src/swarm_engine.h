@@ -14,7 +14,7 @@
 
 #include "formation/model/metrics.h"
 #include "formation/model/scenario.h"
-#include "formation/planning/fault_state.h"
+#include "formation/mission/fault_state.h"
 #include "formation/planning/local_planner.h"
 #include "formation/planning/step_runner.h"
 #include "formation/planning/telemetry.h"
@@ -23,11 +23,11 @@
 
 namespace formation::sim {
 
-using planning::describe;
-using planning::FaultState;
+using mission::describe;
+using mission::FaultState;
 using planning::LocalPlanner;
 using planning::PlannerSettings;
-using planning::record_assignment;
+using mission::record_assignment;
 using planning::RoundReport;
 using planning::SolveOutcome;
 using planning::solver_settings_for;

@@ -25,7 +25,7 @@ struct TrajectoryRow {
   double psi = 0, v = 0, omega = 0, vz = 0;
   Role role = Role::kReconnaissance;
   bool alive = true;
-  // The formation this UAV flew at t (planning/assignment.h): its assignment
+  // The formation this UAV flew at t (mission/assignment.h): its assignment
   // epoch (−1: not recorded, a file written before epochs), whether it was a
   // member, its slot in the leader frame and its targets. The metrics use
   // these when recorded, so figures recomputed from trajectory.csv alone

@@ -8,7 +8,7 @@
 
 namespace formation::model {
 
-// The files a run writes into its directory (metrics.h, planning/fault_state.h,
+// The files a run writes into its directory (metrics.h, mission/fault_state.h,
 // flight_record.h, report/report.h).
 extern const char* const kRunOutputs[9];
 

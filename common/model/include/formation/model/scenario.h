@@ -93,7 +93,7 @@ struct UavSpec {
   // Slot in the leader's frame (x along its heading, y to the left, z up).
   Eigen::Vector3d slot{0, 0, 0};
   // Threat ids this jammer works against: the file's `target` (one), plus
-  // any it took over from a lost jammer (planning/assignment.h). Empty for
+  // any it took over from a lost jammer (mission/assignment.h). Empty for
   // reconnaissance UAVs.
   std::vector<std::string> targets;
   // In the formation: its slot counts in the formation's centre. A UAV

@@ -15,7 +15,7 @@
 #include "formation/model/vehicle.h"
 #include "formation/planning/history.h"
 #include "formation/planning/messages.h"
-#include "formation/planning/radio.h"
+#include "formation/mission/radio.h"
 
 namespace formation::planning {
 
@@ -36,7 +36,7 @@ class Exchange {
   // Whether the receiver keeps `sender`'s sample of `at` on `channel`: the
   // radio's loss model (radio.h). A sample it does not keep is passed over
   // for the newest older one.
-  using Keep = std::function<bool(int sender, Channel channel, Stamp at)>;
+  using Keep = std::function<bool(int sender, mission::Channel channel, Stamp at)>;
 
   // This UAV's state to the UAVs in `to`: round 0 of a step, the hello
   // (step −1), or the report that ends a step (round −1) with the control

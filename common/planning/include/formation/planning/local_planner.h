@@ -28,9 +28,9 @@
 #include "formation/model/problem_builder.h"
 #include "formation/model/scenario.h"
 #include "formation/model/vehicle.h"
-#include "formation/planning/assignment.h"
+#include "formation/mission/assignment.h"
 #include "formation/planning/messages.h"
-#include "formation/planning/radio.h"
+#include "formation/mission/radio.h"
 #include "formation/planning/round_problem.h"
 #include "formation/planning/round_report.h"
 #include "formation/planning/solve_outcome.h"
@@ -76,7 +76,7 @@ class LocalPlanner {
   void resume(const model::VehicleState& state, int step);
   // The formation in force from the next open_step on (assignment.h): the
   // references move, the rows do not, so the warm start is kept.
-  void set_assignment(const Assignment& assignment);
+  void set_assignment(const mission::Assignment& assignment);
   int epoch() const { return epoch_; }
   // Neighbours heard this step whose state names another epoch than ours.
   int heard_other_epoch() const { return heard_other_epoch_; }
@@ -93,7 +93,7 @@ class LocalPlanner {
   // from an earlier step (the newer one lost) couples the pair for collision
   // as if the neighbour had flown toward it at v_max since: a pair that may
   // be within the coupling range is coupled by every side that may think so.
-  std::vector<int> begin_step(const std::map<int, StateMessage>& states, const Radio& radio);
+  std::vector<int> begin_step(const std::map<int, StateMessage>& states, const mission::Radio& radio);
   // Neighbour-only delivery (docs/distributed.md, "Who sends to whom"),
   // decided by begin_step. awaited(): the neighbours whose plans and prices
   // this UAV waits for and reads this step, the coupled ones and the heard
@@ -151,7 +151,7 @@ class LocalPlanner {
   // safe against whatever it can reach (coupling.h, guard_stage).
   void add_guard_rows(int u, model::FormationProblemData& data) const;
   PriceMessage make_price_message(int round) const;
-  void decide_delivery(const std::map<int, StateMessage>& states, const Radio& radio);
+  void decide_delivery(const std::map<int, StateMessage>& states, const mission::Radio& radio);
   // The pair's share σ_lo for this round, from lo's and hi's round r − 1
   // messages (the same bits on both sides).
   std::vector<double> pair_share(const CouplingKey& key, const PriceMessage* lo, const PriceMessage* hi) const;

@@ -26,7 +26,7 @@
 #include "formation/model/vehicle.h"
 #include "formation/planning/exchange.h"
 #include "formation/planning/local_planner.h"
-#include "formation/planning/radio.h"
+#include "formation/mission/radio.h"
 #include "formation/planning/telemetry.h"
 
 namespace formation::planning {
@@ -56,7 +56,7 @@ class StepRunner {
 
   // `planner`, `exchange` and `radio` are borrowed for the runner's life:
   // the radio is the mission's (faults change it between steps).
-  StepRunner(LocalPlanner& planner, Exchange& exchange, const Radio& radio);
+  StepRunner(LocalPlanner& planner, Exchange& exchange, const mission::Radio& radio);
 
   // Starts `step` with `rounds` exchange rounds. `send_last`: the last
   // round's plan and prices go out too (the open-loop study reads them).
@@ -98,7 +98,7 @@ class StepRunner {
 
   LocalPlanner& planner_;
   Exchange& exchange_;
-  const Radio& radio_;
+  const mission::Radio& radio_;
   Phase phase_ = Phase::kDone;
   int step_ = 0, rounds_ = 0, round_ = 0;
   bool send_last_ = false;

@@ -10,7 +10,7 @@
 
 #include "formation/model/metrics.h"
 #include "formation/model/scenario_timeline.h"
-#include "formation/planning/fault_state.h"
+#include "formation/mission/fault_state.h"
 
 namespace formation::report {
 
@@ -32,7 +32,7 @@ struct RunRecord {
   model::ScenarioTimeline timeline{model::Scenario{}};  // scenario.yaml + threats.json
   std::vector<model::TrajectoryRow> rows;               // trajectory.csv
   std::vector<ConnectivityRow> connectivity;            // connectivity.csv
-  std::vector<planning::MissionEvent> events;           // events.csv
+  std::vector<mission::MissionEvent> events;           // events.csv
   nlohmann::json results;                               // results.json
   std::vector<double> solve_ms;                         // solver.csv
 };

@@ -14,7 +14,7 @@
 
 #include "formation/model/metrics.h"
 #include "formation/model/scenario.h"
-#include "formation/planning/fault_state.h"
+#include "formation/mission/fault_state.h"
 
 namespace formation::sim {
 
@@ -41,7 +41,7 @@ struct LinkUse {
 
 struct SwarmLog {
   std::vector<model::TrajectoryRow> trajectory;
-  std::vector<planning::MissionEvent> events;  // faults applied or refused, reconfigurations
+  std::vector<mission::MissionEvent> events;  // faults applied or refused, reconfigurations
   int reconfigurations = 0;
   long long guarded = 0;       // neighbour-rounds guarded for missing data (planning::RoundReport::guarded)
   long long one_sided = 0;     // coupling entries only the sender held (RoundReport::one_sided)

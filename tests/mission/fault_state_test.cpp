@@ -1,16 +1,16 @@
 // The mission's fault book (fault_state.h) and the radio's loss model
 // (radio.h): what is refused and why, and loss that is deterministic and at
 // the rate asked for.
-#include "formation/planning/fault_state.h"
+#include "formation/mission/fault_state.h"
 
 #include <gtest/gtest.h>
 
 #include "paper_scenario.h"
 
-namespace formation::planning {
+namespace formation::mission {
 namespace {
 
-using fixtures::paper;
+using planning::fixtures::paper;  // the paper mission (tests/planning/paper_scenario.h)
 
 TEST(FaultState, RefusesWhatCannotApplyAndChangesNothing) {
   const model::Scenario s = paper();
@@ -91,4 +91,4 @@ TEST(Radio, LosesSamplesDeterministicallyAtTheRateAsked) {
 }
 
 }  // namespace
-}  // namespace formation::planning
+}  // namespace formation::mission

@@ -1,6 +1,6 @@
 // The reconfiguration rule (assignment.h): the Hungarian method against
 // brute force, and the rule's promises on the paper formation.
-#include "formation/planning/assignment.h"
+#include "formation/mission/assignment.h"
 
 #include <gtest/gtest.h>
 
@@ -10,10 +10,10 @@
 #include <numeric>
 #include <random>
 
-namespace formation::planning {
+namespace formation::mission {
 namespace {
 
-using fixtures::paper;
+using planning::fixtures::paper;  // the paper mission (tests/planning/paper_scenario.h)
 
 double total(const Eigen::MatrixXd& c, const std::vector<int>& col) {
   double sum = 0;
@@ -121,4 +121,4 @@ TEST(Assignment, DependsOnlyOnWhoIsLeftSoAReturningUavGetsItsPlaceBack) {
 }
 
 }  // namespace
-}  // namespace formation::planning
+}  // namespace formation::mission

@@ -11,10 +11,10 @@
 #include <vector>
 
 #include "formation/model/scenario.h"
-#include "formation/planning/assignment.h"
-#include "formation/planning/radio.h"
+#include "formation/mission/assignment.h"
+#include "formation/mission/radio.h"
 
-namespace formation::planning {
+namespace formation::mission {
 
 // A line of events.csv: what the operator, the scenario or the ground
 // station did, when it took effect, and whether it applied (or the new
@@ -72,4 +72,4 @@ class FaultState {
   bool changed_ = false;
 };
 
-}  // namespace formation::planning
+}  // namespace formation::mission

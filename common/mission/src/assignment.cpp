@@ -1,4 +1,4 @@
-#include "formation/planning/assignment.h"
+#include "formation/mission/assignment.h"
 
 #include <algorithm>
 #include <limits>
@@ -6,7 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace formation::planning {
+namespace formation::mission {
 
 std::vector<int> min_cost_assignment(const Eigen::MatrixXd& cost) {
   const int n = static_cast<int>(cost.rows()), m = static_cast<int>(cost.cols());
@@ -150,4 +150,4 @@ std::string describe(const Assignment& a) {
   return out.str();
 }
 
-}  // namespace formation::planning
+}  // namespace formation::mission

@@ -1,10 +1,10 @@
-#include "formation/planning/fault_state.h"
+#include "formation/mission/fault_state.h"
 
 #include <sstream>
 
 #include "formation/model/metrics.h"
 
-namespace formation::planning {
+namespace formation::mission {
 
 namespace {
 std::string link_name(int a, int b) { return std::to_string(a) + "–" + std::to_string(b); }
@@ -126,4 +126,4 @@ std::optional<Assignment> FaultState::take_new_assignment() {
   return assignment_;
 }
 
-}  // namespace formation::planning
+}  // namespace formation::mission

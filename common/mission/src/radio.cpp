@@ -1,9 +1,9 @@
-#include "formation/planning/radio.h"
+#include "formation/mission/radio.h"
 
 #include <cmath>
 #include <stdexcept>
 
-namespace formation::planning {
+namespace formation::mission {
 
 namespace {
 void check_probability(double p) {
@@ -56,4 +56,4 @@ bool Radio::drops(int receiver, int sender, Channel channel, int step, int round
   return static_cast<double>(h >> 11) * 0x1.0p-53 < p;
 }
 
-}  // namespace formation::planning
+}  // namespace formation::mission

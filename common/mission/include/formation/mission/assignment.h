@@ -30,7 +30,7 @@
 #include "formation/model/metrics.h"
 #include "formation/model/scenario.h"
 
-namespace formation::planning {
+namespace formation::mission {
 
 // Metres of slot distance that a UAV of the wrong role is worth in rule 1.
 constexpr double kRoleMismatch = 1000.0;
@@ -59,4 +59,4 @@ std::string describe(const Assignment& assignment);
 // column of each row. The Hungarian method with potentials, O(n² m).
 std::vector<int> min_cost_assignment(const Eigen::MatrixXd& cost);
 
-}  // namespace formation::planning
+}  // namespace formation::mission

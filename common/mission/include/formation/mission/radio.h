@@ -19,9 +19,8 @@
 #include <string>
 #include <utility>
 
-#include "formation/planning/messages.h"
 
-namespace formation::planning {
+namespace formation::mission {
 
 enum class Channel : std::uint8_t { kState = 0, kPlan = 1, kPrices = 2 };
 
@@ -44,10 +43,10 @@ class Radio {
   double loss(int a, int b) const;
   // No link loses anything (the common case: drops() is then always false).
   bool lossless() const;
-  // Whether UAV `self`, now at `here`, hears the UAV whose state is `other`.
-  bool hears(int self, const Eigen::Vector3d& here, const StateMessage& other) const {
-    return other.id != self && other.alive && !is_dead(other.id) && !is_dead(self) && !is_cut(self, other.id) &&
-           (other.position - here).norm() <= range_;
+  // Whether UAV `self`, now at `here`, hears UAV `other`, alive or not, at `there`.
+  bool hears(int self, const Eigen::Vector3d& here, int other, bool other_alive, const Eigen::Vector3d& there) const {
+    return other != self && other_alive && !is_dead(other) && !is_dead(self) && !is_cut(self, other) &&
+           (there - here).norm() <= range_;
   }
   // Whether `receiver` loses `sender`'s sample of (step, round) on `channel`.
   bool drops(int receiver, int sender, Channel channel, int step, int round) const;
@@ -62,4 +61,4 @@ class Radio {
   std::set<int> dead_;
 };
 
-}  // namespace formation::planning
+}  // namespace formation::mission

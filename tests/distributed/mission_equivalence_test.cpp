@@ -1,0 +1,148 @@
+// The agents over DDS against the same method elsewhere: within 2 % of the
+// centralized reference (formation_reference), and byte for byte the
+// in-process swarm's trajectory (formation_reference --policy distributed)
+// on the paper mission, 12 UAVs, the fallbacks, and loss with a kill.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <string>
+
+#include "mission_harness.h"
+
+namespace {
+using namespace formation::test;
+namespace fs = std::filesystem;
+
+TEST(DistributedMission, WithinTwoPercentOfTheCentralizedReference) {
+  const auto d = run_distributed("run-d");
+  const fs::path ref = kWork / "reference";
+  ASSERT_EQ(shell(std::string(FORMATION_REFERENCE_BIN) + " --scenario " + short_scenario().string() +
+                  " --out " + ref.string() + " > /dev/null"),
+            0);
+  const auto c = results(ref);
+  for (const char* key : {"energy_j", "objective"}) {
+    const double dv = d[key].get<double>(), cv = c[key].get<double>();
+    EXPECT_LE(std::abs(dv - cv), 0.02 * std::abs(cv)) << key << ": distributed " << dv << ", reference " << cv;
+  }
+  EXPECT_GE(c["min_separation_m"].get<double>(), 40.0);
+  EXPECT_GE(d["min_separation_m"].get<double>(), 40.0);
+}
+
+
+// The transport is faithful: the processes over DDS in lockstep and the
+// same planners in one process (formation_reference --policy distributed)
+// write the same bytes. One test per scenario (each within the per-test
+// timeout under the sanitizers).
+void expect_dds_run_matches_swarm(const fs::path& file) {
+  const std::string name = file.stem().string();
+  const fs::path dds = kWork / ("dds-" + name), swarm = kWork / ("swarm-" + name);
+  const fs::path log = kWork / ("dds-" + name + ".log");
+  // No wait may expire (a late neighbour is flown around, which the swarm
+  // never needs): a generous round timeout for the sanitizer builds.
+  // Both fly it to the end; a binding scenario may break a safety figure
+  // (exit 3), and then both must say so alike.
+  const int dds_code = shell(run_local(file, dds, "--round-timeout-ms 60000") + " > " + log.string() + " 2>&1");
+  ASSERT_TRUE(dds_code == 0 || dds_code == 3) << name << ":\n" << file_text(log);
+  fs::remove_all(swarm);
+  const int swarm_code = shell(std::string(FORMATION_REFERENCE_BIN) + " --policy distributed --scenario " +
+                               file.string() + " --out " + swarm.string() + " > /dev/null");
+  EXPECT_EQ(swarm_code, dds_code) << name;
+  const std::string a = file_text(dds / "trajectory.csv"), b = file_text(swarm / "trajectory.csv");
+  EXPECT_GT(a.size(), 1000u) << name;
+  EXPECT_TRUE(a == b) << name << ": trajectory.csv of the DDS run and of the in-process swarm differ";
+  // The planners' own counters agree too.
+  const auto d = results(dds), w = results(swarm);
+  EXPECT_EQ(d["comms"]["holds"], w["swarm"]["holds"]) << name;
+  EXPECT_EQ(d["comms"]["split_shortfalls"], w["swarm"]["split_shortfalls"]) << name;
+  EXPECT_EQ(d["safety"], w["safety"]) << name;
+}
+
+TEST(DistributedMission, DdsRunMatchesTheInProcessSwarmOnThePaperMission) {
+  expect_dds_run_matches_swarm(scenario("paper-20s", 20));
+}
+
+TEST(DistributedMission, DdsRunMatchesTheInProcessSwarmWithTwelveUavs) {
+  const fs::path generated = kWork / "generated-12.yaml";
+  ASSERT_EQ(shell(std::string(FORMATION_BUILD_DIR) + "/tools/formation_scenario --uavs 12 --duration 10 --out " +
+                  generated.string() + " > /dev/null"),
+            0);
+  expect_dds_run_matches_swarm(generated);
+}
+
+// The 600 m-radio crossing: binding rows, every fallback, strangers meeting
+// (its first 25 steps hold all of its fallbacks).
+TEST(DistributedMission, DdsRunMatchesTheInProcessSwarmThroughTheFallbacks) {
+  const fs::path crossing = kWork / "crossing-600.yaml";
+  std::ofstream(crossing) << std::regex_replace(
+      file_text(fs::path(FORMATION_PAPER_SCENARIO).parent_path() / "crossing-radio-600.yaml"),
+      std::regex("duration: 120"), "duration: 25");
+  expect_dds_run_matches_swarm(crossing);
+  // Its strangers start beyond each other's radio: their states are not
+  // sent (planning/state_scope.h), so the agents take fewer than the two
+  // per step from every other UAV that broadcast would give them.
+  const auto d = results(kWork / "dds-crossing-600");
+  const Csv t = read_csv(kWork / "dds-crossing-600" / "trajectory.csv");
+  int n = 0;
+  for (const auto& row : t.rows) n += row[t.column("t")] == "0";
+  EXPECT_LT(d["comms"]["state_samples_received_per_step"].get<double>(), 0.95 * 2.0 * n * (n - 1)) << n << " UAVs";
+}
+
+// Message loss on every link, a cut and a kill with its reconfiguration:
+// both transports lose the same samples and take the same epoch at the
+// same step, so they still write the same bytes.
+TEST(DistributedMission, DdsRunMatchesTheInProcessSwarmUnderLossAndAKill) {
+  const fs::path file = scenario("paper-lossy", 25, [](std::string t) {
+    return std::regex_replace(t, std::regex("faults: \\[\\]"),
+                              "links: {loss: 0.3, seed: 7}\n"
+                              "faults:\n"
+                              "  - {at: 5, kind: cut_link, uavs: [1, 2]}\n"
+                              "  - {at: 10, kind: kill_uav, uavs: [3]}\n"
+                              "  - {at: 15, kind: set_loss, uavs: [4, 5], loss: 0.8}\n");
+  });
+  ASSERT_NE(file_text(file).find("kill_uav"), std::string::npos);
+  expect_dds_run_matches_swarm(file);
+  const std::string name = file.stem().string();
+  for (const fs::path& dir : {kWork / ("dds-" + name), kWork / ("swarm-" + name)}) {
+    const Csv events = read_csv(dir / "events.csv");
+    int reconfigurations = 0;
+    for (const auto& row : events.rows)
+      if (row[events.column("source")] == "reconfiguration") {
+        ++reconfigurations;
+        EXPECT_EQ(row[events.column("step")], "10") << dir;
+        EXPECT_NE(row[events.column("outcome")].find("4:radar-2+radar-1"), std::string::npos) << dir;
+      }
+    EXPECT_EQ(reconfigurations, 1) << dir;
+    const Csv t = read_csv(dir / "trajectory.csv");
+    for (const auto& row : t.rows)
+      EXPECT_EQ(row[t.column("epoch")], std::stod(row[t.column("t")]) >= 10 ? "1" : "0") << dir;
+  }
+}
+
+// Fault commands that cannot apply are refused with the reason, logged in
+// events.csv, and change nothing; the rest apply.
+
+// Links bind: a 2 km radio (200 m margin) on the paper mission.
+TEST(DistributedMission, ShortRadioWithinTwoPercentOfTheReference) {
+  const fs::path file = scenario("paper-radio-2000", 60, [](std::string t) {
+    return std::regex_replace(t, std::regex("comm_range: 10000, link_margin: 500"), "comm_range: 2000, link_margin: 200");
+  });
+  const auto d = run_distributed("radio-2000", file);
+  const fs::path ref = kWork / "reference-radio-2000";
+  ASSERT_EQ(shell(std::string(FORMATION_REFERENCE_BIN) + " --scenario " + file.string() + " --out " + ref.string() +
+                  " > /dev/null"),
+            0);
+  const auto c = results(ref);
+  for (const char* key : {"energy_j", "objective"}) {
+    const double dv = d[key].get<double>(), cv = c[key].get<double>();
+    EXPECT_LE(std::abs(dv - cv), 0.02 * std::abs(cv)) << key << ": distributed " << dv << ", reference " << cv;
+  }
+  EXPECT_EQ(d["collisions"], 0);
+  EXPECT_DOUBLE_EQ(d["connected_fraction"].get<double>(), 1.0);
+}
+
+}  // namespace
