@@ -341,14 +341,8 @@ void UavAgent::fill_report(msg::UavState& m) {
   m.state_received(mail_.state_received());
   m.dropped(dropped_ + rejected_ + exchange_->refused() + t.refused + mail_.refused_commands());
   m.foreign(node_.foreign_samples());
-  m.misses(t.misses());
-  m.holds(t.holds);
-  m.split_shortfalls(t.split_shortfalls);
-  m.max_split_shortfall_m(t.max_split_shortfall_m);
+  m.planning(formation::dds::to_msg(t));
   m.mean_age_s(exchange_->mean_age_s());
-  m.solve_ms(t.last_solve_ms);
-  m.solver_status(t.last_status);
-  m.solve_s(t.plan_s);
   m.wait_s(wait_s_ + exchange_->wait_s());
   m.publish_s(exchange_->publish_s());
   m.bytes_sent(exchange_->bytes_sent());

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "formation/dds/conversions.h"
+
 namespace formation::ground_station {
 
 void CommsTotals::add(const msg::UavState& m) {
@@ -11,15 +13,11 @@ void CommsTotals::add(const msg::UavState& m) {
   rounds += m.round_received();
   states += m.state_received();
   dropped += m.dropped();
-  misses += m.misses();
-  holds += m.holds();
-  shortfalls += m.split_shortfalls();
-  max_shortfall = std::max(max_shortfall, m.max_split_shortfall_m());
+  planning.merge(dds::from_msg(m.planning()));
   bytes += m.bytes_sent();
   bytes_in += m.bytes_received();
   foreign += m.foreign();
   age += m.mean_age_s();
-  solve += m.solve_s();
   wait += m.wait_s();
   publish += m.publish_s();
 }
@@ -38,10 +36,10 @@ nlohmann::json CommsTotals::comms_json(int completed, unsigned long long refused
           {"state_samples_received", states},
           {"state_samples_received_per_step", states / steps},
           {"messages_dropped", dropped + refused},
-          {"neighbour_misses", misses},
-          {"holds", holds},
-          {"split_shortfalls", shortfalls},
-          {"max_split_shortfall_m", max_shortfall},
+          {"neighbour_misses", planning.misses()},
+          {"holds", planning.holds},
+          {"split_shortfalls", planning.split_shortfalls},
+          {"max_split_shortfall_m", planning.max_split_shortfall_m},
           {"state_deadline_misses", deadline_misses},
           {"mean_age_s", agents == 0 ? 0.0 : age / agents},
           {"payload_bytes_sent", bytes},
@@ -56,7 +54,7 @@ nlohmann::json CommsTotals::comms_json(int completed, unsigned long long refused
 nlohmann::json CommsTotals::step_time_json(int completed) const {
   const double steps = std::max(1, completed);
   const double n = agents == 0 ? 1.0 : static_cast<double>(agents);
-  return {{"solving", 1e3 * solve / n / steps}, {"waiting", 1e3 * wait / n / steps},
+  return {{"solving", 1e3 * planning.plan_s / n / steps}, {"waiting", 1e3 * wait / n / steps},
           {"messaging", 1e3 * publish / n / steps}};
 }
 

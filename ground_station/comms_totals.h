@@ -1,22 +1,23 @@
 #pragma once
 // The agents' figures as the ground station sums them into results.json
-// (`comms`, `step_time_ms`): each agent's last report carries its
-// cumulative counters (agent/uav_agent.cpp, fill_report: the planner's
-// planning::Telemetry and its transport's). A new figure is carried by the
-// report sample (idl/formation.idl), summed in add() and written in
-// comms_json() or step_time_json(), here together.
+// (`planning`, `comms`, `step_time_ms`): each agent's last report carries
+// its cumulative counters (agent/uav_agent.cpp, fill_report): its planner's
+// planning::Telemetry, summed here with Telemetry::merge and written with
+// planning::to_json (a new planning figure is added in telemetry.h), and its
+// transport's, summed in add() and written in comms_json() or
+// step_time_json().
 
 #include <nlohmann/json.hpp>
 
 #include "formation.h"
+#include "formation/planning/telemetry.h"
 
 namespace formation::ground_station {
 
 struct CommsTotals {
-  unsigned long long sent = 0, received = 0, rounds = 0, states = 0, bytes_in = 0, dropped = 0, misses = 0, holds = 0,
-                     shortfalls = 0, bytes = 0, foreign = 0;
-  double max_shortfall = 0;
-  double age = 0, solve = 0, wait = 0, publish = 0;
+  planning::Telemetry planning;  // every agent's planner
+  unsigned long long sent = 0, received = 0, rounds = 0, states = 0, bytes_in = 0, dropped = 0, bytes = 0, foreign = 0;
+  double age = 0, wait = 0, publish = 0;
   int agents = 0;
 
   // One agent's last report.

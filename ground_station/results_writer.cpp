@@ -64,6 +64,7 @@ bool GroundStation::write_results(int completed, double wall) {
   const model::Scenario& s0 = timeline_.initial();
   const model::MissionResults results = model::compute_results(timeline_, rows_, solver_, wall, "distributed");
   nlohmann::json json = results.to_json();
+  json["planning"] = planning::to_json(totals.planning);
   json["comms"] = totals.comms_json(completed, rejected_, node_.foreign_samples(), deadline_misses);
   json["step_time_ms"] = totals.step_time_json(completed);
   json["real_time_factor"] = wall > 0 ? completed * s0.time.dt / wall : 0.0;

@@ -227,8 +227,8 @@ bool GroundStation::collect_step(int step, double t) {
     rows_.push_back(r);
     now.push_back(r);
     step_rows_.push_back(r);
-    planning::count_solve(solver_, m.solve_ms(),
-                          planning::solve_outcome_from_wire(m.solver_status()).value_or(planning::SolveOutcome::kConverged));
+    planning::count_solve(solver_, m.planning().last_solve_ms(),
+                          planning::solve_outcome_from_wire(m.planning().last_status()).value_or(planning::SolveOutcome::kConverged));
     last_[uav.id] = m;
     tracks_->write(m);
     for (const auto& l : m.links()) links_.push_back({t, uav.id, l.neighbour(), l.distance()});

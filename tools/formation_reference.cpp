@@ -106,28 +106,17 @@ nlohmann::json swarm_figures(const Options& o, const sim::SwarmLog& log) {
   };
   double total = 0;
   for (double v : per_step) total += v;
-  return {{"rounds", o.rounds},
-          {"price_weight", o.price_weight},
-          {"link_fallbacks", log.link_fallbacks},
-          {"link_shortfalls", log.link_shortfalls},
-          {"max_link_shortfall_m", log.max_link_shortfall_m},
-          {"elastic_fallbacks", log.elastic_fallbacks},
-          {"split_shortfalls", log.split_shortfalls},
-          {"max_split_shortfall_m", log.max_split_shortfall_m},
-          {"holds", log.holds},
-          {"stale_inputs", log.stale},
-          {"refused_inputs", log.refused},
-          {"one_sided_couplings", log.one_sided},
-          {"round_sample_deliveries", log.deliveries},
-          {"broadcast_round_sample_deliveries", log.broadcast_deliveries},
-          {"guarded_pairs", log.guarded},
-          {"reconfigurations", log.reconfigurations},
-          {"heard_on_another_epoch", log.other_epoch},
-          {"local_solves", log.rounds_solved},
-          {"solve_ms_per_agent_step",
-           {{"mean", per_step.empty() ? 0.0 : total / per_step.size()},
-            {"median", quantile(0.5)},
-            {"p99", quantile(0.99)}}}};
+  nlohmann::json figures = planning::to_json(log.planning);
+  figures["rounds"] = o.rounds;
+  figures["price_weight"] = o.price_weight;
+  figures["round_sample_deliveries"] = log.deliveries;
+  figures["broadcast_round_sample_deliveries"] = log.broadcast_deliveries;
+  figures["reconfigurations"] = log.reconfigurations;
+  figures["heard_on_another_epoch"] = log.other_epoch;
+  figures["solve_ms_per_agent_step"] = {{"mean", per_step.empty() ? 0.0 : total / per_step.size()},
+                                        {"median", quantile(0.5)},
+                                        {"p99", quantile(0.99)}};
+  return figures;
 }
 
 // The in-process swarm: writes events.csv, trajectory.csv and links.csv.

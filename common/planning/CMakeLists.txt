@@ -8,7 +8,8 @@ add_library(formation_planning STATIC
   src/round_problem.cpp
   src/solve_outcome.cpp
   src/state_scope.cpp
-  src/step_runner.cpp)
+  src/step_runner.cpp
+  src/telemetry.cpp)
 add_library(formation::planning ALIAS formation_planning)
 target_include_directories(formation_planning
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

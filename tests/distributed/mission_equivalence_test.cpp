@@ -55,8 +55,14 @@ void expect_dds_run_matches_swarm(const fs::path& file) {
   const std::string a = file_text(dds / "trajectory.csv"), b = file_text(swarm / "trajectory.csv");
   EXPECT_GT(a.size(), 1000u) << name;
   EXPECT_TRUE(a == b) << name << ": trajectory.csv of the DDS run and of the in-process swarm differ";
-  // The planners' own counters agree too.
+  // The planners' own counters agree too: the record the agents sent the
+  // station, summed there, and the swarm's sum (wall time aside).
   const auto d = results(dds), w = results(swarm);
+  ASSERT_TRUE(d.contains("planning")) << name;
+  for (const auto& [key, value] : d["planning"].items()) {
+    if (key == "plan_s") continue;
+    EXPECT_EQ(value, w["swarm"][key]) << name << ": planning." << key;
+  }
   EXPECT_EQ(d["comms"]["holds"], w["swarm"]["holds"]) << name;
   EXPECT_EQ(d["comms"]["split_shortfalls"], w["swarm"]["split_shortfalls"]) << name;
   EXPECT_EQ(d["safety"], w["safety"]) << name;

@@ -76,11 +76,13 @@ TEST(CommsTotals, SumTheAgentsLastReports) {
   msg::UavState a = report(1, 9), b = report(2, 9);
   a.round_received(30);
   b.round_received(10);
-  a.misses(2);
-  a.max_split_shortfall_m(0.5);
-  b.max_split_shortfall_m(1.5);
-  a.solve_s(2.0);
-  b.solve_s(4.0);
+  a.planning().state_misses(1);
+  a.planning().stale(1);
+  b.planning().link_fallbacks(3);
+  a.planning().max_split_shortfall_m(0.5);
+  b.planning().max_split_shortfall_m(1.5);
+  a.planning().plan_s(2.0);
+  b.planning().plan_s(4.0);
   a.dropped(1);
   t.add(a);
   t.add(b);
@@ -91,6 +93,11 @@ TEST(CommsTotals, SumTheAgentsLastReports) {
   EXPECT_EQ(comms["messages_dropped"].get<unsigned long long>(), 6u) << "the agents' and the station's own";
   EXPECT_DOUBLE_EQ(comms["max_split_shortfall_m"].get<double>(), 1.5);
   EXPECT_DOUBLE_EQ(t.step_time_json(10)["solving"].get<double>(), 1e3 * 6.0 / 2 / 10);
+  // The planners' records, summed as the in-process swarm sums its own.
+  const nlohmann::json planned = planning::to_json(t.planning);
+  EXPECT_EQ(planned["link_fallbacks"].get<unsigned long long>(), 3u);
+  EXPECT_EQ(planned["state_misses"].get<unsigned long long>(), 1u);
+  EXPECT_DOUBLE_EQ(planned["max_split_shortfall_m"].get<double>(), 1.5);
 }
 
 }  // namespace

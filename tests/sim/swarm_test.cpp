@@ -28,7 +28,7 @@ TEST(Swarm, CrossingUavsKeepDMinWhileSeparationBinds) {
   EXPECT_EQ(r.collisions, 0);
   EXPECT_GE(r.min_separation_m, s.safety.d_min - 0.5);
   EXPECT_LT(r.min_separation_m, s.safety.d_min + 5.0) << "the case is meant to bind";
-  EXPECT_EQ(log.holds, 0);
+  EXPECT_EQ(log.planning.holds, 0);
   EXPECT_EQ(log.solver.failures, 0);
 }
 
@@ -44,8 +44,8 @@ TEST(Swarm, ShortRadioCrossingStaysSafe) {
   EXPECT_GE(r.min_separation_m, s.safety.d_min - 1.0);
   // The case needs the fallback; each time its plan missed a split row
   // somewhere in the horizon it was counted (the flown steps stayed apart).
-  EXPECT_GT(log.elastic_fallbacks, 0);
-  EXPECT_LE(log.split_shortfalls, log.elastic_fallbacks + log.link_fallbacks);
+  EXPECT_GT(log.planning.elastic_fallbacks, 0);
+  EXPECT_LE(log.planning.split_shortfalls, log.planning.elastic_fallbacks + log.planning.link_fallbacks);
 }
 
 TEST(Swarm, RunsAreIdenticalWhateverTheThreadCount) {
@@ -143,7 +143,7 @@ TEST(Swarm, ThirtyPercentLossOnEveryLinkStaysSafeAndRepeats) {
   const auto r = results_of(s, log);
   EXPECT_EQ(r.collisions, 0);
   EXPECT_GE(r.min_separation_m, s.safety.d_min - 0.5);
-  EXPECT_GT(log.guarded, 0) << "the loss must have bitten";
+  EXPECT_GT(log.planning.guarded, 0) << "the loss must have bitten";
   EXPECT_EQ(log.solver.failures, 0);
   const SwarmLog again = run_swarm_mission(s, options);
   ASSERT_EQ(again.trajectory.size(), log.trajectory.size());

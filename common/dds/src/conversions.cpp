@@ -106,10 +106,63 @@ planning::StateMessage from_msg(const msg::UavState& m) {
   return s;
 }
 
+msg::PlanningTelemetry to_msg(const planning::Telemetry& t) {
+  msg::PlanningTelemetry m;
+  m.state_misses(t.state_misses);
+  m.stale(t.stale);
+  m.holds(t.holds);
+  m.guarded(t.guarded);
+  m.one_sided(t.one_sided);
+  m.refused(t.refused);
+  m.rounds_solved(t.rounds_solved);
+  m.link_fallbacks(t.link_fallbacks);
+  m.elastic_fallbacks(t.elastic_fallbacks);
+  m.split_shortfalls(t.split_shortfalls);
+  m.link_shortfalls(t.link_shortfalls);
+  m.max_split_shortfall_m(t.max_split_shortfall_m);
+  m.max_link_shortfall_m(t.max_link_shortfall_m);
+  m.plan_s(t.plan_s);
+  m.last_solve_ms(t.last_solve_ms);
+  m.last_status(t.last_status);
+  return m;
+}
+
+planning::Telemetry from_msg(const msg::PlanningTelemetry& m) {
+  planning::Telemetry t;
+  t.state_misses = m.state_misses();
+  t.stale = m.stale();
+  t.holds = m.holds();
+  t.guarded = m.guarded();
+  t.one_sided = m.one_sided();
+  t.refused = m.refused();
+  t.rounds_solved = m.rounds_solved();
+  t.link_fallbacks = m.link_fallbacks();
+  t.elastic_fallbacks = m.elastic_fallbacks();
+  t.split_shortfalls = m.split_shortfalls();
+  t.link_shortfalls = m.link_shortfalls();
+  t.max_split_shortfall_m = m.max_split_shortfall_m();
+  t.max_link_shortfall_m = m.max_link_shortfall_m();
+  t.plan_s = m.plan_s();
+  t.last_solve_ms = m.last_solve_ms();
+  t.last_status = m.last_status();
+  return t;
+}
+
 std::string check_uav_state(const msg::UavState& m, int sender) {
   if (auto e = planning::check_state(from_msg(m), sender); !e.empty()) return e;
+  const std::string who = "state of UAV " + std::to_string(sender);
   if (!std::isfinite(m.omega()) || !std::isfinite(m.vz()) || !std::isfinite(m.sim_time()))
-    return "state of UAV " + std::to_string(sender) + ": applied control is not finite";
+    return who + ": applied control is not finite";
+  const planning::Telemetry t = from_msg(m.planning());
+  std::string bad;
+  planning::for_each_figure([&](const char* name, auto field, planning::Combine) {
+    const double v = static_cast<double>(t.*field);
+    if (bad.empty() && !(std::isfinite(v) && v >= 0)) bad = name;
+  });
+  if (bad.empty() && !(std::isfinite(t.last_solve_ms) && t.last_solve_ms >= 0)) bad = "last_solve_ms";
+  if (!bad.empty()) return who + ": telemetry " + bad + " is not a finite figure >= 0";
+  if (!planning::solve_outcome_from_wire(t.last_status))
+    return who + ": telemetry last_status " + std::to_string(t.last_status) + " is not a solve outcome";
   return {};
 }
 

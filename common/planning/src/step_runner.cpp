@@ -9,45 +9,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 }  // namespace
 
-void Telemetry::add(const RoundReport& round, double seconds) {
-  stale += round.stale;
-  holds += round.held;
-  guarded += round.guarded;
-  one_sided += round.one_sided;
-  refused += round.refused;
-  rounds_solved += round.solved;
-  link_fallbacks += round.solved && round.usable && round.fallback == 2;
-  elastic_fallbacks += round.solved && round.usable && round.fallback == 3;
-  if (round.split_shortfall_m > kShortfallTolerance_m) {
-    ++split_shortfalls;
-    max_split_shortfall_m = std::max(max_split_shortfall_m, round.split_shortfall_m);
-  }
-  if (round.link_shortfall_m > kShortfallTolerance_m) {
-    ++link_shortfalls;
-    max_link_shortfall_m = std::max(max_link_shortfall_m, round.link_shortfall_m);
-  }
-  plan_s += seconds;
-  last_solve_ms = round.solve_ms;
-  last_status = round.solved ? static_cast<int>(round.outcome) : 0;
-}
-
-void Telemetry::merge(const Telemetry& o) {
-  state_misses += o.state_misses;
-  stale += o.stale;
-  holds += o.holds;
-  guarded += o.guarded;
-  one_sided += o.one_sided;
-  refused += o.refused;
-  rounds_solved += o.rounds_solved;
-  link_fallbacks += o.link_fallbacks;
-  elastic_fallbacks += o.elastic_fallbacks;
-  split_shortfalls += o.split_shortfalls;
-  link_shortfalls += o.link_shortfalls;
-  max_split_shortfall_m = std::max(max_split_shortfall_m, o.max_split_shortfall_m);
-  max_link_shortfall_m = std::max(max_link_shortfall_m, o.max_link_shortfall_m);
-  plan_s += o.plan_s;
-}
-
 double StepReport::solve_ms() const {
   double ms = 0;
   for (const RoundReport& r : rounds) ms += r.solve_ms;

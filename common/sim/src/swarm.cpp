@@ -28,19 +28,7 @@ SwarmLog run_swarm_mission(const model::Scenario& s, const SwarmOptions& options
     swarm.log_step(step, log);
     if (options.verbose) spdlog::debug("step {}: {} UAVs, holds so far {}", step, swarm.alive(), swarm.telemetry().holds);
   }
-  const Telemetry t = swarm.telemetry();
-  log.holds = static_cast<long long>(t.holds);
-  log.guarded = static_cast<long long>(t.guarded);
-  log.stale = static_cast<long long>(t.stale);
-  log.refused = static_cast<long long>(t.refused);
-  log.one_sided = static_cast<long long>(t.one_sided);
-  log.rounds_solved = static_cast<long long>(t.rounds_solved);
-  log.link_fallbacks = static_cast<long long>(t.link_fallbacks);
-  log.elastic_fallbacks = static_cast<long long>(t.elastic_fallbacks);
-  log.split_shortfalls = static_cast<long long>(t.split_shortfalls);
-  log.link_shortfalls = static_cast<long long>(t.link_shortfalls);
-  log.max_split_shortfall_m = t.max_split_shortfall_m;
-  log.max_link_shortfall_m = t.max_link_shortfall_m;
+  log.planning = swarm.telemetry();
   log.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
   return log;
 }

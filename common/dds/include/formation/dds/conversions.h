@@ -10,6 +10,7 @@
 #include "formation.h"
 #include "formation/model/scenario.h"
 #include "formation/planning/messages.h"
+#include "formation/planning/telemetry.h"
 
 namespace formation::dds {
 
@@ -49,8 +50,13 @@ PricesOrError from_msg(const msg::DualPrices& m);
 msg::RoundData round_sample(const planning::PlanMessage& plan, const planning::PriceMessage& prices);
 std::string check_round(const msg::RoundData& m, int sender, int horizon);
 
+// A planner's telemetry in a report sample, and back: every field copied.
+msg::PlanningTelemetry to_msg(const planning::Telemetry& t);
+planning::Telemetry from_msg(const msg::PlanningTelemetry& m);
+
 // The one check of a UavState sample, for the agents and the ground
-// station: the planner's state contract plus the report's applied control.
+// station: the planner's state contract plus the report's applied control
+// and its telemetry (finite, not negative, a known solve outcome).
 std::string check_uav_state(const msg::UavState& m, int sender);
 
 // The ground station's commands to the agents (msg::Command::kind).

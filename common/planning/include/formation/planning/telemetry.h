@@ -1,11 +1,16 @@
 #pragma once
 // One UAV's planning figures over a mission, kept where they are made (the
-// step runner) and read by whoever reports them: the agent's report sample
-// (the ground station sums them into results.json) and the in-process
-// swarm's log. A new figure is added here, counted in add(), and, to reach
-// the ground station, carried by the report sample (idl/formation.idl).
+// step runner) and read by whoever reports them: the in-process swarm sums
+// its planners' records; an agent carries its record in every report sample
+// (idl/formation.idl, PlanningTelemetry; dds/conversions.h) and the ground
+// station sums the agents' records. Both write the sum with to_json(), so
+// results.json names a figure the same way whichever transport flew it.
+// A new figure is a field here, a line in for_each_figure(), its count in
+// add(), and its field in the IDL with the two lines that convert it.
 
-#include "formation/planning/local_planner.h"
+#include <nlohmann/json.hpp>
+
+#include "formation/planning/round_report.h"
 
 namespace formation::planning {
 
@@ -36,6 +41,34 @@ struct Telemetry {
   // up, maxima are taken; the last round's fields are left alone.
   void merge(const Telemetry& other);
 };
+
+// How two UAVs' values of a figure combine into the formation's.
+enum class Combine { kSum, kMax };
+
+// Every cumulative figure with its name in results.json, as a pointer to
+// its member: f(name, &Telemetry::field, combine). The last round's fields
+// are not figures of a mission and are left out.
+template <class F>
+void for_each_figure(F&& f) {
+  f("state_misses", &Telemetry::state_misses, Combine::kSum);
+  f("stale_inputs", &Telemetry::stale, Combine::kSum);
+  f("holds", &Telemetry::holds, Combine::kSum);
+  f("guarded_pairs", &Telemetry::guarded, Combine::kSum);
+  f("one_sided_couplings", &Telemetry::one_sided, Combine::kSum);
+  f("refused_inputs", &Telemetry::refused, Combine::kSum);
+  f("local_solves", &Telemetry::rounds_solved, Combine::kSum);
+  f("link_fallbacks", &Telemetry::link_fallbacks, Combine::kSum);
+  f("elastic_fallbacks", &Telemetry::elastic_fallbacks, Combine::kSum);
+  f("split_shortfalls", &Telemetry::split_shortfalls, Combine::kSum);
+  f("link_shortfalls", &Telemetry::link_shortfalls, Combine::kSum);
+  f("max_split_shortfall_m", &Telemetry::max_split_shortfall_m, Combine::kMax);
+  f("max_link_shortfall_m", &Telemetry::max_link_shortfall_m, Combine::kMax);
+  f("plan_s", &Telemetry::plan_s, Combine::kSum);
+}
+
+// The figures by name (results.json's "planning" block of an agents' run,
+// and the in-process swarm's "swarm" block).
+nlohmann::json to_json(const Telemetry& t);
 
 // A split row missed by more than this [m] counts as a shortfall.
 inline constexpr double kShortfallTolerance_m = 1e-3;

@@ -15,6 +15,7 @@
 #include "formation/model/metrics.h"
 #include "formation/model/scenario.h"
 #include "formation/mission/fault_state.h"
+#include "formation/planning/telemetry.h"
 
 namespace formation::sim {
 
@@ -43,20 +44,13 @@ struct SwarmLog {
   std::vector<model::TrajectoryRow> trajectory;
   std::vector<mission::MissionEvent> events;  // faults applied or refused, reconfigurations
   int reconfigurations = 0;
-  long long guarded = 0;       // neighbour-rounds guarded for missing data (planning::RoundReport::guarded)
-  long long one_sided = 0;     // coupling entries only the sender held (RoundReport::one_sided)
   long long other_epoch = 0;   // neighbour states heard with another epoch than the receiver's
   model::SolverStats solver;        // the last round's solve of every agent-step (as the ground station counts)
   std::vector<double> step_solve_ms; // all rounds' solves of every agent-step
   std::vector<LinkUse> links;        // whose data each UAV used at each step
-  long long holds = 0, stale = 0, refused = 0, rounds_solved = 0;
-  // Rounds flown on the elastic fallback, those of them that missed a
-  // collision split row, and by how much at most [m] (local_planner.h).
-  long long elastic_fallbacks = 0, split_shortfalls = 0;
-  long long link_fallbacks = 0;  // rounds flown on a plan solved with its link rows elastic
-  long long link_shortfalls = 0;  // of them, those that missed a link split row
-  double max_link_shortfall_m = 0;
-  double max_split_shortfall_m = 0;
+  // Every planner's figures summed (killed UAVs' included): holds, guarded
+  // pairs, fallbacks, split and link shortfalls (planning/telemetry.h).
+  planning::Telemetry planning;
   // Round samples (a plan and its prices) delivered under neighbour-only
   // delivery (LocalPlanner::recipients), and what broadcasting them to every
   // live UAV would have delivered: each sender's R publications of a step
