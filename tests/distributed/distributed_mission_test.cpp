@@ -101,8 +101,10 @@ TEST(DistributedMission, TwoLockstepRunsGiveIdenticalResults) {
   auto a = run_distributed("run-b");
   auto b = run_distributed("run-c");
   // Wall-clock figures aside, everything is equal, and so is every byte flown.
-  for (auto* r : {&a, &b})
+  for (auto* r : {&a, &b}) {
     for (const char* key : {"wall_s", "solver", "comms", "step_time_ms", "real_time_factor", "clocks"}) r->erase(key);
+    (*r)["planning"].erase("plan_s");
+  }
   EXPECT_EQ(a.dump(), b.dump());
   std::ifstream ta(kWork / "run-b" / "trajectory.csv"), tb(kWork / "run-c" / "trajectory.csv");
   std::stringstream sa, sb;
