@@ -84,14 +84,15 @@ class Mailbox {
     wait(lock, deadline, [&] { return track_.has_value(); });
     return track_;
   }
-  // The ground station republishes the whole map at every revision; a
-  // revision counts once all of its samples are here. `threat`: the
-  // sample decoded and checked (dds::from_msg), kept as it is.
+  // The ground station republishes the whole map at every revision, one
+  // sample per slot (its order); a revision counts once all of its slots
+  // are here. `threat`: the sample decoded and checked (dds::from_msg),
+  // kept as it is.
   void put_threat(const msg::Threat& t, model::Threat threat) {
     std::lock_guard lock(mutex_);
-    threats_[t.id().to_string()] = {t.revision(), t.order(), std::move(threat)};
+    threats_[t.order()] = {t.revision(), t.order(), std::move(threat)};
     int of_revision = 0;
-    for (const auto& [id, m] : threats_) of_revision += m.revision == t.revision();
+    for (const auto& [slot, m] : threats_) of_revision += m.revision == t.revision();
     if (t.revision() > threat_revision_ && of_revision >= t.map_size()) {
       threat_revision_ = t.revision();
       ++threat_updates_;
@@ -183,7 +184,7 @@ class Mailbox {
     if (threat_updates_ == threat_updates_seen_) return std::nullopt;
     threat_updates_seen_ = threat_updates_;
     std::vector<const HeldThreat*> of_revision;
-    for (const auto& [id, m] : threats_)
+    for (const auto& [slot, m] : threats_)
       if (m.revision == threat_revision_) of_revision.push_back(&m);
     std::stable_sort(of_revision.begin(), of_revision.end(),
                      [](const HeldThreat* a, const HeldThreat* b) { return a->order < b->order; });
@@ -255,7 +256,7 @@ class Mailbox {
     int order = 0;
     model::Threat threat;
   };
-  std::map<std::string, HeldThreat> threats_;  // by id
+  std::map<int, HeldThreat> threats_;  // by slot (the sample's order)
   int threat_revision_ = -1;
   unsigned long long refused_commands_ = 0;
   std::atomic<unsigned long long> refused_samples_{0};

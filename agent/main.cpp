@@ -13,6 +13,7 @@
 #include "formation/log/log.h"
 #include "formation/model/scenario.h"
 #include "formation/model/scenario_file.h"
+#include "formation/model/wire_bounds.h"
 #include "uav_agent.h"
 
 namespace {
@@ -98,6 +99,8 @@ int main(int argc, char** argv) {
   formation::model::Scenario scenario;
   try {
     scenario = formation::model::load_scenario(opt.scenario);
+    if (const auto refusal = formation::model::wire::check_wire(scenario))
+      throw formation::model::ScenarioError(opt.scenario, refusal->field, refusal->what);
   } catch (const formation::model::ScenarioError& e) {
     spdlog::error("{}", e.what());
     return 2;

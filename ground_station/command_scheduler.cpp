@@ -38,6 +38,13 @@ void GroundStation::publish_threat_map(double t) {
     threats_->write(formation::dds::to_msg(s.threats[i], t, static_cast<int>(i), revision_,
                                           static_cast<int>(s.threats.size())));
   for (const auto& threat : s.threats) was_active_[threat.id] = threat.active_at(t);
+  // Threats that left the map: their instances stay on the topic (a newer
+  // revision passes them over). Ending them (unregister_instance) stalled
+  // the agents' threat readers in one lockstep run in five with Fast DDS
+  // 2.9.1 (ThreatsAddedAndRemovedAllMissionLongNeverFillTheMap), and is not
+  // needed: a removed instance keeps its last sample only.
+  for (auto it = was_active_.begin(); it != was_active_.end();)
+    it = s.threat_index(it->first) < 0 ? was_active_.erase(it) : std::next(it);
 }
 
 // A threat whose window opened or closed since the last step is

@@ -27,6 +27,7 @@
 #include "formation/model/flight_record.h"
 #include "formation/model/output_dir.h"
 #include "formation/model/scenario_file.h"
+#include "formation/model/wire_bounds.h"
 #include "station.h"
 
 namespace {
@@ -125,6 +126,9 @@ int main(int argc, char** argv) {
   try {
     scenario = model::load_scenario(opt.scenario);
     opt.scenario_text = model::read_text_file(opt.scenario);
+    // What the DDS types cannot carry is refused here, before anything flies.
+    if (const auto refusal = model::wire::check_wire(scenario))
+      throw model::ScenarioError(opt.scenario, refusal->field, refusal->what);
   } catch (const std::runtime_error& e) {  // ScenarioError included
     spdlog::error("{}", e.what());
     return 2;

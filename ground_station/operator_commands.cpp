@@ -1,5 +1,7 @@
 #include "operator_commands.h"
 
+#include "formation/model/wire_bounds.h"
+
 #include "formation/model/limits.h"
 #include "formation/model/threat_geometry.h"
 #include "formation/model/scenario_file.h"
@@ -9,6 +11,18 @@
 #include <sstream>
 
 namespace formation::ground_station {
+
+namespace {
+
+// Whether a UAV of `s` names threat `id` among its targets.
+bool targeted(const model::Scenario& s, const std::string& id) {
+  for (const auto& uav : s.uavs)
+    for (const auto& target : uav.targets)
+      if (target == id) return true;
+  return false;
+}
+
+}  // namespace
 
 namespace {
 
@@ -159,6 +173,8 @@ void apply_operator_command(const OperatorCommand& c, double t, model::Scenario&
   switch (c.verb) {
     case OperatorCommand::Verb::kAdd: {
       if (s.threat_index(c.threat.id) >= 0) fail("add: a threat with id '" + c.threat.id + "' exists");
+      if (s.threats.size() >= model::wire::kThreats)
+        fail("add: the threat map " + model::wire::past_bound(s.threats.size() + 1, "threats", model::wire::kThreatMap));
       model::Threat threat = c.threat;
       // It cannot have been there before it was announced.
       if (threat.appear_at < t) threat.appear_at = t;
@@ -173,7 +189,16 @@ void apply_operator_command(const OperatorCommand& c, double t, model::Scenario&
       model::Threat& threat = next.threats[i];
       if (c.verb == OperatorCommand::Verb::kRemove) {
         if (threat.disappear_at <= t) fail("remove: '" + c.threat_id + "' is already gone");
-        // Kept in the list, inactive from now on: a jammer's target stays resolvable.
+        // A threat no UAV targets leaves the map, so that adding and
+        // removing threats never fills it. A jammer's target stays in the
+        // list, inactive from now on, so the target stays resolvable; so
+        // does the last threat (an empty map cannot be published: its
+        // listeners would keep the old one).
+        if (!targeted(next, c.threat_id) && next.threats.size() > 1) {
+          next.threats.erase(next.threats.begin() + i);
+          s = std::move(next);
+          return;
+        }
         threat.disappear_at = std::max(t, threat.appear_at + 1e-9);
       } else if (threat.kind == model::ThreatKind::kMountain) {
         if (c.has_z) fail("move: a mountain moves its centre: move ID X Y");

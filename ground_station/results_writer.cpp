@@ -33,6 +33,27 @@ nlohmann::json GroundStation::fault_figures() const {
 
 void GroundStation::write_logs(const nlohmann::json& results) const {
   const std::filesystem::path out(opt_.out);
+  // results.json first: it is small and it is the verdict, so a disk that
+  // fills up while the logs are written still leaves it. A file that then
+  // cannot be written is named in it ("output_error") and the run fails.
+  const std::string verdict = (out / "results.json").string();
+  model::write_text_atomically(verdict, results.dump(2) + "\n");
+  try {
+    write_logs_after_verdict();
+  } catch (const std::exception& e) {
+    nlohmann::json failed = results;
+    failed["output_error"] = e.what();
+    try {
+      model::write_text_atomically(verdict, failed.dump(2) + "\n");
+    } catch (const std::exception& again) {
+      spdlog::error("{} (results.json keeps the verdict without saying so: {})", e.what(), again.what());
+    }
+    throw;
+  }
+}
+
+void GroundStation::write_logs_after_verdict() const {
+  const std::filesystem::path out(opt_.out);
   const model::Scenario& s0 = timeline_.initial();
   model::write_trajectory_csv((out / "trajectory.csv").string(), rows_);
   model::write_connectivity_csv((out / "connectivity.csv").string(), model::connectivity_series(s0, rows_));
@@ -41,7 +62,6 @@ void GroundStation::write_logs(const nlohmann::json& results) const {
   links << "t,id,neighbour,distance\n";
   for (const auto& l : links_) links << l.t << "," << l.id << "," << l.neighbour << "," << l.distance << "\n";
   model::write_text_atomically((out / "links.csv").string(), links.str());
-  model::write_text_atomically((out / "results.json").string(), results.dump(2) + "\n");
   // What formation_report needs besides the above, then the report itself.
   model::write_scenario_copy(opt_.out, opt_.scenario_text);
   model::write_threat_timeline((out / "threats.json").string(), timeline_);

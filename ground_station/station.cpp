@@ -245,19 +245,7 @@ bool GroundStation::collect_step(int step, double t) {
   // Connectivity of this step, for anyone who listens.
   const auto series = model::connectivity_series(s, now);
   if (series.empty()) return true;
-  msg::ConnectivityReport c;
-  c.step(step);
-  c.sim_time(t);
-  for (const auto& [a, b] : series.back().links) {
-    msg::Edge e;
-    e.a(a);
-    e.b(b);
-    c.edges().push_back(e);
-  }
-  c.components(series.back().components);
-  c.lambda2(series.back().lambda2);
-  c.link_breaks(series.back().link_breaks);
-  connectivity_->write(c);
+  connectivity_->write(formation::dds::to_msg(step, t, series.back()));
   return true;
 }
 

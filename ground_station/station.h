@@ -151,6 +151,7 @@ class GroundStation {
   bool write_results(int completed, double wall);
   nlohmann::json fault_figures() const;
   void write_logs(const nlohmann::json& results) const;
+  void write_logs_after_verdict() const;  // trajectory, connectivity, events, links, the report
 
   Options opt_;
   model::ScenarioTimeline timeline_;

@@ -92,8 +92,10 @@ endif()
 
 if(FORMATION_BUILD_TESTS)
   # One malformed input, one refusal text, wherever it comes from.
-  add_executable(contract_tests contracts/same_refusal_test.cpp contracts/report_telemetry_test.cpp)
+  add_executable(contract_tests contracts/same_refusal_test.cpp contracts/report_telemetry_test.cpp
+                                contracts/wire_bounds_test.cpp)
   target_compile_definitions(contract_tests PRIVATE
+    FORMATION_IDL_FILE="${PROJECT_SOURCE_DIR}/idl/formation.idl"
     FORMATION_REFERENCE_BIN="$<TARGET_FILE:formation_reference>"
     FORMATION_GROUND_STATION_BIN="$<TARGET_FILE:ground_station>")
   target_link_libraries(contract_tests PRIVATE

@@ -9,6 +9,7 @@ add_library(formation_model
   src/problem_builder.cpp
   src/reach.cpp
   src/limits.cpp
+  src/wire_bounds.cpp
   src/output_dir.cpp
   src/safety.cpp
   src/scenario.cpp

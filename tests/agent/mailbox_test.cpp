@@ -71,16 +71,47 @@ TEST(Mailbox, AThreatRevisionCountsOnlyWhenComplete) {
   a.id("a");
   a.revision(0);
   a.map_size(2);
+  a.order(0);
   b = a;
   b.id("b");
+  b.order(1);
   box.put_threat(a, formation::model::Threat{});
   EXPECT_FALSE(box.threats_if_changed()) << "half a map is not a map";
+  box.put_threat(a, formation::model::Threat{});
+  EXPECT_FALSE(box.threats_if_changed()) << "one slot twice is still half a map";
   box.put_threat(b, formation::model::Threat{});
   EXPECT_TRUE(box.wait_for_step(0, std::chrono::steady_clock::now() + std::chrono::milliseconds(10)));
   const auto map = box.threats_if_changed();
   ASSERT_TRUE(map);
   EXPECT_EQ(map->size(), 2u);
   EXPECT_FALSE(box.threats_if_changed());  // reported once
+}
+
+// The topic's instances are the map's slots: a smaller revision reuses them
+// with other threats, and the slots past its size are passed over.
+TEST(Mailbox, ASlotHoldsItsNewestRevisionsThreat) {
+  Mailbox box;
+  const auto sample = [](const char* id, int order, int revision, int size) {
+    msg::Threat t;
+    t.id(id);
+    t.order(order);
+    t.revision(revision);
+    t.map_size(size);
+    return t;
+  };
+  const auto threat = [](const char* id) {
+    formation::model::Threat t;
+    t.id = id;
+    return t;
+  };
+  box.put_threat(sample("a", 0, 0, 2), threat("a"));
+  box.put_threat(sample("b", 1, 0, 2), threat("b"));
+  ASSERT_TRUE(box.threats_if_changed());
+  box.put_threat(sample("c", 0, 1, 1), threat("c"));  // "a" and "b" left the map, "c" came
+  const auto map = box.threats_if_changed();
+  ASSERT_TRUE(map);
+  ASSERT_EQ(map->size(), 1u);
+  EXPECT_EQ(map->front().id, "c");
 }
 
 TEST(Mailbox, CommandsComeDueAtTheirStep) {

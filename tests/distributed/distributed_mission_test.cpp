@@ -192,6 +192,69 @@ TEST(DistributedMission, AnInjectedThreatIsAvoided) {
   EXPECT_GE(highest_over, 1050.0) << "UAV 2 never crossed the injected mountain high enough";
 }
 
+// Threats added and removed all mission long (each removed one nobody
+// targets leaves the map; the topic's instances are the map's slots, not
+// threat ids): far more distinct ids than the threat topic has instances
+// (1024), and the mission flies to its end.
+TEST(DistributedMission, ThreatsAddedAndRemovedAllMissionLongNeverFillTheMap) {
+  constexpr int kPairs = 3000;
+  std::string lines;
+  for (int k = 0; k < kPairs; ++k) {
+    const double at = 1.0 + 37.0 * k / kPairs;  // within the 40 s mission, a few at each step
+    const std::string id = "probe-" + std::to_string(k);
+    lines += "at " + std::to_string(at) + " add {id: " + id + ", type: radar, position: [" +
+             std::to_string(60000 + 10 * (k % 100)) + ", 60000, 0], range: 500}\n";
+    lines += "at " + std::to_string(at + 0.5) + " remove " + id + "\n";
+  }
+  const auto cmds = commands_file("add-remove", lines);
+  const auto r = run_distributed("run-add-remove", short_scenario(), "--commands " + cmds.string());
+  EXPECT_EQ(r["steps"], 40);
+  EXPECT_TRUE(r["safety"]["ok"].get<bool>());
+  std::ifstream in(kWork / "run-add-remove" / "events.csv");
+  std::string line;
+  int applied = 0, refused = 0;
+  while (std::getline(in, line)) {
+    applied += line.find(",\"applied\"") != std::string::npos && line.find("probe-") != std::string::npos;
+    refused += line.find(",\"refused") != std::string::npos;
+  }
+  EXPECT_EQ(applied, 2 * kPairs);
+  EXPECT_EQ(refused, 0);
+  // The map stayed small: the paper's threats and the few probes in force.
+  const auto threats = nlohmann::json::parse(file_text(kWork / "run-add-remove" / "threats.json"));
+  size_t largest = 0;
+  for (const auto& version : threats["versions"]) largest = std::max(largest, version["threats"].size());
+  const size_t per_step = kPairs / 37 + 1;  // added in one second, and still in force half a second on
+  EXPECT_LE(largest, 6 + 2 * per_step) << "removed threats stayed in the map";
+}
+
+// The output directory on a disk that fills up while the station writes:
+// the error names the file, results.json holds the verdict and says which
+// file is missing, and no partial file is left. A 100 kB tmpfs, mounted in a
+// private mount namespace (it vanishes with the test's shell).
+TEST(DistributedMission, AFullDiskNamesTheFileKeepsTheVerdictAndLeavesNoPartialFile) {
+  if (geteuid() != 0) GTEST_SKIP() << "needs root: mounts a small tmpfs (CI runs as root)";
+  const fs::path disk = kWork / "full-disk", out = disk / "out", log = kWork / "full-disk.log";
+  fs::create_directories(disk);
+  const std::string cmd = "unshare -m sh -c 'mount -t tmpfs -o size=100k tmpfs " + disk.string() + " && " +
+                          run_local(short_scenario(), out) + " > " + log.string() +
+                          " 2>&1; code=$?; cp -r " + out.string() + " " + (kWork / "full-disk-copy").string() +
+                          "; exit $code'";
+  fs::remove_all(kWork / "full-disk-copy");
+  EXPECT_EQ(shell(cmd), 1) << file_text(log);
+  const std::string text = file_text(log);
+  EXPECT_NE(text.find("cannot write " + out.string() + "/"), std::string::npos) << text;
+  EXPECT_NE(text.find("No space left on device"), std::string::npos) << text;
+  const fs::path copy = kWork / "full-disk-copy";
+  ASSERT_TRUE(fs::exists(copy / "results.json")) << text;
+  const auto r = nlohmann::json::parse(file_text(copy / "results.json"));
+  ASSERT_TRUE(r.contains("output_error")) << r.dump();
+  EXPECT_NE(r["output_error"].get<std::string>().find("No space left on device"), std::string::npos);
+  EXPECT_EQ(r["steps"], 40);
+  for (const auto& entry : fs::directory_iterator(copy))
+    EXPECT_NE(entry.path().extension(), ".partial") << "partial file left: " << entry.path();
+  EXPECT_FALSE(fs::exists(disk / "out")) << "the tmpfs outlived its namespace";
+}
+
 TEST(DistributedMission, AKilledUavLeavesAndTheOthersFlyOn) {
   const auto cmds = commands_file("kill", "at 8 kill 6\n");
   const auto r = run_distributed("run-kill", scenario("paper-20", 20), "--commands " + cmds.string());

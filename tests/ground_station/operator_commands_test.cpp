@@ -123,6 +123,26 @@ TEST(OperatorCommands, BadLinesAreRefusedWithTheReason) {
   }
 }
 
+TEST(OperatorCommands, ARemovedThreatNoUavTargetsLeavesTheMap) {
+  auto s = scenario();
+  const size_t before = s.threats.size();
+  apply_operator_command(*parse_operator_command("remove ridge-1"), 5, s);  // terrain: nobody's target
+  EXPECT_EQ(s.threats.size(), before - 1);
+  EXPECT_LT(s.threat_index("ridge-1"), 0);
+  EXPECT_THROW(apply_operator_command(*parse_operator_command("move ridge-1 0 0"), 6, s), OperatorCommandError);
+  // An added threat comes and goes without a trace.
+  apply_operator_command(*parse_operator_command("add {id: r9, type: radar, position: [1, 2, 3], range: 4000}"), 6, s);
+  apply_operator_command(*parse_operator_command("remove r9"), 7, s);
+  EXPECT_EQ(s.threats.size(), before - 1);
+  // A jammer's target stays, inactive (MoveAndRemoveChangeTheMap), and so
+  // does the last threat of a map: an empty map cannot be published.
+  auto one = scenario();
+  one.threats = {one.threats[one.threat_index("ridge-1")]};
+  apply_operator_command(*parse_operator_command("remove ridge-1"), 5, one);
+  ASSERT_EQ(one.threats.size(), 1u);
+  EXPECT_FALSE(one.threats[0].active_at(5));
+}
+
 TEST(OperatorCommands, RemovingTwiceIsRefused) {
   auto s = scenario();
   apply_operator_command(*parse_operator_command("remove radar-1"), 5, s);

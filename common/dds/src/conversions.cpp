@@ -1,5 +1,7 @@
 #include "formation/dds/conversions.h"
 
+#include "formation/model/wire_bounds.h"
+
 #include <cmath>
 
 #include "formation/model/limits.h"
@@ -43,6 +45,14 @@ msg::Threat to_msg(const model::Threat& t, double time, int order, int revision,
 ThreatOrError from_msg(const msg::Threat& m) {
   ThreatOrError out;
   const std::string id = m.id().to_string(), kind_name = m.kind().to_string();
+  // Its place in the map: slot `order` of a map of `map_size` threats.
+  if (m.map_size() < 1 || static_cast<std::size_t>(m.map_size()) > model::wire::kThreats || m.order() < 0 ||
+      m.order() >= m.map_size() || m.revision() < 0) {
+    out.error = "threat '" + id + "': slot " + std::to_string(m.order()) + " of a map of " +
+                std::to_string(m.map_size()) + " threats (revision " + std::to_string(m.revision()) +
+                ") is not a place in a threat map of at most " + std::to_string(model::wire::kThreats);
+    return out;
+  }
   const auto kind = model::threat_kind_from_string(kind_name);
   if (!kind) {
     out.error = "threat '" + id + "': type: unknown threat type '" + kind_name + "' (radar, missile, mountain)";
@@ -104,6 +114,24 @@ planning::StateMessage from_msg(const msg::UavState& m) {
   s.speed = m.speed();
   s.alive = m.alive();
   return s;
+}
+
+msg::ConnectivityReport to_msg(int step, double t, const model::ConnectivitySample& sample) {
+  msg::ConnectivityReport c;
+  c.step(step);
+  c.sim_time(t);
+  for (const auto& [a, b] : sample.links) {
+    if (c.edges().size() == model::wire::kEdges) break;
+    msg::Edge e;
+    e.a(a);
+    e.b(b);
+    c.edges().push_back(e);
+  }
+  c.links(static_cast<int32_t>(sample.links.size()));
+  c.components(sample.components);
+  c.lambda2(sample.lambda2);
+  c.link_breaks(sample.link_breaks);
+  return c;
 }
 
 msg::PlanningTelemetry to_msg(const planning::Telemetry& t) {

@@ -1,5 +1,7 @@
 #include "formation/model/limits.h"
 
+#include "formation/model/wire_bounds.h"
+
 #include <cmath>
 
 namespace formation::model::limits {
@@ -33,6 +35,13 @@ std::optional<Refusal> check_threat(const Threat& t) {
     return std::nullopt;
   };
   if (t.id.empty()) return Refusal{"id", "must not be empty"};
+  if (t.id.size() > wire::kThreatIdChars) {
+    std::string what = t.id.substr(0, 16);
+    what.insert(0, 1, '\'');
+    what += "...' ";
+    what += wire::past_bound(t.id.size(), "characters", wire::bound_of("Threat", "id"));
+    return Refusal{"id", what};
+  }
   if (std::isnan(t.appear_at) || std::isinf(t.appear_at)) return Refusal{"appear_at", "must be finite"};
   if (std::isnan(t.disappear_at) || !(t.disappear_at > t.appear_at))
     return Refusal{"disappear_at", "must be later than appear_at"};

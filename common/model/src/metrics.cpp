@@ -1,7 +1,9 @@
 #include "formation/model/metrics.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <fstream>
 #include <set>
@@ -232,17 +234,24 @@ MissionResults compute_results(const ScenarioTimeline& timeline, const std::vect
 
 void write_text_atomically(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".partial";
+  // What failed, named by the file the caller asked for; the partial file
+  // is removed, so a failed write leaves the previous file or none.
+  const auto fail = [&](const std::string& what) {
+    const int error = errno;
+    std::remove(tmp.c_str());
+    throw std::runtime_error("cannot write " + path + ": " + what + (error ? std::string(": ") + std::strerror(error) : ""));
+  };
+  errno = 0;
   {
     std::ofstream out(tmp, std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + tmp);
+    if (!out) fail("cannot create it");
     out << text;
     out.flush();
-    if (!out) throw std::runtime_error("write failed: " + tmp);
+    if (!out) fail("write failed");
+    out.close();
+    if (out.fail()) fail("write failed");
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error("cannot rename " + tmp + " to " + path);
-  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) fail("cannot rename " + tmp + " to it");
 }
 
 std::string csv_quoted(const std::string& text) {

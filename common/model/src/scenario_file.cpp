@@ -1,4 +1,5 @@
 #include "formation/model/scenario_file.h"
+#include "formation/model/wire_bounds.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -263,7 +264,8 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
 
     if (const YAML::Node threats = root["threats"]) {
       if (!threats.IsSequence() && !threats.IsNull()) r.fail("threats", "expected a list");
-      if (threats.size() > 1000) r.fail("threats", "more than 1000 threats");
+      if (threats.size() > wire::kThreats)
+        r.fail("threats", "the threat map " + wire::past_bound(threats.size(), "threats", wire::kThreatMap));
       for (size_t i = 0; i < threats.size(); ++i)
         s.threats.push_back(parse_threat(r, threats[i], "threats[" + std::to_string(i) + "]"));
     }

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "formation.h"
+#include "formation/model/metrics.h"
 #include "formation/model/scenario.h"
 #include "formation/planning/messages.h"
 #include "formation/planning/telemetry.h"
@@ -49,6 +50,10 @@ PricesOrError from_msg(const msg::DualPrices& m);
 // it for the agents (and the fuzzer): empty, or why it cannot be used.
 msg::RoundData round_sample(const planning::PlanMessage& plan, const planning::PriceMessage& prices);
 std::string check_round(const msg::RoundData& m, int sender, int horizon);
+
+// The station's connectivity report of a step: at most the type's bound of
+// edges (model::wire::kEdges), and the count of all links in range.
+msg::ConnectivityReport to_msg(int step, double t, const model::ConnectivitySample& sample);
 
 // A planner's telemetry in a report sample, and back: every field copied.
 msg::PlanningTelemetry to_msg(const planning::Telemetry& t);
