@@ -141,6 +141,12 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  try {
+    model::check_output_dir(opt.out);
+  } catch (const std::exception& e) {
+    spdlog::error("--out {}", e.what());
+    return 2;
+  }
   if (cli.check_only) {
     print_check(scenario);
     return 0;

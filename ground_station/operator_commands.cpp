@@ -225,15 +225,26 @@ void apply_operator_command(const OperatorCommand& c, double t, model::Scenario&
   if (const auto refusal = model::limits::check_threat(changed))
     fail(verb + ": " + refusal->field + ": " + refusal->what);
   // Terrain that appears now around a UAV leaves it no way out: no climb
-  // rate gets it out of a mountain it is already inside. (Terrain that
-  // appears later is the planner's to avoid; if it cannot, the run's
-  // safety summary says so.)
-  if (changed.kind == model::ThreatKind::kMountain && changed.active_at(t))
+  // rate gets it out of a mountain it is already inside. Nor does terrain
+  // that appears so soon around it that, by then, it can neither climb
+  // above it at climb_rate_max nor leave its footprint at v_max (deep
+  // inside: its inscribed circle). Terrain that appears later is the
+  // planner's to avoid; if it cannot, the run's safety summary says so.
+  if (changed.kind == model::ThreatKind::kMountain && changed.disappear_at > t)
     for (const auto& [uav, p] : uav_positions) {
-      const double ground = model::terrain_height(next, p.x(), p.y(), t);
-      if (p.z() <= ground)
+      const double appears = std::max(t, changed.appear_at), lead = appears - t;
+      const double ground = model::terrain_height(next, p.x(), p.y(), appears);
+      const double climb = next.limits.climb_rate_max * lead, run = next.limits.v_max * lead;
+      const double inscribed = changed.radius * std::cos(M_PI / changed.sides);
+      const bool cannot_leave = (p.head<2>() - changed.center).norm() + run < inscribed;
+      if (lead <= 0 && p.z() <= ground)
         fail(verb + ": mountain '" + id + "' would put UAV " + std::to_string(uav) + " inside terrain (" +
              std::to_string(ground) + " m under it at altitude " + std::to_string(p.z()) + " m)");
+      if (lead > 0 && p.z() + climb <= ground && cannot_leave)
+        fail(verb + ": mountain '" + id + "' appears in " + std::to_string(lead) + " s around UAV " +
+           std::to_string(uav) + ", which by then can neither climb above it (" + std::to_string(ground) +
+           " m; it is at " + std::to_string(p.z()) + " m and climbs " + std::to_string(climb) +
+           " m) nor leave it (" + std::to_string(run) + " m at v_max)");
     }
   s = std::move(next);
 }

@@ -79,7 +79,19 @@ TEST(DistributedMission, BadCommandLinesAreRefusedWithoutOutput) {
   EXPECT_EQ(shell("FORMATION_BIN_DIR=" + std::string(FORMATION_BUILD_DIR) + " " + FORMATION_RUN_LOCAL + " " +
                   short_scenario().string() + " " + (a_file / "out").string() + " < /dev/null" + quiet),
             2);
-  EXPECT_NE(file_text(kWork / "bad.log").find("cannot create or write the output directory"), std::string::npos);
+  EXPECT_NE(file_text(kWork / "bad.log").find("cannot create the output directory"), std::string::npos)
+      << file_text(kWork / "bad.log");
+  // --check says what the run would: a file as OUTDIR, or one inside a file, is refused.
+  for (const fs::path& not_a_dir : {a_file, a_file / "out"}) {
+    EXPECT_EQ(shell(bin + "/ground_station/ground_station --scenario " + short_scenario().string() + " --out " +
+                    not_a_dir.string() + " --check" + quiet),
+              2)
+        << not_a_dir;
+    EXPECT_NE(file_text(kWork / "bad.log").find("--out " + not_a_dir.string() + ": cannot create the output directory: " +
+                                               a_file.string() + " is not a directory"),
+              std::string::npos)
+        << file_text(kWork / "bad.log");
+  }
   EXPECT_FALSE(fs::exists(out / "results.json"));
   EXPECT_FALSE(fs::exists(out / "trajectory.csv"));
 }

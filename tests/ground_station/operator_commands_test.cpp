@@ -227,6 +227,18 @@ TEST(OperatorCommands, AMountainOnTopOfAUavIsRefused) {
       *parse_operator_command("add {id: m7, type: mountain, center: [2000, 0], radius: 300, height: 1000, "
                               "appear_at: 60}"),
       10.0, s, flying));
+  // Appearing in a second, wide and tall: no climb or run gets UAV 3 out by then.
+  try {
+    apply_operator_command(*parse_operator_command("add {id: m6, type: mountain, center: [2000, 0], radius: 2000, "
+                                                   "height: 9000, appear_at: 11}"),
+                           10.0, s, flying);
+    FAIL() << "applied";
+  } catch (const OperatorCommandError& e) {
+    EXPECT_NE(std::string(e.what()).find("appears in 1.000000 s around UAV 3, which by then can neither climb"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(s.threat_index("m6"), -1);
 }
 
 TEST(OperatorCommands, AThreatMovedOutOfTheFrameIsRefused) {

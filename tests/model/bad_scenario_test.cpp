@@ -132,6 +132,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"vmax_absurd", "v_max: 80", "v_max: 1e300", "limits\\.v_max: must be at most 340"},
         BadCase{"dt_longer_than_radio", "comm_range: 10000", "comm_range: 70",
                 "time\\.dt: a step at v_max .* longer than the radio range"},
+        BadCase{"step_too_short", "dt: 1.0, duration: 5", "dt: 1e-300, duration: 1e-299",
+                "time\\.dt: must be at least 0\\.01 s"},
         BadCase{"turn_wraps_in_one_step", "dt: 1.0, duration: 5", "dt: 100, duration: 1000",
                 "limits\\.yaw_rate_max_deg: turns more than 180 degrees in one step"},
         BadCase{"climb_faster_than_flight", "yaw_rate_max_deg: 2}", "yaw_rate_max_deg: 2, climb_rate_max: 100}",

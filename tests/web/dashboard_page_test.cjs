@@ -107,7 +107,7 @@ async function attackFromAnotherOrigin(browser, dashboard, token) {
     check(/paper-six-uav: mission [0-9a-f]+ on DDS domain \d+ \(realtime\)/.test(title), `the page names mission and domain ("${title}")`);
     // Follow the mission; type three commands on the way.
     const shown = new Set(), lags = [];
-    let typed = false;
+    let typed = false, attack = null;
     for (;;) {
       const s = await page.evaluate(() => ({ step: Number(document.getElementById('status').dataset.step),
                                              finished: document.getElementById('status').dataset.finished === 'true' }));
@@ -129,12 +129,14 @@ async function attackFromAnotherOrigin(browser, dashboard, token) {
           check(reply.startsWith(expect), `"${line}" typed into the page: ${reply}`);
         }
         await page.waitForSelector('#events td:text("cut 1 2")', { timeout: 10000 });
-        await attackFromAnotherOrigin(browser, origin, token);
+        // Beside the following, not in its way: the page must keep polling.
+        attack = attackFromAnotherOrigin(browser, origin, token);
         fs.mkdirSync(shots, { recursive: true });
         await page.screenshot({ path: path.join(shots, 'dashboard.png'), fullPage: true });
       }
       if (s.finished || (await Promise.race([exited.then(() => true), new Promise((r) => setTimeout(() => r(false), 200))]))) break;
     }
+    if (attack) await attack;
     const code = await exited;
     check(code === 0, `the mission ended with exit code 0 (${code})`);
     const steps = [...shown].filter((k) => k >= 0).length;

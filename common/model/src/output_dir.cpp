@@ -1,5 +1,7 @@
 #include "formation/model/output_dir.h"
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -9,6 +11,23 @@ namespace formation::model {
 
 const char* const kRunOutputs[9] = {"results.json", "trajectory.csv", "connectivity.csv", "events.csv", "links.csv",
                                     "scenario.yaml", "threats.json", "solver.csv", "report.html"};
+
+void check_output_dir(const std::string& dir) {
+  namespace fs = std::filesystem;
+  if (dir.empty()) throw std::runtime_error("the output directory is empty");
+  std::error_code ec;
+  fs::path at = fs::absolute(fs::path(dir), ec);
+  if (ec) throw std::runtime_error(dir + ": " + ec.message());
+  // The path itself, else its nearest parent that exists.
+  while (!fs::exists(at, ec)) {
+    if (!at.has_parent_path() || at.parent_path() == at) break;
+    at = at.parent_path();
+  }
+  if (!fs::is_directory(at, ec))
+    throw std::runtime_error(dir + ": cannot create the output directory: " + at.string() + " is not a directory");
+  if (::access(at.c_str(), W_OK | X_OK) != 0)
+    throw std::runtime_error(dir + ": the output directory is not writable (" + at.string() + ")");
+}
 
 void prepare_output_dir(const std::string& dir) {
   namespace fs = std::filesystem;

@@ -143,6 +143,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
     r.note_unknown(time, "time", "time");
     s.time.dt = r.number(time, "time", "dt");
     positive(r, s.time.dt, "time.dt");
+    if (s.time.dt < limits::kStepMinS) r.fail("time.dt", "must be at least 0.01 s, got " + std::to_string(s.time.dt));
     s.time.duration = r.number(time, "time", "duration");
     positive(r, s.time.duration, "time.duration");
     if (s.time.duration < s.time.dt) r.fail("time.duration", "shorter than one step dt");

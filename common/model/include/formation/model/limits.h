@@ -26,6 +26,11 @@ constexpr double kAltitudeMinM = -500;
 constexpr double kSpeedMaxMps = 340;
 // A range, radius or distance larger than the frame is a unit mistake.
 constexpr double kLengthM = 2e6;
+// The control period: every step is one solve per UAV and one exchange over
+// the radio, so a period below 10 ms is not a formation's (and 1e-300 s is
+// a unit mistake); the longest is set by the turn and the radio range
+// (yaw_rate_max_deg · dt ≤ 180°, v_max · dt ≤ comm_range).
+constexpr double kStepMinS = 0.01;
 // Objective weights: the squared terms of the cost would reach 1e12 times
 // the others, beyond what the Newton step resolves in double precision.
 constexpr double kWeightMax = 1e6;

@@ -15,4 +15,9 @@ extern const char* const kRunOutputs[9];
 // Throws std::runtime_error naming the directory and the reason.
 void prepare_output_dir(const std::string& dir);
 
+// Whether `dir` could be made the output directory, changing nothing (a
+// --check): an existing directory that is writable, or a path whose nearest
+// existing parent is a writable directory. Throws as prepare_output_dir.
+void check_output_dir(const std::string& dir);
+
 }  // namespace formation::model
