@@ -4,6 +4,11 @@
 # Fast DDS shared-memory files with deploy/shm-clean.sh (only files no live
 # process holds: another mission's are never touched), exits non-zero if
 # any process failed.
+# Exit code: the ground station's (0 done, 1 failure, 2 bad input, 3 safety
+# violated, 130 interrupted), else the first agent's that was not 0, which
+# the launcher names: 128 + N means the agent was killed by signal N (137:
+# SIGKILL), also when its UAV came back from a process started outside this
+# launcher (uav_agent --rejoin) and the mission ended well.
 # The ground station reads operator commands from this script's stdin
 # (ground_station/operator_commands.h), or from --commands FILE.
 # Usage: deploy/run-local.sh SCENARIO OUTDIR [--domain N] [--realtime] [--commands FILE] [--rounds R]
@@ -161,9 +166,8 @@ cleanup() {
   stop_all
   # Ports and segments of processes that died without closing them (a
   # SIGKILL): `fastdds shm clean`, then the data-sharing segments it does
-  # not look at; only files no live process holds (deploy/shm-clean.sh).
-  # (Main deleted every fastrtps_* file that appeared during the run, also
-  # another mission's, which then failed, and left fast_datasharing_* files.)
+  # not look at; only files no live process holds (deploy/shm-clean.sh):
+  # another mission's files are never touched.
   "$shm_clean"
 }
 # Interrupted: the ground station first, and given time to write results.json
@@ -205,7 +209,10 @@ for attempt in 1 2 3 4 5; do
     fi
     break
   fi
-  for p in "${pids[@]:1}"; do
+  agent_ids=($ids)
+  for i in "${!pids[@]}"; do
+    [ "$i" -eq 0 ] && continue
+    p=${pids[$i]}
     # Agents end on the ground station's stop command; give them a moment,
     # then stop the ones left (the ground station failed before its stop).
     for _ in $(seq 50); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done
@@ -216,7 +223,14 @@ for attempt in 1 2 3 4 5; do
       for _ in $(seq 50); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done
       kill -0 "$p" 2>/dev/null && { echo "run-local: pid $p did not end on SIGTERM; killed" >&2; kill -KILL "$p" 2>/dev/null; }
     fi
-    wait "$p" || { rc=$?; [ $status -eq 0 ] && status=$rc; }
+    rc=0
+    wait "$p" || rc=$?
+    if [ "$rc" -ne 0 ]; then
+      why="exited $rc"
+      [ "$rc" -gt 128 ] && why="was killed by signal $((rc - 128)) (exit $rc)"
+      echo "run-local: uav ${agent_ids[$((i - 1))]} (pid $p) $why" >&2
+      [ "$status" -eq 0 ] && status=$rc
+    fi
   done
   break
 done

@@ -67,7 +67,7 @@
     <data_writer profile_name="latched_writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
-        <!-- Threats are keyed by id: room for many (the default is 10). -->
+        <!-- Threats are keyed by their slot in the map (at most 256, model/wire_bounds.h): room for all (the default is 10). -->
         <resourceLimitsQos>
           <max_samples>16384</max_samples>
           <max_instances>1024</max_instances>
@@ -88,7 +88,7 @@
     <data_reader profile_name="latched_reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
-        <!-- Threats are keyed by id: room for many (the default is 10). -->
+        <!-- Threats are keyed by their slot in the map (at most 256, model/wire_bounds.h): room for all (the default is 10). -->
         <resourceLimitsQos>
           <max_samples>16384</max_samples>
           <max_instances>1024</max_instances>

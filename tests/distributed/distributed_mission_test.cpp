@@ -92,6 +92,19 @@ TEST(DistributedMission, BadCommandLinesAreRefusedWithoutOutput) {
               std::string::npos)
         << file_text(kWork / "bad.log");
   }
+  // Another project's profiles as FASTRTPS_DEFAULT_PROFILES_FILE: refused at start, with the reason.
+  const fs::path foreign = kWork / "another-projects-profiles.xml";
+  std::ofstream(foreign) << "<?xml version=\"1.0\"?>\n<profiles xmlns=\"http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles\">\n"
+                            "  <participant profile_name=\"their_participant\" is_default_profile=\"true\"/>\n</profiles>\n";
+  for (const std::string& program : {std::string("/agent/uav_agent --id 1"), "/ground_station/ground_station --out " + out.string()}) {
+    EXPECT_EQ(shell("FASTRTPS_DEFAULT_PROFILES_FILE=" + foreign.string() + " " + bin + program + " --scenario " +
+                    short_scenario().string() + " --check" + quiet),
+              2)
+        << program;
+    EXPECT_NE(file_text(kWork / "bad.log").find(foreign.string() + ": no QoS profile 'formation_participant'"),
+              std::string::npos)
+        << file_text(kWork / "bad.log");
+  }
   EXPECT_FALSE(fs::exists(out / "results.json"));
   EXPECT_FALSE(fs::exists(out / "trajectory.csv"));
 }
@@ -372,8 +385,8 @@ TEST(DistributedMission, TwoMissionsOnOneHostBothComplete) {
 // start there (exit 4, nothing flown); a participant of another mission that
 // turns up mid-flight has every sample refused and counted. The first
 // mission flies exactly as alone: its trajectory.csv is the in-process
-// swarm's, byte for byte. (Main mixed the two missions' data: one exited 0
-// with another trajectory, having received twice the messages.)
+// swarm's, byte for byte (mixed data would give another trajectory and
+// twice the messages).
 TEST(DistributedMission, AnotherMissionOnTheDomainIsRefusedAndNeverMixed) {
   // Four UAVs crossing (separation binds), 40 s: cheap enough under ASan.
   const fs::path file = kWork / "crossing-shared-domain.yaml";
@@ -470,7 +483,7 @@ TEST(DistributedMission, AgentsStopWhenTheGroundStationIsLost) {
   EXPECT_NE(text.str().find("ground station lost"), std::string::npos) << text.str();
   // The SIGKILLed station's shared memory (its ports and data-sharing
   // segments) went with the launcher's cleanup: a second cleanup finds
-  // nothing no live process holds. (Main left fast_datasharing_* files.)
+  // nothing no live process holds, data-sharing segments included.
   const fs::path cleanup = kWork / "shm-clean.txt";
   ASSERT_EQ(shell(std::string(FORMATION_SHM_CLEAN) + " -v > " + cleanup.string()), 0);
   EXPECT_NE(file_text(cleanup).find("removed 0 "), std::string::npos) << file_text(cleanup);
@@ -563,8 +576,8 @@ TEST(DistributedMission, AnInterruptedRunKeepsItsData) {
 }
 
 // The launcher takes the UAV ids from the scenario parser (ground_station
-// --check), not from the YAML text: flow maps that span lines used to
-// start agents with ids made of every digit on the line.
+// --check), not from the YAML text: read from the text, a flow map that
+// spans lines would start agents with ids made of every digit on the line.
 TEST(DistributedMission, UavIdsComeFromTheParser) {
   const fs::path file = scenario("paper-multiline", 5, [](std::string t) {
     return std::regex_replace(t, std::regex("- \\{id: "), "- {\n      id: ");

@@ -133,7 +133,11 @@ TEST(RealTimeFaults, ASigkilledAgentRestartedWithRejoinIsBackInFormation) {
   const std::string agent = std::string(FORMATION_BUILD_DIR) + "/agent/uav_agent --scenario " + file.string() +
                             " --id 4 --realtime --rejoin --mission 4e01 --domain " + std::to_string(domain);
   const fs::path agent_rc = launch("rejoin-agent", agent + " > " + agent_log.string() + " 2>&1");
-  wait_rc(rc, 90);  // the launcher reports the killed agent's 137: that is what happened to it
+  // The launcher reports the killed agent's 137, and says which it was: that is what happened to it.
+  EXPECT_EQ(wait_rc(rc, 90), 137);
+  EXPECT_NE(file_text(log).find("run-local: uav 4 (pid " + std::to_string(pid) + ") was killed by signal 9 (exit 137)"),
+            std::string::npos)
+      << file_text(log);
   EXPECT_EQ(wait_rc(agent_rc, 30), 0) << file_text(agent_log);
   EXPECT_NE(file_text(agent_log).find("rejoining after step"), std::string::npos) << file_text(agent_log);
   expect_complete_and_safe(out, 30, 6);

@@ -81,8 +81,8 @@ TEST(CouplingSplit, AnyTwoPositionsMeetingTheirLinkRowsAreInRange) {
   EXPECT_GT(checked, 10000);
 }
 
-// A chain held at its range (stretched): at D = r the split used to leave
-// each end kLateralTrustMin of sideways room, so the chain could not change
+// A chain held at its range (stretched): at D = r a split without closing
+// would leave each end kLateralTrustMin of sideways room, so the chain could not change
 // its along-track motion between rounds. Closing by at most `closing` buys
 // ½√(r² − (r − closing)²) of it.
 TEST(CouplingSplit, ALinkAtItsLimitKeepsSidewaysRoomByClosingALittle) {

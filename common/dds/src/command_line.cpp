@@ -46,6 +46,12 @@ std::optional<Participation> resolve_participant_options(const ParticipantOption
     spdlog::error("--mission {}: expected 1 to 16 hex digits", options.mission);
     return std::nullopt;
   }
+  try {
+    check_qos_profiles(p.qos);
+  } catch (const std::runtime_error& e) {
+    spdlog::error("--qos {}", e.what());
+    return std::nullopt;
+  }
   if (options.transport == "udp") p.transport = Transport::kUdp;
   return p;
 }

@@ -2,6 +2,9 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
 
 namespace formation::dds {
 
@@ -19,6 +22,19 @@ std::string default_qos_file() {
   if (fs::is_regular_file(beside)) return beside.string();
   throw std::runtime_error("no QoS profiles: " + beside.string() +
                            " does not exist; give --qos FILE or set FASTRTPS_DEFAULT_PROFILES_FILE");
+}
+
+void check_qos_profiles(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot read the QoS profiles");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string xml = text.str();
+  const std::string hint = " (this project's profiles: share/uav_formation/dds/formation_qos.xml; a "
+                           "FASTRTPS_DEFAULT_PROFILES_FILE set for another project lacks them)";
+  for (const char* name : {"formation_participant", "stream_writer", "stream_reader", "latched_writer", "latched_reader"})
+    if (!std::regex_search(xml, std::regex(std::string("profile_name\\s*=\\s*\"") + name + "\"")))
+      throw std::runtime_error(path + ": no QoS profile '" + name + "'" + hint);
 }
 
 }  // namespace formation::dds

@@ -15,4 +15,11 @@ namespace formation::dds {
 // The file to load, or a std::runtime_error naming what was looked for.
 std::string default_qos_file();
 
+// Throws std::runtime_error naming `path` and the first profile a program
+// of this project needs that it does not define (formation_participant,
+// stream_writer/_reader, latched_writer/_reader). A
+// FASTRTPS_DEFAULT_PROFILES_FILE set for another project is the usual cause.
+// (Whether the XML itself loads, Fast DDS says when the node is made.)
+void check_qos_profiles(const std::string& path);
+
 }  // namespace formation::dds
