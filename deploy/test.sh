@@ -40,7 +40,11 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
 # AnotherMissionOnTheDomainIsRefusedAndNeverMixed). The 40-step paper
 # mission's figures (CompletesSafelyAndConnected, 29 s here under ASan) are
 # checked in the Release pass; under ASan the same mission flies 20 steps
-# in DdsRunMatchesTheInProcessSwarmOnThePaperMission.
+# in DdsRunMatchesTheInProcessSwarmOnThePaperMission. Two more check what
+# a mission does, not memory (85 s here under ASan): 3000 threats added and
+# removed (the operator path runs under ASan in the operator-command and
+# wire-bound unit tests) and the full disk (only its few failure lines of
+# the results writer are left out; every mission writes the rest).
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:new_delete_type_mismatch=0 \
   ctest --test-dir "$root/build-asan" --output-on-failure -j "$(nproc)" -L integration \
-    -E 'WithinTwoPercentOfTheCentralizedReference|ShortRadioWithinTwoPercentOfTheReference|TwoLockstepRunsGiveIdenticalResults|^web_|DdsRunMatchesTheInProcessSwarm(ThroughTheFallbacks|WithTwelveUavs|UnderLossAndAKill)|^install_from_prefix$|Security.TheMissionFliesTheSameWithSecurityOn|Security.ParticipantsWithoutAnIdentityOfTheCaGetAndInjectNothing|TwoMissionsOnOneHostBothComplete|AForeignWriterDoesNotKeepADeadUavAlive|CompletesSafelyAndConnected'
+    -E 'WithinTwoPercentOfTheCentralizedReference|ShortRadioWithinTwoPercentOfTheReference|TwoLockstepRunsGiveIdenticalResults|^web_|DdsRunMatchesTheInProcessSwarm(ThroughTheFallbacks|WithTwelveUavs|UnderLossAndAKill)|^install_from_prefix$|Security.TheMissionFliesTheSameWithSecurityOn|Security.ParticipantsWithoutAnIdentityOfTheCaGetAndInjectNothing|TwoMissionsOnOneHostBothComplete|AForeignWriterDoesNotKeepADeadUavAlive|CompletesSafelyAndConnected|ThreatsAddedAndRemovedAllMissionLongNeverFillTheMap|AFullDiskNamesTheFileKeepsTheVerdictAndLeavesNoPartialFile'
