@@ -14,6 +14,7 @@
 #include <string>
 
 #include "formation/dds/conversions.h"
+#include "program_output.h"
 #include "formation/model/scenario.h"
 #include "operator_commands.h"
 
@@ -22,16 +23,7 @@ namespace {
 namespace fs = std::filesystem;
 namespace model = formation::model;
 
-std::string output_of(const std::string& command, int* code) {
-  std::string out;
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  if (!pipe) return out;
-  std::array<char, 512> buffer{};
-  while (fgets(buffer.data(), buffer.size(), pipe)) out += buffer.data();
-  const int status = pclose(pipe);
-  *code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return out;
-}
+using formation::test::output_of;
 
 const char* kScenario = R"(name: refusals
 time: {dt: 1.0, duration: 5, horizon: 5}

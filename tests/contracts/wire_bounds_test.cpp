@@ -19,6 +19,7 @@
 #include <tuple>
 
 #include "formation/dds/conversions.h"
+#include "program_output.h"
 #include "formation/model/scenario_file.h"
 #include "formation/model/scenario_generator.h"
 #include "formation/model/wire_bounds.h"
@@ -33,16 +34,7 @@ namespace wire = formation::model::wire;
 using formation::ground_station::OperatorCommandError;
 using formation::ground_station::parse_operator_command;
 
-std::string output_of(const std::string& command, int* code) {
-  std::string out;
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  if (!pipe) return out;
-  std::array<char, 512> buffer{};
-  while (fgets(buffer.data(), buffer.size(), pipe)) out += buffer.data();
-  const int status = pclose(pipe);
-  *code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return out;
-}
+using formation::test::output_of;
 
 const char* kHead = R"(name: bounds
 time: {dt: 1.0, duration: 5, horizon: 5}
