@@ -16,6 +16,7 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "formation.h"
@@ -90,7 +91,7 @@ class Mailbox {
   // kept as it is.
   void put_threat(const msg::Threat& t, model::Threat threat) {
     std::lock_guard lock(mutex_);
-    threats_[t.order()] = {t.revision(), t.order(), std::move(threat)};
+    threats_[t.order()] = {t.revision(), t.order(), t.map_size(), std::move(threat)};
     int of_revision = 0;
     for (const auto& [slot, m] : threats_) of_revision += m.revision == t.revision();
     if (t.revision() > threat_revision_ && of_revision >= t.map_size()) {
@@ -153,6 +154,27 @@ class Mailbox {
     if (!open() || stop_) return false;
     required_revision_.erase(required_revision_.begin(), required_revision_.lower_bound(step));
     return true;
+  }
+  // What wait_for_step(step) still waits for, in words: said by the agent
+  // when a step has not opened for seconds, so a stall names its cause.
+  std::string step_wait(int step) {
+    std::lock_guard lock(mutex_);
+    if (latest_step_ < step)
+      return "the ground station's command opening step " + std::to_string(step) + " (newest opened: " +
+             std::to_string(latest_step_) + ")";
+    const auto it = required_revision_.find(step);
+    if (it == required_revision_.end() || threat_revision_ >= it->second) return "nothing (the step is open)";
+    int held = 0, size = 0;
+    for (const auto& [slot, m] : threats_)
+      if (m.revision == it->second) {
+        ++held;
+        size = m.map_size;
+      }
+    std::string text = "threat map revision " + std::to_string(it->second) + ", of which " + std::to_string(held) +
+                       " threats arrived";
+    if (size > 0) text += " of " + std::to_string(size);
+    text += " (complete revision held: " + std::to_string(threat_revision_) + ")";
+    return text;
   }
   std::optional<long long> wait_for_epoch(std::chrono::steady_clock::time_point deadline) {
     std::unique_lock lock(mutex_);
@@ -254,6 +276,7 @@ class Mailbox {
   struct HeldThreat {
     int revision = 0;
     int order = 0;
+    int map_size = 0;
     model::Threat threat;
   };
   std::map<int, HeldThreat> threats_;  // by slot (the sample's order)

@@ -77,9 +77,15 @@ int UavAgent::run() {
       const auto silent_since = Clock::now();
       auto last_poll = silent_since;
       Clock::duration lost_for{};
+      bool said = false;
       while (!mail_.wait_for_step(step, Clock::now() + std::chrono::milliseconds(200))) {
         if (mail_.stopped() || interrupted_) return mail_.stopped() ? 0 : 130;
         const auto now = Clock::now();
+        if (!said && now - silent_since > kStallReport) {
+          said = true;
+          spdlog::warn("step {} not open after {} s: waiting for {}", step,
+                       std::chrono::duration_cast<std::chrono::seconds>(kStallReport).count(), mail_.step_wait(step));
+        }
         const auto gap = now - last_poll;
         last_poll = now;
         lost_for = gap > std::chrono::seconds(1) || !ground_station_lost() ? Clock::duration{} : lost_for + gap;
@@ -201,8 +207,22 @@ UavAgent::Joined UavAgent::wait_for_peers() {
   // peer's endpoints matched.
   say_participants();
   spdlog::info("all {} peers matched {:.2f} s after joining", n, seconds_since(joined_));
+  std::optional<Clock::time_point> step_0_opened;
+  bool said = false;
   while (true) {
-    if (Clock::now() > deadline || interrupted_ || mail_.stopped()) return Joined::kFailed;
+    if (interrupted_) return Joined::kFailed;
+    if (Clock::now() > deadline || mail_.stopped()) {
+      spdlog::warn("the mission {} before this UAV could fly step 0: it was waiting for {}",
+                   mail_.stopped() ? "stopped" : "did not start within --join-timeout-s", mail_.step_wait(0));
+      return Joined::kFailed;
+    }
+    // Step 0 opened, yet not this UAV's: say what it lacks.
+    if (!opt_.realtime && !step_0_opened && mail_.latest_step() >= 0) step_0_opened = Clock::now();
+    if (!said && step_0_opened && Clock::now() - *step_0_opened > kStallReport) {
+      said = true;
+      spdlog::warn("step 0 opened but not here after {} s: waiting for {}",
+                   std::chrono::duration_cast<std::chrono::seconds>(kStallReport).count(), mail_.step_wait(0));
+    }
     // Before the start it has sent no command yet: only its writer's
     // liveliness says it went away.
     if (command_reader_->ever_alive() && command_reader_->alive_writers() == 0) {

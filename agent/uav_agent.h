@@ -122,6 +122,8 @@ class UavAgent {
   // station's writer stays "alive" for the participant's lease).
   bool ground_station_lost();
   static constexpr auto kGroundStationGrace = std::chrono::seconds(5);
+  // A step that has not opened for this long is said, with what it waits for.
+  static constexpr auto kStallReport = std::chrono::seconds(5);
 
   Clock::duration silence() const;
 

@@ -34,9 +34,11 @@ void GroundStation::publish_threat_map(double t) {
   const model::Scenario& s = timeline_.current();
   if (s.threats.empty()) return;
   ++revision_;
+  map_samples_.clear();
   for (size_t i = 0; i < s.threats.size(); ++i)
-    threats_->write(formation::dds::to_msg(s.threats[i], t, static_cast<int>(i), revision_,
-                                          static_cast<int>(s.threats.size())));
+    map_samples_.push_back(formation::dds::to_msg(s.threats[i], t, static_cast<int>(i), revision_,
+                                                  static_cast<int>(s.threats.size())));
+  for (const msg::Threat& sample : map_samples_) threats_->write(sample);
   for (const auto& threat : s.threats) was_active_[threat.id] = threat.active_at(t);
   // Threats that left the map: their instances stay on the topic (a newer
   // revision passes them over). Ending them (unregister_instance) stalled
@@ -45,6 +47,10 @@ void GroundStation::publish_threat_map(double t) {
   // needed: a removed instance keeps its last sample only.
   for (auto it = was_active_.begin(); it != was_active_.end();)
     it = s.threat_index(it->first) < 0 ? was_active_.erase(it) : std::next(it);
+}
+
+void GroundStation::send_threat_map_again() {
+  for (const msg::Threat& sample : map_samples_) threats_->write(sample);
 }
 
 // A threat whose window opened or closed since the last step is

@@ -86,6 +86,7 @@ bool GroundStation::write_results(int completed, double wall) {
   nlohmann::json json = results.to_json();
   json["planning"] = planning::to_json(totals.planning);
   json["comms"] = totals.comms_json(completed, rejected_, node_.foreign_samples(), deadline_misses);
+  json["comms"]["station_resends"] = resends_;
   json["step_time_ms"] = totals.step_time_json(completed);
   json["real_time_factor"] = wall > 0 ? completed * s0.time.dt / wall : 0.0;
   json["mode"] = opt_.realtime ? "realtime" : "lockstep";

@@ -94,10 +94,14 @@ int GroundStation::run() {
                                                                     std::chrono::duration<double>(t)));
     apply_due_commands(step, t);
     publish_threat_changes(t);
-    // Real time: the start (with the assignment in force) again every
-    // second, for an agent that restarts (--rejoin) or reconnects.
+    // Real time: the start (with the assignment in force) and the threat
+    // map again every second, for an agent that restarts (--rejoin),
+    // reconnects, or lost a sample from its reader's history.
     const int every = std::max(1, static_cast<int>(std::lround(1.0 / s0.time.dt)));
-    if (opt_.realtime && step > 0 && step % every == 0) command(CommandKind::kStart, 0, {}, epoch_ns_);
+    if (opt_.realtime && step > 0 && step % every == 0) {
+      command(CommandKind::kStart, 0, {}, epoch_ns_);
+      send_threat_map_again();
+    }
     if (!opt_.realtime) command(CommandKind::kStep, step);
     if (!collect_step(step, t)) break;
     completed = step + 1;
@@ -186,7 +190,7 @@ bool GroundStation::collect_step(int step, double t) {
   } else {
     deadline = Clock::now() + std::chrono::milliseconds(opt_.timeout_ms);
   }
-  reports_.wait_until(deadline, [&](const ReportCollector::View& heard) {
+  const auto all_in = [&](const ReportCollector::View& heard) {
     int have = heard.reports(step);
     for (const auto& uav : s.uavs)
       // A lost UAV is waited for again (bounded by the deadline) only once
@@ -196,7 +200,18 @@ bool GroundStation::collect_step(int step, double t) {
           !heard.reported(step, uav.id))
         ++have;
     return have >= n;
-  });
+  };
+  // Reports outstanding for a second: the step's command (lockstep) and the
+  // threat map it requires go out again, every second, in case a reader
+  // lost them from its history (send_threat_map_again); both are
+  // idempotent for an agent that holds them.
+  for (auto resend = Clock::now() + kResendAfter;
+       !reports_.wait_until(std::min(deadline, resend), all_in) && !interrupted_ && Clock::now() < deadline;
+       resend += kResendAfter) {
+    if (!opt_.realtime) command(CommandKind::kStep, step);
+    send_threat_map_again();
+    ++resends_;
+  }
   if (interrupted_) return false;
   const ReportCollector::Collected collected = reports_.take(step);
   const auto& reports = collected.now;

@@ -84,6 +84,8 @@ class GroundStation {
   int run();
 
  private:
+  // Reports of a step outstanding this long: its command and map go again.
+  static constexpr auto kResendAfter = std::chrono::seconds(1);
   static bool valid(const msg::UavState& m, int id) { return formation::dds::check_uav_state(m, id).empty(); }
 
   // A command to every agent, with the threat-map revision and the
@@ -100,6 +102,12 @@ class GroundStation {
   // A threat whose window opened or closed since the last step is
   // republished so listeners see its `active` flag change.
   void publish_threat_changes(double t);
+  // The map's samples of the current revision again, unchanged. A reliable
+  // writer's sample can still be pushed out of a busy reader's history
+  // before it is taken, by newer samples on its instance from anyone (an
+  // insider's flood on slot 0); the copy heals that, and is harmless to a
+  // reader that holds the revision already.
+  void send_threat_map_again();
 
   // The operator's lines since the last step and the scenario's faults,
   // applied when due (`at T`, or the next step), each with its outcome in
@@ -170,6 +178,8 @@ class GroundStation {
   std::vector<OperatorCommand> scheduled_;
   std::vector<mission::MissionEvent> events_;
   std::map<std::string, bool> was_active_;
+  std::vector<msg::Threat> map_samples_;  // the current revision, as sent
+  int resends_ = 0;                       // times the step's command and map went out again
   std::vector<model::TrajectoryRow> rows_;
   std::map<int, msg::UavState> last_;
   struct LinkUse {
