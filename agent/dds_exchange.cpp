@@ -6,12 +6,6 @@
 
 namespace formation::agent {
 
-namespace {
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-}  // namespace
-
 DdsExchange::DdsExchange(dds::Node& node, Mailbox& mail, const model::Scenario& scenario, int self,
                          Deadline deadline, Clock::duration silence)
     : mail_(mail), s_(scenario), self_(self), deadline_(std::move(deadline)), silence_(silence) {

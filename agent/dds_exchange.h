@@ -22,6 +22,11 @@
 
 namespace formation::agent {
 
+// Seconds of the steady clock since t0 (the agent's time accounting).
+inline double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
 class DdsExchange final : public planning::Exchange {
  public:
   using Clock = std::chrono::steady_clock;

@@ -155,6 +155,12 @@ class Mailbox {
     required_revision_.erase(required_revision_.begin(), required_revision_.lower_bound(step));
     return true;
   }
+  // Whether `step` is opened and waits only for its threat map.
+  bool waiting_for_threats(int step) {
+    std::lock_guard lock(mutex_);
+    const auto it = required_revision_.find(step);
+    return latest_step_ >= step && it != required_revision_.end() && threat_revision_ < it->second;
+  }
   // What wait_for_step(step) still waits for, in words: said by the agent
   // when a step has not opened for seconds, so a stall names its cause.
   std::string step_wait(int step) {

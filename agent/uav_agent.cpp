@@ -12,12 +12,6 @@
 
 namespace formation::agent {
 
-namespace {
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-}  // namespace
-
 UavAgent::UavAgent(const model::Scenario& scenario, const Options& options, const std::atomic<bool>& interrupted)
     : s_(scenario), opt_(options), interrupted_(interrupted), radio_(scenario.safety.comm_range, scenario.links.loss, scenario.links.seed),
       node_("uav" + std::to_string(options.id), options.qos, options.domain, options.mission, options.transport,
@@ -31,18 +25,7 @@ UavAgent::UavAgent(const model::Scenario& scenario, const Options& options, cons
       node_, mail_, s_, id, [this](int step, int round) { return round_deadline(step, round); }, silence());
   exchange_->decorate_states([this](msg::UavState& m) { fill_report(m); });
   runner_ = std::make_unique<planning::StepRunner>(planner_, *exchange_, radio_);
-  threat_reader_ = node_.reader(formation::dds::threat_topic(), [this](const msg::Threat& m) {
-    const auto parsed = formation::dds::from_msg(m);
-    if (!parsed.threat) {
-      // Said a few times, then only counted: a flood must not flood the log.
-      if (++rejected_threats_ <= 3)
-        spdlog::warn("threat sample refused: {}{}", parsed.error,
-                     rejected_threats_ == 3 ? " (further refusals only counted)" : "");
-      ++rejected_;
-      return;
-    }
-    mail_.put_threat(m, std::move(*parsed.threat));
-  });
+  threat_reader_ = node_.reader(formation::dds::threat_topic(), [this](const msg::Threat& m) { on_threat(m); });
   command_reader_ = node_.reader(formation::dds::command_topic(), [this](const msg::Command& c) {
     note_station_clock(c);
     mail_.put_command(c);
@@ -51,6 +34,36 @@ UavAgent::UavAgent(const model::Scenario& scenario, const Options& options, cons
     node_.reader(formation::dds::track_topic(), [this, id](const msg::UavState& m) {
       if (m.id() == id && formation::dds::check_uav_state(m, id).empty()) mail_.put_track(m);
     });
+}
+
+void UavAgent::on_threat(const msg::Threat& m) {
+  const auto parsed = formation::dds::from_msg(m);
+  if (!parsed.threat) {
+    // Said a few times, then only counted: a flood must not flood the log.
+    if (++rejected_threats_ <= 3)
+      spdlog::warn("threat sample refused: {}{}", parsed.error,
+                   rejected_threats_ == 3 ? " (further refusals only counted)" : "");
+    ++rejected_;
+    return;
+  }
+  mail_.put_threat(m, std::move(*parsed.threat));
+}
+
+// A step held up by the threat map for kStallReport, though the station
+// sends it again every second: this reader stopped receiving the station's
+// samples. Fast DDS 2.9.1 does that, rarely, to a threat reader that also
+// takes a rogue writer's samples of the same instance (a reliable reader
+// that never completes one sample holds back all that writer's later
+// ones). A new reader gets the latched map afresh; tried again every
+// kStallReport while the step stays closed.
+void UavAgent::renew_threat_reader_if_stalled(int step, Clock::time_point waiting_since, int& renewed) {
+  if (!mail_.waiting_for_threats(step) || Clock::now() - waiting_since < kStallReport * (renewed + 1)) return;
+  ++renewed;
+  ++threat_renewals_;
+  spdlog::warn("step {}: no sample of the threat map it needs in {} s; reading the threats topic afresh", step,
+               std::chrono::duration_cast<std::chrono::seconds>(Clock::now() - waiting_since).count());
+  threat_reader_ =
+      node_.replace_reader(threat_reader_, formation::dds::threat_topic(), [this](const msg::Threat& m) { on_threat(m); });
 }
 
 int UavAgent::run() {
@@ -78,6 +91,7 @@ int UavAgent::run() {
       auto last_poll = silent_since;
       Clock::duration lost_for{};
       bool said = false;
+      int renewed = 0;
       while (!mail_.wait_for_step(step, Clock::now() + std::chrono::milliseconds(200))) {
         if (mail_.stopped() || interrupted_) return mail_.stopped() ? 0 : 130;
         const auto now = Clock::now();
@@ -86,6 +100,7 @@ int UavAgent::run() {
           spdlog::warn("step {} not open after {} s: waiting for {}", step,
                        std::chrono::duration_cast<std::chrono::seconds>(kStallReport).count(), mail_.step_wait(step));
         }
+        renew_threat_reader_if_stalled(step, silent_since, renewed);
         const auto gap = now - last_poll;
         last_poll = now;
         lost_for = gap > std::chrono::seconds(1) || !ground_station_lost() ? Clock::duration{} : lost_for + gap;
@@ -209,6 +224,7 @@ UavAgent::Joined UavAgent::wait_for_peers() {
   spdlog::info("all {} peers matched {:.2f} s after joining", n, seconds_since(joined_));
   std::optional<Clock::time_point> step_0_opened;
   bool said = false;
+  int renewed = 0;
   while (true) {
     if (interrupted_) return Joined::kFailed;
     if (Clock::now() > deadline || mail_.stopped()) {
@@ -223,6 +239,7 @@ UavAgent::Joined UavAgent::wait_for_peers() {
       spdlog::warn("step 0 opened but not here after {} s: waiting for {}",
                    std::chrono::duration_cast<std::chrono::seconds>(kStallReport).count(), mail_.step_wait(0));
     }
+    if (step_0_opened) renew_threat_reader_if_stalled(0, *step_0_opened, renewed);
     // Before the start it has sent no command yet: only its writer's
     // liveliness says it went away.
     if (command_reader_->ever_alive() && command_reader_->alive_writers() == 0) {

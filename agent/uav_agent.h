@@ -126,6 +126,12 @@ class UavAgent {
   static constexpr auto kStallReport = std::chrono::seconds(5);
 
   Clock::duration silence() const;
+  // A threat sample: checked, then held by the mailbox (or refused, counted).
+  void on_threat(const msg::Threat& m);
+  // `step` has waited since `waiting_since` for a threat map that does not
+  // come: a new threat reader, at most once per kStallReport (`renewed`
+  // counts this wait's).
+  void renew_threat_reader_if_stalled(int step, Clock::time_point waiting_since, int& renewed);
 
   Clock::time_point round_deadline(int step, int round) const;
 
@@ -137,6 +143,7 @@ class UavAgent {
   Options opt_;
   const std::atomic<bool>& interrupted_;
   std::atomic<unsigned long long> rejected_{0}, rejected_threats_{0};
+  int threat_renewals_ = 0;  // threat readers made afresh (renew_threat_reader_if_stalled)
   std::atomic<double> station_delay_s_{std::nan("")};
   mission::Radio radio_;
   // Declared before the node: DDS threads write into it until the node is gone.

@@ -9,12 +9,15 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/deploy/install-web-deps.sh"
 
 build_dir="$root/build"
-args=(-DCMAKE_BUILD_TYPE=Release)
+# Unity builds (CMake batches of 8 sources per unit): the Release and the
+# sanitizer builds take about 40 % less time (docs/hardening.md, "CI time").
+args=(-DCMAKE_BUILD_TYPE=Release -DCMAKE_UNITY_BUILD=ON)
 if [ "${1:-}" = "--sanitize" ]; then
   build_dir="$root/build-asan"
   # -g1: line tables and function names, what a sanitizer's report shows,
   # without the full debug information (a sixth of the compile time here).
-  args=(-DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-g1 -DFORMATION_SANITIZE=ON -DFORMATION_BUILD_BENCHMARKS=OFF)
+  args=(-DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-g1 -DFORMATION_SANITIZE=ON -DFORMATION_BUILD_BENCHMARKS=OFF
+        -DCMAKE_UNITY_BUILD=ON)
 fi
 if [ "${CI:-}" = "true" ]; then args+=(-DFORMATION_WERROR=ON); fi
 

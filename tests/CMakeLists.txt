@@ -27,12 +27,14 @@ if(FORMATION_BUILD_TESTS)
     solver/ldl_factorization_test.cpp
     solver/solver_behaviour_test.cpp
     solver/mpc_problem_test.cpp)
+  # The solver's private LdlFactorization (src/) is tested directly.
   target_include_directories(solver_tests PRIVATE ${PROJECT_SOURCE_DIR}/common/solver/src)
   target_link_libraries(solver_tests PRIVATE
     formation_test_problems formation::solver SuiteSparse::LDL
     GTest::gtest_main formation::compiler_options)
-  # The solver's private LdlFactorization is tested directly.
-  target_sources(solver_tests PRIVATE ${PROJECT_SOURCE_DIR}/common/solver/src/ldl_factorization.cpp)
+  # Compiled alone under CMAKE_UNITY_BUILD: inlined beside the other solver
+  # tests, GCC 12 reports a -Wnull-dereference that is not there.
+  set_source_files_properties(solver/solver_behaviour_test.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
   gtest_discover_tests(solver_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
 endif()
 
@@ -59,6 +61,10 @@ if(FORMATION_BUILD_TESTS)
 endif()
 
 if(FORMATION_BUILD_TESTS)
+  add_executable(dds_tests dds/replace_reader_test.cpp)
+  target_link_libraries(dds_tests PRIVATE formation::dds GTest::gtest_main formation::compiler_options)
+  gtest_discover_tests(dds_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "integration")
+
   add_executable(agent_tests agent/mailbox_test.cpp)
   target_include_directories(agent_tests PRIVATE ${PROJECT_SOURCE_DIR}/agent)
   target_link_libraries(agent_tests PRIVATE formation::dds GTest::gtest_main formation::compiler_options)

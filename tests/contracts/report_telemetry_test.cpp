@@ -52,18 +52,18 @@ TEST(ReportTelemetry, EveryFigureCrossesTheWireUnchanged) {
 
 TEST(ReportTelemetry, ARecordNoAgentCouldSendIsRefused) {
   EXPECT_EQ(dds::check_uav_state(report_of(4, distinct()), 4), "");
-  struct Case {
+  struct Spoiled {
     const char* what;
     void (*spoil)(planning::Telemetry&);
   };
-  const Case cases[] = {
+  const Spoiled cases[] = {
       {"plan_s", [](planning::Telemetry& t) { t.plan_s = std::numeric_limits<double>::quiet_NaN(); }},
       {"max_split_shortfall_m", [](planning::Telemetry& t) { t.max_split_shortfall_m = -1; }},
       {"max_link_shortfall_m", [](planning::Telemetry& t) { t.max_link_shortfall_m = std::numeric_limits<double>::infinity(); }},
       {"last_solve_ms", [](planning::Telemetry& t) { t.last_solve_ms = -0.5; }},
       {"last_status", [](planning::Telemetry& t) { t.last_status = 7; }},
   };
-  for (const Case& c : cases) {
+  for (const Spoiled& c : cases) {
     planning::Telemetry t = distinct();
     c.spoil(t);
     const std::string refusal = dds::check_uav_state(report_of(4, t), 4);

@@ -8,10 +8,6 @@
 
 namespace formation::model {
 
-namespace {
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
-}
-
 std::vector<StepFigures> step_figures(const ScenarioTimeline& timeline, const std::vector<TrajectoryRow>& rows) {
   std::vector<StepFigures> out;
   for (const auto& step : group_by_step(rows)) {

@@ -6,7 +6,6 @@
 namespace formation::model {
 
 namespace {
-constexpr double kDegToRad = M_PI / 180.0;
 // Smooth-footprint shape (docs/model.md, g1): log-sum-exp sharpness and the
 // width of the sigmoid edge.
 constexpr double kLseSharpness = 1.0 / 20.0;  // [1/m]

@@ -16,9 +16,9 @@ void replace(std::string& text, const std::string& mark, const std::string& with
 
 // JSON inside <script>: "</" would end the element early, so it is written
 // as "<\/" (the same string to a JSON parser).
-std::string script_safe(std::string json) {
-  for (size_t at = 0; (at = json.find("</", at)) != std::string::npos; at += 3) json.replace(at, 2, "<\\/");
-  return json;
+std::string script_safe(std::string text) {
+  for (size_t at = 0; (at = text.find("</", at)) != std::string::npos; at += 3) text.replace(at, 2, "<\\/");
+  return text;
 }
 
 std::string html_escaped(const std::string& s) {

@@ -143,6 +143,7 @@ class Reader : public fdds::DataReaderListener {
          std::atomic<unsigned long long>* bytes)
       : on_sample_(std::move(on_sample)), mission_(mission), foreign_(foreign), size_(std::move(size)), bytes_(bytes) {}
   void on_data_available(fdds::DataReader* reader) override {
+    if (retired_) return;
     T sample;
     fdds::SampleInfo info;
     while (reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
@@ -173,6 +174,9 @@ class Reader : public fdds::DataReaderListener {
     return status.current_count;
   }
   void bind(fdds::DataReader* reader) { reader_ = reader; }
+  fdds::DataReader* data_reader() const { return reader_; }
+  // Node::replace_reader: no sample reaches the callback any more.
+  void retire() { retired_ = true; }
   // A writer was alive once: a count of 0 now means it went silent.
   bool ever_alive() const { return ever_alive_; }
   // Deadline periods (per instance) in which no sample arrived.
@@ -188,6 +192,7 @@ class Reader : public fdds::DataReaderListener {
   std::atomic<int> alive_writers_{0};
   std::atomic<bool> ever_alive_{false};
   std::atomic<int> deadline_misses_{0};
+  std::atomic<bool> retired_{false};
 };
 
 // A reader's content filter: a filter class registered by every Node and its
@@ -264,6 +269,19 @@ class Node {
   Reader<T>* reader(const TopicSpec<T, PubSubType>& topic, typename Reader<T>::Callback on_sample,
                     const std::optional<ContentFilter>& filter = std::nullopt) {
     return make_reader<T, PubSubType>(topic.name, topic.reader_profile, std::move(on_sample), filter);
+  }
+
+  // A new reader in place of `old` on its topic, with the same callback
+  // (the old one's DataReader is deleted; its listener is kept, retired,
+  // as a DDS thread may still be inside it). A transient-local topic
+  // delivers the writers' histories to it afresh: the cure for a reader
+  // that stopped receiving a writer's samples.
+  template <class T, class PubSubType>
+  Reader<T>* replace_reader(Reader<T>* old, const TopicSpec<T, PubSubType>& topic,
+                            typename Reader<T>::Callback on_sample) {
+    old->retire();
+    subscriber_->delete_datareader(old->data_reader());
+    return reader(topic, std::move(on_sample));
   }
 
   template <class T, class PubSubType>

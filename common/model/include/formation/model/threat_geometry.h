@@ -6,11 +6,15 @@
 // recompute them from the scenario file (docs/model.md).
 
 #include <Eigen/Core>
+#include <numbers>
 #include <vector>
 
 #include "formation/model/scenario.h"
 
 namespace formation::model {
+
+// Scenario files give angles in degrees.
+inline constexpr double kDegToRad = std::numbers::pi / 180.0;
 
 // Leader frame: x along the leader's heading, y to its left, z up.
 Eigen::Vector3d slot_position(const Scenario& scenario, const UavSpec& uav, double t);
