@@ -25,11 +25,13 @@ constexpr auto kClockSettle = std::chrono::seconds(3);
 StartVerdict wait_for_start(dds::Node& node, ReportCollector& collector, const std::function<int()>& readers_matched,
                             const StartGateOptions& o, Clock::time_point joined, const std::atomic<bool>& interrupted) {
   const auto give_up = joined + std::chrono::seconds(o.join_timeout_s);
-  // Another mission on this domain is found during discovery, before
-  // anything flies: refused (its samples would be refused one by one,
-  // but two missions on one domain double every reader's load). A second
-  // of discovery at least, so that a running mission has been seen.
-  const auto other_mission = [&] { return !node.other_missions().empty(); };
+  // Another mission on this domain, there before this one, is found
+  // during discovery, before anything flies: refused (its samples would be
+  // refused one by one, but two missions on one domain double every
+  // reader's load). A younger one is left to yield in its own start gate,
+  // so that of two launches on one domain one flies. A second of discovery
+  // at least, so that a running mission has been seen.
+  const auto other_mission = [&] { return !node.older_missions().empty(); };
   const auto unreachable = [&] {
     return dds::unreachable_discovery_servers(node, std::chrono::duration<double>(Clock::now() - joined).count());
   };
@@ -56,7 +58,7 @@ StartVerdict wait_for_start(dds::Node& node, ReportCollector& collector, const s
   if (other_mission())
     return {kExitDomainInUse, fmt::format("DDS domain {} is in use by another mission ({}); nothing was flown: "
                                           "choose another --domain",
-                                          o.domain, node.other_missions().front())};
+                                          o.domain, node.older_missions().front())};
   if (o.realtime) {
     const auto settle = Clock::now() + kClockSettle;
     while (clock_refusal(collector.clock_samples(), o.max_clock_skew_ms) && Clock::now() < settle && !interrupted)

@@ -62,6 +62,10 @@ TEST(Security, ParticipantsWithoutAnIdentityOfTheCaGetAndInjectNothing) {
   ASSERT_EQ(shell(kRogue + common + " --security " + foreign.string() + " --identity uav2 > " + foreign_log.string() +
                   " 2> " + foreign_log.string() + ".err &"),
             0);
+  // A squatter: it announces another mission on the domain before the
+  // launch (a plain launch would yield to it, exit 4); unauthenticated, it
+  // must not count.
+  ASSERT_EQ(shell(kRogue + " --domain " + std::to_string(domain) + " --mission 0bad --seconds 8 > /dev/null 2>&1 &"), 0);
   const fs::path out = kWork / "outsiders";
   ASSERT_EQ(shell(run_local(scenario("paper-outsiders", 20), out,
                             "--domain " + std::to_string(domain) + " --mission 5eed --security " + keys.string())),

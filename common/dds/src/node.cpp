@@ -11,9 +11,12 @@
 #include <algorithm>
 #include <atomic>
 #include <cctype>
+#include <chrono>
 #include <cstdlib>
 #include <cstdio>
 #include <fstream>
+#include <limits>
+#include <map>
 #include <sstream>
 #include <condition_variable>
 #include <cstdio>
@@ -66,26 +69,51 @@ std::optional<MissionId> mission_option(const std::string& text, const std::stri
   return text.empty() ? std::optional<MissionId>(mission_of_file(scenario_path)) : mission_from_hex(text);
 }
 
+// A participant's user data: "formation-mission:<hex>@<ms>", its mission
+// and when it joined (system clock, ms since the epoch). Without "@" (an
+// older build) it counts as having joined last.
+struct Announcement {
+  std::string mission;
+  long long joined_ms = std::numeric_limits<long long>::max();
+};
+std::optional<Announcement> parse_announcement(const std::string& data) {
+  if (data.rfind(kUserDataPrefix, 0) != 0) return std::nullopt;  // not a formation process
+  Announcement a;
+  const std::string rest = data.substr(sizeof kUserDataPrefix - 1);
+  const size_t at = rest.find('@');
+  a.mission = rest.substr(0, at);
+  if (at != std::string::npos) {
+    try {
+      a.joined_ms = std::stoll(rest.substr(at + 1));
+    } catch (const std::exception&) {
+    }
+  }
+  return a;
+}
+
 // Remembers the participants of other missions as they are discovered
-// (called from a DDS thread).
+// (called from a DDS thread). Under DDS Security only those that
+// authenticated count: anyone can announce anything in clear.
 class Node::Discovery : public fdds::DomainParticipantListener {
  public:
-  explicit Discovery(MissionId mission) : ours_(kUserDataPrefix + to_hex(mission)) {}
+  Discovery(MissionId mission, long long joined_ms, bool secure)
+      : ours_(to_hex(mission)), secure_(secure), ours_joined_ms_(joined_ms) {}
   void on_participant_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
     if (info.status != eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT) return;
     anyone_ = true;
     const auto& bytes = info.info.m_userData.data_vec();
-    const std::string data(bytes.begin(), bytes.end());
-    if (data.rfind(kUserDataPrefix, 0) != 0) return;  // not a formation process
+    const auto a = parse_announcement(std::string(bytes.begin(), bytes.end()));
+    if (!a) return;
+    std::ostringstream guid;
+    guid << info.info.m_guid;
     std::lock_guard<std::mutex> lock(mutex_);
-    if (data == ours_) {
-      std::ostringstream guid;
-      guid << info.info.m_guid;
-      ours_seen_.insert(guid.str());
+    if (a->mission == ours_) {
+      if (ours_seen_.insert(guid.str()).second) ours_joined_ms_ = std::min(ours_joined_ms_, a->joined_ms);
       return;
     }
-    others_.push_back(std::string(info.info.m_participantName.c_str()) + " of mission " +
-                      data.substr(sizeof kUserDataPrefix - 1));
+    if (std::none_of(others_.begin(), others_.end(), [&](const Other& o) { return o.guid == guid.str(); }))
+      others_.push_back({guid.str(), std::string(info.info.m_participantName.c_str()) + " of mission " + a->mission,
+                         a->mission, a->joined_ms});
   }
 #if HAVE_SECURITY
   // With DDS Security: a participant that failed authentication (no
@@ -94,12 +122,13 @@ class Node::Discovery : public fdds::DomainParticipantListener {
                                    eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
     std::ostringstream guid;
     guid << info.guid;
+    std::lock_guard<std::mutex> lock(mutex_);
     if (info.status == eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::AUTHORIZED_PARTICIPANT) {
       spdlog::debug("DDS Security: participant {} authenticated", guid.str());
+      authenticated_.insert(guid.str());
       return;
     }
     // Said once per participant (Fast DDS repeats it at every announcement).
-    std::lock_guard<std::mutex> lock(mutex_);
     if (refused_.insert(guid.str()).second)
       spdlog::warn("DDS Security: participant {} failed authentication: nothing is exchanged with it", guid.str());
   }
@@ -109,21 +138,47 @@ class Node::Discovery : public fdds::DomainParticipantListener {
     std::lock_guard<std::mutex> lock(mutex_);
     return static_cast<int>(ours_seen_.size());
   }
-  std::vector<std::string> others() const {
+  // Participants of other missions that count, oldest first; with
+  // `older_only`, only those of missions that were on the domain before
+  // this one (its earliest participant joined earlier; a tie goes to the
+  // smaller mission id).
+  std::vector<std::string> others(bool older_only) const {
     std::lock_guard<std::mutex> lock(mutex_);
-    return others_;
+    std::map<std::string, long long> first_joined;  // by mission
+    for (const Other& o : others_)
+      if (counts(o)) {
+        auto [it, fresh] = first_joined.emplace(o.mission, o.joined_ms);
+        if (!fresh) it->second = std::min(it->second, o.joined_ms);
+      }
+    std::vector<std::string> out;
+    for (const Other& o : others_) {
+      if (!counts(o)) continue;
+      const long long theirs = first_joined.at(o.mission);
+      if (!older_only || theirs < ours_joined_ms_ || (theirs == ours_joined_ms_ && o.mission < ours_))
+        out.push_back(o.who);
+    }
+    return out;
   }
 
  private:
+  struct Other {
+    std::string guid, who, mission;
+    long long joined_ms;
+  };
+  bool counts(const Other& o) const { return !secure_ || authenticated_.count(o.guid) > 0; }
+
   const std::string ours_;
+  const bool secure_;
   mutable std::mutex mutex_;
-  std::vector<std::string> others_;
-  std::set<std::string> refused_;
+  long long ours_joined_ms_;  // the earliest of this mission's participants seen
+  std::vector<Other> others_;
+  std::set<std::string> refused_, authenticated_;
   std::set<std::string> ours_seen_;
   std::atomic<bool> anyone_{false};
 };
 
-std::vector<std::string> Node::other_missions() const { return discovery_->others(); }
+std::vector<std::string> Node::other_missions() const { return discovery_->others(false); }
+std::vector<std::string> Node::older_missions() const { return discovery_->others(true); }
 bool Node::discovered_anyone() const { return discovery_->anyone(); }
 int Node::mission_participants() const { return discovery_->ours_seen(); }
 
@@ -217,7 +272,10 @@ fdds::ContentFilteredTopic* Node::filtered(const std::string& name, const Conten
 
 Node::Node(const std::string& name, const std::string& qos_file, int domain, MissionId mission, Transport transport,
            const std::optional<Credentials>& security)
-    : transport_(transport), secure_(security.has_value()), mission_(mission), discovery_(std::make_unique<Discovery>(mission)) {
+    : transport_(transport), secure_(security.has_value()), mission_(mission),
+      joined_ms_(std::chrono::duration_cast<std::chrono::milliseconds>(
+                     std::chrono::system_clock::now().time_since_epoch()).count()),
+      discovery_(std::make_unique<Discovery>(mission, joined_ms_, security.has_value())) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   // --log-level debug also shows Fast DDS's own warnings (by default only
   // its errors), security handshakes among them.
@@ -228,7 +286,7 @@ Node::Node(const std::string& name, const std::string& qos_file, int domain, Mis
   if (factory->get_participant_qos_from_profile("formation_participant", qos) != ReturnCode_t::RETCODE_OK)
     throw DdsError(qos_file + ": no participant profile 'formation_participant'");
   qos.name(name);
-  const std::string user_data = kUserDataPrefix + to_hex(mission);
+  const std::string user_data = kUserDataPrefix + to_hex(mission) + "@" + std::to_string(joined_ms_);
   qos.user_data().data_vec(std::vector<eprosima::fastrtps::rtps::octet>(user_data.begin(), user_data.end()));
   if (transport == Transport::kUdp) {
     qos.transport().use_builtin_transports = false;
