@@ -28,8 +28,9 @@ target_link_libraries(formation_dashboard PUBLIC nlohmann_json::nlohmann_json Th
                       PRIVATE PkgConfig::HTTPLIB formation::compiler_options)
 
 # The station's parts that need no DDS entity, unit-tested alone: the
-# report collector, the clock check, the sums of the agents' reports.
-add_library(formation_station_parts STATIC clocks.cpp comms_totals.cpp report_collector.cpp)
+# report collector, the clock check, the sums of the agents' reports, the
+# trajectory journal.
+add_library(formation_station_parts STATIC clocks.cpp comms_totals.cpp report_collector.cpp trajectory_journal.cpp)
 target_include_directories(formation_station_parts PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(formation_station_parts PUBLIC formation::dds nlohmann_json::nlohmann_json
                       PRIVATE formation::compiler_options)

@@ -154,7 +154,9 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
-    std::filesystem::create_directories(opt.out);
+    // A previous run's outputs are moved aside first: trajectory.csv is
+    // written as the mission flies (trajectory_journal.h).
+    model::prepare_output_dir(opt.out);
     formation::ground_station::GroundStation station(scenario, opt, g_interrupted);
     if (opt.commands == "-") station.read_commands_from(std::cin, true);
     else if (!opt.commands.empty()) station.read_commands_from(command_file, false);

@@ -73,6 +73,7 @@ void GroundStation::write_logs_after_verdict() const {
 }
 
 bool GroundStation::write_results(int completed, double wall) {
+  journal_.close();
   // Late rows were appended after later steps: back into time order
   // (stable: a step's rows keep the file's order, late ones after).
   std::stable_sort(rows_.begin(), rows_.end(), [](const auto& a, const auto& b) { return a.t < b.t; });

@@ -1,5 +1,7 @@
 #include "station.h"
 
+#include <filesystem>
+
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -19,7 +21,7 @@ using formation::dds::CommandKind;
 GroundStation::GroundStation(const model::Scenario& s, const Options& opt, const std::atomic<bool>& interrupted)
     : opt_(opt), timeline_(s), interrupted_(interrupted), reports_(interrupted),
       node_("ground_station", opt.qos, opt.domain, opt.mission, opt.transport, opt.security),
-      faults_(timeline_.initial(), opt.reconfigure) {
+      faults_(timeline_.initial(), opt.reconfigure), journal_((std::filesystem::path(opt.out) / "trajectory.csv").string()) {
   flown_[0] = timeline_.initial();
   node_.set_minimum_deadline(3.0 * s.time.dt);
   commands_ = node_.writer(formation::dds::command_topic());
@@ -250,13 +252,18 @@ bool GroundStation::collect_step(int step, double t) {
   }
   // Reports that came after their step was collected (the station's link
   // was down, the agent late): the UAV flew that step, so it is logged.
+  std::vector<model::TrajectoryRow> late;
   for (const auto& [at, of_step] : collected.late)
     for (const auto& [id, m] : of_step) {
       if (logged_.count({at, id}) || faults_.killed().count(id)) continue;
       logged_.insert({at, id});
-      rows_.push_back(row_of(m, s.uavs[s.uav_index(id)], at * s.time.dt));
+      late.push_back(row_of(m, s.uavs[s.uav_index(id)], at * s.time.dt));
+      rows_.push_back(late.back());
       ++late_rows_[id];
     }
+  // On disk before the next step: a killed station leaves every step it logged.
+  journal_.append(now);
+  journal_.append(late);
   // Connectivity of this step, for anyone who listens.
   const auto series = model::connectivity_series(s, now);
   if (series.empty()) return true;

@@ -32,6 +32,7 @@
 #include "formation/mission/fault_state.h"
 #include "operator_commands.h"
 #include "report_collector.h"
+#include "trajectory_journal.h"
 
 namespace formation::ground_station {
 
@@ -201,6 +202,7 @@ class GroundStation {
   std::chrono::system_clock::time_point epoch_;
   int seq_ = 0, revision_ = -1;
   std::vector<model::TrajectoryRow> step_rows_;  // the last step collected
+  TrajectoryJournal journal_;                    // trajectory.csv as the mission flies
   std::atomic<int> dashboard_commands_{0};
   // Last: its server threads call into the members above, so it goes first.
   std::unique_ptr<Dashboard> dashboard_;

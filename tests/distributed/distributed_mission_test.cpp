@@ -9,7 +9,9 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
+#include <iterator>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -278,6 +280,42 @@ TEST(DistributedMission, AFullDiskNamesTheFileKeepsTheVerdictAndLeavesNoPartialF
   for (const auto& entry : fs::directory_iterator(copy))
     EXPECT_NE(entry.path().extension(), ".partial") << "partial file left: " << entry.path();
   EXPECT_FALSE(fs::exists(disk / "out")) << "the tmpfs outlived its namespace";
+}
+
+// A station killed mid-mission (SIGKILL: no handler runs) leaves
+// trajectory.csv with every step it had logged, each with all its UAVs:
+// rows are written and flushed step by step, not at the end.
+TEST(DistributedMission, AKilledStationLeavesEveryStepItLoggedOnDisk) {
+  const fs::path file = scenario("paper-station-killed", 600), out = kWork / "station-killed";
+  const fs::path log = kWork / "station-killed.log", rc = kWork / "station-killed.rc";
+  fs::remove(rc);
+  fs::remove(log);
+  ASSERT_EQ(shell("(" + run_local(file, out) + " > " + log.string() + " 2>&1; echo $? > " + rc.string() + ") &"), 0);
+  // Killed once the file shows 30 steps (6 rows each, and the header).
+  const auto lines = [&] {
+    std::ifstream in(out / "trajectory.csv");
+    return static_cast<size_t>(std::count(std::istreambuf_iterator<char>(in), {}, '\n'));
+  };
+  for (int i = 0; i < 6000 && lines() < 1 + 30 * 6 && !fs::exists(rc); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  shell("pkill -KILL -f '[g]round_station --scenario " + file.string() + " '");
+  const size_t logged_by_then = (lines() - 1) / 6;
+  ASSERT_GE(logged_by_then, 30u) << file_text(log);
+  for (int i = 0; i < 600 && !fs::exists(rc); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  ASSERT_TRUE(fs::exists(rc)) << file_text(log);
+  EXPECT_NE(file_text(rc), "0\n") << "the launcher said a killed station's mission succeeded";
+  EXPECT_FALSE(fs::exists(out / "results.json")) << "a killed station wrote results";
+  ASSERT_TRUE(fs::exists(out / "trajectory.csv")) << file_text(log);
+  std::map<int, int> rows_per_step;
+  for (const auto& row : formation::model::read_trajectory_csv((out / "trajectory.csv").string()))
+    ++rows_per_step[static_cast<int>(std::lround(row.t))];
+  ASSERT_FALSE(rows_per_step.empty());
+  EXPECT_GE(rows_per_step.size(), logged_by_then) << "steps the station had logged are missing";
+  int expected = 0;
+  for (const auto& [step, n] : rows_per_step) {
+    EXPECT_EQ(step, expected++) << "a step missing before step " << step;
+    EXPECT_EQ(n, 6) << "step " << step;
+  }
 }
 
 TEST(DistributedMission, AKilledUavLeavesAndTheOthersFlyOn) {

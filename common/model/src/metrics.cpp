@@ -260,21 +260,27 @@ std::string csv_quoted(const std::string& text) {
   return out + "\"";
 }
 
-void write_trajectory_csv(const std::string& path, const std::vector<TrajectoryRow>& rows) {
+const char* trajectory_csv_header() {
+  return "t,id,px,py,pz,psi,v,omega,vz,role,alive,epoch,member,slot_x,slot_y,slot_z,targets\n";
+}
+
+std::string trajectory_csv_line(const TrajectoryRow& r) {
   std::ostringstream out;
   out.precision(10);
-  out << "t,id,px,py,pz,psi,v,omega,vz,role,alive,epoch,member,slot_x,slot_y,slot_z,targets\n";
-  for (const auto& r : rows) {
-    out << r.t << ',' << r.id << ',' << r.p.x() << ',' << r.p.y() << ',' << r.p.z() << ',' << r.psi
-        << ',' << r.v << ',' << r.omega << ',' << r.vz << ',' << to_string(r.role) << ','
-        << (r.alive ? 1 : 0) << ',' << r.epoch << ',' << (r.member ? 1 : 0) << ',' << r.slot.x() << ','
-        << r.slot.y() << ',' << r.slot.z() << ',';
-    // Threat ids are YAML scalars: they may hold commas, so the list is quoted.
-    std::string targets;
-    for (size_t k = 0; k < r.targets.size(); ++k) targets += (k ? "+" : "") + r.targets[k];
-    out << csv_quoted(targets) << '\n';
-  }
-  write_text_atomically(path, out.str());
+  out << r.t << ',' << r.id << ',' << r.p.x() << ',' << r.p.y() << ',' << r.p.z() << ',' << r.psi << ',' << r.v
+      << ',' << r.omega << ',' << r.vz << ',' << to_string(r.role) << ',' << (r.alive ? 1 : 0) << ',' << r.epoch
+      << ',' << (r.member ? 1 : 0) << ',' << r.slot.x() << ',' << r.slot.y() << ',' << r.slot.z() << ',';
+  // Threat ids are YAML scalars: they may hold commas, so the list is quoted.
+  std::string targets;
+  for (size_t k = 0; k < r.targets.size(); ++k) targets += (k ? "+" : "") + r.targets[k];
+  out << csv_quoted(targets) << '\n';
+  return out.str();
+}
+
+void write_trajectory_csv(const std::string& path, const std::vector<TrajectoryRow>& rows) {
+  std::string text = trajectory_csv_header();
+  for (const auto& r : rows) text += trajectory_csv_line(r);
+  write_text_atomically(path, text);
 }
 
 std::vector<std::string> csv_cells(const std::string& line) {

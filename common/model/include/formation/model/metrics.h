@@ -105,6 +105,10 @@ MissionResults compute_results(const ScenarioTimeline& timeline, const std::vect
 // Files are written to a temporary name and renamed, so a reader never sees
 // half a file. Throws std::runtime_error naming the path on failure.
 void write_trajectory_csv(const std::string& path, const std::vector<TrajectoryRow>& rows);
+// trajectory.csv's header line and a row's line, as write_trajectory_csv
+// writes them (each ends in a newline).
+const char* trajectory_csv_header();
+std::string trajectory_csv_line(const TrajectoryRow& row);
 std::vector<TrajectoryRow> read_trajectory_csv(const std::string& path);
 void write_connectivity_csv(const std::string& path, const std::vector<ConnectivitySample>& series);
 void write_text_atomically(const std::string& path, const std::string& text);
