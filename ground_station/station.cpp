@@ -172,6 +172,10 @@ bool GroundStation::heard_since_lost(int id, const ReportCollector::View& heard)
 // reports came for a second (liveliness alone also lapses for a writer on
 // its topic that is not its agent's, or while this process was paused).
 bool GroundStation::silent(int id, const ReportCollector::View& heard) const {
+  // Judged only after a second of this process running: a station that was
+  // itself paused (SIGSTOP, a starved host) finds every agent's liveliness
+  // lapsed and every last report old, and must hear them first.
+  if (Clock::now() - awake_since_ < std::chrono::seconds(1)) return false;
   const auto* r = readers_.at(id);
   if (!(r->ever_alive() && r->alive_writers() == 0)) return false;
   const auto last = heard.heard(id);
@@ -193,6 +197,11 @@ bool GroundStation::collect_step(int step, double t) {
     deadline = Clock::now() + std::chrono::milliseconds(opt_.timeout_ms);
   }
   const auto all_in = [&](const ReportCollector::View& heard) {
+    // This loop wakes at least every kResendAfter: a longer gap between two
+    // judgements means this process was not running in between.
+    const auto now = Clock::now();
+    if (now - judged_at_ > kResendAfter + kResendAfter / 2) awake_since_ = now;
+    judged_at_ = now;
     int have = heard.reports(step);
     for (const auto& uav : s.uavs)
       // A lost UAV is waited for again (bounded by the deadline) only once
@@ -209,7 +218,7 @@ bool GroundStation::collect_step(int step, double t) {
   // idempotent for an agent that holds them.
   for (auto resend = Clock::now() + kResendAfter;
        !reports_.wait_until(std::min(deadline, resend), all_in) && !interrupted_ && Clock::now() < deadline;
-       resend += kResendAfter) {
+       resend = Clock::now() + kResendAfter) {
     if (!opt_.realtime) command(CommandKind::kStep, step);
     send_threat_map_again();
     ++resends_;

@@ -181,6 +181,9 @@ class GroundStation {
   std::map<std::string, bool> was_active_;
   std::vector<msg::Threat> map_samples_;  // the current revision, as sent
   int resends_ = 0;                       // times the step's command and map went out again
+  // collect_step's judgements of silence: the last one, and since when this
+  // process has run without a gap (silent()).
+  Clock::time_point judged_at_{}, awake_since_{};
   std::vector<model::TrajectoryRow> rows_;
   std::map<int, msg::UavState> last_;
   struct LinkUse {
