@@ -13,7 +13,7 @@
 # (ground_station/operator_commands.h), or from --commands FILE.
 # Usage: deploy/run-local.sh SCENARIO OUTDIR [--domain N] [--realtime] [--commands FILE] [--rounds R]
 #                            [--round-timeout-ms MS] [--transport default|udp] [--no-reconfigure] [--mission HEX]
-#                            [--discovery] [--security DIR]
+#                            [--discovery] [--security DIR] [--join-timeout-s S]
 # Every process carries one mission identity (--mission, default: a random
 # one per run) and refuses samples of any other; a domain another mission
 # uses is refused by the ground station before anything flies, and then a
@@ -30,6 +30,9 @@
 # instead of multicast; every process is their client through
 # ROS_DISCOVERY_SERVER. A ROS_DISCOVERY_SERVER already set is used as is.
 # ROS_DOMAIN_ID, when set, pins the domain like --domain.
+# --join-timeout-s: how long every process waits for the others to be
+# discovered before the mission starts (default 60 s up to 24 UAVs, 300 s
+# up to 48, 1200 s beyond, said before the wait).
 # --security DIR: DDS Security with the keystore DIR (deploy/keystore.sh,
 # docs/security.md) for every process; every identity in it is checked
 # before anything starts.
@@ -50,12 +53,16 @@ if [ $# -lt 2 ]; then
 fi
 scenario="$1"; out="$2"; shift 2
 domain="${ROS_DOMAIN_ID:-}"; discovery=false; mission=""; mode=--lockstep; commands=-; rounds=(); round_count=3
-agent_timeout=(); station_timeout=(); transport=(); station_extra=(); security=()
+agent_timeout=(); station_timeout=(); transport=(); station_extra=(); security=(); join_s=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --domain)
       [[ $# -ge 2 && "$2" =~ ^[0-9]+$ && "$2" -le 232 ]] || { echo "error: --domain needs an integer in [0, 232]" >&2; exit 2; }
       domain="$2"; shift 2 ;;
+    --join-timeout-s)
+      [[ $# -ge 2 && "$2" =~ ^[0-9]+$ && "$2" -ge 1 && "$2" -le 3600 ]] ||
+        { echo "error: --join-timeout-s needs an integer in [1, 3600]" >&2; exit 2; }
+      join_s="$2"; shift 2 ;;
     --mission)
       [[ $# -ge 2 && "$2" =~ ^[0-9a-fA-F]{1,16}$ ]] || { echo "error: --mission needs 1 to 16 hex digits" >&2; exit 2; }
       mission="$2"; shift 2 ;;
@@ -116,6 +123,19 @@ for f in "${outputs[@]}"; do
 done
 
 [ -n "$mission" ] || mission=$(od -An -N8 -tx8 /dev/urandom | tr -d ' \n')
+# Discovery on one host grows steeply with the number of participants (each
+# agent's ~2N endpoints matched with every other's: docs/results.md,
+# "Discovery on one host"): a large formation is told so before the wait,
+# and waited for long enough.
+n_agents=$(wc -w <<< "$ids")
+if [ -z "$join_s" ]; then
+  if [ "$n_agents" -le 24 ]; then join_s=60; elif [ "$n_agents" -le 48 ]; then join_s=300; else join_s=1200; fi
+fi
+if [ "$n_agents" -gt 24 ]; then
+  echo "run-local: $n_agents agents on one host: DDS discovery takes long at this size (measured on 2 cores:" \
+       "24 agents 10 s, 48 agents 73 s, 64 agents 582 s; docs/results.md); waiting up to $join_s s for all" \
+       "to join (--join-timeout-s S to change)" >&2
+fi
 pinned_domain=$domain
 
 pids=()
@@ -182,7 +202,11 @@ interrupted() {
   stop_discovery
   exit 130
 }
-trap interrupted INT TERM
+# A closed terminal (HUP) stops the mission as Ctrl-C does; a closed pipe
+# on stdout or stderr (`run-local.sh ... | head`) must not kill the
+# launcher and orphan its agents: its messages are then lost, not fatal.
+trap interrupted INT TERM HUP
+trap '' PIPE
 if $discovery; then start_discovery; fi
 
 for attempt in 1 2 3 4 5; do
@@ -190,11 +214,12 @@ for attempt in 1 2 3 4 5; do
   echo "run-local: mission $mission on DDS domain $domain" >&2
   # Explicit stdin: a background job would otherwise read /dev/null.
   "$station_bin" --scenario "$scenario" --out "$out" $mode --domain "$domain" \
-    --mission "$mission" --commands "$commands" "${station_timeout[@]}" "${transport[@]}" "${station_extra[@]}" "${security[@]}" 0<&0 &
+    --mission "$mission" --commands "$commands" --join-timeout-s "$join_s" "${station_timeout[@]}" "${transport[@]}" \
+    "${station_extra[@]}" "${security[@]}" 0<&0 &
   gs=$!; pids+=("$gs")
   for id in $ids; do
     "$agent_bin" --scenario "$scenario" --id "$id" $mode --domain "$domain" --mission "$mission" \
-      "${rounds[@]}" "${agent_timeout[@]}" "${transport[@]}" "${security[@]}" </dev/null &
+      --join-timeout-s "$join_s" "${rounds[@]}" "${agent_timeout[@]}" "${transport[@]}" "${security[@]}" </dev/null &
     pids+=("$!")
   done
   status=0
