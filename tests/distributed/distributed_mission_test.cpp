@@ -51,6 +51,24 @@ fs::path commands_file(const std::string& name, const std::string& text) {
 
 // Bad input to the launcher and the two programs: exit code 2, a message,
 // and nothing written.
+// A formation too large to discover quickly on one host is said before the
+// wait, with how long the launcher will wait (here cut to 2 s: the station
+// then names how many agents appeared).
+TEST(DistributedMission, ALargeFormationIsToldBeforeTheWaitWhyItTakesLong) {
+  const fs::path file = kWork / "thirty.yaml", out = kWork / "thirty", log = kWork / "thirty.log";
+  ASSERT_EQ(shell(std::string(FORMATION_BUILD_DIR) + "/tools/formation_scenario --uavs 30 --duration 5 --out " +
+                  file.string() + " > /dev/null 2>&1"),
+            0);
+  EXPECT_NE(shell(run_local(file, out, "--join-timeout-s 2") + " > " + log.string() + " 2>&1"), 0);
+  const std::string text = file_text(log);
+  const size_t said = text.find("run-local: 30 agents on one host: DDS discovery takes long at this size");
+  ASSERT_NE(said, std::string::npos) << text;
+  EXPECT_NE(text.find("waiting up to 2 s for all to join"), std::string::npos) << text;
+  const size_t failed = text.find("agents appeared within 2 s (--join-timeout-s)");
+  ASSERT_NE(failed, std::string::npos) << text;
+  EXPECT_LT(said, failed) << "said after the wait, not before";
+}
+
 TEST(DistributedMission, BadCommandLinesAreRefusedWithoutOutput) {
   const std::string bin = FORMATION_BUILD_DIR;
   const fs::path out = kWork / "never-written";
@@ -74,6 +92,8 @@ TEST(DistributedMission, BadCommandLinesAreRefusedWithoutOutput) {
   EXPECT_EQ(shell(bin + "/agent/uav_agent --scenario " + short_scenario().string() + " --id 1 --mission xyz" + quiet), 2);
   EXPECT_EQ(shell(run_local(short_scenario(), out, "--mission 12345678901234567") + quiet), 2);
   EXPECT_EQ(shell(run_local(short_scenario(), out, "--commands /nonexistent/commands") + quiet), 2);
+  for (const char* join : {"0", "3601", "abc", "-5"})
+    EXPECT_EQ(shell(run_local(short_scenario(), out, std::string("--join-timeout-s ") + join) + quiet), 2) << join;
   EXPECT_EQ(shell(run_local(broken, out) + quiet), 2);
   // An OUTDIR that cannot be created is refused before anything starts.
   const fs::path a_file = kWork / "a-file";
