@@ -229,7 +229,8 @@ UavAgent::Joined UavAgent::wait_for_peers() {
     if (interrupted_) return Joined::kFailed;
     if (Clock::now() > deadline || mail_.stopped()) {
       spdlog::warn("the mission {} before this UAV could fly step 0: it was waiting for {}",
-                   mail_.stopped() ? "stopped" : "did not start within --join-timeout-s", mail_.step_wait(0));
+                   mail_.stopped() ? "stopped" : "did not start within --join-timeout-s",
+                   opt_.realtime ? std::string("the ground station's start") : mail_.step_wait(0));
       return Joined::kFailed;
     }
     // Step 0 opened, yet not this UAV's: say what it lacks.
