@@ -445,14 +445,16 @@ TEST(DistributedMission, TwoMissionsOnOneHostBothComplete) {
 // mission flies exactly as alone: its trajectory.csv is the in-process
 // swarm's, byte for byte (mixed data would give another trajectory and
 // twice the messages).
-// Two honest launches on one --domain, 1.5 s apart: exactly one flies.
-// Each announces when it joined; the later one yields (exit 4, naming the
-// other) and the earlier one flies to the end, refusing the other's samples.
+// Two honest launches on one --domain, 0.5 s apart, both still in their
+// start gates when they meet: exactly one flies. Each announces when it
+// joined; the later one yields (exit 4, naming the other) and the earlier
+// one flies to the end, refusing the other's samples. (300 s of flight: the
+// first is still on the domain whenever the second looks.)
 TEST(DistributedMission, OfTwoLaunchesOnOneDomainTheFirstFliesAndTheSecondYields) {
   const fs::path file = kWork / "crossing-two-launches.yaml";
   std::ofstream(file) << std::regex_replace(
       file_text(fs::path(FORMATION_PAPER_SCENARIO).parent_path() / "crossing.yaml"), std::regex("duration: 120"),
-      "duration: 20");
+      "duration: 300");
   const int domain = 90 + static_cast<int>(::getpid() % 10);
   const std::string on_domain = "--domain " + std::to_string(domain);
   const fs::path first = kWork / "launch-first", second = kWork / "launch-second";
@@ -462,7 +464,7 @@ TEST(DistributedMission, OfTwoLaunchesOnOneDomainTheFirstFliesAndTheSecondYields
                  ".log 2>&1; echo $? > " + out.string() + ".rc) &");
   };
   ASSERT_EQ(launch(first, "f1"), 0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
   ASSERT_EQ(launch(second, "f2"), 0);
   for (int i = 0; i < 1800 && !(fs::exists(first.string() + ".rc") && fs::exists(second.string() + ".rc")); ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
@@ -472,7 +474,7 @@ TEST(DistributedMission, OfTwoLaunchesOnOneDomainTheFirstFliesAndTheSecondYields
   EXPECT_NE(second_log.find("in use by another mission"), std::string::npos) << second_log;
   EXPECT_NE(second_log.find("of mission 00000000000000f1"), std::string::npos) << second_log;
   ASSERT_TRUE(fs::exists(first / "results.json")) << first_log;
-  EXPECT_EQ(results(first)["steps"], 20);
+  EXPECT_EQ(results(first)["steps"], 300);
   EXPECT_FALSE(fs::exists(second / "results.json")) << "the launch that yielded wrote results";
 }
 
