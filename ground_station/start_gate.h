@@ -38,7 +38,7 @@ StartVerdict wait_for_start(dds::Node& node, ReportCollector& collector, const s
                             const StartGateOptions& options, std::chrono::steady_clock::time_point joined,
                             const std::atomic<bool>& interrupted);
 
-// The domain is another mission's (Node::other_missions): nothing was flown.
+// The domain is another mission's, there first (Node::older_missions): nothing was flown.
 constexpr int kExitDomainInUse = 4;
 
 }  // namespace formation::ground_station

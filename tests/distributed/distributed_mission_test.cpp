@@ -439,12 +439,6 @@ TEST(DistributedMission, TwoMissionsOnOneHostBothComplete) {
   EXPECT_EQ(results(b)["steps"].get<int>(), 30);
 }
 
-// Another mission on the same domain: a second ground station refuses to
-// start there (exit 4, nothing flown); a participant of another mission that
-// turns up mid-flight has every sample refused and counted. The first
-// mission flies exactly as alone: its trajectory.csv is the in-process
-// swarm's, byte for byte (mixed data would give another trajectory and
-// twice the messages).
 // Two honest launches on one --domain, 0.5 s apart, both still in their
 // start gates when they meet: exactly one flies. Each announces when it
 // joined; the later one yields (exit 4, naming the other) and the earlier
@@ -478,6 +472,12 @@ TEST(DistributedMission, OfTwoLaunchesOnOneDomainTheFirstFliesAndTheSecondYields
   EXPECT_FALSE(fs::exists(second / "results.json")) << "the launch that yielded wrote results";
 }
 
+// Another mission on the same domain: a second ground station refuses to
+// start there (exit 4, nothing flown); a participant of another mission that
+// turns up mid-flight has every sample refused and counted. The first
+// mission flies exactly as alone: its trajectory.csv is the in-process
+// swarm's, byte for byte (mixed data would give another trajectory and
+// twice the messages).
 TEST(DistributedMission, AnotherMissionOnTheDomainIsRefusedAndNeverMixed) {
   // Four UAVs crossing (separation binds), 40 s: cheap enough under ASan.
   const fs::path file = kWork / "crossing-shared-domain.yaml";

@@ -138,11 +138,10 @@ class Node::Discovery : public fdds::DomainParticipantListener {
     std::lock_guard<std::mutex> lock(mutex_);
     return static_cast<int>(ours_seen_.size());
   }
-  // Participants of other missions that count, oldest first; with
-  // `older_only`, only those of missions that were on the domain before
+  // Participants that count of missions that were on the domain before
   // this one (its earliest participant joined earlier; a tie goes to the
-  // smaller mission id).
-  std::vector<std::string> others(bool older_only) const {
+  // smaller mission id), oldest first.
+  std::vector<std::string> older() const {
     std::lock_guard<std::mutex> lock(mutex_);
     std::map<std::string, long long> first_joined;  // by mission
     for (const Other& o : others_)
@@ -154,7 +153,7 @@ class Node::Discovery : public fdds::DomainParticipantListener {
     for (const Other& o : others_) {
       if (!counts(o)) continue;
       const long long theirs = first_joined.at(o.mission);
-      if (!older_only || theirs < ours_joined_ms_ || (theirs == ours_joined_ms_ && o.mission < ours_))
+      if (theirs < ours_joined_ms_ || (theirs == ours_joined_ms_ && o.mission < ours_))
         out.push_back(o.who);
     }
     return out;
@@ -177,8 +176,7 @@ class Node::Discovery : public fdds::DomainParticipantListener {
   std::atomic<bool> anyone_{false};
 };
 
-std::vector<std::string> Node::other_missions() const { return discovery_->others(false); }
-std::vector<std::string> Node::older_missions() const { return discovery_->others(true); }
+std::vector<std::string> Node::older_missions() const { return discovery_->older(); }
 bool Node::discovered_anyone() const { return discovery_->anyone(); }
 int Node::mission_participants() const { return discovery_->ours_seen(); }
 

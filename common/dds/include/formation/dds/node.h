@@ -253,13 +253,11 @@ class Node {
   // (RTPS headers, heartbeats and acknowledgements not counted).
   unsigned long long bytes_received() const { return bytes_received_; }
   // Participants of other formation missions discovered on this domain
-  // ("uav3 of mission 0f3a..."), oldest first. Each announces its mission
-  // and when it joined in its user data; under DDS Security only
-  // participants that authenticated count.
-  std::vector<std::string> other_missions() const;
-  // Those of them whose mission was on the domain before this one (its
-  // first participant joined earlier; a tie goes to the smaller id): of two
-  // missions launched on one domain, the later one yields.
+  // ("uav3 of mission 0f3a..."), oldest first, whose mission was on the
+  // domain before this one (its first participant joined earlier; a tie
+  // goes to the smaller id): of two missions launched on one domain, the
+  // later one yields. Each announces its mission and when it joined in its
+  // user data; under DDS Security only participants that authenticated count.
   std::vector<std::string> older_missions() const;
   // Whether any participant at all was discovered (a discovery server
   // counts): false through a discovery server that never answered.
