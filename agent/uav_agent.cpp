@@ -127,7 +127,17 @@ int UavAgent::run() {
     apply_threats();
     if (!fly_step(step)) return 1;
   }
+  wait_for_stop();
   return 0;
+}
+
+// The station stops the mission once it holds every last report. Until
+// then this agent stays: a writer deleted takes its unacknowledged samples
+// with it, and nothing follows the last report to repair its loss.
+void UavAgent::wait_for_stop() {
+  const auto end = Clock::now() + kStopPatience;
+  while (!mail_.stopped() && !interrupted_ && !ground_station_lost() && Clock::now() < end)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
 }
 
 planning::PlannerSettings UavAgent::planner_settings(const model::Scenario& s) {
@@ -243,7 +253,7 @@ UavAgent::Joined UavAgent::wait_for_peers() {
     if (step_0_opened) renew_threat_reader_if_stalled(0, *step_0_opened, renewed);
     // Before the start it has sent no command yet: only its writer's
     // liveliness says it went away.
-    if (command_reader_->ever_alive() && command_reader_->alive_writers() == 0) {
+    if (command_reader_->lapsed_after(mail_.ground_station_heard())) {
       spdlog::warn("ground station lost before the start; stopping");
       return Joined::kFailed;
     }
@@ -398,7 +408,7 @@ void UavAgent::fill_report(msg::UavState& m) {
 bool UavAgent::ground_station_lost() {
   const auto silent_for = Clock::now() - mail_.ground_station_heard();
   if (opt_.realtime) return silent_for > std::chrono::seconds(3);
-  return command_reader_->ever_alive() && command_reader_->alive_writers() == 0 && silent_for > kGroundStationGrace;
+  return command_reader_->lapsed_after(mail_.ground_station_heard()) && silent_for > kGroundStationGrace;
 }
 
 UavAgent::Clock::duration UavAgent::silence() const {

@@ -124,6 +124,9 @@ class UavAgent {
   static constexpr auto kGroundStationGrace = std::chrono::seconds(5);
   // A step that has not opened for this long is said, with what it waits for.
   static constexpr auto kStallReport = std::chrono::seconds(5);
+  // After the last step: waits for the station's stop, kStopPatience at most.
+  void wait_for_stop();
+  static constexpr auto kStopPatience = std::chrono::seconds(15);
 
   Clock::duration silence() const;
   // A threat sample: checked, then held by the mailbox (or refused, counted).

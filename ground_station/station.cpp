@@ -168,17 +168,17 @@ bool GroundStation::heard_since_lost(int id, const ReportCollector::View& heard)
   return lost == lost_at_.end() || (last && *last > lost->second);
 }
 
-// Not waited for: its state writer lost liveliness and none of its
-// reports came for a second (liveliness alone also lapses for a writer on
-// its topic that is not its agent's, or while this process was paused).
+// Not waited for: its state writer lost liveliness after its last report
+// and none of its reports came for a second (liveliness alone also lapses
+// for a writer on its topic that is not its agent's, for a participant
+// replaced by a successor, or while this process was paused).
 bool GroundStation::silent(int id, const ReportCollector::View& heard) const {
   // Judged only after a second of this process running: a station that was
   // itself paused (SIGSTOP, a starved host) finds every agent's liveliness
   // lapsed and every last report old, and must hear them first.
   if (Clock::now() - awake_since_ < std::chrono::seconds(1)) return false;
-  const auto* r = readers_.at(id);
-  if (!(r->ever_alive() && r->alive_writers() == 0)) return false;
   const auto last = heard.heard(id);
+  if (!readers_.at(id)->lapsed_after(last)) return false;
   return !last || Clock::now() - *last > std::chrono::seconds(1);
 }
 

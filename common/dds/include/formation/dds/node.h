@@ -15,6 +15,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <atomic>
+#include <chrono>
 #include <functional>
 #include <cstdint>
 #include <map>
@@ -162,8 +163,19 @@ class Reader : public fdds::DataReaderListener {
   void on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& status) override {
     alive_writers_ = status.alive_count;
     if (status.alive_count > 0) ever_alive_ = true;
+    if (status.alive_count == 0) lapsed_at_ = std::chrono::steady_clock::now().time_since_epoch().count();
   }
   int alive_writers() const { return alive_writers_; }
+  // A writer was alive, none is now, and the count fell to zero after
+  // `last_sample` (the last sample this side took from the writer; none:
+  // nullopt). A sample taken after the lapse proves a writer alive whatever
+  // the count says: liveliness callbacks run on more than one DDS thread
+  // (the liveliness protocol's, discovery's when a participant is removed),
+  // so a replaced participant's lapse can land after its successor's match.
+  bool lapsed_after(std::optional<std::chrono::steady_clock::time_point> last_sample) const {
+    if (!ever_alive_ || alive_writers_ != 0) return false;
+    return !last_sample || lapsed_at_.load() >= last_sample->time_since_epoch().count();
+  }
   // Writers this reader has matched. A writer's own match count does not
   // imply this side's: discovery runs on both sides apart, and a sample that
   // arrives before its reader knows the writer is dropped, left to the
@@ -191,6 +203,7 @@ class Reader : public fdds::DataReaderListener {
   std::atomic<unsigned long long>* bytes_;
   std::atomic<int> alive_writers_{0};
   std::atomic<bool> ever_alive_{false};
+  std::atomic<std::chrono::steady_clock::rep> lapsed_at_{0};  // steady clock, when the count last fell to 0
   std::atomic<int> deadline_misses_{0};
   std::atomic<bool> retired_{false};
 };
