@@ -58,6 +58,19 @@ void DdsExchange::send_state(const planning::StateMessage& state, const model::C
   m.sent(sent_ + 1);
   if (decorate_) decorate_(m);
   write(state_w_, m);
+  if (state.round < 0 && state.step >= 0) reports_[state.step] = m;
+}
+
+int DdsExchange::send_reports_again(int first) {
+  int sent = 0;
+  for (auto it = reports_.lower_bound(first); it != reports_.end() && it->first < first + dds::kReplayWindow; ++it, ++sent) {
+    // For the station alone: the recipients filter keeps it from the
+    // neighbours, which flew past that step long ago.
+    msg::UavState again = it->second;
+    again.recipients(dds::recipients_text(std::set<int>{}));
+    write(state_w_, again);
+  }
+  return sent;
 }
 
 void DdsExchange::send_round(const planning::PlanMessage& plan, const planning::PriceMessage& prices,

@@ -52,6 +52,11 @@ class DdsExchange final : public planning::Exchange {
                                               const Keep& keep) override;
 
   void decorate_states(Decorate decorate) { decorate_ = std::move(decorate); }
+  // This UAV's reports of steps first .. first + dds::kReplayWindow − 1
+  // again, as first sent (a resumed ground station asks for what it
+  // missed: the state stream is volatile, so a new reader hears none of its
+  // history). Returns how many.
+  int send_reports_again(int first);
   // Discovery: the peers all of whose endpoints with this UAV matched both
   // ways (its state reader, the round topics each way), and the readers
   // of this UAV's state (the ground station's among them).
@@ -88,6 +93,7 @@ class DdsExchange final : public planning::Exchange {
   std::map<int, dds::Reader<msg::RoundData>*> round_from_;                // by sender
   std::map<int, dds::Reader<msg::UavState>*> state_from_;                 // by sender
   std::set<int> late_;
+  std::map<int, msg::UavState> reports_;  // every report sent, by step
   Clock::time_point step_opened_ = Clock::now();
   unsigned long long sent_ = 0;
   double wait_s_ = 0, publish_s_ = 0, age_sum_ = 0;

@@ -17,6 +17,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "formation.h"
@@ -127,6 +128,8 @@ class Mailbox {
       if (!epoch_ns_) epoch_ns_ = c.epoch_ns();
     } else if (kind == dds::CommandKind::kAssign) {
       // Held in assignment_ above.
+    } else if (kind == dds::CommandKind::kReplay) {
+      replays_.push_back(c.step());
     } else {
       commands_.push_back({kind, c.step(), std::vector<int>(c.uavs().begin(), c.uavs().end()), c.value(),
                            c.assignment_epoch(), std::vector<int>(c.members().begin(), c.members().end())});
@@ -190,6 +193,12 @@ class Mailbox {
   bool stopped() {
     std::lock_guard lock(mutex_);
     return stop_;
+  }
+  // The first steps of the reports a resumed ground station asked for
+  // again since the last call ("replay").
+  std::vector<int> take_replays() {
+    std::lock_guard lock(mutex_);
+    return std::exchange(replays_, {});
   }
   // Takes the commands that apply at or before `step`, in the order sent.
   std::vector<PendingCommand> take_commands(int step) {
@@ -292,6 +301,7 @@ class Mailbox {
   unsigned long long threat_updates_ = 0, threat_updates_seen_ = 0;
   std::map<int, int> required_revision_;
   std::deque<PendingCommand> commands_;
+  std::vector<int> replays_;
   std::optional<long long> epoch_ns_;
   std::optional<msg::UavState> track_;
   AnnouncedAssignment assignment_;

@@ -82,6 +82,7 @@ int UavAgent::run() {
       std::this_thread::sleep_until(step_start(step));
       if (mail_.stopped()) return 0;
       note_ground_station();
+      send_reports_asked_for();
     } else {
       // The ground station drives time; it may have stopped (end or
       // Ctrl-C), or be gone for good (silent and its writer not alive).
@@ -136,8 +137,10 @@ int UavAgent::run() {
 // with it, and nothing follows the last report to repair its loss.
 void UavAgent::wait_for_stop() {
   const auto end = Clock::now() + kStopPatience;
-  while (!mail_.stopped() && !interrupted_ && !ground_station_lost() && Clock::now() < end)
+  while (!mail_.stopped() && !interrupted_ && !ground_station_lost() && Clock::now() < end) {
+    send_reports_asked_for();  // a resumed station may still lack some
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
 }
 
 planning::PlannerSettings UavAgent::planner_settings(const model::Scenario& s) {
@@ -303,6 +306,15 @@ void UavAgent::apply_assignment() {
 // Real time: a lost ground station does not stop the formation; it flies
 // on with the last threat map and takes up the station's commands again
 // when it is back (said once each way).
+// A resumed ground station asks for the reports it missed, a window at a
+// time, until it holds them all.
+void UavAgent::send_reports_asked_for() {
+  for (int first : mail_.take_replays()) {
+    const int sent = exchange_->send_reports_again(first);
+    spdlog::info("the ground station asked for the reports from step {}: {} sent again", first, sent);
+  }
+}
+
 void UavAgent::note_ground_station() {
   const bool lost = ground_station_lost();
   if (lost != ground_station_away_)

@@ -97,6 +97,7 @@ class UavAgent {
   // on with the last threat map and takes up the station's commands again
   // when it is back (said once each way).
   void note_ground_station();
+  void send_reports_asked_for();
 
   // A restarted agent: the mission's clock (the start epoch or the step
   // opened), the threat map and the assignment from the transient-local

@@ -224,6 +224,22 @@ for attempt in 1 2 3 4 5; do
   done
   status=0
   wait "$gs" || status=$?
+  # Real time: a ground station that died of a signal it was not sent (a
+  # crash, SIGKILL, the OOM killer) is started again after 3 s, as systemd's
+  # Restart=on-failure would, and takes the flying mission back (--resume,
+  # docs/faults.md); three times at most.
+  restarts=0
+  while [ "$mode" = --realtime ] && [ "$status" -gt 128 ] && [ "$status" -ne 130 ] && [ "$restarts" -lt 3 ]; do
+    restarts=$((restarts + 1))
+    echo "run-local: the ground station was killed by signal $((status - 128)); starting it again in 3 s to take the mission back (--resume)" >&2
+    sleep 3
+    "$station_bin" --scenario "$scenario" --out "$out" $mode --resume --domain "$domain" \
+      --mission "$mission" --commands "$commands" --join-timeout-s "$join_s" "${station_timeout[@]}" "${transport[@]}" \
+      "${station_extra[@]}" "${security[@]}" 0<&0 &
+    gs=$!; pids[0]=$gs
+    status=0
+    wait "$gs" || status=$?
+  done
   # 4: the domain is another mission's and nothing was flown: its agents
   # never started flying, stop them now; try another domain unless pinned.
   if [ "$status" -eq 4 ]; then

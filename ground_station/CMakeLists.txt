@@ -29,8 +29,8 @@ target_link_libraries(formation_dashboard PUBLIC nlohmann_json::nlohmann_json Th
 
 # The station's parts that need no DDS entity, unit-tested alone: the
 # report collector, the clock check, the sums of the agents' reports, the
-# trajectory journal.
-add_library(formation_station_parts STATIC clocks.cpp comms_totals.cpp report_collector.cpp trajectory_journal.cpp)
+# journals of trajectory.csv and events.csv.
+add_library(formation_station_parts STATIC clocks.cpp comms_totals.cpp journal.cpp report_collector.cpp station_record.cpp)
 target_include_directories(formation_station_parts PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(formation_station_parts PUBLIC formation::dds nlohmann_json::nlohmann_json
                       PRIVATE formation::compiler_options)
@@ -38,6 +38,7 @@ target_link_libraries(formation_station_parts PUBLIC formation::dds nlohmann_jso
 add_executable(ground_station
   main.cpp
   command_scheduler.cpp
+  resume.cpp
   results_writer.cpp
   start_gate.cpp
   station.cpp

@@ -23,10 +23,9 @@ void GroundStation::announce_assignment(int step, double t, const std::string& c
   model::Scenario next = timeline_.current();
   mission::apply_assignment(*a, next);
   timeline_.change_at(t, next);
-  events_.push_back({t, step, "reconfiguration", "epoch " + std::to_string(a->epoch) + " (" + cause + ")",
+  log_event({t, step, "reconfiguration", "epoch " + std::to_string(a->epoch) + " (" + cause + ")",
                      mission::describe(*a)});
-  spdlog::info("t = {} s: epoch {} ({}): {}", t, a->epoch, cause,
-               mission::describe(*a));
+  if (!replaying_) spdlog::info("t = {} s: epoch {} ({}): {}", t, a->epoch, cause, mission::describe(*a));
 }
 
 // Every threat of the current map, as revision `revision_`.
@@ -38,7 +37,8 @@ void GroundStation::publish_threat_map(double t) {
   for (size_t i = 0; i < s.threats.size(); ++i)
     map_samples_.push_back(formation::dds::to_msg(s.threats[i], t, static_cast<int>(i), revision_,
                                                   static_cast<int>(s.threats.size())));
-  for (const msg::Threat& sample : map_samples_) threats_->write(sample);
+  if (!replaying_)
+    for (const msg::Threat& sample : map_samples_) threats_->write(sample);
   for (const auto& threat : s.threats) was_active_[threat.id] = threat.active_at(t);
   // Threats that left the map: their instances stay on the topic (a newer
   // revision passes them over). Ending them (unregister_instance) stalled
@@ -112,7 +112,7 @@ void GroundStation::apply_command(const OperatorCommand& c, int step, double t, 
 }
 
 void GroundStation::apply_due_commands(int step, double t) {
-  take_operator_lines(step, t);
+  if (!replaying_) take_operator_lines(step, t);
   std::vector<OperatorCommand> later;
   model::Scenario next = timeline_.current();
   bool threats_changed = false;
@@ -128,8 +128,8 @@ void GroundStation::apply_due_commands(int step, double t) {
     const std::string source = source_of(c.where);
     try {
       apply_command(c, step, t, next, flying, threats_changed, reconfigured_by);
-      events_.push_back({t, step, source, c.text, "applied"});
-      spdlog::info("t = {} s: {}", t, c.text);
+      log_event({t, step, source, c.text, "applied"});
+      if (!replaying_) spdlog::info("t = {} s: {}", t, c.text);
     } catch (const OperatorCommandError& e) {
       refuse(step, t, source, c.text, c.where + ": " + e.what());
     }
@@ -143,7 +143,7 @@ void GroundStation::apply_due_commands(int step, double t) {
   for (const auto& [id, back] : membership_news_) {
     const std::string refusal = back ? faults_.rejoin(id) : faults_.lose(id);
     if (!refusal.empty()) continue;
-    events_.push_back({t, step, "ground_station", (back ? "rejoin " : "lost ") + std::to_string(id),
+    log_event({t, step, "ground_station", (back ? "rejoin " : "lost ") + std::to_string(id),
                        back ? "reports again" : "no report"});
     announce_assignment(step, t, (back ? "UAV " : "lost UAV ") + std::to_string(id) + (back ? " back" : ""));
   }
@@ -177,8 +177,8 @@ void GroundStation::refuse_unless(const std::string& refusal) {
 }
 
 void GroundStation::refuse(int step, double t, const std::string& source, const std::string& line, const std::string& why) {
-  spdlog::warn("command refused: {}", why);
-  events_.push_back({t, step, source, line, "refused: " + why});
+  if (!replaying_) spdlog::warn("command refused: {}", why);
+  log_event({t, step, source, line, "refused: " + why});
 }
 
 }  // namespace formation::ground_station

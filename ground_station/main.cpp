@@ -51,7 +51,12 @@ void add_options(CLI::App& app, CommandLine& cli) {
   app.add_option("--scenario", opt.scenario, "scenario YAML file")->required();
   app.add_option("--out", opt.out, "output directory")->required();
   auto* ls = app.add_flag("--lockstep", cli.lockstep, "drive simulated time (default)");
-  app.add_flag("--realtime", opt.realtime, "agents run on the wall clock; only observe")->excludes(ls);
+  auto* rt = app.add_flag("--realtime", opt.realtime, "agents run on the wall clock; only observe")->excludes(ls);
+  app.add_flag("--resume", opt.resume,
+               "real time: take back the running mission whose station stopped (a crash, a SIGKILL): OUTDIR's "
+               "station.json, trajectory.csv and events.csv are kept and continued, the agents send again the "
+               "reports it missed (docs/faults.md)")
+      ->needs(rt);
   formation::dds::add_participant_options(app, cli.participant,
                                "samples of another mission are refused, and a domain another mission uses is refused");
   app.add_option("--max-clock-skew-ms", opt.max_clock_skew_ms,
@@ -115,6 +120,12 @@ int main(int argc, char** argv) {
   opt.domain = joined->domain;
   opt.qos = joined->qos;
   opt.transport = joined->transport;
+  // A resumed station talks UDPv4 only (loopback on one host). Over shared
+  // memory, the agents' writers kept the killed station's port open and
+  // went on writing into it: in 2 of 7 resumed runs on one host the new
+  // station's readers heard nothing of some UAVs, and in none of 6 over
+  // UDP (docs/faults.md, "A ground station taken back").
+  if (opt.resume) opt.transport = formation::dds::Transport::kUdp;
   opt.mission = joined->mission;
   opt.security = joined->security;
   if (opt.dashboard)
@@ -154,9 +165,10 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
-    // A previous run's outputs are moved aside first: trajectory.csv is
-    // written as the mission flies (trajectory_journal.h).
-    model::prepare_output_dir(opt.out);
+    // A previous run's outputs are moved aside first: trajectory.csv and
+    // events.csv are written as the mission flies (journal.h). A resumed
+    // station continues them.
+    if (!opt.resume) model::prepare_output_dir(opt.out);
     formation::ground_station::GroundStation station(scenario, opt, g_interrupted);
     if (opt.commands == "-") station.read_commands_from(std::cin, true);
     else if (!opt.commands.empty()) station.read_commands_from(command_file, false);

@@ -73,7 +73,8 @@ void GroundStation::write_logs_after_verdict() const {
 }
 
 bool GroundStation::write_results(int completed, double wall) {
-  journal_.close();
+  trajectory_journal_.close();
+  event_journal_.close();
   // Late rows were appended after later steps: back into time order
   // (stable: a step's rows keep the file's order, late ones after).
   std::stable_sort(rows_.begin(), rows_.end(), [](const auto& a, const auto& b) { return a.t < b.t; });
@@ -89,7 +90,8 @@ bool GroundStation::write_results(int completed, double wall) {
   json["comms"] = totals.comms_json(completed, rejected_, node_.foreign_samples(), deadline_misses);
   json["comms"]["station_resends"] = resends_;
   json["step_time_ms"] = totals.step_time_json(completed);
-  json["real_time_factor"] = wall > 0 ? completed * s0.time.dt / wall : 0.0;
+  // (Of the steps this station collected: a resumed one's wall time began later.)
+  json["real_time_factor"] = wall > 0 ? (completed - first_step_) * s0.time.dt / wall : 0.0;
   json["mode"] = opt_.realtime ? "realtime" : "lockstep";
   json["clocks"] = clock_figures(reports_.clock_samples(), opt_.max_clock_skew_ms);
   if (opt_.realtime && json["clocks"]["max_abs_offset_ms"].get<double>() > opt_.max_clock_skew_ms)
@@ -104,6 +106,20 @@ bool GroundStation::write_results(int completed, double wall) {
   json["faults"] = fault_figures();
   json["threat_map_changes"] = timeline_.changes();
   json["events"] = static_cast<int>(events_.size());
+  // A station that took the mission back: from which step, and how many of
+  // the rows its predecessor missed came from the reports sent again.
+  if (resumed_) {
+    int missing = 0;
+    const int from = resumed_->from_step, to = resumed_->at_step;
+    for (int step = from; step < to; ++step)
+      for (const auto& uav : s0.uavs) missing += !logged_.count({step, uav.id}) && !faults_.killed().count(uav.id);
+    json["resumed"] = {{"at_step", to},
+                       {"from_step", from},
+                       {"rows_before", resumed_->rows_at_start},
+                       {"rows_recovered", resumed_->rows_recovered},
+                       {"rows_still_missing", missing},
+                       {"replay_commands", resumed_->asks}};
+  }
   write_logs(json);
   const std::filesystem::path out(opt_.out);
   std::printf("%s (distributed, %s): %d steps in %.2f s wall (%.0fx real time); P_r %.3f, P_m %.3f, energy %.4g J, "

@@ -21,7 +21,9 @@ using formation::dds::CommandKind;
 GroundStation::GroundStation(const model::Scenario& s, const Options& opt, const std::atomic<bool>& interrupted)
     : opt_(opt), timeline_(s), interrupted_(interrupted), reports_(interrupted),
       node_("ground_station", opt.qos, opt.domain, opt.mission, opt.transport, opt.security),
-      faults_(timeline_.initial(), opt.reconfigure), journal_((std::filesystem::path(opt.out) / "trajectory.csv").string()) {
+      faults_(timeline_.initial(), opt.reconfigure),
+      trajectory_journal_((std::filesystem::path(opt.out) / "trajectory.csv").string(), model::trajectory_csv_header()),
+      event_journal_((std::filesystem::path(opt.out) / "events.csv").string(), mission::events_csv_header()) {
   flown_[0] = timeline_.initial();
   node_.set_minimum_deadline(3.0 * s.time.dt);
   commands_ = node_.writer(formation::dds::command_topic());
@@ -65,32 +67,41 @@ int GroundStation::run() {
     if (opt_.dashboard_options.token.empty()) spdlog::info("dashboard {}", dashboard_->page_url());
     else spdlog::info("dashboard {} (the token given with --dashboard-token is required)", dashboard_->url());
   }
-  publish_threat_map(0.0);
   spdlog::info("mission {} on DDS domain {}", formation::dds::to_hex(opt_.mission),
                opt_.domain);
-  const auto joined = Clock::now();
-  const StartVerdict verdict = wait_for_start(
-      node_, reports_, [this] { return std::min(commands_->matched(), threats_->matched()); },
-      {n, opt_.join_timeout_s, opt_.realtime, opt_.max_clock_skew_ms, opt_.domain}, joined, interrupted_);
-  if (!verdict.start()) {
-    spdlog::error("{}", verdict.why);
-    command(CommandKind::kStop, -1);
-    return verdict.exit_code;
+  if (opt_.resume) {
+    const auto from = resume();
+    if (!from) return 2;
+    first_step_ = *from;
+  } else {
+    publish_threat_map(0.0);
+    const auto joined = Clock::now();
+    const StartVerdict verdict = wait_for_start(
+        node_, reports_, [this] { return std::min(commands_->matched(), threats_->matched()); },
+        {n, opt_.join_timeout_s, opt_.realtime, opt_.max_clock_skew_ms, opt_.domain}, joined, interrupted_);
+    if (!verdict.start()) {
+      spdlog::error("{}", verdict.why);
+      command(CommandKind::kStop, -1);
+      return verdict.exit_code;
+    }
+    // (The hellos came within the second of discovery the station waits at least.)
+    spdlog::info("mission start: {} agents heard; the last hello {:.2f} s after the station joined", n,
+                 std::chrono::duration<double>(reports_.last_hello() - joined).count());
+    if (opt_.realtime) {
+      // Step 0 starts half a second from now on everyone's system clock.
+      epoch_ = std::chrono::system_clock::now() + std::chrono::milliseconds(500);
+      epoch_ns_ = std::chrono::duration_cast<std::chrono::nanoseconds>(epoch_.time_since_epoch()).count();
+      // What a successor needs to take the mission back (resume.cpp).
+      write_station_record((std::filesystem::path(opt_.out) / "station.json").string(),
+                           {opt_.mission, formation::dds::mission_of_text(opt_.scenario_text), epoch_ns_});
+      command(CommandKind::kStart, 0, {}, epoch_ns_);
+    }
   }
   const auto start = Clock::now();
-  // (The hellos came within the second of discovery the station waits at least.)
-  spdlog::info("mission start: {} agents heard; the last hello {:.2f} s after the station joined", n,
-               std::chrono::duration<double>(reports_.last_hello() - joined).count());
-  if (opt_.realtime) {
-    // Step 0 starts half a second from now on everyone's system clock.
-    epoch_ = std::chrono::system_clock::now() + std::chrono::milliseconds(500);
-    epoch_ns_ = std::chrono::duration_cast<std::chrono::nanoseconds>(epoch_.time_since_epoch()).count();
-    command(CommandKind::kStart, 0, {}, epoch_ns_);
-  }
   const int steps = s0.time.steps();
-  int completed = 0;
+  int completed = first_step_;
   log::Progress progress(steps, s0.time.dt);
-  for (int step = 0; step < steps && !interrupted_; ++step) {
+  for (int step = first_step_; step < steps && !interrupted_; ++step) {
     const double t = step * s0.time.dt;
     if (opt_.realtime) std::this_thread::sleep_until(epoch_ + std::chrono::duration_cast<std::chrono::system_clock::duration>(
                                                                     std::chrono::duration<double>(t)));
@@ -105,6 +116,7 @@ int GroundStation::run() {
       send_threat_map_again();
     }
     if (!opt_.realtime) command(CommandKind::kStep, step);
+    if (resumed_) ask_for_missing_reports(step);
     if (!collect_step(step, t)) break;
     completed = step + 1;
     publish_dashboard(step, t, start, false);
@@ -114,6 +126,18 @@ int GroundStation::run() {
     if (static_cast<int>(faults_.killed().size()) == n ||
         (!opt_.realtime && static_cast<int>(faults_.lost().size() + faults_.killed().size()) == n))
       break;
+  }
+  // Taken back late in the mission: the reports it still lacks may come
+  // after the last step, while the agents wait for the stop.
+  for (const auto until = Clock::now() + std::chrono::seconds(5);
+       resumed_ && !interrupted_ && Clock::now() < until && ask_for_missing_reports(steps + 1);) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    const auto late = log_late(reports_.take(steps).late);
+    trajectory_journal_.append([&] {
+      std::vector<std::string> lines;
+      for (const auto& r : late) lines.push_back(model::trajectory_csv_line(r));
+      return lines;
+    }());
   }
   command(CommandKind::kStop, -1);
   if (completed > 0) publish_dashboard(completed - 1, (completed - 1) * s0.time.dt, start, true);
@@ -126,6 +150,7 @@ int GroundStation::run() {
 
 void GroundStation::command(formation::dds::CommandKind kind, int step, std::vector<int> uavs, long long epoch_ns,
              double value) {
+  if (replaying_) return;
   msg::Command c;
   c.seq(seq_++);
   c.kind(formation::dds::to_wire(kind));
@@ -259,25 +284,43 @@ bool GroundStation::collect_step(int step, double t) {
     tracks_->write(m);
     for (const auto& l : m.links()) links_.push_back({t, uav.id, l.neighbour(), l.distance()});
   }
-  // Reports that came after their step was collected (the station's link
-  // was down, the agent late): the UAV flew that step, so it is logged.
-  std::vector<model::TrajectoryRow> late;
-  for (const auto& [at, of_step] : collected.late)
-    for (const auto& [id, m] : of_step) {
-      if (logged_.count({at, id}) || faults_.killed().count(id)) continue;
-      logged_.insert({at, id});
-      late.push_back(row_of(m, s.uavs[s.uav_index(id)], at * s.time.dt));
-      rows_.push_back(late.back());
-      ++late_rows_[id];
-    }
+  const std::vector<model::TrajectoryRow> late = log_late(collected.late);
   // On disk before the next step: a killed station leaves every step it logged.
-  journal_.append(now);
-  journal_.append(late);
+  std::vector<std::string> lines;
+  for (const auto& r : now) lines.push_back(model::trajectory_csv_line(r));
+  for (const auto& r : late) lines.push_back(model::trajectory_csv_line(r));
+  trajectory_journal_.append(lines);
   // Connectivity of this step, for anyone who listens.
   const auto series = model::connectivity_series(s, now);
   if (series.empty()) return true;
   connectivity_->write(formation::dds::to_msg(step, t, series.back()));
   return true;
+}
+
+// Reports that came after their step was collected (the station's link
+// was down, the agent late, the station itself away): the UAV flew that
+// step, so it is logged.
+std::vector<model::TrajectoryRow> GroundStation::log_late(const std::map<int, std::map<int, msg::UavState>>& late) {
+  const model::Scenario& s = timeline_.current();
+  std::vector<model::TrajectoryRow> rows;
+  for (const auto& [at, of_step] : late)
+    for (const auto& [id, m] : of_step) {
+      const int u = s.uav_index(id);
+      if (u < 0 || logged_.count({at, id}) || faults_.killed().count(id)) continue;
+      logged_.insert({at, id});
+      rows.push_back(row_of(m, s.uavs[u], at * s.time.dt));
+      rows_.push_back(rows.back());
+      // Steps the station before missed: not late to this one.
+      if (resumed_ && at < resumed_->at_step) ++resumed_->rows_recovered;
+      else ++late_rows_[id];
+    }
+  return rows;
+}
+
+void GroundStation::log_event(mission::MissionEvent event) {
+  if (replaying_) return;  // resume(): the events are the journal's
+  event_journal_.append({mission::events_csv_line(event)});
+  events_.push_back(std::move(event));
 }
 
 }  // namespace formation::ground_station

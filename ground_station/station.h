@@ -32,7 +32,8 @@
 #include "formation/mission/fault_state.h"
 #include "operator_commands.h"
 #include "report_collector.h"
-#include "trajectory_journal.h"
+#include "journal.h"
+#include "station_record.h"
 
 namespace formation::ground_station {
 
@@ -52,6 +53,9 @@ struct Options {
   std::optional<formation::dds::Credentials> security;
   bool dashboard = true;
   DashboardOptions dashboard_options;
+  // Real time: take over the running mission whose station stopped
+  // (OUTDIR's station.json, trajectory.csv and events.csv; resume.cpp).
+  bool resume = false;
 };
 
 // Operator lines, read on their own thread so a silent stdin never blocks the clock.
@@ -83,6 +87,15 @@ class GroundStation {
   void read_commands_from(std::istream& in, bool follow);
 
   int run();
+
+  // How a resumed station took its mission back (results.json "resumed").
+  struct Resumption {
+    int at_step = 0;      // the first step this station collected
+    int from_step = 0;    // the first step some UAV had no row of when it started
+    int rows_at_start = 0;
+    int rows_recovered = 0;  // rows of steps before at_step logged from reports sent again
+    int asks = 0;            // "replay" commands sent
+  };
 
  private:
   // Reports of a step outstanding this long: its command and map go again.
@@ -154,6 +167,24 @@ class GroundStation {
   // Returns false when interrupted before the step's reports were in: the
   // step is not counted as flown, and nobody is marked lost for it.
   bool collect_step(int step, double t);
+  // Rows of reports that came after their step was collected.
+  std::vector<model::TrajectoryRow> log_late(const std::map<int, std::map<int, msg::UavState>>& late);
+
+  // An event into events_ and onto disk at once (the event journal).
+  void log_event(mission::MissionEvent event);
+
+  // --resume (resume.cpp): the record, the rows and the events the
+  // station before left, its decisions replayed without a sample sent;
+  // the step to go on from, or nullopt with the error said.
+  std::optional<int> resume();
+  // The steps 0 .. `until` − 1 as the station before flew them, from its
+  // events: the operator's commands and the UAVs lost and back at the step
+  // they took effect, the scenario's faults and threat windows as due.
+  void replay_decisions(const std::vector<mission::MissionEvent>& events, int until);
+  // Asks the agents for the reports of the first step below `step` − 1
+  // that some UAV has no row of (a window of them at a time, each window a
+  // few times at most); false when none is missing.
+  bool ask_for_missing_reports(int step);
 
   // Writes the logs and results.json; false when the flight broke a safety
   // figure (results_writer.cpp).
@@ -205,7 +236,12 @@ class GroundStation {
   std::chrono::system_clock::time_point epoch_;
   int seq_ = 0, revision_ = -1;
   std::vector<model::TrajectoryRow> step_rows_;  // the last step collected
-  TrajectoryJournal journal_;                    // trajectory.csv as the mission flies
+  Journal trajectory_journal_;                   // trajectory.csv as the mission flies
+  Journal event_journal_;                        // events.csv as the mission flies
+  bool replaying_ = false;                       // resume(): decisions only, no sample written
+  int first_step_ = 0;                           // the first step this station collects
+  std::optional<Resumption> resumed_;
+  std::map<int, int> replay_asks_;               // first step of a window → times asked
   std::atomic<int> dashboard_commands_{0};
   // Last: its server threads call into the members above, so it goes first.
   std::unique_ptr<Dashboard> dashboard_;

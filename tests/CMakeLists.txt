@@ -73,7 +73,7 @@ endif()
 
 if(FORMATION_BUILD_TESTS)
   add_executable(ground_station_tests ground_station/operator_commands_test.cpp ground_station/station_parts_test.cpp
-    ground_station/trajectory_journal_test.cpp)
+    ground_station/journal_test.cpp)
   target_compile_definitions(ground_station_tests PRIVATE
     FORMATION_PAPER_SCENARIO="${PROJECT_SOURCE_DIR}/deploy/scenarios/paper-six-uav.yaml")
   target_link_libraries(ground_station_tests PRIVATE

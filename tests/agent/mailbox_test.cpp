@@ -129,6 +129,29 @@ TEST(Mailbox, CommandsComeDueAtTheirStep) {
   EXPECT_TRUE(box.take_commands(8).empty());
 }
 
+// A resumed station's "replay": taken at once, whatever the step, and
+// never among the commands due at a step; a malformed one is refused.
+TEST(Mailbox, AReplayIsTakenAtOnceAndAMalformedOneRefused) {
+  Mailbox box;
+  msg::Command replay;
+  replay.kind("replay");
+  replay.step(40);
+  box.put_command(replay);
+  replay.step(72);
+  box.put_command(replay);
+  EXPECT_TRUE(box.take_commands(100).empty());
+  EXPECT_EQ(box.take_replays(), (std::vector<int>{40, 72}));
+  EXPECT_TRUE(box.take_replays().empty());
+  msg::Command bad = replay;
+  bad.step(-1);
+  box.put_command(bad);
+  bad.step(3);
+  bad.uavs({2});
+  box.put_command(bad);
+  EXPECT_TRUE(box.take_replays().empty());
+  EXPECT_EQ(box.refused_commands(), 2u);
+}
+
 }  // namespace
 
 namespace {

@@ -590,6 +590,37 @@ TEST(DistributedMission, RealTimeModeFlysOnTheWallClock) {
   EXPECT_EQ(r["collisions"], 0);
   // Six 1 s periods cannot pass in less than five seconds of wall time.
   EXPECT_GE(wall, 5.0);
+
+  // --resume takes back only this mission while it flies: refused (exit 2,
+  // the file and the reason said) with the outputs left as they were.
+  const fs::path out = kWork / "run-realtime", file = kWork / "paper-6.yaml";
+  const std::string trajectory = file_text(out / "trajectory.csv"), events = file_text(out / "events.csv");
+  const std::string record = file_text(out / "station.json");
+  const nlohmann::json json = nlohmann::json::parse(record);
+  const fs::path log = kWork / "resume-refused.log";
+  const auto resume = [&](const std::string& mission) {
+    return shell(std::string(FORMATION_BUILD_DIR) + "/ground_station/ground_station --scenario " + file.string() +
+                 " --out " + out.string() + " --realtime --resume --no-dashboard --commands '' --mission " + mission +
+                 " --domain 230 > " + log.string() + " 2>&1");
+  };
+  const std::string own = json["mission"].get<std::string>();
+  EXPECT_EQ(resume(own), 2);
+  EXPECT_NE(file_text(log).find("nothing to take back"), std::string::npos) << file_text(log);
+  EXPECT_EQ(resume("abc"), 2);
+  EXPECT_NE(file_text(log).find("not this launch's 0000000000000abc"), std::string::npos) << file_text(log);
+  std::ofstream(out / "station.json") << "{\"mission\": \"" << own << "\", \"epoch_ns\": 17}\n";
+  EXPECT_EQ(resume(own), 2);
+  EXPECT_NE(file_text(log).find("scenario_hash: missing"), std::string::npos) << file_text(log);
+  fs::remove(out / "station.json");
+  EXPECT_EQ(resume(own), 2);
+  EXPECT_NE(file_text(log).find("station.json: cannot open"), std::string::npos) << file_text(log);
+  EXPECT_EQ(file_text(out / "trajectory.csv"), trajectory);
+  EXPECT_EQ(file_text(out / "events.csv"), events);
+  EXPECT_EQ(shell(std::string(FORMATION_BUILD_DIR) + "/ground_station/ground_station --scenario " + file.string() +
+                  " --out " + out.string() + " --resume > " + log.string() + " 2>&1"),
+            2)
+      << "lockstep";
+  EXPECT_NE(file_text(log).find("--resume requires --realtime"), std::string::npos) << file_text(log);
 }
 
 TEST(DistributedMission, BadFaultCommandsAreRefusedInTheEventLog) {

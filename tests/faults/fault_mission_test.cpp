@@ -7,8 +7,11 @@
 // printed for docs/faults.md, never asserted (tests do not assert wall time).
 #include <unistd.h>
 
+#include <cstdio>
+
 #include <chrono>
 #include <fstream>
+#include <random>
 #include <set>
 #include <thread>
 
@@ -18,14 +21,21 @@ namespace {
 using namespace formation::test;
 namespace fs = std::filesystem;
 
+// The pid of the one process whose command line matches `pattern`
+// (pgrep -f), or 0. Read through a pipe: the fault tests run side by side,
+// and a file shared between them was once read while another wrote it.
+int pid_of(const std::string& pattern) {
+  FILE* pipe = ::popen(("pgrep -f '" + pattern + "'").c_str(), "r");
+  if (!pipe) return 0;
+  int pid = 0;
+  if (std::fscanf(pipe, "%d", &pid) != 1) pid = 0;
+  ::pclose(pipe);
+  return pid;
+}
+
 // The pid of one agent of the mission flown from `file`, or 0.
 int agent_pid(const fs::path& file, int id) {
-  const fs::path out = kWork / "pid.txt";
-  shell("pgrep -f '[u]av_agent --scenario " + file.string() + " --id " + std::to_string(id) + " ' > " + out.string());
-  std::ifstream in(out);
-  int pid = 0;
-  in >> pid;
-  return pid;
+  return pid_of("[u]av_agent --scenario " + file.string() + " --id " + std::to_string(id) + " ");
 }
 
 // Launches `command` in the background; returns the file its exit code goes to.
@@ -150,6 +160,47 @@ TEST(RealTimeFaults, ASigkilledAgentRestartedWithRejoinIsBackInFormation) {
   EXPECT_EQ(o.epochs, 2) << "out of the formation and back in";
   std::printf("[ figures ] SIGKILL + --rejoin: lost at step %d, back at step %d (killed ~8.5 s in, restarted 2 s later)\n",
               o.lost_step, o.back_step);
+}
+
+// The ground station SIGKILLed at a random moment of a real-time mission:
+// the launcher starts it again 3 s later with --resume, and it takes the
+// mission back. trajectory.csv holds every UAV at every step, those flown
+// while no station listened included: the agents send them again.
+TEST(RealTimeFaults, AKilledGroundStationIsStartedAgainAndTakesTheMissionBack) {
+  const fs::path file = scenario("station-resume", 30);
+  const fs::path out = kWork / "station-resume", log = kWork / "station-resume.log";
+  const fs::path rc = launch("station-resume", run_local(file, out, "--realtime") + " > " + log.string() + " 2>&1");
+  ASSERT_TRUE(wait_for_text(log, "mission start", 60)) << file_text(log);
+  std::mt19937 random(std::random_device{}());
+  const int after_ms = 2000 + static_cast<int>(random() % 14000);  // 2 to 16 s into the 30 s mission
+  std::this_thread::sleep_for(std::chrono::milliseconds(after_ms));
+  const int pid = pid_of("[g]round_station --scenario " + file.string() + " --out " + out.string() + " ");
+  ASSERT_GT(pid, 0);
+  kill(pid, SIGKILL);
+  EXPECT_EQ(wait_rc(rc, 120), 0) << file_text(log);
+  EXPECT_NE(file_text(log).find("ground station was killed by signal 9; starting it again in 3 s"), std::string::npos)
+      << file_text(log);
+  expect_complete_and_safe(out, 30, 6);
+  const Csv t = read_csv(out / "trajectory.csv");
+  EXPECT_EQ(t.rows.size(), 30u * 6u) << "a UAV-step missing";
+  const auto r = results(out);
+  ASSERT_TRUE(r.contains("resumed")) << r.dump(2);
+  const auto& resumed = r["resumed"];
+  EXPECT_EQ(resumed["rows_still_missing"].get<int>(), 0) << resumed.dump();
+  EXPECT_GT(resumed["at_step"].get<int>(), 0);
+  EXPECT_EQ(resumed["rows_before"].get<int>() + resumed["rows_recovered"].get<int>() +
+                6 * (30 - resumed["at_step"].get<int>()),
+            30 * 6)
+      << resumed.dump();
+  EXPECT_TRUE(r["lost_uavs"].empty()) << r["lost_uavs"].dump();
+  bool said = false;
+  const Csv events = read_csv(out / "events.csv");
+  for (const auto& row : events.rows) said = said || row[events.column("command")] == "resume";
+  EXPECT_TRUE(said) << "no resume in events.csv";
+  std::printf("[ figures ] station SIGKILL %.1f s after the start, again 3 s later: taken back at step %d; rows "
+              "on disk %d, sent again %d, asked %d times\n",
+              after_ms / 1000.0, resumed["at_step"].get<int>(), resumed["rows_before"].get<int>(),
+              resumed["rows_recovered"].get<int>(), resumed["replay_commands"].get<int>());
 }
 
 TEST(RealTimeFaults, ASigstoppedAgentCatchesUpAndIsTakenBack) {

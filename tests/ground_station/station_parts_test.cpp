@@ -4,10 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <fstream>
 
 #include "clocks.h"
 #include "comms_totals.h"
 #include "report_collector.h"
+#include "station_record.h"
 
 namespace formation::ground_station {
 namespace {
@@ -98,6 +100,32 @@ TEST(CommsTotals, SumTheAgentsLastReports) {
   EXPECT_EQ(planned["link_fallbacks"].get<unsigned long long>(), 3u);
   EXPECT_EQ(planned["state_misses"].get<unsigned long long>(), 1u);
   EXPECT_DOUBLE_EQ(planned["max_split_shortfall_m"].get<double>(), 1.5);
+}
+
+// station.json: what a successor needs reads back, and what is not a
+// record is refused with the file's name and the field.
+TEST(StationRecord, ReadsBackAndRefusesWhatIsNotARecord) {
+  const std::string path = ::testing::TempDir() + "station-record-test.json";
+  write_station_record(path, {0x5eedULL, 0xabcdef0123456789ULL, 1760000000123456789LL});
+  const StationRecord back = read_station_record(path);
+  EXPECT_EQ(back.mission, 0x5eedULL);
+  EXPECT_EQ(back.scenario_hash, 0xabcdef0123456789ULL);
+  EXPECT_EQ(back.epoch_ns, 1760000000123456789LL);
+  const auto refusal = [&](const std::string& text) {
+    std::ofstream(path, std::ios::trunc) << text;
+    try {
+      read_station_record(path);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(refusal("{").find("not JSON"), std::string::npos);
+  EXPECT_NE(refusal(R"({"mission": "xyz", "scenario_hash": "1", "epoch_ns": 5})").find("mission"), std::string::npos);
+  EXPECT_NE(refusal(R"({"mission": "1", "scenario_hash": "1", "epoch_ns": -5})").find("epoch_ns"), std::string::npos);
+  EXPECT_NE(refusal(R"({"mission": "1", "epoch_ns": 5})").find("scenario_hash"), std::string::npos);
+  EXPECT_NE(refusal("{}").find(path), std::string::npos);
+  EXPECT_THROW(read_station_record(path + ".missing"), std::runtime_error);
 }
 
 }  // namespace

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include "paper_scenario.h"
 
 namespace formation::mission {
@@ -88,6 +90,36 @@ TEST(Radio, LosesSamplesDeterministicallyAtTheRateAsked) {
   a.set_loss_all(0.0);
   EXPECT_FALSE(a.drops(4, 3, Channel::kPrices, 5, 1)) << "loss all clears the per-link values";
   EXPECT_THROW(a.set_loss(1, 2, 2.0), std::invalid_argument);
+}
+
+// events.csv reads back as written (a successor station replays it), and a
+// line that does not parse is named.
+TEST(EventsCsv, ReadsBackAsWrittenAndNamesABadLine) {
+  const std::string path = ::testing::TempDir() + "events-test.csv";
+  const std::vector<MissionEvent> events = {{0, 0, "scenario", "at 0 set_loss all 0.1", "applied"},
+                                            {12.5, 12, "operator", "add radar r9 at 1000,200 range 800", "applied"},
+                                            {13, 13, "ground_station", "lost 4", "no report"},
+                                            {14, 14, "dashboard", "cut 1 \"2\", 3", "refused: two UAV ids"}};
+  write_events_csv(path, events);
+  const auto back = read_events_csv(path);
+  ASSERT_EQ(back.size(), events.size());
+  for (size_t i = 0; i < events.size(); ++i) {
+    EXPECT_DOUBLE_EQ(back[i].t, events[i].t);
+    EXPECT_EQ(back[i].step, events[i].step);
+    EXPECT_EQ(back[i].source, events[i].source);
+    EXPECT_EQ(back[i].command, events[i].command);
+    EXPECT_EQ(back[i].outcome, events[i].outcome);
+  }
+  {
+    std::ofstream out(path, std::ios::app);
+    out << "15,x,operator,\"kill 2\",\"applied\"\n";
+  }
+  try {
+    read_events_csv(path);
+    FAIL() << "a step that is not a number was read";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("line 6"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

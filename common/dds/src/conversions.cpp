@@ -285,13 +285,14 @@ const char* to_wire(CommandKind kind) {
     case CommandKind::kRestore: return "restore";
     case CommandKind::kLoss: return "loss";
     case CommandKind::kAssign: return "assign";
+    case CommandKind::kReplay: return "replay";
   }
   return "?";
 }
 
 std::optional<CommandKind> command_kind_from_wire(const std::string& text) {
   for (CommandKind k : {CommandKind::kStep, CommandKind::kStop, CommandKind::kStart, CommandKind::kKill,
-                        CommandKind::kCut, CommandKind::kRestore, CommandKind::kLoss, CommandKind::kAssign})
+                        CommandKind::kCut, CommandKind::kRestore, CommandKind::kLoss, CommandKind::kAssign, CommandKind::kReplay})
     if (text == to_wire(k)) return k;
   return std::nullopt;
 }
@@ -309,7 +310,7 @@ std::string check_command(const msg::Command& c) {
     if (c.uavs().size() != need) return what + ": needs " + std::to_string(need) + " UAV ids";
   }
   if (c.uavs().size() == 2 && c.uavs()[0] == c.uavs()[1]) return what + ": a link needs two different UAVs";
-  if (*k == CommandKind::kStep && c.step() < 0) return what + ": step before 0";
+  if ((*k == CommandKind::kStep || *k == CommandKind::kReplay) && c.step() < 0) return what + ": step before 0";
   if (c.assignment_epoch() < 0) return what + ": negative assignment epoch";
   if (*k == CommandKind::kAssign) {
     if (c.step() < 0) return what + ": step before 0";

@@ -1,6 +1,10 @@
 #include "formation/mission/fault_state.h"
 
+#include <cmath>
+#include <cstring>
+#include <fstream>
 #include <sstream>
+#include <stdexcept>
 
 #include "formation/model/metrics.h"
 
@@ -16,13 +20,51 @@ std::string number(double p) {
 }  // namespace
 
 
-void write_events_csv(const std::string& path, const std::vector<MissionEvent>& events) {
+const char* events_csv_header() { return "t,step,source,command,outcome\n"; }
+
+std::string events_csv_line(const MissionEvent& e) {
   std::ostringstream text;
-  text << "t,step,source,command,outcome\n";
-  for (const auto& e : events)
-    text << e.t << "," << e.step << "," << e.source << "," << model::csv_quoted(e.command) << "," << model::csv_quoted(e.outcome)
-         << "\n";
-  model::write_text_atomically(path, text.str());
+  text << e.t << "," << e.step << "," << e.source << "," << model::csv_quoted(e.command) << ","
+       << model::csv_quoted(e.outcome) << "\n";
+  return text.str();
+}
+
+void write_events_csv(const std::string& path, const std::vector<MissionEvent>& events) {
+  std::string text = events_csv_header();
+  for (const auto& e : events) text += events_csv_line(e);
+  model::write_text_atomically(path, text);
+}
+
+std::vector<MissionEvent> read_events_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open");
+  std::string line;
+  const std::string header = std::string(events_csv_header()).substr(0, std::strlen(events_csv_header()) - 1);
+  if (!std::getline(in, line) || line != header)
+    throw std::runtime_error(path + ": expected the header '" + header + "', got '" + line + "'");
+  std::vector<MissionEvent> out;
+  for (size_t number_of_line = 2; std::getline(in, line); ++number_of_line) {
+    if (line.empty()) continue;
+    const std::string where = path + ": line " + std::to_string(number_of_line) + ": ";
+    const auto cells = model::csv_cells(line);
+    if (cells.size() != 5) throw std::runtime_error(where + "expected 5 cells, got " + std::to_string(cells.size()));
+    MissionEvent e;
+    size_t used_t = 0, used_step = 0;
+    try {
+      e.t = std::stod(cells[0], &used_t);
+      e.step = std::stoi(cells[1], &used_step);
+    } catch (const std::exception&) {
+      used_t = used_step = 0;
+    }
+    if (used_t != cells[0].size() || used_step != cells[1].size() || cells[0].empty() || cells[1].empty() ||
+        !std::isfinite(e.t) || e.step < 0)
+      throw std::runtime_error(where + "'" + cells[0] + "," + cells[1] + "' is not a time and a step");
+    e.source = cells[2];
+    e.command = cells[3];
+    e.outcome = cells[4];
+    out.push_back(std::move(e));
+  }
+  return out;
 }
 
 std::string describe(const model::Fault& f) {

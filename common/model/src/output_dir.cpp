@@ -9,8 +9,8 @@
 
 namespace formation::model {
 
-const char* const kRunOutputs[9] = {"results.json", "trajectory.csv", "connectivity.csv", "events.csv", "links.csv",
-                                    "scenario.yaml", "threats.json", "solver.csv", "report.html"};
+const char* const kRunOutputs[10] = {"results.json", "trajectory.csv", "connectivity.csv", "events.csv", "links.csv",
+                                     "scenario.yaml", "threats.json", "solver.csv", "report.html", "station.json"};
 
 void check_output_dir(const std::string& dir) {
   namespace fs = std::filesystem;

@@ -67,21 +67,6 @@ std::vector<ConnectivityRow> read_connectivity(const std::string& path) {
   return out;
 }
 
-std::vector<mission::MissionEvent> read_events(const std::string& path) {
-  std::vector<mission::MissionEvent> out;
-  size_t number_of_line = 1;
-  for (const auto& line : lines_of(path, "t,step,source,command,outcome")) {
-    ++number_of_line;
-    const auto cells = model::csv_cells(line);
-    if (cells.size() != 5)
-      throw ReportError(path + ": line " + std::to_string(number_of_line) + ": expected 5 cells, got " +
-                        std::to_string(cells.size()));
-    out.push_back({number(path, number_of_line, cells[0]), static_cast<int>(number(path, number_of_line, cells[1])),
-                   cells[2], cells[3], cells[4]});
-  }
-  return out;
-}
-
 }  // namespace
 
 RunRecord read_run(const std::string& out_dir) {
@@ -111,7 +96,11 @@ RunRecord read_run(const std::string& out_dir) {
       throw ReportError((dir / "trajectory.csv").string() + ": UAV " + std::to_string(r.id) +
                         " is not in scenario.yaml");
   run.connectivity = read_connectivity(need(dir, "connectivity.csv"));
-  run.events = read_events(need(dir, "events.csv"));
+  try {
+    run.events = mission::read_events_csv(need(dir, "events.csv"));
+  } catch (const std::runtime_error& e) {
+    throw ReportError(e.what());
+  }
   const std::string results = need(dir, "results.json");
   std::ifstream in(results);
   try {

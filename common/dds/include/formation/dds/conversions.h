@@ -65,7 +65,11 @@ planning::Telemetry from_msg(const msg::PlanningTelemetry& m);
 std::string check_uav_state(const msg::UavState& m, int sender);
 
 // The ground station's commands to the agents (msg::Command::kind).
-enum class CommandKind { kStep, kStop, kStart, kKill, kCut, kRestore, kLoss, kAssign };
+enum class CommandKind { kStep, kStop, kStart, kKill, kCut, kRestore, kLoss, kAssign, kReplay };
+// "replay" asks for the reports of steps `step` .. `step` + kReplayWindow − 1:
+// below a state writer's history of 64 samples, so that a replay does not
+// push its own samples out before they are delivered.
+constexpr int kReplayWindow = 32;
 const char* to_wire(CommandKind kind);
 std::optional<CommandKind> command_kind_from_wire(const std::string& text);
 // The reason a command sample cannot be used (wrong number of UAVs for its

@@ -26,6 +26,13 @@ struct MissionEvent {
 };
 // events.csv (t,step,source,command,outcome), written atomically.
 void write_events_csv(const std::string& path, const std::vector<MissionEvent>& events);
+// Its header line and an event's line, as write_events_csv writes them
+// (each ends in a newline).
+const char* events_csv_header();
+std::string events_csv_line(const MissionEvent& event);
+// events.csv read back; throws std::runtime_error naming the file and line
+// of what does not parse.
+std::vector<MissionEvent> read_events_csv(const std::string& path);
 
 // "at 20 kill_uav 3", for logs and events.csv.
 std::string describe(const model::Fault& fault);

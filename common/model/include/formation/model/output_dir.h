@@ -10,7 +10,7 @@ namespace formation::model {
 
 // The files a run writes into its directory (metrics.h, mission/fault_state.h,
 // flight_record.h, report/report.h).
-extern const char* const kRunOutputs[9];
+extern const char* const kRunOutputs[10];
 
 // Throws std::runtime_error naming the directory and the reason.
 void prepare_output_dir(const std::string& dir);
