@@ -45,7 +45,8 @@ if(FORMATION_BUILD_TESTS)
     model/schema_test.cpp
     model/geometry_property_test.cpp
     model/reach_test.cpp
-    model/reference_mission_test.cpp)
+    model/reference_mission_test.cpp
+    model/stage_cost_test.cpp)
   target_compile_definitions(model_tests PRIVATE
     FORMATION_REFERENCE_BIN="$<TARGET_FILE:formation_reference>"
     FORMATION_SCHEMA_DOC="${PROJECT_SOURCE_DIR}/docs/scenario-schema.md"

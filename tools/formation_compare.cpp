@@ -63,8 +63,16 @@ int main(int argc, char** argv) {
   };
   std::printf("%s: %d / %d steps\n", s.name.c_str(), a.steps, b.steps);
   std::printf("%-26s %14s %14s %11s\n", "", "reference", "distributed", "gap");
+  // The cost the planner minimizes first (stage_cost.h), then its terms.
+  line("cost", a.cost.total(), b.cost.total(), true);
+  line("  tracking", a.cost.tracking, b.cost.tracking, true);
+  line("  speed + turn + climb", a.cost.speed + a.cost.turn + a.cost.climb, b.cost.speed + b.cost.turn + b.cost.climb,
+       true);
+  line("  energy term", a.cost.energy, b.cost.energy, true);
+  line("  slack", a.cost.slack, b.cost.slack, false);
+  line("  missile exposure", a.cost.missile_exposure, b.cost.missile_exposure, true);
   line("energy [J]", a.energy_j, b.energy_j, true);
-  line("objective", a.objective, b.objective, true);
+  line("tracking + effort", a.tracking_effort, b.tracking_effort, true);
   line("tracking RMS [m]", a.tracking_rms_m, b.tracking_rms_m, true);
   line("P_r", a.p_r.overall, b.p_r.overall, false);
   line("P_m", a.p_m.overall, b.p_m.overall, false);

@@ -12,6 +12,7 @@ add_library(formation_model
   src/wire_bounds.cpp
   src/output_dir.cpp
   src/safety.cpp
+  src/stage_cost.cpp
   src/scenario.cpp
   src/scenario_file.cpp
   src/scenario_generator.cpp

@@ -25,7 +25,7 @@ TEST(DistributedMission, WithinTwoPercentOfTheCentralizedReference) {
                   " --out " + ref.string() + " > /dev/null"),
             0);
   const auto c = results(ref);
-  for (const char* key : {"energy_j", "objective"}) {
+  for (const char* key : {"energy_j", "tracking_effort"}) {
     const double dv = d[key].get<double>(), cv = c[key].get<double>();
     EXPECT_LE(std::abs(dv - cv), 0.02 * std::abs(cv)) << key << ": distributed " << dv << ", reference " << cv;
   }
@@ -143,7 +143,7 @@ TEST(DistributedMission, ShortRadioWithinTwoPercentOfTheReference) {
                   " > /dev/null"),
             0);
   const auto c = results(ref);
-  for (const char* key : {"energy_j", "objective"}) {
+  for (const char* key : {"energy_j", "tracking_effort"}) {
     const double dv = d[key].get<double>(), cv = c[key].get<double>();
     EXPECT_LE(std::abs(dv - cv), 0.02 * std::abs(cv)) << key << ": distributed " << dv << ", reference " << cv;
   }

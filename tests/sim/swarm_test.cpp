@@ -130,7 +130,9 @@ TEST(Swarm, KillingAJammerReconfiguresAndBeatsTheAblation) {
   model::write_trajectory_csv(path, log.trajectory);
   const auto again = model::compute_results(s, model::read_trajectory_csv(path), log.solver, 0, "distributed");
   EXPECT_NEAR(again.p_r.overall, r.p_r.overall, 1e-12);
-  EXPECT_NEAR(again.objective, r.objective, 1e-6 * std::abs(r.objective));
+  EXPECT_NEAR(again.tracking_effort, r.tracking_effort, 1e-6 * std::abs(r.tracking_effort));
+  EXPECT_NEAR(again.cost.total(), r.cost.total(), 1e-6 * std::abs(r.cost.total()));
+  EXPECT_NEAR(again.cost.missile_exposure, r.cost.missile_exposure, 1e-6 * std::abs(r.cost.missile_exposure) + 1e-12);
 }
 
 TEST(Swarm, ThirtyPercentLossOnEveryLinkStaysSafeAndRepeats) {

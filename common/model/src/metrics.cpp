@@ -42,7 +42,16 @@ nlohmann::json MissionResults::to_json() const {
           {"p_m", per_uav_json(p_m)},
           {"energy_j", energy_j},
           {"effort", effort},
-          {"objective", objective},
+          {"tracking_effort", tracking_effort},
+          {"cost",
+           {{"total", cost.total()},
+            {"tracking", cost.tracking},
+            {"speed", cost.speed},
+            {"turn", cost.turn},
+            {"climb", cost.climb},
+            {"energy", cost.energy},
+            {"slack", cost.slack},
+            {"missile_exposure", cost.missile_exposure}}},
           {"min_separation_m", min_separation_m},
           {"collisions", collisions},
           {"terrain_clearance_min_m", terrain_clearance_min_m},
@@ -190,7 +199,8 @@ MissionResults compute_results(const ScenarioTimeline& timeline, const std::vect
       const double err2 = (r.p - reference_position(s, s.uavs[u], t)).squaredNorm();
       tracking_sq += err2;
       ++tracking_n;
-      res.objective += s.uavs[u].weight * (s.weights.tracking * err2 + effort);
+      res.tracking_effort += s.uavs[u].weight * (s.weights.tracking * err2 + effort);
+      res.cost += stage_cost(s, u, r, t, step);
       const double clearance = r.p.z() - terrain_height(s, r.p.x(), r.p.y(), t);
       res.terrain_clearance_min_m = std::min(res.terrain_clearance_min_m, clearance);
       if (clearance < 0) ++res.terrain_incursions;

@@ -13,28 +13,10 @@
 #include "formation/model/safety.h"
 #include "formation/model/scenario.h"
 #include "formation/model/scenario_timeline.h"
+#include "formation/model/stage_cost.h"
+#include "formation/model/trajectory_row.h"
 
 namespace formation::model {
-
-// One row of trajectory.csv: the state at t and the control applied over
-// [t, t + dt). ψ in rad, ω in rad/s.
-struct TrajectoryRow {
-  double t = 0;
-  int id = 0;
-  Eigen::Vector3d p{0, 0, 0};
-  double psi = 0, v = 0, omega = 0, vz = 0;
-  Role role = Role::kReconnaissance;
-  bool alive = true;
-  // The formation this UAV flew at t (mission/assignment.h): its assignment
-  // epoch (−1: not recorded, a file written before epochs), whether it was a
-  // member, its slot in the leader frame and its targets. The metrics use
-  // these when recorded, so figures recomputed from trajectory.csv alone
-  // match the run's after a reconfiguration.
-  int epoch = -1;
-  bool member = true;
-  Eigen::Vector3d slot{0, 0, 0};
-  std::vector<std::string> targets;
-};
 
 struct SolverStats {
   std::vector<double> solve_ms;  // one entry per solve
@@ -66,7 +48,11 @@ struct MissionResults {
   PerUav p_r, p_m;
   double energy_j = 0;
   double effort = 0;
-  double objective = 0;  // Σ_i ω_i Σ_t [w_t ‖p − p_ref‖² + ‖u‖²_M] over the flown trajectory
+  // Σ_i ω_i Σ_t [w_t ‖p − p_ref‖² + ‖u‖²_M + w_e E]: tracking and effort only
+  double tracking_effort = 0;
+  // Everything the planner weighs, term by term, summed over the flown
+  // UAV-steps (stage_cost.h): what runs are compared on.
+  StageCost cost;
   double min_separation_m = 0;
   int collisions = 0;
   double terrain_clearance_min_m = 0;
