@@ -18,6 +18,15 @@ namespace formation::ground_station {
 
 using formation::dds::CommandKind;
 
+namespace {
+// trajectory.csv's lines of `rows`, for the journal.
+std::vector<std::string> csv_lines(const std::vector<model::TrajectoryRow>& rows) {
+  std::vector<std::string> lines;
+  for (const auto& r : rows) lines.push_back(model::trajectory_csv_line(r));
+  return lines;
+}
+}  // namespace
+
 GroundStation::GroundStation(const model::Scenario& s, const Options& opt, const std::atomic<bool>& interrupted)
     : opt_(opt), timeline_(s), interrupted_(interrupted), reports_(interrupted),
       node_("ground_station", opt.qos, opt.domain, opt.mission, opt.transport, opt.security),
@@ -132,12 +141,7 @@ int GroundStation::run() {
   for (const auto until = Clock::now() + std::chrono::seconds(5);
        resumed_ && !interrupted_ && Clock::now() < until && ask_for_missing_reports(steps + 1);) {
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
-    const auto late = log_late(reports_.take(steps).late);
-    trajectory_journal_.append([&] {
-      std::vector<std::string> lines;
-      for (const auto& r : late) lines.push_back(model::trajectory_csv_line(r));
-      return lines;
-    }());
+    trajectory_journal_.append(csv_lines(log_late(reports_.take(steps).late)));
   }
   command(CommandKind::kStop, -1);
   if (completed > 0) publish_dashboard(completed - 1, (completed - 1) * s0.time.dt, start, true);
@@ -286,9 +290,8 @@ bool GroundStation::collect_step(int step, double t) {
   }
   const std::vector<model::TrajectoryRow> late = log_late(collected.late);
   // On disk before the next step: a killed station leaves every step it logged.
-  std::vector<std::string> lines;
-  for (const auto& r : now) lines.push_back(model::trajectory_csv_line(r));
-  for (const auto& r : late) lines.push_back(model::trajectory_csv_line(r));
+  std::vector<std::string> lines = csv_lines(now);
+  for (auto& line : csv_lines(late)) lines.push_back(std::move(line));
   trajectory_journal_.append(lines);
   // Connectivity of this step, for anyone who listens.
   const auto series = model::connectivity_series(s, now);

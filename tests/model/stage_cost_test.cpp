@@ -76,7 +76,9 @@ TEST(StageCost, TheStagesOfAPlannedHorizonAddUpToThePlannersObjective) {
   StageCost sum;
   for (int k = 0; k < s.time.horizon; ++k) {
     const auto step = rows_at(problem, x, s, k);
-    for (size_t i = 0; i < s.uavs.size(); ++i) sum += stage_cost(s, static_cast<int>(i), step[i], step[i].t, step);
+    const auto jammers = jammers_of(s, step);
+    for (size_t i = 0; i < s.uavs.size(); ++i)
+      sum += stage_cost(s, static_cast<int>(i), step[i], step[i].t, step, jammers);
   }
   EXPECT_GT(sum.missile_exposure, 0) << "the geometry puts a UAV in the missile's range";
   EXPECT_GT(sum.energy, 0);
@@ -104,12 +106,12 @@ threats:
   r.v = 40;
   r.p = {600, 0, 0};  // 600 m from the radar: 1 − 0.36 inside its range
   const std::vector<TrajectoryRow> alone = {r};
-  EXPECT_NEAR(stage_cost(s, 0, r, 0, alone).slack, s.uavs[0].weight * s.weights.threat_violation * (1 - 0.36), 1e-9);
+  EXPECT_NEAR(stage_cost(s, 0, r, 0, alone, {}).slack, s.uavs[0].weight * s.weights.threat_violation * (1 - 0.36), 1e-9);
   r.p = {3000, 0, 2000};  // beyond the radar, far from the hill
-  EXPECT_EQ(stage_cost(s, 0, r, 0, {r}).slack, 0);
+  EXPECT_EQ(stage_cost(s, 0, r, 0, {r}, {}).slack, 0);
   r.p = {5000, 0, 100};  // over the hill's centre, 100 m up: its footprint indicator (1) above 100 / (900 + clearance)
   const double bound = 900 + s.safety.terrain_clearance;
-  EXPECT_NEAR(stage_cost(s, 0, r, 0, {r}).slack, s.uavs[0].weight * s.weights.threat_violation * (1 - 100 / bound), 1e-3);
+  EXPECT_NEAR(stage_cost(s, 0, r, 0, {r}, {}).slack, s.uavs[0].weight * s.weights.threat_violation * (1 - 100 / bound), 1e-3);
 }
 
 }  // namespace

@@ -83,16 +83,6 @@ std::vector<std::vector<TrajectoryRow>> group_by_step(const std::vector<Trajecto
   return out;
 }
 
-namespace {
-std::vector<JammerPosition> jammers_of(const Scenario& s, const std::vector<TrajectoryRow>& step) {
-  std::vector<JammerPosition> out;
-  for (const auto& r : step) {
-    const int u = s.uav_index(r.id);
-    if (u >= 0 && s.uavs[u].role != Role::kReconnaissance) out.push_back({u, r.p, r.alive});
-  }
-  return out;
-}
-}  // namespace
 
 std::vector<ConnectivitySample> connectivity_series(const Scenario& s,
                                                     const std::vector<TrajectoryRow>& rows) {
@@ -200,7 +190,7 @@ MissionResults compute_results(const ScenarioTimeline& timeline, const std::vect
       tracking_sq += err2;
       ++tracking_n;
       res.tracking_effort += s.uavs[u].weight * (s.weights.tracking * err2 + effort);
-      res.cost += stage_cost(s, u, r, t, step);
+      res.cost += stage_cost(s, u, r, t, step, jammers);
       const double clearance = r.p.z() - terrain_height(s, r.p.x(), r.p.y(), t);
       res.terrain_clearance_min_m = std::min(res.terrain_clearance_min_m, clearance);
       if (clearance < 0) ++res.terrain_incursions;

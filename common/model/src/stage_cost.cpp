@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "formation/model/threat_geometry.h"
 #include "formation_terms.h"
 
 namespace formation::model {
@@ -19,17 +18,16 @@ StageCost& StageCost::operator+=(const StageCost& o) {
   return *this;
 }
 
-namespace {
-
-// The live jammers of a step, as threat_geometry.h wants them.
-std::vector<JammerPosition> step_jammers(const Scenario& s, const std::vector<TrajectoryRow>& step) {
+std::vector<JammerPosition> jammers_of(const Scenario& s, const std::vector<TrajectoryRow>& step) {
   std::vector<JammerPosition> out;
-  for (const auto& row : step) {
-    const int j = s.uav_index(row.id);
-    if (j >= 0 && s.uavs[j].role != Role::kReconnaissance) out.push_back({j, row.p, row.alive});
+  for (const auto& r : step) {
+    const int u = s.uav_index(r.id);
+    if (u >= 0 && s.uavs[u].role != Role::kReconnaissance) out.push_back({u, r.p, r.alive});
   }
   return out;
 }
+
+namespace {
 
 // The largest violation of the rows the planner makes elastic: terrain
 // (its footprint indicator above the height it may fly at) and radar
@@ -88,7 +86,7 @@ double exposure_sum(const Scenario& s, int u, const Eigen::Vector3d& p, double t
 }  // namespace
 
 StageCost stage_cost(const Scenario& s, int u, const TrajectoryRow& r, double t,
-                     const std::vector<TrajectoryRow>& step) {
+                     const std::vector<TrajectoryRow>& step, const std::vector<JammerPosition>& jammers) {
   const CostWeights& w = s.weights;
   const double omega = s.uavs[u].weight;
   StageCost c;
@@ -99,7 +97,6 @@ StageCost stage_cost(const Scenario& s, int u, const TrajectoryRow& r, double t,
   // As the planner prices it: flat below half of v_min (formation_problem.cpp).
   const double v = std::max(r.v, 0.5 * s.limits.v_min);
   if (w.energy > 0) c.energy = omega * w.energy * (s.energy.c1 * v * v * v + s.energy.c2 / v) * s.time.dt;
-  const auto jammers = step_jammers(s, step);
   c.slack = omega * w.threat_violation * largest_violation(s, u, r.p, t, jammers);
   c.missile_exposure = omega * w.missile_exposure * exposure_sum(s, u, r.p, t, step);
   return c;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "formation/model/scenario.h"
+#include "formation/model/threat_geometry.h"
 #include "formation/model/trajectory_row.h"
 
 namespace formation::model {
@@ -23,14 +24,18 @@ struct StageCost {
   StageCost& operator+=(const StageCost& other);
 };
 
+// The jammers of a step's rows (every UAV that is not a reconnaissance one),
+// as threat_geometry.h wants them.
+std::vector<JammerPosition> jammers_of(const Scenario& s, const std::vector<TrajectoryRow>& step);
+
 // The stage terms of UAV `u` (an index of `s`, the scenario as flown at
-// time t: model::as_flown) at its row `r`. `step`: every row of that step
-// (the jammers' positions). Terrain and keep-out rows, and missile sites,
+// time t: model::as_flown) at its row `r`. `step`: every row of that step,
+// `jammers` = jammers_of(s, step). Terrain and keep-out rows, and missile sites,
 // count as the planner builds them for a vehicle at r.p: a radar's range is
 // its effective range given the jammers (its burn-through range for the
 // radar's own jammer), a site's exposure is shielded by its first live
 // jammer, and a site farther than its range + 1 km costs nothing.
 StageCost stage_cost(const Scenario& s, int u, const TrajectoryRow& r, double t,
-                     const std::vector<TrajectoryRow>& step);
+                     const std::vector<TrajectoryRow>& step, const std::vector<JammerPosition>& jammers);
 
 }  // namespace formation::model
