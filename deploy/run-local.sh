@@ -251,25 +251,32 @@ for attempt in 1 2 3 4 5; do
     break
   fi
   agent_ids=($ids)
-  for i in "${!pids[@]}"; do
-    [ "$i" -eq 0 ] && continue
-    p=${pids[$i]}
-    # Agents end on the ground station's stop command; give them a moment,
-    # then stop the ones left (the ground station failed before its stop).
-    for _ in $(seq 50); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done
-    if kill -0 "$p" 2>/dev/null; then
-      kill -TERM "$p" 2>/dev/null
-      # A process that does not end on SIGTERM (hung inside its DDS library)
-      # is killed: the launcher never waits forever.
-      for _ in $(seq 50); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done
+  agents=("${pids[@]:1}")
+  any_alive() { for p in "${agents[@]}"; do kill -0 "$p" 2>/dev/null && return 0; done; return 1; }
+  # Agents end on the ground station's stop command, or by themselves when
+  # it is gone: at once when it ended (its participant left), after its
+  # lease and their 5 s grace when it died of a signal. Give them that
+  # long, together, then stop the ones left all at once.
+  grace=50
+  [ "$status" -gt 128 ] && grace=300
+  for _ in $(seq "$grace"); do any_alive || break; sleep 0.1; done
+  if any_alive; then
+    for p in "${agents[@]}"; do kill -TERM "$p" 2>/dev/null || true; done
+    # A process that does not end on SIGTERM (hung inside its DDS library)
+    # is killed: the launcher never waits forever.
+    for _ in $(seq 50); do any_alive || break; sleep 0.1; done
+    for p in "${agents[@]}"; do
       kill -0 "$p" 2>/dev/null && { echo "run-local: pid $p did not end on SIGTERM; killed" >&2; kill -KILL "$p" 2>/dev/null; }
-    fi
+    done
+  fi
+  for i in "${!agents[@]}"; do
+    p=${agents[$i]}
     rc=0
     wait "$p" || rc=$?
     if [ "$rc" -ne 0 ]; then
       why="exited $rc"
       [ "$rc" -gt 128 ] && why="was killed by signal $((rc - 128)) (exit $rc)"
-      echo "run-local: uav ${agent_ids[$((i - 1))]} (pid $p) $why" >&2
+      echo "run-local: uav ${agent_ids[$i]} (pid $p) $why" >&2
       [ "$status" -eq 0 ] && status=$rc
     fi
   done

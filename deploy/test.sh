@@ -5,9 +5,12 @@
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/deploy/build.sh" "$@"
+# Two slots per core: a test that computes takes two (tests/CMakeLists.txt,
+# COMPUTES), a real-time mission, which mostly waits for the clock, one.
+slots=$((2 * $(nproc)))
 
 if [ "${1:-}" != "--sanitize" ]; then
-  ctest --test-dir "$root/build" --output-on-failure -j "$(nproc)"
+  ctest --test-dir "$root/build" --output-on-failure -j "$slots"
   exit 0
 fi
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
@@ -17,7 +20,7 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # took 350 s of CPU here under ASan, while the same code paths run under ASan
 # in shorter tests (the joint mission in KeepsSeparationTerrainAndConnectivity).
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
-  ctest --test-dir "$root/build-asan" --output-on-failure -j "$(nproc)" -L unit \
+  ctest --test-dir "$root/build-asan" --output-on-failure -j "$slots" -L unit \
     -E 'Swarm.KillingAJammerReconfiguresAndBeatsTheAblation|ReferenceMission.RepeatedRunsAreIdentical|ReferenceMission.TrajectoryFileRoundTripsToTheSameResults|ReferenceMission.LowerRadarAndMissileExposureThanNaive' 
 # The real processes (agents, ground station) too. Fast DDS 2.9.1 itself
 # deletes its StatisticsReaderImpl through a pointer of another size
@@ -58,5 +61,5 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
 # cut link never used (the radio is unit-tested under ASan, and a cut is
 # applied in BadFaultCommandsAreRefusedInTheEventLog).
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:new_delete_type_mismatch=0 \
-  ctest --test-dir "$root/build-asan" --output-on-failure -j "$(nproc)" -L integration \
+  ctest --test-dir "$root/build-asan" --output-on-failure -j "$slots" -L integration \
     -E 'WithinTwoPercentOfTheCentralizedReference|ShortRadioWithinTwoPercentOfTheReference|TwoLockstepRunsGiveIdenticalResults|^web_|DdsRunMatchesTheInProcessSwarm(ThroughTheFallbacks|WithTwelveUavs|UnderLossAndAKill)|^install_from_prefix$|Security.TheMissionFliesTheSameWithSecurityOn|Security.ParticipantsWithoutAnIdentityOfTheCaGetAndInjectNothing|TwoMissionsOnOneHostBothComplete|AForeignWriterDoesNotKeepADeadUavAlive|CompletesSafelyAndConnected|ThreatsAddedAndRemovedAllMissionLongNeverFillTheMap|AFullDiskNamesTheFileKeepsTheVerdictAndLeavesNoPartialFile|OfTwoLaunchesOnOneDomainTheFirstFliesAndTheSecondYields|AKilledStationLeavesEveryStepItLoggedOnDisk|ALargeFormationIsToldBeforeTheWaitWhyItTakesLong|AnInjectedThreatIsAvoided|AUavBeyondCommRangeIsNeverUsed|ACutLinkIsNotUsedUntilRestored'

@@ -2,6 +2,13 @@ find_package(GTest REQUIRED)
 find_package(CLI11 REQUIRED)
 include(GoogleTest)
 
+# ctest runs with -j 2·nproc (deploy/test.sh). A test that computes takes two
+# slots, so no more of them run at once than there are cores; a real-time
+# mission, which waits for the wall clock nearly all the time (a few per
+# cent of one core), takes one, and flies beside them or beside other
+# real-time missions.
+set(COMPUTES PROCESSORS 2)
+
 # Test problems defined once, shared by the tests and the benchmark.
 add_library(formation_test_problems STATIC
   problems/hs_problems.cpp
@@ -35,7 +42,7 @@ if(FORMATION_BUILD_TESTS)
   # Compiled alone under CMAKE_UNITY_BUILD: inlined beside the other solver
   # tests, GCC 12 reports a -Wnull-dereference that is not there.
   set_source_files_properties(solver/solver_behaviour_test.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
-  gtest_discover_tests(solver_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
+  gtest_discover_tests(solver_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit" ${COMPUTES})
 endif()
 
 if(FORMATION_BUILD_TESTS)
@@ -54,22 +61,22 @@ if(FORMATION_BUILD_TESTS)
   target_link_libraries(model_tests PRIVATE
     formation_reference_mission formation::model yaml-cpp GTest::gtest_main formation::compiler_options)
   add_dependencies(model_tests formation_reference)
-  gtest_discover_tests(model_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
+  gtest_discover_tests(model_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit" ${COMPUTES})
   add_test(NAME formation_reference_paper_short
            COMMAND formation_reference --scenario ${PROJECT_SOURCE_DIR}/deploy/scenarios/paper-six-uav.yaml
                    --steps 20 --out ${CMAKE_CURRENT_BINARY_DIR}/reference-out)
-  set_tests_properties(formation_reference_paper_short PROPERTIES LABELS "integration")
+  set_tests_properties(formation_reference_paper_short PROPERTIES LABELS "integration" ${COMPUTES})
 endif()
 
 if(FORMATION_BUILD_TESTS)
   add_executable(dds_tests dds/replace_reader_test.cpp dds/reader_liveliness_test.cpp)
   target_link_libraries(dds_tests PRIVATE formation::dds GTest::gtest_main formation::compiler_options)
-  gtest_discover_tests(dds_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "integration")
+  gtest_discover_tests(dds_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "integration" ${COMPUTES})
 
   add_executable(agent_tests agent/mailbox_test.cpp)
   target_include_directories(agent_tests PRIVATE ${PROJECT_SOURCE_DIR}/agent)
   target_link_libraries(agent_tests PRIVATE formation::dds GTest::gtest_main formation::compiler_options)
-  gtest_discover_tests(agent_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
+  gtest_discover_tests(agent_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit" ${COMPUTES})
 endif()
 
 if(FORMATION_BUILD_TESTS)
@@ -79,7 +86,7 @@ if(FORMATION_BUILD_TESTS)
     FORMATION_PAPER_SCENARIO="${PROJECT_SOURCE_DIR}/deploy/scenarios/paper-six-uav.yaml")
   target_link_libraries(ground_station_tests PRIVATE
     formation_operator_commands formation_station_parts formation::model GTest::gtest_main formation::compiler_options)
-  gtest_discover_tests(ground_station_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
+  gtest_discover_tests(ground_station_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit" ${COMPUTES})
 endif()
 
 if(FORMATION_BUILD_TESTS)
@@ -91,11 +98,11 @@ if(FORMATION_BUILD_TESTS)
     FORMATION_PAPER_SCENARIO="${PROJECT_SOURCE_DIR}/deploy/scenarios/paper-six-uav.yaml")
   target_link_libraries(report_tests PRIVATE formation::report GTest::gtest_main formation::compiler_options)
   add_dependencies(report_tests formation_reference formation_report_tool)
-  gtest_discover_tests(report_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
+  gtest_discover_tests(report_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit" ${COMPUTES})
   add_executable(dashboard_tests ground_station/dashboard_test.cpp)
   target_link_libraries(dashboard_tests PRIVATE formation_dashboard PkgConfig::HTTPLIB GTest::gtest_main
                         formation::compiler_options)
-  gtest_discover_tests(dashboard_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
+  gtest_discover_tests(dashboard_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit" ${COMPUTES})
 endif()
 
 if(FORMATION_BUILD_TESTS)
@@ -109,7 +116,7 @@ if(FORMATION_BUILD_TESTS)
   target_link_libraries(contract_tests PRIVATE
     formation_operator_commands formation::dds formation::model GTest::gtest_main formation::compiler_options)
   add_dependencies(contract_tests formation_reference ground_station)
-  gtest_discover_tests(contract_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
+  gtest_discover_tests(contract_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit" ${COMPUTES})
 endif()
 
 if(FORMATION_BUILD_TESTS)
@@ -193,7 +200,7 @@ target_link_libraries(receding_horizon_demo PRIVATE
 if(FORMATION_BUILD_TESTS)
   add_test(NAME receding_horizon_demo_runs
            COMMAND receding_horizon_demo --steps 5 --out ${CMAKE_CURRENT_BINARY_DIR}/demo-out)
-  set_tests_properties(receding_horizon_demo_runs PROPERTIES LABELS "integration")
+  set_tests_properties(receding_horizon_demo_runs PROPERTIES LABELS "integration" ${COMPUTES})
 endif()
 
 if(FORMATION_BUILD_TESTS)
@@ -202,7 +209,7 @@ if(FORMATION_BUILD_TESTS)
   target_compile_definitions(mission_tests PRIVATE FORMATION_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
   target_include_directories(mission_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/planning)
   target_link_libraries(mission_tests PRIVATE formation::mission GTest::gtest_main formation::compiler_options)
-  gtest_discover_tests(mission_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
+  gtest_discover_tests(mission_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit" ${COMPUTES})
   # The distributed method without a transport (common/planning/).
   add_executable(planning_tests
     planning/coupling_test.cpp
@@ -215,13 +222,13 @@ if(FORMATION_BUILD_TESTS)
   target_compile_definitions(planning_tests PRIVATE
     FORMATION_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
   target_link_libraries(planning_tests PRIVATE formation::planning formation::sim GTest::gtest_main formation::compiler_options)
-  gtest_discover_tests(planning_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
+  gtest_discover_tests(planning_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit" ${COMPUTES})
   # The in-process simulation (common/sim/).
   add_executable(sim_tests sim/swarm_test.cpp sim/memory_exchange_test.cpp)
   target_compile_definitions(sim_tests PRIVATE FORMATION_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
   target_include_directories(sim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/planning)
   target_link_libraries(sim_tests PRIVATE formation::sim GTest::gtest_main formation::compiler_options)
-  gtest_discover_tests(sim_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
+  gtest_discover_tests(sim_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit" ${COMPUTES})
   # One translation unit per suite: GoogleTest, Eigen and the model's
   # headers are parsed once, not once per file (about 4 s each here, in
   # each of CI's two builds). Not solver_tests: with its AutoDiff fixtures
@@ -237,7 +244,7 @@ if(FORMATION_BUILD_TESTS)
   find_program(NODE_EXECUTABLE node REQUIRED)
   add_test(NAME web_report_pages
            COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/web/report_page_test.cjs ${PROJECT_BINARY_DIR})
-  set_tests_properties(web_report_pages PROPERTIES LABELS "integration" TIMEOUT 180)
+  set_tests_properties(web_report_pages PROPERTIES LABELS "integration" TIMEOUT 180 ${COMPUTES})
   add_test(NAME web_dashboard_page
            COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/web/dashboard_page_test.cjs ${PROJECT_BINARY_DIR})
   set_tests_properties(web_dashboard_page PROPERTIES LABELS "integration" RUN_SERIAL TRUE TIMEOUT 180)

@@ -17,5 +17,5 @@ target_link_libraries(solver_benchmark PRIVATE
 # Smoke test only: the benchmark runs and both solvers agree. Never a timing assertion.
 if(FORMATION_BUILD_TESTS)
   add_test(NAME solver_benchmark_smoke COMMAND solver_benchmark --repetitions 3 --filter HS07)
-  set_tests_properties(solver_benchmark_smoke PROPERTIES LABELS "benchmark-smoke")
+  set_tests_properties(solver_benchmark_smoke PROPERTIES LABELS "benchmark-smoke" ${COMPUTES})
 endif()

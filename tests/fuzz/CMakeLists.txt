@@ -41,4 +41,4 @@ add_test(NAME fuzz_replay_operator_command
 add_test(NAME fuzz_replay_dds_sample
   COMMAND dds_sample_replay ${CMAKE_CURRENT_BINARY_DIR}/seeds/dds_sample ${_fuzz_dir}/regressions/dds_sample)
 set_tests_properties(fuzz_replay_scenario fuzz_replay_operator_command fuzz_replay_dds_sample
-  PROPERTIES LABELS "unit")
+  PROPERTIES LABELS "unit" ${COMPUTES})
