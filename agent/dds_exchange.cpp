@@ -92,7 +92,11 @@ bool DdsExchange::delivered(const std::map<int, Heard>& heard, int id, planning:
   if (it == heard.end()) return false;
   const Heard& h = it->second;
   if (what == planning::Awaited::kStates) return h.states.reached(at);
-  return h.plans.reached(at) && h.prices.reached(at);
+  if (h.plans.reached(at) && h.prices.reached(at)) return true;
+  // A sender's last round of the step stands for its later ones: it sends
+  // no more of them (planning/round_residual.h).
+  const planning::PlanMessage* p = h.plans.at_or_before(at);
+  return p && p->last && p->step == at.step;
 }
 
 // A UAV is silent when none of its own samples arrived for the silence

@@ -39,9 +39,19 @@ void add_options(CLI::App& app, CommandLine& cli) {
   auto* ls = app.add_flag("--lockstep", cli.lockstep, "the ground station drives time (default)");
   app.add_flag("--realtime", opt.realtime, "run on the wall clock with period dt")->excludes(ls);
   formation::dds::add_participant_options(app, cli.participant, "samples of another mission are refused");
-  app.add_option("--rounds", opt.rounds, "exchange rounds per control step")
+  auto* fixed = app.add_option("--rounds", opt.rounds, "exactly this many exchange rounds per control step")
+                    ->transform(formation::dds::decimal_integer())
+                    ->check(CLI::Range(1, formation::planning::kMaxRounds));
+  app.add_option_function<int>(
+         "--max-rounds",
+         [&opt](int m) {
+           opt.rounds = m;
+           opt.until_settled = true;
+         },
+         "exchange rounds until this UAV and its neighbours settled, at most this many")
       ->transform(formation::dds::decimal_integer())
-      ->check(CLI::Range(1, 50));
+      ->check(CLI::Range(1, formation::planning::kMaxRounds))
+      ->excludes(fixed);
   app.add_flag("--rejoin", opt.rejoin,
                "restarted mid-mission: take the clock, threat map, assignment and this UAV's last state from the "
                "ground station and fly on");

@@ -438,7 +438,7 @@ UavAgent::Clock::time_point UavAgent::round_deadline(int step, int round) const 
 // One control step through the round protocol (planning/step_runner.h),
 // then what the agent logs of it.
 bool UavAgent::fly_step(int step) {
-  const planning::StepReport& report = runner_->run(step, opt_.rounds);
+  const planning::StepReport& report = runner_->run(step, opt_.round_limits());
   // What the radio lost this step (the samples that arrived by now).
   for (int id : report.unheard) dropped_ += exchange_->samples_of_step(id, step);
   int misses = report.state_misses;

@@ -17,6 +17,7 @@
 #include "dds_exchange.h"
 #include "formation.h"
 #include "formation/dds/node.h"
+#include "formation/planning/round_residual.h"
 #include "formation/dds/security.h"
 #include "formation/model/scenario.h"
 #include "formation/planning/local_planner.h"
@@ -32,7 +33,13 @@ struct Options {
   bool realtime = false;
   int domain = 0;
   std::string qos;  // --qos, else dds::default_qos_file()
-  int rounds = 3;
+  int rounds = 3;  // exchange rounds per step: exactly these, or at most these when until_settled
+  // Rounds stop once this UAV and the neighbours it reads settled
+  // (planning/round_residual.h).
+  bool until_settled = false;
+  planning::RoundLimits round_limits() const {
+    return until_settled ? planning::RoundLimits::settling(1, rounds) : planning::RoundLimits::fixed(rounds);
+  }
   int timeout_ms = 2000;
   int join_timeout_s = 60;  // discovery: every peer matched within this, or exit 1
   bool rejoin = false;

@@ -11,13 +11,16 @@
 # launcher (uav_agent --rejoin) and the mission ended well.
 # The ground station reads operator commands from this script's stdin
 # (ground_station/operator_commands.h), or from --commands FILE.
-# Usage: deploy/run-local.sh SCENARIO OUTDIR [--domain N] [--realtime] [--commands FILE] [--rounds R]
-#                            [--round-timeout-ms MS] [--transport default|udp] [--no-reconfigure] [--mission HEX]
+# Usage: deploy/run-local.sh SCENARIO OUTDIR [--domain N] [--realtime] [--commands FILE]
+#                            [--rounds R | --max-rounds M] [--round-timeout-ms MS] [--transport default|udp] [--no-reconfigure] [--mission HEX]
 #                            [--discovery] [--security DIR] [--join-timeout-s S]
 # Every process carries one mission identity (--mission, default: a random
 # one per run) and refuses samples of any other; a domain another mission
 # uses is refused by the ground station before anything flies, and then a
 # new random domain is tried (not when --domain was given).
+# --rounds R: exactly R exchange rounds per step (default 3); --max-rounds M:
+# rounds until each UAV and the neighbours it reads settled, at most M
+# (docs/distributed.md, "Rounds that stop on a residual").
 # --round-timeout-ms: lockstep, how long an agent waits for a neighbour's
 # round before it goes on without it (default 2000; the ground station then
 # waits up to (R + 2)·MS for a step's reports, at least 10 s). A lockstep run
@@ -47,7 +50,7 @@ else
   station_bin="$bin/ground_station/ground_station"; agent_bin="$bin/agent/uav_agent"; shm_clean="$root/deploy/shm-clean.sh"
 fi
 if [ $# -lt 2 ]; then
-  echo "usage: $0 SCENARIO OUTDIR [--domain N] [--realtime] [--commands FILE] [--rounds R] [--round-timeout-ms MS]" \
+  echo "usage: $0 SCENARIO OUTDIR [--domain N] [--realtime] [--commands FILE] [--rounds R | --max-rounds M] [--round-timeout-ms MS]" \
        "[--transport default|udp] [--no-reconfigure]" >&2
   exit 2
 fi
@@ -79,7 +82,13 @@ while [ $# -gt 0 ]; do
     --rounds)
       [[ $# -ge 2 && "$2" =~ ^[0-9]+$ && "$2" -ge 1 && "$2" -le 50 ]] ||
         { echo "error: --rounds needs an integer in [1, 50]" >&2; exit 2; }
+      [ ${#rounds[@]} -eq 0 ] || { echo "error: give --rounds or --max-rounds, once" >&2; exit 2; }
       rounds=(--rounds "$2"); round_count="$2"; shift 2 ;;
+    --max-rounds)
+      [[ $# -ge 2 && "$2" =~ ^[0-9]+$ && "$2" -ge 1 && "$2" -le 50 ]] ||
+        { echo "error: --max-rounds needs an integer in [1, 50]" >&2; exit 2; }
+      [ ${#rounds[@]} -eq 0 ] || { echo "error: give --rounds or --max-rounds, once" >&2; exit 2; }
+      rounds=(--max-rounds "$2"); round_count="$2"; shift 2 ;;
     --round-timeout-ms)
       [[ $# -ge 2 && "$2" =~ ^[0-9]+$ && "$2" -ge 1 && "$2" -le 600000 ]] ||
         { echo "error: --round-timeout-ms needs an integer in [1, 600000]" >&2; exit 2; }
@@ -254,11 +263,13 @@ for attempt in 1 2 3 4 5; do
   agents=("${pids[@]:1}")
   any_alive() { for p in "${agents[@]}"; do kill -0 "$p" 2>/dev/null && return 0; done; return 1; }
   # Agents end on the ground station's stop command, or by themselves when
-  # it is gone: at once when it ended (its participant left), after its
-  # lease and their 5 s grace when it died of a signal. Give them that
-  # long, together, then stop the ones left all at once.
+  # it is gone: at once when it ended (its participant left); when it died
+  # of a signal, once its writers' liveliness lapsed and their 5 s grace
+  # passed (about 15 s here; an agent that missed the lapse would wait for
+  # 60 s of silence). Give them that long, together, then stop the ones
+  # left all at once.
   grace=50
-  [ "$status" -gt 128 ] && grace=300
+  [ "$status" -gt 128 ] && grace=200
   for _ in $(seq "$grace"); do any_alive || break; sleep 0.1; done
   if any_alive; then
     for p in "${agents[@]}"; do kill -TERM "$p" 2>/dev/null || true; done

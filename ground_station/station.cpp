@@ -184,6 +184,7 @@ model::TrajectoryRow GroundStation::row_of(const msg::UavState& m, const model::
   r.vz = m.vz();
   r.role = uav.role;
   r.alive = m.alive();
+  r.rounds = m.planning().last_rounds();
   // The formation it says it flew; an epoch the station never announced
   // (a forged or corrupt sample) is recorded as the current one.
   const auto flown = flown_.count(m.epoch()) ? flown_.find(m.epoch()) : std::prev(flown_.end());

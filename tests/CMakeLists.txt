@@ -217,6 +217,7 @@ if(FORMATION_BUILD_TESTS)
     planning/local_planner_test.cpp
     planning/messages_test.cpp
     planning/round_problem_test.cpp
+    planning/round_residual_test.cpp
     planning/state_scope_test.cpp
     planning/step_runner_test.cpp)
   target_compile_definitions(planning_tests PRIVATE

@@ -82,6 +82,8 @@ int main(int argc, char** argv) {
   line("connected fraction", a.connected_fraction, b.connected_fraction, false);
   line("lambda2 min", a.lambda2_min, b.lambda2_min, false);
   line("link breaks", a.link_breaks, b.link_breaks, false);
+  line("rounds per step (mean)", a.rounds_per_step.mean, b.rounds_per_step.mean, false);
+  line("rounds per step (p99)", a.rounds_per_step.p99, b.rounds_per_step.p99, false);
 
   // Per UAV: the largest distance between the two tracks at equal times.
   std::map<std::pair<int, long long>, Eigen::Vector3d> at;

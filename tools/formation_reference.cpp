@@ -38,6 +38,7 @@ using namespace formation;
 struct Options {
   std::string scenario_path, out_dir, policy = "formation";
   int max_steps = -1, rounds = 3;
+  bool until_settled = false;  // --max-rounds: rounds stop on a residual, at most `rounds`
   int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   bool verbose = false, reconfigure = true;
   double price_weight = 0.5;
@@ -55,7 +56,17 @@ void add_options(CLI::App& app, Options& o) {
                  "link rows) and no-jamming (jammers fly their slots, no radar jammed or missile site shielded "
                  "in the plan)")
       ->check(CLI::IsMember({"formation", "naive", "distributed", "no-links", "no-jamming"}));
-  app.add_option("--rounds", o.rounds, "distributed: exchange rounds per control step")->check(CLI::Range(1, 50));
+  auto* fixed = app.add_option("--rounds", o.rounds, "distributed: exactly this many exchange rounds per control step")
+                    ->check(CLI::Range(1, planning::kMaxRounds));
+  app.add_option_function<int>(
+         "--max-rounds",
+         [&o](int m) {
+           o.rounds = m;
+           o.until_settled = true;
+         },
+         "distributed: exchange rounds until each UAV and its neighbours settled, at most this many")
+      ->check(CLI::Range(1, planning::kMaxRounds))
+      ->excludes(fixed);
   app.add_option("--threads", o.threads, "distributed: threads the planners of a round run on (default: one per core)")
       ->check(CLI::Range(1, 256));
   app.add_option("--price-weight", o.price_weight,
@@ -108,6 +119,7 @@ nlohmann::json swarm_figures(const Options& o, const sim::SwarmLog& log) {
   for (double v : per_step) total += v;
   nlohmann::json figures = planning::to_json(log.planning);
   figures["rounds"] = o.rounds;
+  figures["rounds_until_settled"] = o.until_settled;
   figures["price_weight"] = o.price_weight;
   figures["round_sample_deliveries"] = log.deliveries;
   figures["broadcast_round_sample_deliveries"] = log.broadcast_deliveries;
@@ -126,6 +138,7 @@ nlohmann::json fly_swarm(const Options& o, const model::Scenario& scenario, log:
   const int n_uavs = static_cast<int>(scenario.uavs.size());
   sim::SwarmOptions options;
   options.rounds = o.rounds;
+  options.until_settled = o.until_settled;
   options.threads = o.threads;
   options.max_steps = o.max_steps;
   options.price_weight = o.price_weight;

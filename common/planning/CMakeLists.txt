@@ -6,6 +6,7 @@ add_library(formation_planning STATIC
   src/local_planner.cpp
   src/messages.cpp
   src/round_problem.cpp
+  src/round_residual.cpp
   src/solve_outcome.cpp
   src/state_scope.cpp
   src/step_runner.cpp

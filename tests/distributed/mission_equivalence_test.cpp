@@ -1,7 +1,8 @@
 // The agents over DDS against the same method elsewhere: within 2 % of the
 // centralized reference (formation_reference), and byte for byte the
 // in-process swarm's trajectory (formation_reference --policy distributed)
-// on the paper mission, 12 UAVs, the fallbacks, and loss with a kill.
+// on the paper mission, 12 UAVs, the fallbacks, and loss with a kill, with
+// fixed rounds and with rounds that stop on a residual.
 
 #include <gtest/gtest.h>
 
@@ -37,20 +38,22 @@ TEST(DistributedMission, WithinTwoPercentOfTheCentralizedReference) {
 // The transport is faithful: the processes over DDS in lockstep and the
 // same planners in one process (formation_reference --policy distributed)
 // write the same bytes. One test per scenario (each within the per-test
-// timeout under the sanitizers).
-void expect_dds_run_matches_swarm(const fs::path& file) {
-  const std::string name = file.stem().string();
+// timeout under the sanitizers). `rounds`: the round options of both runs
+// (fixed 3 when empty; "--max-rounds 10": rounds that stop on a residual).
+void expect_dds_run_matches_swarm(const fs::path& file, const std::string& rounds = "") {
+  const std::string name = file.stem().string() + (rounds.empty() ? "" : "-settling");
   const fs::path dds = kWork / ("dds-" + name), swarm = kWork / ("swarm-" + name);
   const fs::path log = kWork / ("dds-" + name + ".log");
   // No wait may expire (a late neighbour is flown around, which the swarm
   // never needs): a generous round timeout for the sanitizer builds.
   // Both fly it to the end; a binding scenario may break a safety figure
   // (exit 3), and then both must say so alike.
-  const int dds_code = shell(run_local(file, dds, "--round-timeout-ms 60000") + " > " + log.string() + " 2>&1");
+  const int dds_code =
+      shell(run_local(file, dds, "--round-timeout-ms 60000 " + rounds) + " > " + log.string() + " 2>&1");
   ASSERT_TRUE(dds_code == 0 || dds_code == 3) << name << ":\n" << file_text(log);
   fs::remove_all(swarm);
-  const int swarm_code = shell(std::string(FORMATION_REFERENCE_BIN) + " --policy distributed --scenario " +
-                               file.string() + " --out " + swarm.string() + " > /dev/null");
+  const int swarm_code = shell(std::string(FORMATION_REFERENCE_BIN) + " --policy distributed " + rounds +
+                               " --scenario " + file.string() + " --out " + swarm.string() + " > /dev/null");
   EXPECT_EQ(swarm_code, dds_code) << name;
   const std::string a = file_text(dds / "trajectory.csv"), b = file_text(swarm / "trajectory.csv");
   EXPECT_GT(a.size(), 1000u) << name;
@@ -66,10 +69,20 @@ void expect_dds_run_matches_swarm(const fs::path& file) {
   EXPECT_EQ(d["comms"]["holds"], w["swarm"]["holds"]) << name;
   EXPECT_EQ(d["comms"]["split_shortfalls"], w["swarm"]["split_shortfalls"]) << name;
   EXPECT_EQ(d["safety"], w["safety"]) << name;
+  EXPECT_EQ(d["rounds_per_step"], w["rounds_per_step"]) << name;
 }
 
 TEST(DistributedMission, DdsRunMatchesTheInProcessSwarmOnThePaperMission) {
   expect_dds_run_matches_swarm(scenario("paper-20s", 20));
+}
+
+// Rounds that stop on a residual: each agent decides from what it received,
+// its last round marked so; in lockstep both transports decide alike.
+TEST(DistributedMission, DdsRunMatchesTheInProcessSwarmWithRoundsThatStopOnAResidual) {
+  expect_dds_run_matches_swarm(scenario("paper-20s", 20), "--max-rounds 10");
+  const auto d = results(kWork / "dds-paper-20s-settling");
+  EXPECT_LT(d["rounds_per_step"]["mean"].get<double>(), 10.0);
+  EXPECT_EQ(d["rounds_per_step"]["agent_steps"], 6 * 20);
 }
 
 TEST(DistributedMission, DdsRunMatchesTheInProcessSwarmWithTwelveUavs) {
@@ -78,6 +91,7 @@ TEST(DistributedMission, DdsRunMatchesTheInProcessSwarmWithTwelveUavs) {
                   generated.string() + " > /dev/null"),
             0);
   expect_dds_run_matches_swarm(generated);
+  expect_dds_run_matches_swarm(generated, "--max-rounds 10");
 }
 
 // The 600 m-radio crossing: binding rows, every fallback, strangers meeting
@@ -112,6 +126,7 @@ TEST(DistributedMission, DdsRunMatchesTheInProcessSwarmUnderLossAndAKill) {
   });
   ASSERT_NE(file_text(file).find("kill_uav"), std::string::npos);
   expect_dds_run_matches_swarm(file);
+  expect_dds_run_matches_swarm(file, "--max-rounds 10");
   const std::string name = file.stem().string();
   for (const fs::path& dir : {kWork / ("dds-" + name), kWork / ("swarm-" + name)}) {
     const Csv events = read_csv(dir / "events.csv");

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <vector>
@@ -31,7 +32,7 @@ class RecordingExchange final : public Exchange {
   }
   void send_round(const PlanMessage& plan, const PriceMessage& prices, const std::vector<int>& to) override {
     calls.push_back("round " + std::to_string(plan.step) + "," + std::to_string(plan.round) + " to " +
-                    std::to_string(to.size()));
+                    std::to_string(to.size()) + (plan.last ? " last" : ""));
     inner_.send_round(plan, prices, to);
   }
   void await(Awaited what, Stamp at, const std::set<int>& from) override {
@@ -60,8 +61,9 @@ struct Formation {
     }
   }
   // One step, every runner a phase at a time, delivering between phases.
-  int step(int k, int rounds) {
-    for (auto& r : runners) r->start(k, rounds);
+  int step(int k, int rounds) { return step(k, RoundLimits::fixed(rounds)); }
+  int step(int k, RoundLimits limits) {
+    for (auto& r : runners) r->start(k, limits);
     int phases = 0;
     for (bool more = true; more;) {
       more = false;
@@ -124,7 +126,7 @@ TEST(StepRunner, TheReportThatEndsAStepCarriesThatStepsFigures) {
 
 TEST(StepRunner, TheStudyCanReadTheLastRound) {
   Formation f(fixtures::paper());
-  for (auto& r : f.runners) r->start(0, 2, /*send_last=*/true);
+  for (auto& r : f.runners) r->start(0, RoundLimits::fixed(2), /*send_last=*/true);
   for (bool more = true; more;) {
     more = false;
     for (auto& r : f.runners) more = r->advance() || more;
@@ -154,6 +156,56 @@ TEST(StepRunner, AKilledUavsStateIsNotHeard) {
   f.step(1, 1);
   for (const auto& r : f.runners) EXPECT_EQ(r->report().heard.count(s.uavs[3].id), 0u);
   EXPECT_EQ(f.runners[0]->state_scope(2).count(s.uavs[3].id), 0u);
+}
+
+// Rounds that stop on a residual: every UAV plans between the limits, one
+// that ends before the cap sends its last round marked last and awaits
+// nothing after it, and its neighbours' later rounds take that plan as
+// exact (neither stale nor guarded).
+TEST(StepRunner, RoundsThatStopOnAResidualEndWithALastRoundTheNeighboursTakeAsExact) {
+  Formation f(fixtures::paper());
+  const RoundLimits limits = RoundLimits::settling(1, 10);
+  int ended_early = 0;
+  for (int k = 0; k < 12; ++k) {
+    for (auto& p : f.ports) p->calls.clear();
+    f.step(k, limits);
+    for (size_t i = 0; i < f.runners.size(); ++i) {
+      const StepRunner& r = *f.runners[i];
+      ASSERT_GE(r.round(), limits.min);
+      ASSERT_LE(r.round(), limits.max);
+      const std::vector<std::string>& calls = f.ports[i]->calls;
+      const std::string last_round = "round " + std::to_string(k) + "," + std::to_string(r.round());
+      const auto sent = std::find_if(calls.begin(), calls.end(),
+                                     [&](const std::string& c) { return c.rfind(last_round, 0) == 0; });
+      if (r.round() < limits.max) {
+        ++ended_early;
+        // It settled, and so did every neighbour it reads.
+        EXPECT_TRUE(r.report().rounds.back().settled);
+        ASSERT_NE(sent, calls.end()) << "UAV " << i << " step " << k;
+        EXPECT_NE(sent->find(" last"), std::string::npos) << *sent;
+        EXPECT_EQ(std::next(sent)->rfind("state " + std::to_string(k) + ",-1", 0), 0u) << "nothing awaited after it";
+      } else {
+        EXPECT_EQ(sent, calls.end()) << "round " << limits.max << " is everyone's last: not sent";
+      }
+      // Whoever planned on after a neighbour's last round used it as exact.
+      for (size_t j = 0; j < f.runners.size(); ++j) {
+        const int ended = f.runners[j]->round();
+        const int id = f.planners[j]->id();
+        if (j == i || ended >= r.round() || !f.planners[i]->awaited().count(id)) continue;
+        for (int round = ended + 2; round <= r.round(); ++round)
+          EXPECT_EQ(r.report().rounds[round - 1].guarded, 0) << "step " << k << " round " << round;
+      }
+    }
+  }
+  EXPECT_GT(ended_early, 0) << "some step of the paper mission settles before the cap";
+}
+
+TEST(StepRunner, FixedRoundsNeverMarkALastRound) {
+  Formation f(fixtures::paper());
+  f.step(0, 3);
+  f.step(1, 3);
+  for (const auto& p : f.ports)
+    for (const auto& c : p->calls) EXPECT_EQ(c.find(" last"), std::string::npos) << c;
 }
 
 }  // namespace

@@ -133,6 +133,11 @@ TEST(Swarm, KillingAJammerReconfiguresAndBeatsTheAblation) {
   EXPECT_NEAR(again.tracking_effort, r.tracking_effort, 1e-6 * std::abs(r.tracking_effort));
   EXPECT_NEAR(again.cost.total(), r.cost.total(), 1e-6 * std::abs(r.cost.total()));
   EXPECT_NEAR(again.cost.missile_exposure, r.cost.missile_exposure, 1e-6 * std::abs(r.cost.missile_exposure) + 1e-12);
+  // So do the rounds per step (trajectory.csv's rounds column): three each.
+  EXPECT_EQ(r.rounds_per_step.max, 3);
+  EXPECT_DOUBLE_EQ(r.rounds_per_step.mean, 3.0);
+  EXPECT_EQ(again.rounds_per_step.samples, r.rounds_per_step.samples);
+  EXPECT_EQ(again.rounds_per_step.p99, r.rounds_per_step.p99);
 }
 
 TEST(Swarm, ThirtyPercentLossOnEveryLinkStaysSafeAndRepeats) {

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "formation/model/limits.h"
+#include "formation/planning/round_residual.h"
 
 namespace formation::dds {
 
@@ -152,6 +153,7 @@ msg::PlanningTelemetry to_msg(const planning::Telemetry& t) {
   m.plan_s(t.plan_s);
   m.last_solve_ms(t.last_solve_ms);
   m.last_status(t.last_status);
+  m.last_rounds(t.last_rounds);
   return m;
 }
 
@@ -173,6 +175,7 @@ planning::Telemetry from_msg(const msg::PlanningTelemetry& m) {
   t.plan_s = m.plan_s();
   t.last_solve_ms = m.last_solve_ms();
   t.last_status = m.last_status();
+  t.last_rounds = m.last_rounds();
   return t;
 }
 
@@ -191,6 +194,9 @@ std::string check_uav_state(const msg::UavState& m, int sender) {
   if (!bad.empty()) return who + ": telemetry " + bad + " is not a finite figure >= 0";
   if (!planning::solve_outcome_from_wire(t.last_status))
     return who + ": telemetry last_status " + std::to_string(t.last_status) + " is not a solve outcome";
+  if (t.last_rounds < 0 || t.last_rounds > planning::kMaxRounds)
+    return who + ": telemetry last_rounds " + std::to_string(t.last_rounds) + " is not a round count (0.." +
+           std::to_string(planning::kMaxRounds) + ")";
   return {};
 }
 
@@ -201,6 +207,8 @@ msg::PredictedPlan to_msg(const planning::PlanMessage& p) {
   m.round(p.round);
   m.epoch(p.epoch);
   for (const auto& v : p.positions) m.positions().push_back(to_msg(v));
+  m.settled(p.settled);
+  m.last(p.last);
   return m;
 }
 
@@ -209,6 +217,8 @@ planning::PlanMessage from_msg(const msg::PredictedPlan& m) {
   p.id = m.id();
   p.step = m.step();
   p.round = m.round();
+  p.settled = m.settled();
+  p.last = m.last();
   p.epoch = m.epoch();
   for (const auto& v : m.positions()) p.positions.push_back(from_msg(v));
   return p;

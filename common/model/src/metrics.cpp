@@ -25,6 +25,23 @@ double percentile(std::vector<double> v, double q) {
   return v[lo] + (pos - lo) * (v[hi] - v[lo]);
 }
 
+MissionResults::RoundsPerStep rounds_per_step(const std::vector<TrajectoryRow>& rows) {
+  std::vector<int> rounds;
+  for (const auto& r : rows)
+    if (r.rounds > 0) rounds.push_back(r.rounds);
+  MissionResults::RoundsPerStep out;
+  if (rounds.empty()) return out;
+  std::sort(rounds.begin(), rounds.end());
+  out.samples = static_cast<long long>(rounds.size());
+  double sum = 0;
+  for (int r : rounds) sum += r;
+  out.mean = sum / rounds.size();
+  // The smallest count that at least 99 % of the UAV-steps do not exceed.
+  out.p99 = rounds[static_cast<size_t>(std::ceil(0.99 * rounds.size())) - 1];
+  out.max = rounds.back();
+  return out;
+}
+
 nlohmann::json per_uav_json(const PerUav& p) {
   nlohmann::json per = nlohmann::json::object();
   for (const auto& [id, value] : p.per_uav) per[std::to_string(id)] = value;
@@ -67,6 +84,11 @@ nlohmann::json MissionResults::to_json() const {
             {"solves", solver.solve_ms.size()},
             {"max_iter_hits", solver.max_iter_hits},
             {"failures", solver.failures}}},
+          {"rounds_per_step",
+           {{"agent_steps", rounds_per_step.samples},
+            {"mean", rounds_per_step.mean},
+            {"p99", rounds_per_step.p99},
+            {"max", rounds_per_step.max}}},
           {"safety", safety.to_json()}};
 }
 
@@ -155,6 +177,7 @@ MissionResults compute_results(const ScenarioTimeline& timeline, const std::vect
   res.policy = policy;
   res.wall_s = wall_s;
   res.solver = solver;
+  res.rounds_per_step = rounds_per_step(rows);
   const auto steps = group_by_step(rows);
   res.steps = static_cast<int>(steps.size());
   res.sim_time_s = res.steps * s0.time.dt;
@@ -261,7 +284,7 @@ std::string csv_quoted(const std::string& text) {
 }
 
 const char* trajectory_csv_header() {
-  return "t,id,px,py,pz,psi,v,omega,vz,role,alive,epoch,member,slot_x,slot_y,slot_z,targets\n";
+  return "t,id,px,py,pz,psi,v,omega,vz,role,alive,epoch,member,slot_x,slot_y,slot_z,targets,rounds\n";
 }
 
 std::string trajectory_csv_line(const TrajectoryRow& r) {
@@ -273,7 +296,7 @@ std::string trajectory_csv_line(const TrajectoryRow& r) {
   // Threat ids are YAML scalars: they may hold commas, so the list is quoted.
   std::string targets;
   for (size_t k = 0; k < r.targets.size(); ++k) targets += (k ? "+" : "") + r.targets[k];
-  out << csv_quoted(targets) << '\n';
+  out << csv_quoted(targets) << ',' << r.rounds << '\n';
   return out.str();
 }
 
@@ -316,8 +339,8 @@ std::vector<TrajectoryRow> read_trajectory_csv(const std::string& path) {
     ++number;
     if (line.empty()) continue;
     const std::vector<std::string> cells = csv_cells(line);
-    if (cells.size() != 11 && cells.size() != 17)
-      throw std::runtime_error(path + ":" + std::to_string(number) + ": expected 11 or 17 columns");
+    if (cells.size() != 11 && cells.size() != 17 && cells.size() != 18)
+      throw std::runtime_error(path + ":" + std::to_string(number) + ": expected 11, 17 or 18 columns");
     try {
       TrajectoryRow r;
       r.t = std::stod(cells[0]);
@@ -331,13 +354,17 @@ std::vector<TrajectoryRow> read_trajectory_csv(const std::string& path) {
       if (!role) throw std::invalid_argument("role");
       r.role = *role;
       r.alive = cells[10] == "1";
-      if (cells.size() == 17) {
+      if (cells.size() >= 17) {
         r.epoch = std::stoi(cells[11]);
         r.member = cells[12] == "1";
         r.slot = {std::stod(cells[13]), std::stod(cells[14]), std::stod(cells[15])};
         std::stringstream targets(cells[16]);
         for (std::string t; std::getline(targets, t, '+');)
           if (!t.empty()) r.targets.push_back(t);
+      }
+      if (cells.size() == 18) {
+        r.rounds = std::stoi(cells[17]);
+        if (r.rounds < 0) throw std::invalid_argument("rounds");
       }
       rows.push_back(r);
     } catch (const std::exception&) {

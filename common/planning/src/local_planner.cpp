@@ -275,6 +275,7 @@ LocalPlanner::AcceptedRound LocalPlanner::accept_round(int round, const std::map
     if (!awaited_.count(id)) continue;
     const auto it = heard.find(id);
     const NeighbourRound* n = it != heard.end() ? &it->second : nullptr;
+    const PlanMessage* last = nullptr;
     if (n && n->plan) {
       const PlanMessage& p = *n->plan;
       std::string why = check_plan(p, id, K);
@@ -285,7 +286,10 @@ LocalPlanner::AcceptedRound LocalPlanner::accept_round(int round, const std::map
         refuse(why);
       } else {
         in.plans[u] = plan_as_of(p, step_, dt);
-        if (is_round(p.step, p.round, want_step, want_round)) in.exact_plans.insert(u);
+        // A neighbour's last round of the step stands for every later one.
+        if (p.last && p.step == want_step && p.round < want_round) last = &p;
+        if (is_round(p.step, p.round, want_step, want_round) || last) in.exact_plans.insert(u);
+        if (!p.settled && !p.last) in.all_settled = false;
       }
     }
     if (n && n->prices) {
@@ -298,9 +302,13 @@ LocalPlanner::AcceptedRound LocalPlanner::accept_round(int round, const std::map
         for (const auto& c : m.couplings)
           if (c.other == id_ && !couplings_.count({id, c.kind})) ++report.one_sided;
       if (!why.empty()) refuse(why);
-      else if (is_round(m.step, m.round, want_step, want_round)) in.exact_prices[u] = &m;
+      else if (is_round(m.step, m.round, want_step, want_round) || (last && m.step == last->step && m.round == last->round))
+        in.exact_prices[u] = &m;
     }
-    if (!in.exact(u)) ++report.stale;
+    if (!in.exact(u)) {
+      ++report.stale;
+      in.all_settled = false;
+    }
   }
   return in;
 }
@@ -431,6 +439,7 @@ RoundReport LocalPlanner::plan_round(int round, const std::map<int, NeighbourRou
   const WarmStart warm{previous_.get(), &previous_solution_, shift};
   const bool can_warm = previous_ && (shift == 0 || shift == 1);
   LadderSolve solved = solve_with_fallbacks(solver_, problem, can_warm ? &warm : nullptr, report);
+  const std::map<CouplingKey, std::vector<double>> shares_before = shares_, prices_before = prices_;
   if (report.usable && report.fallback >= 2) {
     // What the plan falls short of its split rows: never silent.
     const SplitShortfall missed = split_shortfall(*solved.problem, solved.result.solution.x);
@@ -449,7 +458,15 @@ RoundReport LocalPlanner::plan_round(int round, const std::map<int, NeighbourRou
     previous_.reset();  // the plan of round r − 1 is kept: it met its rows
     report.held = !guarded.empty();
   }
+  // The round's residual, against what this UAV published for round r − 1.
+  report.residual = round_residual(plan_msg_.positions, plans_[self_].positions, shares_before, shares_, prices_before,
+                                   prices_, settings_.residual.price_floor);
+  report.settled = report.usable && report.outcome == SolveOutcome::kConverged && report.fallback < 2 &&
+                   report.guarded == 0 && report.residual.within(settings_.residual, s_.safety.d_min);
+  settled_ = report.settled;
+  neighbours_settled_ = in.all_settled;
   plan_msg_ = {id_, step_, round, epoch_, plans_[self_].positions};
+  plan_msg_.settled = report.settled;
   price_msg_ = make_price_message(round);
   return report;
 }

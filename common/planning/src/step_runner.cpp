@@ -18,9 +18,9 @@ double StepReport::solve_ms() const {
 StepRunner::StepRunner(LocalPlanner& planner, Exchange& exchange, const mission::Radio& radio)
     : planner_(planner), exchange_(exchange), radio_(radio) {}
 
-void StepRunner::start(int step, int rounds, bool send_last) {
+void StepRunner::start(int step, RoundLimits limits, bool send_last) {
   step_ = step;
-  rounds_ = rounds;
+  limits_ = limits;
   round_ = 0;
   send_last_ = send_last;
   report_ = StepReport{};
@@ -36,11 +36,10 @@ bool StepRunner::advance() {
       break;
     case Phase::kBegin:
       begin();
-      phase_ = rounds_ > 0 ? Phase::kRound : Phase::kFly;
+      phase_ = limits_.max > 0 ? Phase::kRound : Phase::kFly;
       break;
     case Phase::kRound:
-      plan(++round_);
-      if (round_ == rounds_) phase_ = Phase::kFly;
+      if (plan(++round_)) phase_ = Phase::kFly;
       break;
     case Phase::kFly:
       fly();
@@ -100,10 +99,11 @@ void StepRunner::begin() {
   // Round 0's plan and prices (fixed by open_step) go out once the planner
   // knows whom to send them to; the couplings' senders are awaited.
   exchange_.send_round(planner_.plan_message(), planner_.price_message(), planner_.recipients());
+  ++report_.rounds_sent;
   exchange_.await(Awaited::kPlansAndPrices, Stamp::of(step_, 0), planner_.awaited());
 }
 
-void StepRunner::plan(int round) {
+bool StepRunner::plan(int round) {
   // Exactly the neighbours' round − 1 (or, if late, their newest older data).
   const std::map<int, RoundInputs> inputs =
       exchange_.rounds(planner_.awaited(), Stamp::of(step_, round - 1), kept_by_radio());
@@ -118,10 +118,17 @@ void StepRunner::plan(int round) {
   const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   report_.plan_s += seconds;
   telemetry_.add(report_.rounds.back(), seconds);
-  if (round < rounds_ || send_last_) {
+  const bool capped = round >= limits_.max;
+  const bool last = capped || (limits_.until_settled && round >= limits_.min && planner_.may_end_step());
+  // Before the cap, neighbours may plan on: the last plan goes out marked
+  // so, and stands for their later rounds.
+  if (last && !capped) planner_.end_step();
+  if (!capped || send_last_) {
     exchange_.send_round(planner_.plan_message(), planner_.price_message(), planner_.recipients());
-    if (round < rounds_) exchange_.await(Awaited::kPlansAndPrices, Stamp::of(step_, round), planner_.awaited());
+    ++report_.rounds_sent;
   }
+  if (!last) exchange_.await(Awaited::kPlansAndPrices, Stamp::of(step_, round), planner_.awaited());
+  return last;
 }
 
 void StepRunner::fly() {
@@ -138,6 +145,7 @@ void StepRunner::fly() {
   // fall back on it when that state is lost.
   const std::set<int> next = state_scope(step_ + 1);
   report_.applied = planner_.fly();
+  telemetry_.last_rounds = static_cast<int>(report_.rounds.size());
   end.speed = report_.applied.v;
   report_.flown = true;
   exchange_.send_state(end, report_.applied, next);

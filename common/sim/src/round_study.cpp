@@ -24,7 +24,7 @@ model::WorldSnapshot fly_to(Swarm& swarm, const model::Scenario& s, int step, co
   for (int k = 0; k < step; ++k) {
     swarm.apply_faults(k, nullptr);
     swarm.refresh_threats(k);
-    swarm.start(k, options.rounds, false);
+    swarm.start(k, options.round_limits(), false);
     while (swarm.advance()) {
     }
   }
@@ -109,7 +109,7 @@ OpenLoopStudy study_rounds(const model::Scenario& s, int step, int rounds, const
   Swarm swarm(s, options);
   const model::WorldSnapshot world = fly_to(swarm, s, step, options);
   // Round 0 and the radio; every round after it goes out, to be judged.
-  swarm.start(step, rounds, true);
+  swarm.start(step, planning::RoundLimits::fixed(rounds), true);
   swarm.advance();
   swarm.advance();
   model::FormationProblem joint(model::build_centralized(world, model::Policy::kFormation));

@@ -22,7 +22,7 @@ SwarmLog run_swarm_mission(const model::Scenario& s, const SwarmOptions& options
     if (swarm.alive() == 0) break;
     if (options.progress) options.progress(step, swarm.alive());
     swarm.refresh_threats(step);
-    swarm.start(step, options.rounds, false);
+    swarm.start(step, options.round_limits(), false);
     while (swarm.advance()) {
     }
     swarm.log_step(step, log);

@@ -47,6 +47,7 @@ class Swarm {
     PlannerSettings settings;
     settings.solver = solver_settings_for(s);
     settings.price_weight = options.price_weight;
+    settings.residual = options.residual;
     for (const auto& uav : s.uavs) {
       Member m;
       m.planner = std::make_unique<LocalPlanner>(s, uav.id, settings);
@@ -100,8 +101,8 @@ class Swarm {
   }
 
   // Starts `step` on every live UAV's runner.
-  void start(int step, int rounds, bool send_last) {
-    for (StepRunner* r : live()) r->start(step, rounds, send_last);
+  void start(int step, planning::RoundLimits limits, bool send_last) {
+    for (StepRunner* r : live()) r->start(step, limits, send_last);
   }
   // One phase of the step on every live UAV, then delivery. The runners
   // of a phase are independent (each reads only what was delivered before
@@ -135,8 +136,8 @@ class Swarm {
       if (!m.runner) continue;
       const StepReport& rep = m.runner->report();
       const LocalPlanner& p = *m.planner;
-      log.deliveries += static_cast<long long>(options_.rounds) * rep.recipients;
-      log.broadcast_deliveries += static_cast<long long>(options_.rounds) * live_others;
+      log.deliveries += static_cast<long long>(rep.rounds_sent) * rep.recipients;
+      log.broadcast_deliveries += static_cast<long long>(rep.rounds_sent) * live_others;
       for (const auto& [id, d] : rep.heard) log.links.push_back({t, p.id(), id, d});
       log.other_epoch += rep.heard_other_epoch;
       // The ground station's solver figures: the last round's solve per agent-step.
@@ -156,6 +157,7 @@ class Swarm {
       row.v = rep.applied.v;
       row.omega = rep.applied.omega;
       row.vz = rep.applied.vz;
+      row.rounds = static_cast<int>(rep.rounds.size());
       log.trajectory.push_back(row);
     }
   }

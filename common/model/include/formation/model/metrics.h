@@ -64,6 +64,13 @@ struct MissionResults {
   int link_breaks = 0;
   double tracking_rms_m = 0;
   SolverStats solver;
+  // Exchange rounds per planned UAV-step (TrajectoryRow::rounds > 0; none
+  // in a joint run).
+  struct RoundsPerStep {
+    long long samples = 0;
+    double mean = 0;
+    int p99 = 0, max = 0;
+  } rounds_per_step;
   SafetyVerdict safety;  // judged from the figures above (safety.h)
 
   nlohmann::json to_json() const;

@@ -27,6 +27,9 @@ struct TrajectoryRow {
   bool member = true;
   Eigen::Vector3d slot{0, 0, 0};
   std::vector<std::string> targets;
+  // Exchange rounds this UAV planned in the step that starts at t (a
+  // distributed run; 0: none, as in the joint reference or a step coasted).
+  int rounds = 0;
 };
 
 }  // namespace formation::model

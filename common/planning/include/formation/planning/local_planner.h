@@ -33,6 +33,7 @@
 #include "formation/mission/radio.h"
 #include "formation/planning/round_problem.h"
 #include "formation/planning/round_report.h"
+#include "formation/planning/round_residual.h"
 #include "formation/planning/solve_outcome.h"
 #include "formation/planning/state_scope.h"
 #include "formation/solver/interior_point_solver.h"
@@ -50,6 +51,8 @@ struct PlannerSettings {
   // 0.5 damps the Jacobi exchange: measured best across the binding cases
   // (docs/distributed.md, "Ablation").
   double price_weight = 0.5;
+  // What a round may move and still count as settled (round_residual.h).
+  ResidualTolerance residual;
 };
 
 // The paper preset with the scenario's C and ξ (shared with the reference).
@@ -113,6 +116,13 @@ class LocalPlanner {
   bool exchanges_state(int peer, int step) const { return scope_.exchanges(peer, step); }
   const std::vector<int>& recipients() const { return recipients_; }
   RoundReport plan_round(int round, const std::map<int, NeighbourRound>& heard);
+  // Whether the step may end after the round just planned
+  // (round_residual.h): it settled, and every neighbour this UAV reads sent
+  // exact data of the round before that was settled or its last.
+  bool may_end_step() const { return settled_ && neighbours_settled_; }
+  // Marks the round just planned as this UAV's last of the step: its plan
+  // message says so, and stands for every later round.
+  void end_step() { plan_msg_.last = true; }
   // The messages of the last round planned.
   const PlanMessage& plan_message() const { return plan_msg_; }
   const PriceMessage& price_message() const { return price_msg_; }
@@ -136,6 +146,8 @@ class LocalPlanner {
     std::map<int, model::Plan> plans;
     std::set<int> exact_plans;
     std::map<int, const PriceMessage*> exact_prices;
+    // Every awaited neighbour's data is exact and settled, or its last.
+    bool all_settled = true;
     bool exact(int u) const { return exact_plans.count(u) && exact_prices.count(u); }
   };
   // Input acceptance: each awaited neighbour's plan and prices checked by
@@ -183,6 +195,7 @@ class LocalPlanner {
   int previous_step_ = -1;
   int epoch_ = 0;
   int heard_other_epoch_ = 0;
+  bool settled_ = false, neighbours_settled_ = false;  // of the round just planned
 };
 
 }  // namespace formation::planning

@@ -38,6 +38,12 @@ struct PlanMessage {
   int round = 0;
   int epoch = 0;  // the assignment epoch the sender flies (assignment.h)
   std::vector<Eigen::Vector3d> positions;
+  // The sender's round moved its plan, shares and prices by less than its
+  // tolerance, on exact data and a plan that met its rows (round_residual.h).
+  bool settled = false;
+  // The sender's last round of the step: it plans no more, so this plan
+  // and its prices stand for every later round of the step.
+  bool last = false;
 };
 
 // One coupling of the sender with `other`: per stage, the sender's price

@@ -5,20 +5,14 @@
 #include <string>
 #include <vector>
 
+#include "formation/planning/coupling_key.h"
 #include "formation/planning/messages.h"
+#include "formation/planning/round_residual.h"
 #include "formation/planning/solve_outcome.h"
 #include "formation/solver/result.h"
 
 namespace formation::planning {
 
-// One coupling of this UAV with a neighbour.
-struct CouplingKey {
-  int other = 0;
-  CouplingKind kind = CouplingKind::kCollision;
-  bool operator<(const CouplingKey& o) const {
-    return other != o.other ? other < o.other : static_cast<int>(kind) < static_cast<int>(o.kind);
-  }
-};
 
 // A neighbour's messages of the round asked for: the newest the transport
 // has at or before it (null when it has none). Borrowed for the call.
@@ -53,6 +47,11 @@ struct RoundReport {
   // and the other not. Ignored, not refused: the side without the coupling
   // decided from an exact state that the pair cannot meet within the horizon.
   int one_sided = 0;
+  // How far this round moved the plan, shares and prices from round r − 1,
+  // and whether it settled: within the tolerance, no neighbour guarded, a
+  // plan that met its rows (round_residual.h).
+  RoundResidual residual;
+  bool settled = false;
   int refused = 0;     // inputs refused as inconsistent (never used)
   std::vector<std::string> refusals;  // their reasons
 };

@@ -10,8 +10,11 @@
 //            radio lets through → begin_step; round 0's plan and prices go
 //            to the recipients; wait for the awaited neighbours' round 0
 //   kRound   r = 1..R: their newest plan and prices at or before round
-//            r − 1 → plan_round; round r's go out (but the last's: nobody
-//            reads it) and the next wait starts
+//            r − 1 → plan_round; round r's go out and the next wait starts.
+//            R is fixed, or the round after which the UAV settled
+//            (round_residual.h): that round's plan goes out marked last.
+//            Round `max`'s goes nowhere (everyone stops there: nobody
+//            reads it)
 //   kFly     the first control flown; the report (round −1) goes where the
 //            next step's round-0 state will go
 //
@@ -26,6 +29,7 @@
 #include "formation/model/vehicle.h"
 #include "formation/planning/exchange.h"
 #include "formation/planning/local_planner.h"
+#include "formation/planning/round_residual.h"
 #include "formation/mission/radio.h"
 #include "formation/planning/telemetry.h"
 
@@ -40,6 +44,7 @@ struct StepReport {
   std::map<int, double> heard;  // ids heard at round 0, with their distances [m]
   std::vector<int> unheard;     // ids whose states the radio did not let through
   int recipients = 0;           // of this step's plans and prices
+  int rounds_sent = 0;          // rounds whose plan and prices went to them (round 0 included)
   int heard_other_epoch = 0;    // heard states naming another assignment epoch
   // Heard neighbours whose state was not this step's round 0 (late or lost:
   // an older one was used).
@@ -58,17 +63,18 @@ class StepRunner {
   // the radio is the mission's (faults change it between steps).
   StepRunner(LocalPlanner& planner, Exchange& exchange, const mission::Radio& radio);
 
-  // Starts `step` with `rounds` exchange rounds. `send_last`: the last
-  // round's plan and prices go out too (the open-loop study reads them).
-  void start(int step, int rounds, bool send_last = false);
+  // Starts `step` with exchange rounds within `limits`. `send_last`: round
+  // `limits.max`'s plan and prices go out too (the open-loop study reads
+  // them).
+  void start(int step, RoundLimits limits, bool send_last = false);
   // The next phase of the step; false once the step is done.
   bool advance();
   Phase phase() const { return phase_; }
   // The rounds planned so far in this step.
   int round() const { return round_; }
   // The whole step, phase after phase.
-  const StepReport& run(int step, int rounds) {
-    start(step, rounds);
+  const StepReport& run(int step, RoundLimits limits) {
+    start(step, limits);
     while (advance()) {
     }
     return report_;
@@ -92,7 +98,8 @@ class StepRunner {
  private:
   void open();
   void begin();
-  void plan(int round);
+  // Plans `round`; returns whether it was the step's last.
+  bool plan(int round);
   void fly();
   Exchange::Keep kept_by_radio() const;
 
@@ -100,7 +107,8 @@ class StepRunner {
   Exchange& exchange_;
   const mission::Radio& radio_;
   Phase phase_ = Phase::kDone;
-  int step_ = 0, rounds_ = 0, round_ = 0;
+  int step_ = 0, round_ = 0;
+  RoundLimits limits_;
   bool send_last_ = false;
   StepReport report_;
   Telemetry telemetry_;

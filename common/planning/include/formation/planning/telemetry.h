@@ -35,6 +35,8 @@ struct Telemetry {
   // The last round planned: its solve time and outcome (0 when it did not solve).
   double last_solve_ms = 0;
   int last_status = 0;
+  // The exchange rounds planned in the last step (0..kMaxRounds).
+  int last_rounds = 0;
 
   void add(const RoundReport& round, double plan_s);
   // Another UAV's figures into these (the formation's totals): counts add

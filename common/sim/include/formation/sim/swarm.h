@@ -15,12 +15,21 @@
 #include "formation/model/metrics.h"
 #include "formation/model/scenario.h"
 #include "formation/mission/fault_state.h"
+#include "formation/planning/round_residual.h"
 #include "formation/planning/telemetry.h"
 
 namespace formation::sim {
 
 struct SwarmOptions {
-  int rounds = 3;         // exchange rounds per control step
+  int rounds = 3;         // exchange rounds per control step (the cap, when until_settled)
+  // Rounds that stop on a residual (planning/round_residual.h): at least
+  // min_rounds, at most `rounds`; false: exactly `rounds`.
+  bool until_settled = false;
+  int min_rounds = 1;
+  planning::ResidualTolerance residual;
+  planning::RoundLimits round_limits() const {
+    return until_settled ? planning::RoundLimits::settling(min_rounds, rounds) : planning::RoundLimits::fixed(rounds);
+  }
   int max_steps = -1;     // < 0: the scenario's duration
   double price_weight = 0.5;  // planning::PlannerSettings::price_weight
   bool verbose = false;   // one line per step on the log (debug level)
