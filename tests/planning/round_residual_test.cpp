@@ -25,8 +25,9 @@ TEST(RoundResidual, ThePlanResidualIsTheLargestMoveOfAnyStage) {
   EXPECT_EQ(r.share, 0.0);
   EXPECT_EQ(r.price, 0.0);
   ResidualTolerance tol;
-  EXPECT_TRUE(r.within(tol, 100.0)) << "5 m is within a tenth of d_min = 100 m";
-  EXPECT_FALSE(r.within(tol, 40.0));
+  EXPECT_TRUE(r.within(tol));
+  tol.plan_m = 4.0;
+  EXPECT_FALSE(r.within(tol));
   EXPECT_TRUE(std::isinf(round_residual(before, {before[0]}, {}, {}, {}, {}, 1e-3).plan_m));
 }
 
@@ -39,11 +40,11 @@ TEST(RoundResidual, SharesAndPricesCountOnlyWhereTheRowHasAPrice) {
   const RoundResidual r = round_residual(plan, plan, shares_before, shares_after, prices_before, prices_after, 1e-3);
   EXPECT_NEAR(r.share, 0.03, 1e-12);
   EXPECT_NEAR(r.price, 0.002 / 0.012, 1e-12);
-  EXPECT_TRUE(r.within(ResidualTolerance{}, 100.0));
+  EXPECT_TRUE(r.within(ResidualTolerance{}));
   // The same stage-1 move, with the price tripled: not settled.
   const ByCoupling prices_jump{{kPair, {1e-6, 0.030}}};
   EXPECT_FALSE(round_residual(plan, plan, shares_before, shares_after, prices_before, prices_jump, 1e-3)
-                   .within(ResidualTolerance{}, 100.0));
+                   .within(ResidualTolerance{}));
 }
 
 TEST(RoundResidual, ACouplingOfOnlyOneRoundIsAFullChange) {
@@ -52,7 +53,7 @@ TEST(RoundResidual, ACouplingOfOnlyOneRoundIsAFullChange) {
   const RoundResidual r = round_residual(plan, plan, none, one, none, priced, 1e-3);
   EXPECT_EQ(r.share, 1.0);
   EXPECT_EQ(r.price, 1.0);
-  EXPECT_FALSE(r.within(ResidualTolerance{}, 100.0));
+  EXPECT_FALSE(r.within(ResidualTolerance{}));
 }
 
 }  // namespace

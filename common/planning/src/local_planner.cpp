@@ -462,7 +462,7 @@ RoundReport LocalPlanner::plan_round(int round, const std::map<int, NeighbourRou
   report.residual = round_residual(plan_msg_.positions, plans_[self_].positions, shares_before, shares_, prices_before,
                                    prices_, settings_.residual.price_floor);
   report.settled = report.usable && report.outcome == SolveOutcome::kConverged && report.fallback < 2 &&
-                   report.guarded == 0 && report.residual.within(settings_.residual, s_.safety.d_min);
+                   report.guarded == 0 && report.residual.within(settings_.residual);
   settled_ = report.settled;
   neighbours_settled_ = in.all_settled;
   plan_msg_ = {id_, step_, round, epoch_, plans_[self_].positions};

@@ -34,17 +34,18 @@ struct RoundLimits {
   static RoundLimits settling(int min, int max) { return {min, max, true}; }
 };
 
-// What a settled round moved at most: a planned position, as a fraction of
-// d_min, and, at the stages where this side's price of the coupling is at
-// least `price_floor` (cost per metre) before or after, a share σ and a
-// price relative to the larger of its two values. Elsewhere the row binds
-// on neither round: its share and its price (the barrier's multiplier of
-// an inactive row) move nothing. The plans and prices come from solves at
-// the paper's loose tolerance ξ = 0.01 (docs/distributed.md): a plan
-// re-solved from a nearby start moves by metres at the stages its cost
-// hardly shapes, and a price's digits after the first are noise.
+// What a settled round moved at most: a planned position [m], and, at the
+// stages where this side's price of the coupling is at least `price_floor`
+// (cost per metre) before or after, a share σ and a price relative to the
+// larger of its two values. Elsewhere the row binds on neither round: its
+// share and its price (the barrier's multiplier of an inactive row) move
+// nothing. The plans and prices come from solves at the paper's loose
+// tolerance ξ = 0.01 (docs/distributed.md): a plan re-solved from a nearby
+// start moves by metres at the stages its cost hardly shapes (2.7 m at the
+// median, 6.9 m at the 90th percentile, in rounds 5–10 of the paper
+// mission), and a price's digits after the first are noise.
 struct ResidualTolerance {
-  double plan_d_min = 0.1;
+  double plan_m = 10.0;
   double share = 0.05;
   double price_rel = 0.25;
   double price_floor = 1e-3;
@@ -54,8 +55,8 @@ struct RoundResidual {
   double plan_m = 0;  // max over stages ‖P^r_k − P^{r−1}_k‖ [m]
   double share = 0;   // max over couplings and priced stages |σ^r − σ^{r−1}|
   double price = 0;   // max over couplings and priced stages |λ^r − λ^{r−1}| / max(λ^r, λ^{r−1}, floor)
-  bool within(const ResidualTolerance& tol, double d_min) const {
-    return plan_m <= tol.plan_d_min * d_min && share <= tol.share && price <= tol.price_rel;
+  bool within(const ResidualTolerance& tol) const {
+    return plan_m <= tol.plan_m && share <= tol.share && price <= tol.price_rel;
   }
 };
 
