@@ -1,13 +1,13 @@
 // Renders the runs of deploy/paper-tables.sh as docs/results.md and CSVs.
-// Usage: node results-tables.cjs RUNS_DIR RESULTS_MD DATA_DIR SHARE...
+// Usage: node results-tables.cjs RUNS_DIR RESULTS_MD DATA_DIR "ENERGY..." "SHARE..." "EXPOSURE..."
 'use strict';
 const fs = require('fs');
 const path = require('path');
 const os = require('os');
 const { execFileSync } = require('child_process');
 
-const [runs, md, data, energyList, shareList] = process.argv.slice(2);
-const energies = energyList.split(' '), shares = shareList.split(' ');
+const [runs, md, data, energyList, shareList, exposureList] = process.argv.slice(2);
+const energies = energyList.split(' '), shares = shareList.split(' '), exposures = exposureList.split(' ');
 const read = (name) => JSON.parse(fs.readFileSync(path.join(runs, name, 'results.json'), 'utf8'));
 const f = (v, d = 3) => (v == null ? '–' : Number(v).toFixed(d));
 const lines = [];
@@ -62,16 +62,22 @@ const meanSpeed = (name) => {
 const pointOf = (r) => ({ energy: r.energy_j, pr: r.p_r.overall, pm: r.p_m.overall, exposure: (r.p_r.overall + r.p_m.overall) / 2,
                          rms: r.tracking_rms_m, safe: r.safety.ok });
 lines.push('## Pareto front: energy against exposure', '');
-lines.push('The energy model as the only speed cost (weights.speed = 0), its weight swept: each point is a whole mission, centralized.', '');
-lines.push('| weights.energy [per J] | energy [MJ] | mean speed [m/s] | P_r | P_m | exposure (P_r + P_m)/2 | tracking RMS [m] | safety | non-dominated |');
-lines.push('|---|---|---|---|---|---|---|---|---|');
-const front = energies.map((w) => Object.assign({ w: Number(w), v: meanSpeed(`front-${w}`) }, pointOf(read(`front-${w}`))));
+lines.push('Two sweeps on the paper scenario, centralized, each point a whole mission: the energy model as the only speed cost ' +
+           '(weights.speed = 0) with its weight swept, and at an energy weight of 0.3 the missile exposure\'s weight swept ' +
+           '(default 1). Non-dominated: no other point of either sweep has both less energy and less exposure.', '');
+lines.push('| sweep | weight | energy [MJ] | mean speed [m/s] | P_r | P_m | exposure (P_r + P_m)/2 | tracking RMS [m] | safety | non-dominated |');
+lines.push('|---|---|---|---|---|---|---|---|---|---|');
+const front = [
+  ...energies.map((w) => Object.assign({ sweep: 'energy', w: Number(w), v: meanSpeed(`front-${w}`) }, pointOf(read(`front-${w}`)))),
+  ...exposures.map((m) => Object.assign({ sweep: 'exposure', w: Number(m), v: meanSpeed(`expo-${m}`) }, pointOf(read(`expo-${m}`)))),
+];
 nonDominated(front);
 for (const p of front)
-  lines.push(`| ${p.w} | ${f(p.energy / 1e6, 4)} | ${f(p.v, 2)} | ${f(p.pr)} | ${f(p.pm)} | ${f(p.exposure)} | ${f(p.rms, 0)} | ${p.safe ? 'ok' : 'VIOLATED'} | ${p.front ? 'yes' : ''} |`);
+  lines.push(`| ${p.sweep === 'energy' ? 'weights.energy [per J]' : 'weights.missile_exposure'} | ${p.w} | ${f(p.energy / 1e6, 4)} | ` +
+             `${f(p.v, 2)} | ${f(p.pr)} | ${f(p.pm)} | ${f(p.exposure)} | ${f(p.rms, 0)} | ${p.safe ? 'ok' : 'VIOLATED'} | ${p.front ? 'yes' : ''} |`);
 lines.push('');
-csv('results-front.csv', 'weight_per_j,recon_share,energy_j,p_r,exposure,p_m,tracking_rms_m,non_dominated',
-    front.map((p) => [p.w, '', p.energy, p.pr, p.exposure, p.pm, p.rms, p.front ? 1 : 0]));
+csv('results-front.csv', 'weight,sweep,energy_j,p_r,exposure,p_m,tracking_rms_m,non_dominated',
+    front.map((p) => [p.w, p.sweep, p.energy, p.pr, p.exposure, p.pm, p.rms, p.front ? 1 : 0]));
 lines.push('## Pareto sweeps over the role weights', '');
 const roleRows = [];
 for (const s of ['paper-six-uav', 'paper-radio-1700']) {
