@@ -81,7 +81,7 @@ set output "$img/pareto.png"
 set datafile separator ","
 set title "Paper scenario, centralized: energy against exposure"
 set xlabel "exposure (P_r + P_m) / 2"; set ylabel "energy [MJ]"; set grid
-set key top right
+set key bottom left box opaque samplen 2 font ",9"
 plot "$data/results-front.csv" skip 1 using (strcol(2) eq "energy" ? \$5 : 1/0):(\$3/1e6) with linespoints pt 7 title "weights.energy sweep (label: weight per J)", \
      "" skip 1 using (strcol(2) eq "energy" ? \$5 : 1/0):(\$3/1e6):(sprintf("%g", \$1)) with labels offset 1.5,0.6 notitle, \
      "" skip 1 using (strcol(2) eq "exposure" ? \$5 : 1/0):(\$3/1e6) with linespoints pt 9 lc rgb "dark-green" title "weights.missile_exposure sweep at energy 0.3 (label: weight)", \
