@@ -5,6 +5,8 @@
 # time split and DDS payload per step. The paper scenario itself runs first.
 # Usage: deploy/bench-distributed.sh [OUTDIR] [N ...]   (default: out/bench 12 24)
 set -euo pipefail
+# --help: this header, and nothing else is done.
+case "${1:-}" in -h|--help) sed -n '2,/^set -/{/^#/s/^# \{0,1\}//p}' "$0"; exit 0 ;; esac
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bin="${FORMATION_BIN_DIR:-$root/build}"
 out="${1:-$root/out/bench}"; [ $# -gt 0 ] && shift

@@ -4,6 +4,8 @@
 #   --sanitize  AddressSanitizer + UBSan build (Debug: template-heavy test code
 #               compiles in minutes, not tens of minutes) in build-asan/
 set -euo pipefail
+# --help: this header, and nothing else is done.
+case "${1:-}" in -h|--help) sed -n '2,/^set -/{/^#/s/^# \{0,1\}//p}' "$0"; exit 0 ;; esac
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/deploy/install-deps.sh"
 "$root/deploy/install-web-deps.sh"

@@ -6,6 +6,8 @@
 # track deviation (formation_compare, recomputed from trajectory.csv).
 # Usage: deploy/compare.sh SCENARIO OUTDIR [--in-process] [--rounds R | --max-rounds M]
 set -euo pipefail
+# --help: this header, and nothing else is done.
+case "${1:-}" in -h|--help) sed -n '2,/^set -/{/^#/s/^# \{0,1\}//p}' "$0"; exit 0 ;; esac
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bin="${FORMATION_BIN_DIR:-$root/build}"
 if [ $# -lt 2 ]; then

@@ -5,6 +5,8 @@
 # OUTDIR/rounds.csv, OUTDIR/rounds.txt and OUTDIR/rounds.png (gnuplot).
 # Usage: deploy/coordination-study.sh [OUTDIR] [ROUNDS]
 set -euo pipefail
+# --help: this header, and nothing else is done.
+case "${1:-}" in -h|--help) sed -n '2,/^set -/{/^#/s/^# \{0,1\}//p}' "$0"; exit 0 ;; esac
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bin="${FORMATION_BIN_DIR:-$root/build}"
 out="${1:-$root/out/coordination}"

@@ -10,7 +10,10 @@
 #  stops           lockstep DDS mission of 400 steps, one agent SIGSTOPped for
 #                  5 s, 10 runs (each UAV in turn), against an undisturbed run
 #  realtime-stops  real-time DDS mission of 30 s, the same, 10 runs
+# Usage: deploy/fault-study.sh OUTDIR [kills] [loss] [stops] [realtime-stops]
 set -uo pipefail
+# --help: this header, and nothing else is done.
+case "${1:-}" in -h|--help) sed -n '2,/^set -/{/^#/s/^# \{0,1\}//p}' "$0"; exit 0 ;; esac
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bin="${FORMATION_BIN_DIR:-$root/build}"
 [ $# -ge 1 ] || { echo "usage: $0 OUTDIR [kills] [loss] [stops] [realtime-stops]" >&2; exit 2; }

@@ -5,6 +5,8 @@
 # build-fuzz/artifacts/ (make it a regression input: tests/fuzz/regressions/).
 # Prints executions per target. Usage: deploy/fuzz.sh [SECONDS per target, default 60]
 set -euo pipefail
+# --help: this header, and nothing else is done.
+case "${1:-}" in -h|--help) sed -n '2,/^set -/{/^#/s/^# \{0,1\}//p}' "$0"; exit 0 ;; esac
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 seconds="${1:-60}"
 [[ "$seconds" =~ ^[0-9]+$ && "$seconds" -ge 1 ]] || { echo "usage: $0 [SECONDS]" >&2; exit 2; }

@@ -3,7 +3,10 @@
 # runs with. Idempotent: when everything is present it prints nothing and
 # exits 0. Nothing is downloaded from anywhere but Debian's archive (the npm
 # packages come from deploy/install-web-deps.sh).
+# Usage: deploy/install-deps.sh
 set -euo pipefail
+# --help: this header, and nothing else is done.
+case "${1:-}" in -h|--help) sed -n '2,/^set -/{/^#/s/^# \{0,1\}//p}' "$0"; exit 0 ;; esac
 
 packages=(
   build-essential cmake pkg-config

@@ -6,6 +6,8 @@
 # into the source tree. Idempotent: nothing happens while the installed lock
 # matches. Usage: deploy/install-web-deps.sh
 set -euo pipefail
+# --help: this header, and nothing else is done.
+case "${1:-}" in -h|--help) sed -n '2,/^set -/{/^#/s/^# \{0,1\}//p}' "$0"; exit 0 ;; esac
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 src="$root/common/report/web"
 dest="$root/build-web"

@@ -24,7 +24,10 @@
 # the plans and prices addressed to it, and formation/*; only the ground
 # station publishes formation/*; a discovery server (discovery<k>) neither.
 # Exit code 2 on bad arguments.
+# Usage: deploy/keystore.sh create DIR ID... | issue DIR NAME [--days N | --not-before UTC --not-after UTC]
 set -euo pipefail
+# --help: this header, and nothing else is done.
+case "${1:-}" in -h|--help) sed -n '2,/^set -/{/^#/s/^# \{0,1\}//p}' "$0"; exit 0 ;; esac
 
 die() { echo "keystore: $*" >&2; exit 2; }
 usage() { die "usage: $0 create DIR ID... | issue DIR NAME  [--days N | --not-before UTC --not-after UTC]"; }

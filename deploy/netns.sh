@@ -20,7 +20,10 @@
 # Addresses come from 198.18.0.0/15 (RFC 2544, benchmarking) only; traffic
 # never leaves this machine. Needs root (exit 77 otherwise, the ctest skip
 # code). NAME: letters, digits and '-', at most 8 characters.
+# Usage: deploy/netns.sh up|down|exec|addr|drop|restore|count|meter|traffic NAME ...
 set -euo pipefail
+# --help: this header, and nothing else is done.
+case "${1:-}" in -h|--help) sed -n '2,/^set -/{/^#/s/^# \{0,1\}//p}' "$0"; exit 0 ;; esac
 
 die() { echo "netns: $*" >&2; exit 2; }
 [ $# -ge 2 ] || die "usage: $0 up NAME N | down NAME | exec NAME I CMD... | addr NAME I | drop NAME I [J] | restore NAME I | count NAME I | meter NAME I | traffic NAME I"

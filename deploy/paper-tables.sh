@@ -14,6 +14,8 @@
 #   --quick  40 steps per run and 3 sweep points (a check that the script works; the
 #            tables it writes then go to OUTDIR/results.md only, never to docs/)
 set -euo pipefail
+# --help: this header, and nothing else is done.
+case "${1:-}" in -h|--help) sed -n '2,/^set -/{/^#/s/^# \{0,1\}//p}' "$0"; exit 0 ;; esac
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bin="${FORMATION_BIN_DIR:-$root/build}"
 out="$root/out/paper-tables"; quick=false

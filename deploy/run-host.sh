@@ -31,6 +31,8 @@
 # 2 for bad input (the hosts file, the keystore, the options), before
 # anything starts. Ctrl-C stops everything this script started.
 set -uo pipefail
+# --help: this header, and nothing else is done.
+case "${1:-}" in -h|--help) sed -n '2,/^set -/{/^#/s/^# \{0,1\}//p}' "$0"; exit 0 ;; esac
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 if [ -z "${FORMATION_BIN_DIR:-}" ] && [ -x "$here/uav_agent" ] && [ -x "$here/ground_station" ]; then
   station_bin="$here/ground_station"; agent_bin="$here/uav_agent"   # installed: bin/formation-run-host
@@ -57,6 +59,11 @@ while [ $# -gt 0 ]; do
   esac
 done
 [[ "$domain" =~ ^[0-9]+$ && "$domain" -le 232 ]] || die "ROS_DOMAIN_ID=$domain: expected an integer in [0, 232]"
+# Paths as given, made absolute before anything changes directory (each
+# discovery server runs in its own).
+out="$(realpath -m -- "$out")"; hosts="$(realpath -m -- "$hosts")"; scenario="$(realpath -m -- "$scenario")"
+[ -z "$commands" ] || commands="$(realpath -m -- "$commands")"
+[ ${#security[@]} -eq 0 ] || security=(--security "$(realpath -m -- "${security[1]}")")
 if [ ${#security[@]} -eq 0 ] && ! $insecure; then
   die "say --security DIR (a keystore from deploy/keystore.sh) or --insecure: a multi-machine mission runs with DDS Security unless told not to"
 fi

@@ -40,6 +40,8 @@
 # docs/security.md) for every process; every identity in it is checked
 # before anything starts.
 set -uo pipefail
+# --help: this header, and nothing else is done.
+case "${1:-}" in -h|--help) sed -n '2,/^set -/{/^#/s/^# \{0,1\}//p}' "$0"; exit 0 ;; esac
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 if [ -z "${FORMATION_BIN_DIR:-}" ] && [ -x "$here/uav_agent" ] && [ -x "$here/ground_station" ]; then
   # Installed (cmake --install): bin/formation-run-local beside the programs.
@@ -51,7 +53,8 @@ else
 fi
 if [ $# -lt 2 ]; then
   echo "usage: $0 SCENARIO OUTDIR [--domain N] [--realtime] [--commands FILE] [--rounds R | --max-rounds M] [--round-timeout-ms MS]" \
-       "[--transport default|udp] [--no-reconfigure]" >&2
+       "[--transport default|udp] [--no-reconfigure] [--mission HEX] [--discovery] [--security DIR] [--join-timeout-s S]" \
+       "(--help: all of them)" >&2
   exit 2
 fi
 scenario="$1"; out="$2"; shift 2

@@ -27,6 +27,8 @@
 # for the others at start; 24 UAVs through the servers took 19-47 s here, and
 # more than 60 s in 3 of 13 starts.
 set -uo pipefail
+# --help: this header, and nothing else is done.
+case "${1:-}" in -h|--help) sed -n '2,/^set -/{/^#/s/^# \{0,1\}//p}' "$0"; exit 0 ;; esac
 export FORMATION_JOIN_TIMEOUT_S="${FORMATION_JOIN_TIMEOUT_S:-120}"
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bin="${FORMATION_BIN_DIR:-$root/build}"

@@ -4,6 +4,8 @@
 # and one agent per UAV over Fast DDS, lockstep).
 # Usage: deploy/run.sh [SCENARIO] [OUTDIR]
 set -euo pipefail
+# --help: this header, and nothing else is done.
+case "${1:-}" in -h|--help) sed -n '2,/^set -/{/^#/s/^# \{0,1\}//p}' "$0"; exit 0 ;; esac
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 scenario="${1:-$root/deploy/scenarios/paper-six-uav.yaml}"
 out="${2:-$root/out/paper-six-uav}"

@@ -9,7 +9,10 @@
 # (shm_open, then mmap: a matter of microseconds).
 # Usage: deploy/shm-clean.sh [-v]
 set -uo pipefail
+# --help: this header, and nothing else is done.
+case "${1:-}" in -h|--help) sed -n '2,/^set -/{/^#/s/^# \{0,1\}//p}' "$0"; exit 0 ;; esac
 verbose="${1:-}"
+[ $# -eq 0 ] || { [ $# -eq 1 ] && [ "$1" = -v ]; } || { echo "usage: $0 [-v] (unknown: $*)" >&2; exit 2; }
 if command -v fastdds > /dev/null; then fastdds shm clean > /dev/null 2>&1 || true; fi
 shopt -s nullglob
 candidates=(/dev/shm/fast_datasharing_* /dev/shm/fastrtps_* /dev/shm/sem.fastrtps_*)

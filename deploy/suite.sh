@@ -9,6 +9,8 @@
 # from the runs' results.json (recomputable from their trajectory.csv).
 # Usage: deploy/suite.sh OUTDIR [--max-rounds M] [--only NAME]
 set -euo pipefail
+# --help: this header, and nothing else is done.
+case "${1:-}" in -h|--help) sed -n '2,/^set -/{/^#/s/^# \{0,1\}//p}' "$0"; exit 0 ;; esac
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bin="${FORMATION_BIN_DIR:-$root/build}"
 [ $# -ge 1 ] || { echo "usage: $0 OUTDIR [--max-rounds M] [--only NAME]" >&2; exit 2; }

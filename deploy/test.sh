@@ -3,6 +3,8 @@
 # Usage: deploy/test.sh [--sanitize]
 #   --sanitize  runs the tests under AddressSanitizer + UBSan instead
 set -euo pipefail
+# --help: this header, and nothing else is done.
+case "${1:-}" in -h|--help) sed -n '2,/^set -/{/^#/s/^# \{0,1\}//p}' "$0"; exit 0 ;; esac
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/deploy/build.sh" "$@"
 # Two slots per core: a test that computes takes two (tests/CMakeLists.txt,

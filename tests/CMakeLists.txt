@@ -252,6 +252,12 @@ if(FORMATION_BUILD_TESTS)
 endif()
 
 if(FORMATION_BUILD_TESTS)
+  # Every launcher's --help prints its usage and does nothing else.
+  add_test(NAME launchers_help COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/launchers/help_test.sh ${PROJECT_SOURCE_DIR})
+  set_tests_properties(launchers_help PROPERTIES LABELS "unit" ${COMPUTES})
+endif()
+
+if(FORMATION_BUILD_TESTS)
   # cmake --install, then the paper mission flown from the prefix alone
   # (as root with the source tree hidden in a private mount namespace).
   add_test(NAME install_from_prefix
