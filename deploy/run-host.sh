@@ -199,10 +199,18 @@ for i in "${mine_servers[@]}"; do
 </dds>
 XML
   (cd "$d" && exec fast-discovery-server -x "$d/server.xml") > "$d/server.log" 2>&1 &
-  server_pids+=("$!")
-  sleep 0.3
-  kill -0 "$!" 2> /dev/null ||
-    { echo "run-host: discovery server $i did not start at ${servers[$i]}: $(cat "$d/server.log")" >&2; stop_everything; exit 1; }
+  pid=$!; server_pids+=("$pid")
+  # Announced only once it has bound its UDP port itself (ss: this host's
+  # sockets with their processes; a port another process holds is not it),
+  # and only while it runs: up to 5 s.
+  listening=false
+  for _ in $(seq 50); do
+    kill -0 "$pid" 2> /dev/null || break
+    if ss -Hlunp "sport = :${server_ports[$i]}" 2> /dev/null | grep -q "pid=$pid,"; then listening=true; break; fi
+    sleep 0.1
+  done
+  $listening ||
+    { echo "run-host: discovery server $i is not listening at ${servers[$i]}: $(cat "$d/server.log")" >&2; stop_everything; exit 1; }
   echo "run-host: discovery server $i at ${servers[$i]}" >&2
 done
 if [ ${#servers[@]} -gt 0 ]; then
