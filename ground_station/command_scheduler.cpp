@@ -9,6 +9,11 @@
 
 namespace formation::ground_station {
 
+namespace {
+// A mission time for a message: "51 s", "40.5 s" (no trailing zeros).
+std::string seconds(double t) { return fmt::format("{:g} s", t); }
+}  // namespace
+
 using formation::dds::CommandKind;
 
 // A change of membership (a kill, a UAV lost or back): the new epoch to
@@ -71,7 +76,7 @@ void GroundStation::take_operator_lines(int step, double t) {
       c->text = line;
       c->where = where;
       if (c->at && *c->at + 1e-9 < t) throw OperatorCommandError(
-          "at " + std::to_string(*c->at) + ": that time has passed (now t = " + std::to_string(t) + ")");
+          "at " + seconds(*c->at) + ": that time has passed (now t = " + seconds(t) + ")");
       scheduled_.push_back(*c);
     } catch (const OperatorCommandError& e) {
       refuse(step, t, source_of(where), line, where + ": " + e.what());

@@ -40,8 +40,16 @@ double number(const std::string& word, const std::string& what) {
 }
 
 int uav_id(const std::string& word, const std::string& verb) {
-  const double v = number(word, verb);
-  if (v != std::floor(v) || std::abs(v) > 1e9) fail(verb + ": expected a UAV id, got '" + word + "'");
+  double v = 0;
+  try {
+    size_t used = 0;
+    v = std::stod(word, &used);
+    if (used != word.size()) v = std::nan("");
+  } catch (const std::exception&) {
+    v = std::nan("");
+  }
+  if (!std::isfinite(v) || v != std::floor(v) || std::abs(v) > 1e9)
+    fail(verb + ": expected a UAV id (an integer), got '" + word + "'");
   return static_cast<int>(v);
 }
 

@@ -112,6 +112,8 @@ TEST(OperatorCommands, BadLinesAreRefusedWithTheReason) {
       {"remove nowhere", "no threat with id 'nowhere'"},
       {"kill", "kill: usage"},
       {"kill 1.5", "expected a UAV id"},
+      {"kill x", "kill: expected a UAV id (an integer), got 'x'"},
+      {"cut 1 two", "cut: expected a UAV id (an integer), got 'two'"},
       {"kill 42", "no UAV with id 42"},
       {"cut 1", "cut: usage"},
       {"cut 2 2", "two different UAVs"},
