@@ -30,10 +30,11 @@ UavAgent::UavAgent(const model::Scenario& scenario, const Options& options, cons
     note_station_clock(c);
     mail_.put_command(c);
   });
-  if (options.rejoin)
-    node_.reader(formation::dds::track_topic(), [this, id](const msg::UavState& m) {
-      if (m.id() == id && formation::dds::check_uav_state(m, id).empty()) mail_.put_track(m);
-    });
+  if (options.rejoin) track_reader_ = node_.reader(formation::dds::track_topic(), [this](const msg::UavState& m) { on_track(m); });
+}
+
+void UavAgent::on_track(const msg::UavState& m) {
+  if (m.id() == opt_.id && formation::dds::check_uav_state(m, opt_.id).empty()) mail_.put_track(m);
 }
 
 void UavAgent::on_threat(const msg::Threat& m) {
@@ -344,7 +345,18 @@ bool UavAgent::rejoin() {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
   }
-  const auto track = mail_.wait_for_track(deadline);
+  // The track is latched (the ground station's last report of this UAV);
+  // a reader that matched without it is made afresh every 5 s, as the
+  // threat reader is (a late joiner's history can be missed).
+  std::optional<msg::UavState> track;
+  for (int renewed = 0; !track && Clock::now() < deadline && !interrupted_ && !mail_.stopped(); ++renewed) {
+    if (renewed > 0) {
+      spdlog::warn("--rejoin: no track of this UAV in {} s; reading the tracks topic afresh", 5 * renewed);
+      track_reader_ = node_.replace_reader(track_reader_, formation::dds::track_topic(),
+                                           [this](const msg::UavState& m) { on_track(m); });
+    }
+    track = mail_.wait_for_track(std::min(deadline, Clock::now() + std::chrono::seconds(5)));
+  }
   if (!track) {
     spdlog::warn("--rejoin: no track of this UAV from the ground station within 30 s");
     return false;

@@ -143,6 +143,8 @@ class UavAgent {
   // come: a new threat reader, at most once per kStallReport (`renewed`
   // counts this wait's).
   void renew_threat_reader_if_stalled(int step, Clock::time_point waiting_since, int& renewed);
+  // A track sample (--rejoin): this UAV's last state as the ground station logged it.
+  void on_track(const msg::UavState& m);
 
   Clock::time_point round_deadline(int step, int round) const;
 
@@ -167,6 +169,7 @@ class UavAgent {
   std::unique_ptr<planning::StepRunner> runner_;
   formation::dds::Reader<msg::Command>* command_reader_ = nullptr;
   formation::dds::Reader<msg::Threat>* threat_reader_ = nullptr;
+  formation::dds::Reader<msg::UavState>* track_reader_ = nullptr;  // --rejoin only
   std::set<int> members_;  // of the assignment in force (every UAV of the file at first)
   bool ground_station_away_ = false;
   int first_step_ = 0;
