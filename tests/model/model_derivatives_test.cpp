@@ -13,29 +13,10 @@
 #include "formation/model/scenario_file.h"
 #include "formation/model/threat_geometry.h"
 #include "formation/solver/derivative_checker.h"
+#include "near_threats_scenario.h"
 
 namespace formation::model {
 namespace {
-
-Scenario test_scenario() {
-  // Small geometry that puts every threat within the horizon's reach.
-  return parse_scenario(R"(
-name: derivatives
-time: {dt: 1.0, duration: 10, horizon: 6}
-limits: {v_min: 15, v_max: 80, dv_max: 5, yaw_rate_max_deg: 2}
-safety: {d_min: 40, comm_range: 3000, link_margin: 500}
-leader: {position: [0, 0, 800], velocity: [40, 0, 0]}
-uavs:
-  - {id: 1, role: reconnaissance, position: [0, 0, 800], speed: 40, weight: 0.4}
-  - {id: 2, role: radar_jammer, position: [-100, 60, 700], speed: 40, target: r1, weight: 0.3}
-  - {id: 3, role: missile_jammer, position: [-200, -80, 900], speed: 40, target: m1, weight: 0.3}
-threats:
-  - {id: r1, type: radar, position: [300, 600, 0], range: 1200, jammed_range: 400}
-  - {id: m1, type: missile, position: [900, 0, 0], range: 2000, aperture_deg: 10}
-  - {id: hill, type: mountain, center: [250, 0], radius: 150, sides: 5, height: 700}
-)",
-                        "derivatives.yaml");
-}
 
 WorldSnapshot world_of(const Scenario& s) {
   WorldSnapshot w{&s, 0.0, {}, {}};
@@ -68,7 +49,7 @@ std::set<RowKind> kinds(const FormationProblem& p) {
 }
 
 TEST(ModelDerivatives, CentralizedProblemMatchesFiniteDifferences) {
-  const Scenario s = test_scenario();
+  const Scenario s = fixtures::near_threats();
   FormationProblem problem(build_centralized(world_of(s), Policy::kFormation));
   const auto present = kinds(problem);
   for (RowKind k : {RowKind::kSpeedIncrease, RowKind::kSpeedDecrease, RowKind::kTerrain,
@@ -82,7 +63,7 @@ TEST(ModelDerivatives, CentralizedProblemMatchesFiniteDifferences) {
 // The energy-model cost (weights.energy) beside the quadratic one, and the
 // ablations' problems, which drop or change rows.
 TEST(ModelDerivatives, EnergyCostAndAblationsMatchFiniteDifferences) {
-  Scenario s = test_scenario();
+  Scenario s = fixtures::near_threats();
   s.weights.energy = 2e-5;
   for (Policy policy : {Policy::kFormation, Policy::kNoLinks, Policy::kNoJamming, Policy::kNaive}) {
    for (double e : {0.0, 2e-5}) {
@@ -130,7 +111,7 @@ TEST(ModelDerivatives, EnergyCostAndAblationsMatchFiniteDifferences) {
 }
 
 TEST(ModelDerivatives, LocalProblemMatchesFiniteDifferences) {
-  const Scenario s = test_scenario();
+  const Scenario s = fixtures::near_threats();
   const WorldSnapshot w = world_of(s);
   FormationProblemData data = build_local(w, 0, {1, 2}, Policy::kFormation);
   // The planner's coupling rows and a price term (common/planning/), one of each per stage.
@@ -150,7 +131,7 @@ TEST(ModelDerivatives, LocalProblemMatchesFiniteDifferences) {
 }
 
 TEST(ModelDerivatives, FootprintIndicatorGradientAndHessian) {
-  const Scenario s = test_scenario();
+  const Scenario s = fixtures::near_threats();
   const Threat& hill = s.threats[2];
   const double h = 1e-4;
   for (const Eigen::Vector2d& p : {Eigen::Vector2d(250, 0), Eigen::Vector2d(400, 30),

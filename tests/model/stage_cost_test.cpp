@@ -12,30 +12,12 @@
 #include "formation/model/formation_problem.h"
 #include "formation/model/problem_builder.h"
 #include "formation/model/scenario_file.h"
+#include "near_threats_scenario.h"
 
 namespace formation::model {
 namespace {
 
 // Every threat kind within the horizon's reach (model_derivatives_test's geometry).
-Scenario near_threats() {
-  return parse_scenario(R"(
-name: stage-cost
-time: {dt: 1.0, duration: 10, horizon: 6}
-limits: {v_min: 15, v_max: 80, dv_max: 5, yaw_rate_max_deg: 2}
-safety: {d_min: 40, comm_range: 3000, link_margin: 500}
-leader: {position: [0, 0, 800], velocity: [40, 0, 0]}
-uavs:
-  - {id: 1, role: reconnaissance, position: [0, 0, 800], speed: 40, weight: 0.4}
-  - {id: 2, role: radar_jammer, position: [-100, 60, 700], speed: 40, target: r1, weight: 0.3}
-  - {id: 3, role: missile_jammer, position: [-200, -80, 900], speed: 40, target: m1, weight: 0.3}
-threats:
-  - {id: r1, type: radar, position: [300, 600, 0], range: 1200, jammed_range: 400}
-  - {id: m1, type: missile, position: [900, 0, 0], range: 2000, aperture_deg: 10}
-  - {id: hill, type: mountain, center: [250, 0], radius: 150, sides: 5, height: 700}
-)",
-                        "stage-cost.yaml");
-}
-
 // The rows of stage k of the planner's point x, at the time that stage reaches.
 std::vector<TrajectoryRow> rows_at(const FormationProblem& problem, const Eigen::VectorXd& x, const Scenario& s,
                                    int k) {
@@ -60,7 +42,7 @@ std::vector<TrajectoryRow> rows_at(const FormationProblem& problem, const Eigen:
 // the planner's terms, weighted as it weighs them. (The slack is a variable
 // of the problem, checked against the rows below.)
 TEST(StageCost, TheStagesOfAPlannedHorizonAddUpToThePlannersObjective) {
-  Scenario s = near_threats();
+  Scenario s = fixtures::near_threats();
   s.weights.energy = 2e-5;
   s.weights.threat_violation = 0;
   WorldSnapshot w{&s, 0.0, {}, {}};
