@@ -104,8 +104,14 @@ int main(int argc, char** argv) {
   opt.domain = joined->domain;
   opt.qos = joined->qos;
   opt.transport = joined->transport;
+  // A rejoining agent talks UDPv4 only, as a resumed ground station does:
+  // over shared memory the other participants' writers may go on writing
+  // into the port the killed agent held, and the new agent hears nothing
+  // (docs/faults.md, "Crash and rejoin").
+  if (opt.rejoin) opt.transport = formation::dds::Transport::kUdp;
   opt.mission = joined->mission;
   opt.security = joined->security;
+  opt.naming = joined->naming;
   formation::model::Scenario scenario;
   try {
     scenario = formation::model::load_scenario(opt.scenario);

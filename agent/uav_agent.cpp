@@ -15,7 +15,7 @@ namespace formation::agent {
 UavAgent::UavAgent(const model::Scenario& scenario, const Options& options, const std::atomic<bool>& interrupted)
     : s_(scenario), opt_(options), interrupted_(interrupted), radio_(scenario.safety.comm_range, scenario.links.loss, scenario.links.seed),
       node_("uav" + std::to_string(options.id), options.qos, options.domain, options.mission, options.transport,
-            options.security),
+            options.security, options.naming),
       planner_(scenario, options.id, planner_settings(scenario)) {
   const int id = options.id;
   for (const auto& uav : s_.uavs) members_.insert(uav.id);

@@ -46,6 +46,7 @@ struct Options {
   formation::dds::Transport transport = formation::dds::Transport::kDefault;
   formation::dds::MissionId mission = 0;
   std::optional<formation::dds::Credentials> security;
+  formation::dds::Naming naming = formation::dds::Naming::kFormation;  // names on the wire (dds/naming.h)
   double clock_offset_ms = 0;  // fault injection: this agent's clock is off by this much
 };
 

@@ -27,6 +27,7 @@ packages=(
   libcpp-httplib-dev     # the ground station's dashboard (HTTP on 127.0.0.1)
   chromium               # the dashboard and report tests (headless)
   nodejs                 # npm, for the front-end packages (deploy/install-web-deps.sh)
+  cyclonedds-dev cyclonedds-tools   # a second DDS vendor: the ROS 2 names test reads the mission with it
 )
 
 missing=()

@@ -23,6 +23,7 @@
 # Permissions: uav<k> publishes only uav<k>/*, reads the other UAVs' states,
 # the plans and prices addressed to it, and formation/*; only the ground
 # station publishes formation/*; a discovery server (discovery<k>) neither.
+# Each topic is granted under its ROS 2 name (rt/...) too.
 # Exit code 2 on bad arguments.
 # Usage: deploy/keystore.sh create DIR ID... | issue DIR NAME [--days N | --not-before UTC --not-after UTC]
 set -euo pipefail
@@ -101,6 +102,9 @@ EOF
   sign "$dir/governance.xml" "$dir/governance.p7s"
 }
 
+# Every <topic>NAME</topic> of $1, and after it <topic>rt/NAME</topic>.
+ros2_too() { sed 's#<topic>\([^<]*\)</topic>#<topic>\1</topic><topic>rt/\1</topic>#g' <<< "$1"; }
+
 # What participant $1 may do.
 write_permissions() {
   local name="$1" out="$dir/$1/permissions.xml" publish subscribe
@@ -118,6 +122,9 @@ write_permissions() {
     subscribe="<topic>uav*/state</topic>"
     subscribe+="<topic>uav*/round/$name</topic><topic>formation/*</topic>"
   fi
+  # The same topics under their ROS 2 names (rt/..., --ros2-names,
+  # docs/ros2.md): one keystore serves either naming.
+  publish="$(ros2_too "$publish")"; subscribe="$(ros2_too "$subscribe")"
   cat > "$out" << EOF
 <?xml version="1.0" encoding="utf-8"?>
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"

@@ -13,7 +13,7 @@
 # (ground_station/operator_commands.h), or from --commands FILE.
 # Usage: deploy/run-local.sh SCENARIO OUTDIR [--domain N] [--realtime] [--commands FILE]
 #                            [--rounds R | --max-rounds M] [--round-timeout-ms MS] [--transport default|udp] [--no-reconfigure] [--mission HEX]
-#                            [--discovery] [--security DIR] [--join-timeout-s S]
+#                            [--discovery] [--security DIR] [--join-timeout-s S] [--ros2-names]
 # Every process carries one mission identity (--mission, default: a random
 # one per run) and refuses samples of any other; a domain another mission
 # uses is refused by the ground station before anything flies, and then a
@@ -39,6 +39,8 @@
 # --security DIR: DDS Security with the keystore DIR (deploy/keystore.sh,
 # docs/security.md) for every process; every identity in it is checked
 # before anything starts.
+# --ros2-names: ROS 2 names on the wire for every process (topics rt/...,
+# types formation_msgs::msg::dds_::..._; docs/ros2.md).
 set -uo pipefail
 # --help: this header, and nothing else is done.
 case "${1:-}" in -h|--help) sed -n '2,/^set -/{/^#/s/^# \{0,1\}//p}' "$0"; exit 0 ;; esac
@@ -54,12 +56,13 @@ fi
 if [ $# -lt 2 ]; then
   echo "usage: $0 SCENARIO OUTDIR [--domain N] [--realtime] [--commands FILE] [--rounds R | --max-rounds M] [--round-timeout-ms MS]" \
        "[--transport default|udp] [--no-reconfigure] [--mission HEX] [--discovery] [--security DIR] [--join-timeout-s S]" \
+       "[--ros2-names]" \
        "(--help: all of them)" >&2
   exit 2
 fi
 scenario="$1"; out="$2"; shift 2
 domain="${ROS_DOMAIN_ID:-}"; discovery=false; mission=""; mode=--lockstep; commands=-; rounds=(); round_count=3
-agent_timeout=(); station_timeout=(); transport=(); station_extra=(); security=(); join_s=""
+agent_timeout=(); station_timeout=(); transport=(); station_extra=(); security=(); join_s=""; naming=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --domain)
@@ -79,6 +82,7 @@ while [ $# -gt 0 ]; do
         { echo "error: --transport needs default or udp" >&2; exit 2; }
       transport=(--transport "$2"); shift 2 ;;
     --no-reconfigure) station_extra+=(--no-reconfigure); shift ;;
+    --ros2-names) naming=(--ros2-names); shift ;;
     --security)
       [ $# -ge 2 ] || { echo "error: --security needs a keystore directory" >&2; exit 2; }
       security=(--security "$2"); shift 2 ;;
@@ -226,12 +230,12 @@ for attempt in 1 2 3 4 5; do
   echo "run-local: mission $mission on DDS domain $domain" >&2
   # Explicit stdin: a background job would otherwise read /dev/null.
   "$station_bin" --scenario "$scenario" --out "$out" $mode --domain "$domain" \
-    --mission "$mission" --commands "$commands" --join-timeout-s "$join_s" "${station_timeout[@]}" "${transport[@]}" \
+    --mission "$mission" --commands "$commands" --join-timeout-s "$join_s" "${station_timeout[@]}" "${transport[@]}" "${naming[@]}" \
     "${station_extra[@]}" "${security[@]}" 0<&0 &
   gs=$!; pids+=("$gs")
   for id in $ids; do
     "$agent_bin" --scenario "$scenario" --id "$id" $mode --domain "$domain" --mission "$mission" \
-      --join-timeout-s "$join_s" "${rounds[@]}" "${agent_timeout[@]}" "${transport[@]}" "${security[@]}" </dev/null &
+      --join-timeout-s "$join_s" "${rounds[@]}" "${agent_timeout[@]}" "${transport[@]}" "${naming[@]}" "${security[@]}" </dev/null &
     pids+=("$!")
   done
   status=0
@@ -246,7 +250,7 @@ for attempt in 1 2 3 4 5; do
     echo "run-local: the ground station was killed by signal $((status - 128)); starting it again in 3 s to take the mission back (--resume)" >&2
     sleep 3
     "$station_bin" --scenario "$scenario" --out "$out" $mode --resume --domain "$domain" \
-      --mission "$mission" --commands "$commands" --join-timeout-s "$join_s" "${station_timeout[@]}" "${transport[@]}" \
+      --mission "$mission" --commands "$commands" --join-timeout-s "$join_s" "${station_timeout[@]}" "${transport[@]}" "${naming[@]}" \
       "${station_extra[@]}" "${security[@]}" 0<&0 &
     gs=$!; pids[0]=$gs
     status=0

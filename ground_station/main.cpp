@@ -128,6 +128,7 @@ int main(int argc, char** argv) {
   if (opt.resume) opt.transport = formation::dds::Transport::kUdp;
   opt.mission = joined->mission;
   opt.security = joined->security;
+  opt.naming = joined->naming;
   if (opt.dashboard)
     if (const auto refusal = formation::ground_station::check_dashboard_options(opt.dashboard_options)) {
       spdlog::error("{}", *refusal);

@@ -29,7 +29,7 @@ std::vector<std::string> csv_lines(const std::vector<model::TrajectoryRow>& rows
 
 GroundStation::GroundStation(const model::Scenario& s, const Options& opt, const std::atomic<bool>& interrupted)
     : opt_(opt), timeline_(s), interrupted_(interrupted), reports_(interrupted),
-      node_("ground_station", opt.qos, opt.domain, opt.mission, opt.transport, opt.security),
+      node_("ground_station", opt.qos, opt.domain, opt.mission, opt.transport, opt.security, opt.naming),
       faults_(timeline_.initial(), opt.reconfigure),
       trajectory_journal_((std::filesystem::path(opt.out) / "trajectory.csv").string(), model::trajectory_csv_header()),
       event_journal_((std::filesystem::path(opt.out) / "events.csv").string(), mission::events_csv_header()) {

@@ -51,6 +51,7 @@ struct Options {
   formation::dds::Transport transport = formation::dds::Transport::kDefault;
   formation::dds::MissionId mission = 0;
   std::optional<formation::dds::Credentials> security;
+  formation::dds::Naming naming = formation::dds::Naming::kFormation;  // names on the wire (dds/naming.h)
   bool dashboard = true;
   DashboardOptions dashboard_options;
   // Real time: take over the running mission whose station stopped

@@ -264,3 +264,27 @@ if(FORMATION_BUILD_TESTS)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(install_from_prefix PROPERTIES LABELS "integration" RUN_SERIAL TRUE TIMEOUT 180)
 endif()
+
+if(FORMATION_BUILD_TESTS)
+  # ROS 2 names on the wire (docs/ros2.md): the .msg package in step with
+  # the IDL; a --ros2-names mission's samples captured from the wire and
+  # decoded from the .msg definitions by @foxglove/rosmsg2-serialization
+  # (npm, build-web/); and a second vendor, Cyclone DDS, reading the ROS
+  # 2-named state topic with the ROS 2 type name.
+  enable_language(C)
+  find_package(CycloneDDS REQUIRED)
+  add_test(NAME ros2_msgs_in_step_with_idl
+           COMMAND ${NODE_EXECUTABLE} ${PROJECT_SOURCE_DIR}/idl/ros2/idl-to-msg.cjs --check
+                   ${PROJECT_SOURCE_DIR}/idl/formation.idl ${PROJECT_SOURCE_DIR}/idl/ros2/formation_msgs/msg)
+  set_tests_properties(ros2_msgs_in_step_with_idl PROPERTIES LABELS "unit")
+  add_executable(wire_capture ros2/wire_capture.cpp)
+  target_link_libraries(wire_capture PRIVATE formation::dds CLI11::CLI11 nlohmann_json::nlohmann_json
+                        formation::compiler_options)
+  idlc_generate(TARGET formation_cyclone_types FILES ${PROJECT_SOURCE_DIR}/idl/formation.idl)
+  add_executable(cyclone_state_reader ros2/cyclone_state_reader.c)
+  target_link_libraries(cyclone_state_reader PRIVATE formation_cyclone_types CycloneDDS::ddsc)
+  add_test(NAME ros2_names_on_the_wire
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros2/ros2_names_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                   $<TARGET_FILE:wire_capture> $<TARGET_FILE:cyclone_state_reader>)
+  set_tests_properties(ros2_names_on_the_wire PROPERTIES LABELS "integration" RUN_SERIAL TRUE TIMEOUT 180)
+endif()

@@ -144,7 +144,7 @@ TEST(RealTimeFaults, ASigkilledAgentRestartedWithRejoinIsBackInFormation) {
                             " --id 4 --realtime --rejoin --mission 4e01 --domain " + std::to_string(domain);
   const fs::path agent_rc = launch("rejoin-agent", agent + " > " + agent_log.string() + " 2>&1");
   // The launcher reports the killed agent's 137, and says which it was: that is what happened to it.
-  EXPECT_EQ(wait_rc(rc, 90), 137);
+  EXPECT_EQ(wait_rc(rc, 90), 137) << file_text(log);
   EXPECT_NE(file_text(log).find("run-local: uav 4 (pid " + std::to_string(pid) + ") was killed by signal 9 (exit 137)"),
             std::string::npos)
       << file_text(log);

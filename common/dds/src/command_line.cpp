@@ -23,6 +23,11 @@ void add_participant_options(CLI::App& app, ParticipantOptions& options, const s
                  "the mission's identity, 1-16 hex digits (default: derived from the scenario file's bytes); " +
                      mission_help);
   add_security_option(app, options.keystore);
+  app.add_flag("--ros2-names", options.ros2_names,
+               "ROS 2 names on the wire: topics rt/<name>, types formation_msgs::msg::dds_::<Type>_, so ROS 2 "
+               "tools see the mission (every process of a mission must agree; docs/ros2.md; default: "
+               "$FORMATION_ROS2_NAMES, else off)")
+      ->envname("FORMATION_ROS2_NAMES");
 }
 
 std::optional<Participation> resolve_participant_options(const ParticipantOptions& options,
@@ -53,6 +58,7 @@ std::optional<Participation> resolve_participant_options(const ParticipantOption
     return std::nullopt;
   }
   if (options.transport == "udp") p.transport = Transport::kUdp;
+  if (options.ros2_names) p.naming = Naming::kRos2;
   return p;
 }
 

@@ -229,7 +229,10 @@ class RecipientsFilterFactory final : public fdds::IContentFilterFactory {
     const std::string id = expression ? expression : "";
     const bool numeric = !id.empty() && id.size() <= 10 &&
                          std::all_of(id.begin(), id.end(), [](unsigned char c) { return std::isdigit(c); });
-    if (!type || std::string(type_name) != msg::UavStatePubSubType().getName() || !numeric)
+    const std::string state_type = msg::UavStatePubSubType().getName();
+    const bool a_state = type_name && (type_name == wire_type_name(state_type, Naming::kFormation) ||
+                                       type_name == wire_type_name(state_type, Naming::kRos2));
+    if (!type || !a_state || !numeric)
       return ReturnCode_t::RETCODE_BAD_PARAMETER;
     delete static_cast<RecipientsFilter*>(filter);  // an update replaces the previous instance
     filter = new RecipientsFilter(type, id);
@@ -262,15 +265,15 @@ fdds::ContentFilteredTopic* Node::filtered(const std::string& name, const Conten
   const auto it = filtered_.find(name);
   if (it != filtered_.end()) return it->second;
   fdds::ContentFilteredTopic* topic = participant_->create_contentfilteredtopic(
-      name + "/filtered", topics_.at(name), filter.expression, {}, filter.filter_class.c_str());
+      wire_topic_name(name, naming_) + "/filtered", topics_.at(name), filter.expression, {}, filter.filter_class.c_str());
   if (!topic) throw DdsError("cannot filter topic " + name + " by " + filter.expression);
   filtered_[name] = topic;
   return topic;
 }
 
 Node::Node(const std::string& name, const std::string& qos_file, int domain, MissionId mission, Transport transport,
-           const std::optional<Credentials>& security)
-    : transport_(transport), secure_(security.has_value()), mission_(mission),
+           const std::optional<Credentials>& security, Naming naming)
+    : transport_(transport), naming_(naming), secure_(security.has_value()), mission_(mission),
       joined_ms_(std::chrono::duration_cast<std::chrono::milliseconds>(
                      std::chrono::system_clock::now().time_since_epoch()).count()),
       discovery_(std::make_unique<Discovery>(mission, joined_ms_, security.has_value())) {

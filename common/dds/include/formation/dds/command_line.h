@@ -40,9 +40,10 @@ inline CLI::Option* add_security_option(CLI::App& app, std::string& keystore) {
 struct ParticipantOptions {
   int domain = 0;
   std::string qos, transport = "default", mission, keystore;
+  bool ros2_names = false;
 };
 
-// --domain, --qos, --transport, --mission and --security, with their
+// --domain, --qos, --transport, --mission, --security and --ros2-names, with their
 // environment defaults. `mission_help` says what this program does with a
 // mission that is not its own.
 void add_participant_options(CLI::App& app, ParticipantOptions& options, const std::string& mission_help);
@@ -54,6 +55,7 @@ struct Participation {
   Transport transport = Transport::kDefault;
   MissionId mission = 0;
   std::optional<Credentials> security;
+  Naming naming = Naming::kFormation;
 };
 
 // The QoS file (the installed default when --qos is not given), the mission

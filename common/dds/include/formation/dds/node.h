@@ -28,6 +28,7 @@
 
 #include <fastcdr/exceptions/Exception.h>
 
+#include "formation/dds/naming.h"
 #include "formation/dds/security.h"
 #include "formationPubSubTypes.h"
 
@@ -236,9 +237,12 @@ class Node {
   // Loads the QoS profiles from `qos_file` and joins `domain` as a
   // participant of `mission` (announced in its user data), with DDS
   // Security when `security` is given (security.h; data sharing off then,
-  // as every sample must pass the crypto plugin).
+  // as every sample must pass the crypto plugin). Topics and types carry
+  // `naming`'s names on the wire (naming.h); the code names topics as
+  // TopicSpec does either way.
   Node(const std::string& name, const std::string& qos_file, int domain, MissionId mission,
-       Transport transport = Transport::kDefault, const std::optional<Credentials>& security = std::nullopt);
+       Transport transport = Transport::kDefault, const std::optional<Credentials>& security = std::nullopt,
+       Naming naming = Naming::kFormation);
   ~Node();
   Node(const Node&) = delete;
   Node& operator=(const Node&) = delete;
@@ -337,10 +341,13 @@ class Node {
     auto it = topics_.find(name);
     if (it != topics_.end()) return it->second;
     fdds::TypeSupport type(new SafeType<PubSubType>());
-    const std::string type_name = type.get_type_name();
-    if (participant_->find_type(type_name).empty()) type.register_type(participant_);
-    fdds::Topic* topic = participant_->create_topic(name, type_name, fdds::TOPIC_QOS_DEFAULT);
-    if (!topic) throw DdsError("cannot create topic " + name);
+    const std::string type_name = wire_type_name(type.get_type_name(), naming_);
+    if (participant_->find_type(type_name).empty() &&
+        type.register_type(participant_, type_name) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
+      throw DdsError("cannot register type " + type_name);
+    const std::string wire_name = wire_topic_name(name, naming_);
+    fdds::Topic* topic = participant_->create_topic(wire_name, type_name, fdds::TOPIC_QOS_DEFAULT);
+    if (!topic) throw DdsError("cannot create topic " + wire_name);
     topics_[name] = topic;
     return topic;
   }
@@ -353,6 +360,7 @@ class Node {
   std::vector<std::unique_ptr<fdds::DataReaderListener>> listeners_;
   double minimum_deadline_s_ = 0;
   Transport transport_ = Transport::kDefault;
+  Naming naming_ = Naming::kFormation;
   bool secure_ = false;
   MissionId mission_;
   long long joined_ms_;  // system clock when this participant was made [ms since the epoch]

@@ -1,0 +1,333 @@
+// Captures samples of a mission flown with --ros2-names from the wire: it
+// joins the domain as a Fast DDS participant, reads the ROS 2-named topics
+// (rt/...) with the ROS 2 type names, and writes, for the first telling sample of
+// each type, the CDR payload exactly as it arrived (<Type>.cdr, with its
+// encapsulation header) and the fields as the IDL's generated code reads
+// them (<Type>.json: 64-bit integers as decimal strings, NaN as null).
+// tests/ros2/decode_test.cjs decodes the .cdr from the .msg definitions and
+// must find the same fields.
+//
+//   wire_capture --domain N --uavs N --out DIR [--seconds S]
+// Exit 0 when every type was captured, 1 when the time ran out first.
+#include <CLI/CLI.hpp>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "formation/dds/naming.h"
+#include "formationPubSubTypes.h"
+
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+namespace dds = formation::dds;
+namespace msg = formation::msg;
+using nlohmann::json;
+
+json u64(unsigned long long v) { return std::to_string(v); }
+json i64(long long v) { return std::to_string(v); }
+json real(double v) { return std::isnan(v) ? json(nullptr) : json(v); }
+template <class T, class F>
+json list(const std::vector<T>& items, F each) {
+  json out = json::array();
+  for (const auto& item : items) out.push_back(each(item));
+  return out;
+}
+json reals(const std::vector<double>& v) { return list(v, real); }
+
+json to_json(const msg::Vec3& v) { return {{"x", real(v.x())}, {"y", real(v.y())}, {"z", real(v.z())}}; }
+json to_json(const msg::LinkEntry& l) {
+  return {{"neighbour", l.neighbour()}, {"distance", real(l.distance())}, {"usable", l.usable()}};
+}
+json to_json(const msg::PlanningTelemetry& p) {
+  return {{"state_misses", u64(p.state_misses())},
+          {"stale", u64(p.stale())},
+          {"holds", u64(p.holds())},
+          {"guarded", u64(p.guarded())},
+          {"one_sided", u64(p.one_sided())},
+          {"refused", u64(p.refused())},
+          {"rounds_solved", u64(p.rounds_solved())},
+          {"link_fallbacks", u64(p.link_fallbacks())},
+          {"elastic_fallbacks", u64(p.elastic_fallbacks())},
+          {"split_shortfalls", u64(p.split_shortfalls())},
+          {"link_shortfalls", u64(p.link_shortfalls())},
+          {"max_split_shortfall_m", real(p.max_split_shortfall_m())},
+          {"max_link_shortfall_m", real(p.max_link_shortfall_m())},
+          {"plan_s", real(p.plan_s())},
+          {"last_solve_ms", real(p.last_solve_ms())},
+          {"last_status", p.last_status()},
+          {"last_rounds", p.last_rounds()}};
+}
+json to_json(const msg::UavState& s) {
+  return {{"mission", u64(s.mission())},
+          {"id", s.id()},
+          {"step", s.step()},
+          {"round", s.round()},
+          {"epoch", s.epoch()},
+          {"sim_time", real(s.sim_time())},
+          {"position", to_json(s.position())},
+          {"heading", real(s.heading())},
+          {"speed", real(s.speed())},
+          {"omega", real(s.omega())},
+          {"vz", real(s.vz())},
+          {"role", s.role().to_string()},
+          {"alive", s.alive()},
+          {"links", list(s.links(), [](const msg::LinkEntry& l) { return to_json(l); })},
+          {"recipients", s.recipients().to_string()},
+          {"sent", u64(s.sent())},
+          {"received", u64(s.received())},
+          {"round_received", u64(s.round_received())},
+          {"state_received", u64(s.state_received())},
+          {"dropped", u64(s.dropped())},
+          {"mean_age_s", real(s.mean_age_s())},
+          {"planning", to_json(s.planning())},
+          {"wait_s", real(s.wait_s())},
+          {"publish_s", real(s.publish_s())},
+          {"bytes_sent", u64(s.bytes_sent())},
+          {"bytes_received", u64(s.bytes_received())},
+          {"foreign", u64(s.foreign())},
+          {"sent_unix_ns", i64(s.sent_unix_ns())},
+          {"station_delay_s", real(s.station_delay_s())}};
+}
+json to_json(const msg::PredictedPlan& p) {
+  return {{"mission", u64(p.mission())},
+          {"id", p.id()},
+          {"step", p.step()},
+          {"round", p.round()},
+          {"epoch", p.epoch()},
+          {"positions", list(p.positions(), [](const msg::Vec3& v) { return to_json(v); })},
+          {"settled", p.settled()},
+          {"last", p.last()}};
+}
+json to_json(const msg::CouplingPrice& c) {
+  return {{"other", c.other()}, {"kind", c.kind()}, {"price", reals(c.price())}, {"share", reals(c.share())}};
+}
+json to_json(const msg::DualPrices& d) {
+  return {{"mission", u64(d.mission())},
+          {"id", d.id()},
+          {"step", d.step()},
+          {"round", d.round()},
+          {"epoch", d.epoch()},
+          {"couplings", list(d.couplings(), [](const msg::CouplingPrice& c) { return to_json(c); })}};
+}
+json to_json(const msg::RoundData& r) {
+  return {{"mission", u64(r.mission())}, {"id", r.id()}, {"plan", to_json(r.plan())}, {"prices", to_json(r.prices())}};
+}
+json to_json(const msg::Threat& t) {
+  return {{"mission", u64(t.mission())},
+          {"id", t.id().to_string()},
+          {"kind", t.kind().to_string()},
+          {"position", to_json(t.position())},
+          {"range", real(t.range())},
+          {"jammed_range", real(t.jammed_range())},
+          {"aperture_deg", real(t.aperture_deg())},
+          {"radius", real(t.radius())},
+          {"sides", t.sides()},
+          {"rotation_deg", real(t.rotation_deg())},
+          {"height", real(t.height())},
+          {"appear_at", real(t.appear_at())},
+          {"disappear_at", real(t.disappear_at())},
+          {"active", t.active()},
+          {"order", t.order()},
+          {"revision", t.revision()},
+          {"map_size", t.map_size()}};
+}
+json to_json(const msg::Command& c) {
+  return {{"mission", u64(c.mission())},
+          {"seq", c.seq()},
+          {"kind", c.kind().to_string()},
+          {"step", c.step()},
+          {"uavs", c.uavs()},
+          {"threat_revision", c.threat_revision()},
+          {"epoch_ns", i64(c.epoch_ns())},
+          {"assignment_epoch", c.assignment_epoch()},
+          {"members", c.members()},
+          {"value", real(c.value())},
+          {"sent_unix_ns", i64(c.sent_unix_ns())}};
+}
+json to_json(const msg::ConnectivityReport& c) {
+  return {{"mission", u64(c.mission())},
+          {"step", c.step()},
+          {"sim_time", real(c.sim_time())},
+          {"edges", list(c.edges(), [](const msg::Edge& e) { return json{{"a", e.a()}, {"b", e.b()}}; })},
+          {"links", c.links()},
+          {"components", c.components()},
+          {"lambda2", real(c.lambda2())},
+          {"link_breaks", c.link_breaks()}};
+}
+
+// The generated type, keeping a copy of the last payload it deserialized:
+// DataReader::take deserializes on the taking thread, so the bytes of the
+// sample just taken are `last`.
+template <class PubSubType>
+class CapturingType : public PubSubType {
+ public:
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    last.assign(payload->data, payload->data + payload->length);
+    try {
+      return PubSubType::deserialize(payload, data);
+    } catch (const std::exception&) {
+      return false;
+    }
+  }
+  thread_local static std::vector<unsigned char> last;
+};
+template <class PubSubType>
+thread_local std::vector<unsigned char> CapturingType<PubSubType>::last;
+
+// One type's capture: the first telling sample of any of its topics.
+class Capture {
+ public:
+  explicit Capture(std::filesystem::path out) : out_(std::move(out)) {}
+  bool done() const { return done_; }
+  void keep(const std::string& type, const std::vector<unsigned char>& bytes, const json& fields,
+            const std::string& topic) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (done_) return;
+    std::ofstream(out_ / (type + ".cdr"), std::ios::binary)
+        .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    std::ofstream(out_ / (type + ".json")) << json{{"topic", topic}, {"fields", fields}}.dump(1) << "\n";
+    std::printf("wire_capture: %s from %s, %zu bytes\n", type.c_str(), topic.c_str(), bytes.size());
+    std::fflush(stdout);
+    done_ = true;
+  }
+
+ private:
+  std::filesystem::path out_;
+  std::mutex mutex_;
+  std::atomic<bool> done_{false};
+};
+
+// A sample worth capturing: one whose sequences and figures are filled in
+// (a hello, or a step's first command, would leave most of the layout
+// unexercised).
+bool telling(const msg::UavState& s) { return s.step() >= 1 && s.round() == -1 && !s.links().empty(); }
+bool telling(const msg::RoundData& r) {
+  return r.plan().step() >= 1 && !r.plan().positions().empty() && !r.prices().couplings().empty();
+}
+bool telling(const msg::ConnectivityReport& c) { return c.step() >= 1 && !c.edges().empty(); }
+bool telling(const msg::Command& c) { return c.kind().to_string() == std::string("step") && c.step() >= 1; }
+bool telling(const msg::Threat& t) { return t.active(); }
+
+template <class T, class PubSubType>
+class CaptureListener : public fdds::DataReaderListener {
+ public:
+  CaptureListener(Capture& capture, std::string type, std::string topic)
+      : capture_(capture), type_(std::move(type)), topic_(std::move(topic)) {}
+  void on_data_available(fdds::DataReader* reader) override {
+    T sample;
+    fdds::SampleInfo info;
+    while (reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
+      if (info.valid_data && telling(sample)) capture_.keep(type_, CapturingType<PubSubType>::last, to_json(sample), topic_);
+  }
+
+ private:
+  Capture& capture_;
+  std::string type_, topic_;
+};
+
+class Capturer {
+ public:
+  Capturer(int domain, const std::filesystem::path& out) : out_(out) {
+    participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(domain, fdds::PARTICIPANT_QOS_DEFAULT);
+    if (!participant_) throw std::runtime_error("cannot join domain " + std::to_string(domain));
+    subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  }
+  ~Capturer() {
+    participant_->delete_contained_entities();
+    fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  }
+  // Every topic in `topics` read as the ROS 2 name of PubSubType's type;
+  // `latched`: transient local, for the ground station's latched topics.
+  template <class T, class PubSubType>
+  void read(const std::vector<std::string>& topics, bool latched = false) {
+    fdds::TypeSupport type(new CapturingType<PubSubType>());
+    const std::string idl_name = type.get_type_name();
+    const std::string short_name = idl_name.substr(idl_name.rfind(':') + 1);
+    const std::string wire_type = dds::wire_type_name(idl_name, dds::Naming::kRos2);
+    type.register_type(participant_, wire_type);
+    captures_.push_back(std::make_unique<Capture>(out_));
+    for (const auto& name : topics) {
+      const std::string wire_topic = dds::wire_topic_name(name, dds::Naming::kRos2);
+      fdds::Topic* topic = participant_->create_topic(wire_topic, wire_type, fdds::TOPIC_QOS_DEFAULT);
+      listeners_.push_back(std::make_unique<CaptureListener<T, PubSubType>>(*captures_.back(), short_name, wire_topic));
+      fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
+      qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+      qos.durability().kind = latched ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
+      if (!subscriber_->create_datareader(topic, qos, listeners_.back().get()))
+        throw std::runtime_error("cannot read " + wire_topic);
+    }
+  }
+  bool all_captured() const {
+    for (const auto& c : captures_)
+      if (!c->done()) return false;
+    return true;
+  }
+
+ private:
+  std::filesystem::path out_;
+  fdds::DomainParticipant* participant_ = nullptr;
+  fdds::Subscriber* subscriber_ = nullptr;
+  std::vector<std::unique_ptr<Capture>> captures_;
+  std::vector<std::unique_ptr<fdds::DataReaderListener>> listeners_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Captures one sample of each type from a --ros2-names mission"};
+  int domain = 0, uavs = 0;
+  double seconds = 60;
+  std::string out;
+  app.add_option("--domain", domain)->required()->check(CLI::Range(0, 232));
+  app.add_option("--uavs", uavs, "UAV ids 1..N")->required()->check(CLI::Range(2, 64));
+  app.add_option("--out", out)->required();
+  app.add_option("--seconds", seconds)->check(CLI::Range(1.0, 600.0));
+  CLI11_PARSE(app, argc, argv);
+  std::filesystem::create_directories(out);
+  std::vector<std::string> states, rounds;
+  for (int k = 1; k <= uavs; ++k) {
+    states.push_back("uav" + std::to_string(k) + "/state");
+    for (int j = 1; j <= uavs; ++j)
+      if (j != k) rounds.push_back("uav" + std::to_string(k) + "/round/uav" + std::to_string(j));
+  }
+  try {
+    Capturer capturer(domain, out);
+    capturer.read<msg::UavState, msg::UavStatePubSubType>(states);
+    capturer.read<msg::RoundData, msg::RoundDataPubSubType>(rounds);
+    capturer.read<msg::Threat, msg::ThreatPubSubType>({"formation/threats"}, true);
+    capturer.read<msg::Command, msg::CommandPubSubType>({"formation/commands"}, true);
+    capturer.read<msg::ConnectivityReport, msg::ConnectivityReportPubSubType>({"formation/connectivity"});
+    std::printf("wire_capture: reading on domain %d\n", domain);
+    std::fflush(stdout);
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    while (!capturer.all_captured() && std::chrono::steady_clock::now() < end)
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (!capturer.all_captured()) {
+      std::fprintf(stderr, "wire_capture: not every type arrived in %.0f s\n", seconds);
+      return 1;
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "wire_capture: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
