@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job: installs missing Debian packages, builds, and flies the
 # six-UAV paper mission as seven processes on this host (a ground station
-# and one agent per UAV over Fast DDS, lockstep).
+# and one agent per UAV over Fast DDS, lockstep), then writes the run as
+# OUTDIR/run.mcap for Foxglove (deploy/export-mcap.sh).
 # Usage: deploy/run.sh [SCENARIO] [OUTDIR]
 set -euo pipefail
 # --help: this header, and nothing else is done.
@@ -12,4 +13,6 @@ out="${2:-$root/out/paper-six-uav}"
 "$root/deploy/build.sh"
 echo "flying $scenario; the ground station reads operator commands on stdin (README.md)"
 "$root/deploy/run-local.sh" "$scenario" "$out"
-echo "results in $out (results.json, trajectory.csv, connectivity.csv, events.csv, links.csv); open $out/report.html"
+# The run as a recording Foxglove opens (docs/recording.md).
+"$root/deploy/export-mcap.sh" "$out" || echo "warning: no run.mcap (deploy/export-mcap.sh exited $?)" >&2
+echo "results in $out (results.json, trajectory.csv, connectivity.csv, events.csv, links.csv, run.mcap); open $out/report.html"

@@ -61,7 +61,11 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
 # in the operator-command and wire-bound unit tests and in
 # BadFaultCommandsAreRefusedInTheEventLog), a UAV beyond radio range and a
 # cut link never used (the radio is unit-tested under ASan, and a cut is
-# applied in BadFaultCommandsAreRefusedInTheEventLog).
+# applied in BadFaultCommandsAreRefusedInTheEventLog). The ROS 2 names and
+# the recording fly the whole paper mission (200 steps, about 145 s each
+# under ASan) to check names and formats: the names are unit-tested under
+# ASan (WireNames.*), and report data, which the recording is made from,
+# in the report tests.
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:new_delete_type_mismatch=0 \
   ctest --test-dir "$root/build-asan" --output-on-failure -j "$slots" -L integration \
-    -E 'WithinTwoPercentOfTheCentralizedReference|ShortRadioWithinTwoPercentOfTheReference|TwoLockstepRunsGiveIdenticalResults|^web_|DdsRunMatchesTheInProcessSwarm(ThroughTheFallbacks|WithTwelveUavs|UnderLossAndAKill)|^install_from_prefix$|Security.TheMissionFliesTheSameWithSecurityOn|Security.ParticipantsWithoutAnIdentityOfTheCaGetAndInjectNothing|TwoMissionsOnOneHostBothComplete|AForeignWriterDoesNotKeepADeadUavAlive|CompletesSafelyAndConnected|ThreatsAddedAndRemovedAllMissionLongNeverFillTheMap|AFullDiskNamesTheFileKeepsTheVerdictAndLeavesNoPartialFile|OfTwoLaunchesOnOneDomainTheFirstFliesAndTheSecondYields|AKilledStationLeavesEveryStepItLoggedOnDisk|ALargeFormationIsToldBeforeTheWaitWhyItTakesLong|AnInjectedThreatIsAvoided|AUavBeyondCommRangeIsNeverUsed|ACutLinkIsNotUsedUntilRestored'
+    -E 'WithinTwoPercentOfTheCentralizedReference|ShortRadioWithinTwoPercentOfTheReference|TwoLockstepRunsGiveIdenticalResults|^web_|DdsRunMatchesTheInProcessSwarm(ThroughTheFallbacks|WithTwelveUavs|UnderLossAndAKill)|^install_from_prefix$|Security.TheMissionFliesTheSameWithSecurityOn|Security.ParticipantsWithoutAnIdentityOfTheCaGetAndInjectNothing|TwoMissionsOnOneHostBothComplete|AForeignWriterDoesNotKeepADeadUavAlive|CompletesSafelyAndConnected|ThreatsAddedAndRemovedAllMissionLongNeverFillTheMap|AFullDiskNamesTheFileKeepsTheVerdictAndLeavesNoPartialFile|OfTwoLaunchesOnOneDomainTheFirstFliesAndTheSecondYields|AKilledStationLeavesEveryStepItLoggedOnDisk|ALargeFormationIsToldBeforeTheWaitWhyItTakesLong|AnInjectedThreatIsAvoided|AUavBeyondCommRangeIsNeverUsed|ACutLinkIsNotUsedUntilRestored|^ros2_names_on_the_wire$|^mcap_recording$'

@@ -108,7 +108,7 @@ endif()
 if(FORMATION_BUILD_TESTS)
   # One malformed input, one refusal text, wherever it comes from.
   add_executable(contract_tests contracts/same_refusal_test.cpp contracts/report_telemetry_test.cpp
-                                contracts/wire_bounds_test.cpp)
+                                contracts/wire_bounds_test.cpp dds/naming_test.cpp)
   target_compile_definitions(contract_tests PRIVATE
     FORMATION_IDL_FILE="${PROJECT_SOURCE_DIR}/idl/formation.idl"
     FORMATION_REFERENCE_BIN="$<TARGET_FILE:formation_reference>"
@@ -287,4 +287,13 @@ if(FORMATION_BUILD_TESTS)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros2/ros2_names_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
                    $<TARGET_FILE:wire_capture> $<TARGET_FILE:cyclone_state_reader>)
   set_tests_properties(ros2_names_on_the_wire PROPERTIES LABELS "integration" RUN_SERIAL TRUE TIMEOUT 180)
+endif()
+
+if(FORMATION_BUILD_TESTS)
+  # run.mcap (docs/recording.md): the paper mission on Earth exported and
+  # read back with @mcap/core, every message valid against its
+  # @foxglove/schemas schema and at trajectory.csv's positions.
+  add_test(NAME mcap_recording
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/recording/mcap_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(mcap_recording PROPERTIES LABELS "integration" RUN_SERIAL TRUE TIMEOUT 180)
 endif()

@@ -196,6 +196,15 @@ TEST(MissionReport, AFlownRunIsReadAndDrawnIntoOneSelfContainedPage) {
   EXPECT_EQ(data["t"].size(), static_cast<size_t>(kSteps));
   EXPECT_EQ(data["uavs"].size(), 6u);
   EXPECT_EQ(data["per_uav"]["x"][0].size(), static_cast<size_t>(kSteps));
+  // Each row's heading, to 1e-4 rad (the recording's orientations).
+  ASSERT_EQ(data["per_uav"]["psi"][1].size(), static_cast<size_t>(kSteps));
+  size_t step = 0;
+  for (const auto& row : run.rows) {
+    if (row.id != 2) continue;
+    EXPECT_NEAR(data["per_uav"]["psi"][1][step++].get<double>(), row.psi, 0.5e-4);
+  }
+  EXPECT_EQ(step, static_cast<size_t>(kSteps));
+  EXPECT_FALSE(data.contains("origin")) << "the paper mission is not placed on Earth";
   EXPECT_EQ(data["results"]["steps"], kSteps);
   const std::string page = report::report_html(data);
   // Self-contained: no script, style or image is fetched.
@@ -203,6 +212,19 @@ TEST(MissionReport, AFlownRunIsReadAndDrawnIntoOneSelfContainedPage) {
     EXPECT_EQ(page.find(fetch), std::string::npos) << fetch;
   EXPECT_NE(page.find("uPlot"), std::string::npos);
   EXPECT_NE(page.find("FormationMap"), std::string::npos);
+}
+
+TEST(MissionReport, TheDataCarryTheScenariosGeodeticOrigin) {
+  const fs::path dir = temp_dir("origin");
+  const RemovedAtExit removed{dir};
+  fs::copy(reference_run(), dir, fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+  put(dir / "scenario.yaml",
+      slurp(dir / "scenario.yaml") + "\norigin: {latitude_deg: -33.8688, longitude_deg: 151.2093, altitude_m: 58}\n");
+  const auto data = report::report_data(report::read_run(dir.string()));
+  ASSERT_TRUE(data.contains("origin"));
+  EXPECT_EQ(data["origin"]["latitude_deg"].get<double>(), -33.8688);
+  EXPECT_EQ(data["origin"]["longitude_deg"].get<double>(), 151.2093);
+  EXPECT_EQ(data["origin"]["altitude_m"].get<double>(), 58.0);
 }
 
 TEST(MissionReport, ScriptTextInTheDataCannotEndTheDataElement) {

@@ -9,8 +9,9 @@
 
 namespace formation::model {
 
-const char* const kRunOutputs[10] = {"results.json", "trajectory.csv", "connectivity.csv", "events.csv", "links.csv",
-                                     "scenario.yaml", "threats.json", "solver.csv", "report.html", "station.json"};
+const char* const kRunOutputs[11] = {"results.json", "trajectory.csv", "connectivity.csv", "events.csv",
+                                     "links.csv",    "scenario.yaml",  "threats.json",     "solver.csv",
+                                     "report.html",  "station.json",   "run.mcap"};
 
 void check_output_dir(const std::string& dir) {
   namespace fs = std::filesystem;

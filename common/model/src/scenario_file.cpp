@@ -239,6 +239,20 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
       weight(r, s.weights.missile_exposure, "weights.missile_exposure", true);
     }
 
+    if (const YAML::Node origin = root["origin"]) {
+      r.expect_map(origin, "origin");
+      r.note_unknown(origin, "origin", "origin");
+      GeodeticOrigin o;
+      o.latitude_deg = r.number(origin, "origin", "latitude_deg");
+      o.longitude_deg = r.number(origin, "origin", "longitude_deg");
+      o.altitude_m = r.number_or(origin, "origin", "altitude_m", 0.0);
+      if (!(o.latitude_deg >= -90 && o.latitude_deg <= 90)) r.fail("origin.latitude_deg", "must be in [-90, 90]");
+      if (!(o.longitude_deg >= -180 && o.longitude_deg <= 180))
+        r.fail("origin.longitude_deg", "must be in [-180, 180]");
+      if (!(o.altitude_m >= -500 && o.altitude_m <= 9000)) r.fail("origin.altitude_m", "must be in [-500, 9000]");
+      s.origin = o;
+    }
+
     const YAML::Node leader = root["leader"];
     if (!leader) r.fail("leader", "missing key");
     r.expect_map(leader, "leader");

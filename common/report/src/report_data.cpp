@@ -55,6 +55,7 @@ json map_threat(const model::Threat& t) {
   } else {
     j["x"] = t.position.x();
     j["y"] = t.position.y();
+    j["z"] = t.position.z();
     j["range"] = t.range;
     if (t.kind == model::ThreatKind::kRadar) j["jammed_range"] = t.jammed_range;
   }
@@ -130,7 +131,7 @@ json histogram(const std::vector<double>& v) {
 // step (null where the UAV has no row).
 struct StepSeries {
   explicit StepSeries(size_t n_uavs)
-      : x(n_uavs, json::array()), y(x), z(x), terrain(x), role(x), detected(x), exposed(x) {}
+      : x(n_uavs, json::array()), y(x), z(x), psi(x), terrain(x), role(x), detected(x), exposed(x) {}
 
   // Step f of `rows` (that step's trajectory rows), UAV id -> column in `column`.
   void add(const model::Scenario& s, const model::StepFigures& f, const std::vector<model::TrajectoryRow>& rows,
@@ -147,6 +148,7 @@ struct StepSeries {
       x[c].push_back(cm(rows[r].p.x()));
       y[c].push_back(cm(rows[r].p.y()));
       z[c].push_back(cm(rows[r].p.z()));
+      psi[c].push_back(std::round(rows[r].psi * 1e4) / 1e4);
       role[c].push_back(rows[r].alive ? role_index(rows[r].role) : -1);
       terrain[c].push_back(f.uavs[r].terrain);
       detected[c].push_back(f.uavs[r].detected ? 1 : 0);
@@ -157,7 +159,7 @@ struct StepSeries {
     }
     for (size_t c = 0; c < x.size(); ++c)
       if (!seen[c])
-        for (auto* a : {&x, &y, &z, &role, &terrain, &detected, &exposed}) (*a)[c].push_back(nullptr);
+        for (auto* a : {&x, &y, &z, &psi, &role, &terrain, &detected, &exposed}) (*a)[c].push_back(nullptr);
     json links = json::array();
     for (const auto& l : model::backbone_links(p, model::links_in_range(p, alive, s.safety.comm_range)))
       links.push_back({rows[l.a].id, rows[l.b].id});
@@ -178,6 +180,7 @@ struct StepSeries {
     for (const auto& [name, a] : std::map<std::string, const std::vector<json>*>{{"x", &x},
                                                                               {"y", &y},
                                                                               {"z", &z},
+                                                                              {"psi", &psi},
                                                                               {"role", &role},
                                                                               {"terrain", &terrain},
                                                                               {"detected", &detected},
@@ -193,7 +196,7 @@ struct StepSeries {
     data["edges"] = edges;
   }
 
-  std::vector<json> x, y, z, terrain, role, detected, exposed;
+  std::vector<json> x, y, z, psi, terrain, role, detected, exposed;
   json t = json::array(), min_sep = json::array(), backbone_max = json::array(), backbone = json::array(),
        sectors = json::array(), lambda2 = json::array(), components = json::array(), edges = json::array();
   std::map<double, std::map<int, Eigen::Vector3d>> where;  // the alive UAVs' positions by time (markers)
@@ -233,6 +236,10 @@ json report_data(const RunRecord& run) {
     uavs.push_back({{"id", u.id}, {"role", role_index(u.role)}});
   }
   data["uavs"] = uavs;
+  if (s.origin)
+    data["origin"] = {{"latitude_deg", s.origin->latitude_deg},
+                      {"longitude_deg", s.origin->longitude_deg},
+                      {"altitude_m", s.origin->altitude_m}};
   std::map<long long, ConnectivityRow> connectivity;
   const auto key = [&](double time) { return std::llround(time / s.time.dt); };
   for (const auto& c : run.connectivity) connectivity[key(c.t)] = c;

@@ -57,4 +57,9 @@ std::string write_report(const std::string& out_dir) {
   return path;
 }
 
+void write_report_data(const std::string& out_dir, const std::string& path) {
+  const RunRecord run = read_run(out_dir);
+  model::write_text_atomically(path, report_data(run).dump() + "\n");
+}
+
 }  // namespace formation::report

@@ -9,8 +9,9 @@
 namespace formation::model {
 
 // The files a run writes into its directory (metrics.h, mission/fault_state.h,
-// flight_record.h, report/report.h).
-extern const char* const kRunOutputs[10];
+// flight_record.h, report/report.h), and the recording made from them
+// (deploy/export-mcap.sh).
+extern const char* const kRunOutputs[11];
 
 // Throws std::runtime_error naming the directory and the reason.
 void prepare_output_dir(const std::string& dir);

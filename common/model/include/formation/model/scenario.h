@@ -145,6 +145,16 @@ struct LinkLoss {
   std::vector<Pair> pairs;  // per-link overrides
 };
 
+// Where the scenario frame's origin is on Earth (WGS 84): the frame is the
+// east-north-up tangent plane there (x east, y north, z up). The planner
+// never uses it; recordings place the mission on a map with it
+// (docs/recording.md).
+struct GeodeticOrigin {
+  double latitude_deg = 0;   // [-90, 90]
+  double longitude_deg = 0;  // [-180, 180]
+  double altitude_m = 0;     // of z = 0 above the WGS 84 ellipsoid
+};
+
 struct Scenario {
   std::string name;
   std::string source;  // file it was read from
@@ -159,6 +169,7 @@ struct Scenario {
   std::vector<Threat> threats;
   std::vector<Fault> faults;
   LinkLoss links;
+  std::optional<GeodeticOrigin> origin;
 
   int uav_index(int id) const;                   // −1 when unknown
   int threat_index(const std::string& id) const;  // −1 when unknown

@@ -23,6 +23,10 @@ nlohmann::json map_threat(const model::Threat& threat);
 // 0 reconnaissance, 1 radar jammer, 2 missile jammer (map.js's colours).
 int role_index(model::Role role);
 
+// report_data as JSON into `path` (atomically): what recordings are made
+// from (docs/recording.md). Throws ReportError.
+void write_report_data(const std::string& out_dir, const std::string& path);
+
 // The page around the data.
 std::string report_html(const nlohmann::json& data);
 
