@@ -96,4 +96,40 @@ TEST(ReaderLiveliness, ADeletedWritersParticipantLapsesAfterItsLastSample) {
   EXPECT_TRUE(until([&] { return reader->lapsed_after(taken()); })) << "alive writers " << reader->alive_writers();
 }
 
+// Another mission's writer on the same topic (a second launch on the
+// domain, which yields and leaves) is not this mission's: matched and gone
+// before this mission's writer came, it leaves nothing that lapses, and
+// this mission's writer is counted when it comes.
+TEST(ReaderLiveliness, AnotherMissionsWriterComingAndGoingIsNoLapse) {
+  const int domain = 229 + static_cast<int>(::getpid() % 2);
+  const dds::MissionId ours = dds::mission_of_text("reader-liveliness-ours " + std::to_string(::getpid()));
+  const dds::MissionId theirs = dds::mission_of_text("reader-liveliness-theirs " + std::to_string(::getpid()));
+  dds::Node agent("uav1", dds::default_qos_file(), domain, ours);
+  auto* reader = agent.reader(dds::command_topic(), [](const msg::Command&) {});
+  const auto until = [](auto pred, std::chrono::seconds patience = 20s) {
+    const auto end = SteadyClock::now() + patience;
+    while (!pred() && SteadyClock::now() < end) std::this_thread::sleep_for(10ms);
+    return pred();
+  };
+  {
+    dds::Node other("ground_station", dds::default_qos_file(), domain, theirs);
+    auto writer = other.writer(dds::command_topic());
+    ASSERT_TRUE(until([&] { return reader->matched() > 0; }));
+    std::this_thread::sleep_for(500ms);  // its liveliness asserted
+    EXPECT_EQ(reader->alive_writers(), 0) << "another mission's writer counted";
+  }
+  ASSERT_TRUE(until([&] { return reader->matched() == 0; }));
+  std::this_thread::sleep_for(1500ms);  // past its 1 s lease
+  EXPECT_FALSE(reader->ever_alive());
+  EXPECT_FALSE(reader->lapsed_after(std::nullopt)) << "another mission's writer gone read as this mission's lost";
+  dds::Node station("ground_station", dds::default_qos_file(), domain, ours);
+  auto writer = station.writer(dds::command_topic());
+  msg::Command c;
+  c.kind("step");
+  EXPECT_TRUE(until([&] {
+    writer->write(c);
+    return reader->alive_writers() == 1;
+  })) << "this mission's writer not counted";
+}
+
 }  // namespace

@@ -134,6 +134,11 @@ class Node::Discovery : public fdds::DomainParticipantListener {
   }
 #endif
   bool anyone() const { return anyone_; }
+  // `participant` (a GUID as printed) was discovered as another mission's.
+  bool of_another_mission(const std::string& participant) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return std::any_of(others_.begin(), others_.end(), [&](const Other& o) { return o.guid == participant; });
+  }
   int ours_seen() const {
     std::lock_guard<std::mutex> lock(mutex_);
     return static_cast<int>(ours_seen_.size());
@@ -177,6 +182,14 @@ class Node::Discovery : public fdds::DomainParticipantListener {
 };
 
 std::vector<std::string> Node::older_missions() const { return discovery_->older(); }
+
+bool Node::writer_of_another_mission(const fdds::InstanceHandle_t& writer) const {
+  eprosima::fastrtps::rtps::GUID_t participant = eprosima::fastrtps::rtps::iHandle2GUID(writer);
+  participant.entityId = eprosima::fastrtps::rtps::c_EntityId_RTPSParticipant;
+  std::ostringstream guid;
+  guid << participant;
+  return discovery_->of_another_mission(guid.str());
+}
 bool Node::discovered_anyone() const { return discovery_->anyone(); }
 int Node::mission_participants() const { return discovery_->ours_seen(); }
 

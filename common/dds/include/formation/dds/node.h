@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <set>
 #include <stdexcept>
@@ -141,9 +142,13 @@ class Reader : public fdds::DataReaderListener {
  public:
   using Callback = std::function<void(const T&)>;
   using Size = std::function<std::uint32_t(T&)>;  // the sample's CDR payload [bytes]
+  // Whether a writer (its instance handle, its GUID) counts in this
+  // reader's liveliness: not one of another mission's participants.
+  using Counts = std::function<bool(const fdds::InstanceHandle_t&)>;
   Reader(Callback on_sample, MissionId mission, std::atomic<unsigned long long>* foreign, Size size,
-         std::atomic<unsigned long long>* bytes)
-      : on_sample_(std::move(on_sample)), mission_(mission), foreign_(foreign), size_(std::move(size)), bytes_(bytes) {}
+         std::atomic<unsigned long long>* bytes, Counts counts = {})
+      : on_sample_(std::move(on_sample)), mission_(mission), foreign_(foreign), size_(std::move(size)), bytes_(bytes),
+        counts_(std::move(counts)) {}
   void on_data_available(fdds::DataReader* reader) override {
     if (retired_) return;
     T sample;
@@ -161,10 +166,26 @@ class Reader : public fdds::DataReaderListener {
   void on_requested_deadline_missed(fdds::DataReader*, const fdds::RequestedDeadlineMissedStatus& status) override {
     deadline_misses_ = status.total_count;
   }
+  // With `counts`, the alive writers are the ones it counts, followed one
+  // by one: another mission's writers on the same topic (a second launch on
+  // the domain, yielding) come and go without this mission's writer being
+  // judged gone, and a replaced writer's lapse that lands after its
+  // successor's match leaves the successor counted. Without, Fast DDS's
+  // count of them all.
   void on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& status) override {
-    alive_writers_ = status.alive_count;
-    if (status.alive_count > 0) ever_alive_ = true;
-    if (status.alive_count == 0) lapsed_at_ = std::chrono::steady_clock::now().time_since_epoch().count();
+    int alive = status.alive_count;
+    if (counts_) {
+      std::lock_guard<std::mutex> lock(liveliness_mutex_);
+      if (status.alive_count_change > 0 && counts_(status.last_publication_handle))
+        alive_counted_.insert(status.last_publication_handle);
+      else if (status.alive_count_change < 0)
+        alive_counted_.erase(status.last_publication_handle);
+      alive = static_cast<int>(alive_counted_.size());
+    }
+    const bool was_alive = alive_writers_ > 0;
+    alive_writers_ = alive;
+    if (alive > 0) ever_alive_ = true;
+    if (alive == 0 && (was_alive || !counts_)) lapsed_at_ = std::chrono::steady_clock::now().time_since_epoch().count();
   }
   int alive_writers() const { return alive_writers_; }
   // A writer was alive, none is now, and the count fell to zero after
@@ -202,6 +223,9 @@ class Reader : public fdds::DataReaderListener {
   std::atomic<unsigned long long>* foreign_;
   Size size_;
   std::atomic<unsigned long long>* bytes_;
+  Counts counts_;
+  std::mutex liveliness_mutex_;  // liveliness callbacks come on more than one DDS thread
+  std::set<fdds::InstanceHandle_t> alive_counted_;
   std::atomic<int> alive_writers_{0};
   std::atomic<bool> ever_alive_{false};
   std::atomic<std::chrono::steady_clock::rep> lapsed_at_{0};  // steady clock, when the count last fell to 0
@@ -310,7 +334,10 @@ class Node {
                          typename Reader<T>::Callback on_sample,
                          const std::optional<ContentFilter>& filter = std::nullopt) {
     auto size = [type = std::make_shared<PubSubType>()](T& sample) { return type->getSerializedSizeProvider(&sample)(); };
-    auto listener = std::make_unique<Reader<T>>(std::move(on_sample), mission_, &foreign_, size, &bytes_received_);
+    auto listener = std::make_unique<Reader<T>>(std::move(on_sample), mission_, &foreign_, size, &bytes_received_,
+                                                [this](const fdds::InstanceHandle_t& writer) {
+                                                  return !writer_of_another_mission(writer);
+                                                });
     fdds::DataReaderQos qos;
     if (subscriber_->get_datareader_qos_from_profile(profile, qos) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
       throw DdsError("no data_reader profile " + profile + " in the QoS file");
@@ -332,6 +359,10 @@ class Node {
     if (deadline.period.to_ns() < static_cast<int64_t>(minimum_deadline_s_ * 1e9))
       deadline.period = eprosima::fastrtps::Duration_t(minimum_deadline_s_);
   }
+
+  // Whether `writer` belongs to a participant discovered as another
+  // mission's (one not discovered yet counts as this mission's).
+  bool writer_of_another_mission(const fdds::InstanceHandle_t& writer) const;
 
   // The topic `name` as seen through `filter` (its topic made first).
   fdds::ContentFilteredTopic* filtered(const std::string& name, const ContentFilter& filter);
