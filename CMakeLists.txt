@@ -48,14 +48,16 @@ install(DIRECTORY deploy/scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/uav_for
         FILES_MATCHING PATTERN "*.yaml")
 # systemd units (docs/deployment.md), with the install prefix's bin/ in
 # ExecStart: written at install time, so that --prefix is the one used.
-foreach(unit formation-discovery.service ground-station.service uav-agent@.service uav-agent-rejoin@.service)
+# The example environment file names the installed scenarios the same way.
+foreach(unit formation-discovery.service ground-station.service uav-agent@.service uav-agent-rejoin@.service
+             formation.env.example)
   install(CODE "
     set(BINDIR \"\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}\")
+    set(SCENARIODIR \"\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/uav_formation/scenarios\")
     configure_file(\"${PROJECT_SOURCE_DIR}/deploy/systemd/${unit}.in\"
                    \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/uav_formation/systemd/${unit}\" @ONLY)
     message(STATUS \"Installing: \${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/uav_formation/systemd/${unit}\")")
 endforeach()
-install(FILES deploy/systemd/formation.env.example DESTINATION ${CMAKE_INSTALL_DATADIR}/uav_formation/systemd)
 
 if(FORMATION_BUILD_TESTS OR FORMATION_BUILD_BENCHMARKS)
   enable_testing()

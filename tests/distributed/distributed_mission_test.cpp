@@ -114,17 +114,21 @@ TEST(DistributedMission, BadCommandLinesAreRefusedWithoutOutput) {
               std::string::npos)
         << file_text(kWork / "bad.log");
   }
-  // Another project's profiles as FASTRTPS_DEFAULT_PROFILES_FILE: refused at start, with the reason.
+  // Another project's profiles as FASTRTPS_DEFAULT_PROFILES_FILE (a ROS 2
+  // machine's): passed over for the installed ones, with a warning that
+  // names the file and what it lacks.
   const fs::path foreign = kWork / "another-projects-profiles.xml";
   std::ofstream(foreign) << "<?xml version=\"1.0\"?>\n<profiles xmlns=\"http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles\">\n"
                             "  <participant profile_name=\"their_participant\" is_default_profile=\"true\"/>\n</profiles>\n";
   for (const std::string& program : {std::string("/agent/uav_agent --id 1"), "/ground_station/ground_station --out " + out.string()}) {
     EXPECT_EQ(shell("FASTRTPS_DEFAULT_PROFILES_FILE=" + foreign.string() + " " + bin + program + " --scenario " +
                     short_scenario().string() + " --check" + quiet),
-              2)
-        << program;
+              0)
+        << program << file_text(kWork / "bad.log");
     EXPECT_NE(file_text(kWork / "bad.log").find(foreign.string() + ": no QoS profile 'formation_participant'"),
               std::string::npos)
+        << file_text(kWork / "bad.log");
+    EXPECT_NE(file_text(kWork / "bad.log").find("share/uav_formation/dds/formation_qos.xml instead"), std::string::npos)
         << file_text(kWork / "bad.log");
   }
   EXPECT_FALSE(fs::exists(out / "results.json"));

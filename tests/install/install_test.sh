@@ -50,6 +50,11 @@ echo "ok: the paper mission (30 s) flew from $prefix $where: exit 0, results.jso
 "$prefix/bin/uav_agent" --scenario "$work/paper-30.yaml" --id 3 --security "$work/keys" --check ||
   fail "the installed agent refused the installed keystore script's keystore"
 echo "ok: formation-keystore made a keystore the installed uav_agent accepts"
+# The example environment file names this prefix's scenario.
+env_scenario=$(sed -n 's/^FORMATION_SCENARIO=//p' "$prefix/share/uav_formation/systemd/formation.env.example")
+[ "$env_scenario" = "$prefix/share/uav_formation/scenarios/paper-six-uav.yaml" ] && [ -f "$env_scenario" ] ||
+  fail "formation.env.example names the scenario '$env_scenario', not this prefix's"
+echo "ok: formation.env.example names $env_scenario"
 # The systemd units, as installed (ExecStart in this prefix), pass systemd-analyze verify.
 if command -v systemd-analyze > /dev/null; then
   units="$work/units"; mkdir -p "$units"

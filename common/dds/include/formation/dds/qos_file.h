@@ -1,6 +1,8 @@
 #pragma once
 // Where a program finds its QoS profiles when no --qos is given, in order:
-//  1. FASTRTPS_DEFAULT_PROFILES_FILE (Fast DDS's own convention);
+//  1. FASTRTPS_DEFAULT_PROFILES_FILE (Fast DDS's own convention), when it
+//     defines this project's profiles (check_qos_profiles); one set for
+//     another project (a ROS 2 machine's) is passed over with a warning;
 //  2. share/uav_formation/dds/formation_qos.xml beside the program's bin/
 //     directory: <prefix>/bin/../share after `cmake --install`, and the
 //     build tree's copy (build/share/...) for a program in build/<dir>/.
