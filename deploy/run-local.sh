@@ -13,7 +13,7 @@
 # (ground_station/operator_commands.h), or from --commands FILE.
 # Usage: deploy/run-local.sh SCENARIO OUTDIR [--domain N] [--realtime] [--commands FILE]
 #                            [--rounds R | --max-rounds M] [--round-timeout-ms MS] [--transport default|udp] [--no-reconfigure] [--mission HEX]
-#                            [--discovery] [--security DIR] [--join-timeout-s S] [--ros2-names]
+#                            [--discovery] [--security DIR] [--join-timeout-s S] [--ros2-names] [--foxglove-port P]
 # Every process carries one mission identity (--mission, default: a random
 # one per run) and refuses samples of any other; a domain another mission
 # uses is refused by the ground station before anything flies, and then a
@@ -41,6 +41,9 @@
 # before anything starts.
 # --ros2-names: ROS 2 names on the wire for every process (topics rt/...,
 # types formation_msgs::msg::dds_::..._; docs/ros2.md).
+# --foxglove-port P: the ground station also serves the Foxglove WebSocket
+# protocol on port P (0: any free one; its address is in the log;
+# docs/recording.md, "Live").
 set -uo pipefail
 # --help: this header, and nothing else is done.
 case "${1:-}" in -h|--help) sed -n '2,/^set -/{/^#/s/^# \{0,1\}//p}' "$0"; exit 0 ;; esac
@@ -56,7 +59,7 @@ fi
 if [ $# -lt 2 ]; then
   echo "usage: $0 SCENARIO OUTDIR [--domain N] [--realtime] [--commands FILE] [--rounds R | --max-rounds M] [--round-timeout-ms MS]" \
        "[--transport default|udp] [--no-reconfigure] [--mission HEX] [--discovery] [--security DIR] [--join-timeout-s S]" \
-       "[--ros2-names]" \
+       "[--ros2-names] [--foxglove-port P]" \
        "(--help: all of them)" >&2
   exit 2
 fi
@@ -83,6 +86,9 @@ while [ $# -gt 0 ]; do
       transport=(--transport "$2"); shift 2 ;;
     --no-reconfigure) station_extra+=(--no-reconfigure); shift ;;
     --ros2-names) naming=(--ros2-names); shift ;;
+    --foxglove-port)
+      [[ $# -ge 2 && "$2" =~ ^[0-9]+$ && "$2" -le 65535 ]] || { echo "error: --foxglove-port needs a port in [0, 65535]" >&2; exit 2; }
+      station_extra+=(--foxglove-port "$2"); shift 2 ;;
     --security)
       [ $# -ge 2 ] || { echo "error: --security needs a keystore directory" >&2; exit 2; }
       security=(--security "$2"); shift 2 ;;

@@ -2,14 +2,13 @@
 
 #include <httplib.h>
 
-#include <sys/random.h>
-
 #include <chrono>
 #include <cstdio>
 #include <stdexcept>
 #include <thread>
 
 #include "dashboard_assets.h"
+#include "request_guard.h"
 
 namespace formation::ground_station {
 
@@ -30,42 +29,11 @@ std::string page() {
   return html;
 }
 
-// Equal length and every byte compared, so the time says nothing of where
-// a guess went wrong.
-bool same_secret(const std::string& a, const std::string& b) {
-  if (a.size() != b.size()) return false;
-  unsigned char diff = 0;
-  for (size_t i = 0; i < a.size(); ++i) diff |= static_cast<unsigned char>(a[i] ^ b[i]);
-  return diff == 0;
-}
-
-// 128 bits from the kernel's random source, as 32 hex digits.
-std::string random_token() {
-  unsigned char bytes[16];
-  size_t got = 0;
-  while (got < sizeof bytes) {
-    const ssize_t n = getrandom(bytes + got, sizeof bytes - got, 0);
-    if (n < 0) throw std::runtime_error("dashboard: no random bytes for its token");
-    got += static_cast<size_t>(n);
-  }
-  std::string hex;
-  char two[3];
-  for (unsigned char b : bytes) {
-    std::snprintf(two, sizeof two, "%02x", b);
-    hex += two;
-  }
-  return hex;
-}
-
 std::string json_error(const std::string& key, const std::string& text) {
   return nlohmann::json({{key, text}}).dump();
 }
 
 }  // namespace
-
-bool is_loopback(const std::string& host) {
-  return host == "127.0.0.1" || host == "localhost" || host == "::1" || host.rfind("127.", 0) == 0;
-}
 
 std::optional<std::string> check_dashboard_options(const DashboardOptions& o) {
   if (o.port < 0 || o.port > 65535) return "--dashboard-port " + std::to_string(o.port) + ": expected 0 to 65535";
@@ -148,29 +116,12 @@ Dashboard::~Dashboard() {
 }
 
 bool Dashboard::authorised(const std::string& header, const std::string& query) const {
-  if (options_.token.empty()) return true;
-  const std::string bearer = "Bearer ";
-  if (header.rfind(bearer, 0) == 0 && same_secret(header.substr(bearer.size()), options_.token)) return true;
-  return same_secret(query, options_.token);
+  return carries_secret(options_.token, header, query);
 }
 
 std::string Dashboard::foreign_request(const std::string& host, const std::string& origin,
                                        const std::string& fetch_site) const {
-  // The names this server answers to: its address, and for loopback the
-  // usual loopback names, each with its port.
-  const std::string port = ":" + std::to_string(port_);
-  std::vector<std::string> names{(options_.host.find(':') != std::string::npos ? "[" + options_.host + "]" : options_.host) +
-                                 port};
-  if (is_loopback(options_.host))
-    for (const char* name : {"127.0.0.1", "localhost", "[::1]"}) names.push_back(name + port);
-  bool known = false;
-  for (const auto& name : names) known = known || host == name;
-  if (!known) return "Host '" + host + "' is not this dashboard's address";
-  if (!origin.empty() && origin != "http://" + host)
-    return "a request from another web page (Origin " + origin + ") is refused";
-  if (fetch_site == "cross-site" || fetch_site == "same-site")
-    return "a request from another web page (Sec-Fetch-Site " + fetch_site + ") is refused";
-  return {};
+  return ground_station::foreign_request(options_.host, port_, host, origin, fetch_site);
 }
 
 void Dashboard::publish(nlohmann::json state) {

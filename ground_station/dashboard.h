@@ -24,6 +24,8 @@
 #include <string>
 #include <thread>
 
+#include "request_guard.h"
+
 namespace httplib {
 class Server;
 }
@@ -37,7 +39,6 @@ struct DashboardOptions {
   bool open = false;   // serve without a secret (loopback only, asked for explicitly)
 };
 
-bool is_loopback(const std::string& host);
 // Why these options cannot serve, or nullopt.
 std::optional<std::string> check_dashboard_options(const DashboardOptions& options);
 

@@ -85,6 +85,14 @@ void add_options(CLI::App& app, CommandLine& cli) {
                  "the secret every dashboard request must carry (default: $FORMATION_DASHBOARD_TOKEN, else a "
                  "random one per run, printed in the page's address in the log)")
       ->envname("FORMATION_DASHBOARD_TOKEN");
+  app.add_option("--foxglove-port", opt.foxglove_options.port,
+                 "serve the Foxglove WebSocket protocol on this port of the dashboard's host, with its secret "
+                 "(ws://HOST:PORT/?token=T; 0: any free port, printed at start; default: off)")
+      ->check(CLI::Range(0, 65535))
+      ->each([&opt](const std::string&) { opt.foxglove = true; });
+  app.add_option("--foxglove-allow-origin", opt.foxglove_options.allowed_origins,
+                 "a browser origin allowed to connect to the Foxglove bridge, e.g. https://app.foxglove.dev "
+                 "(repeatable; default: none, only clients that send no Origin)");
   app.add_flag("--dashboard-open", opt.dashboard_options.open,
                "serve the dashboard without a secret (loopback addresses only): any program on this machine "
                "can then command the mission");
@@ -129,7 +137,9 @@ int main(int argc, char** argv) {
   opt.mission = joined->mission;
   opt.security = joined->security;
   opt.naming = joined->naming;
-  if (opt.dashboard)
+  // The Foxglove bridge takes the dashboard's host and secret: the same
+  // checks, also when the page itself is not served.
+  if (opt.dashboard || opt.foxglove)
     if (const auto refusal = formation::ground_station::check_dashboard_options(opt.dashboard_options)) {
       spdlog::error("{}", *refusal);
       return 2;

@@ -76,6 +76,7 @@ int GroundStation::run() {
     if (opt_.dashboard_options.token.empty()) spdlog::info("dashboard {}", dashboard_->page_url());
     else spdlog::info("dashboard {} (the token given with --dashboard-token is required)", dashboard_->url());
   }
+  start_foxglove();
   spdlog::info("mission {} on DDS domain {}", formation::dds::to_hex(opt_.mission),
                opt_.domain);
   if (opt_.resume) {
@@ -129,6 +130,7 @@ int GroundStation::run() {
     if (!collect_step(step, t)) break;
     completed = step + 1;
     publish_dashboard(step, t, start, false);
+    publish_foxglove(t);
     progress.update(completed, static_cast<int>(step_rows_.size()), n);
     // Lockstep: nobody left to step. Real time: the UAVs fly on without
     // the station (its own link may be the one that is down).

@@ -23,6 +23,7 @@
 #include <nlohmann/json.hpp>
 
 #include "dashboard.h"
+#include "foxglove_bridge.h"
 #include "formation.h"
 #include "formation/dds/conversions.h"
 #include "formation/dds/node.h"
@@ -54,6 +55,10 @@ struct Options {
   formation::dds::Naming naming = formation::dds::Naming::kFormation;  // names on the wire (dds/naming.h)
   bool dashboard = true;
   DashboardOptions dashboard_options;
+  // The Foxglove WebSocket bridge (foxglove_bridge.h): off unless a port is
+  // given; the dashboard's host and secret.
+  bool foxglove = false;
+  FoxgloveOptions foxglove_options;
   // Real time: take over the running mission whose station stopped
   // (OUTDIR's station.json, trajectory.csv and events.csv; resume.cpp).
   bool resume = false;
@@ -146,6 +151,11 @@ class GroundStation {
   // The step just collected, for the page: positions, links and their
   // state, the threats in force, jammed sectors, the latest events.
   void publish_dashboard(int step, double t, Clock::time_point start, bool finished);
+
+  // The Foxglove bridge: its channels made at start, then each step
+  // collected (station_foxglove.cpp).
+  void start_foxglove();
+  void publish_foxglove(double t);
 
   // events.csv's source of a command from `where`.
   static std::string source_of(const std::string& where);
@@ -244,6 +254,13 @@ class GroundStation {
   std::optional<Resumption> resumed_;
   std::map<int, int> replay_asks_;               // first step of a window → times asked
   std::atomic<int> dashboard_commands_{0};
+  struct FoxgloveChannels {
+    std::map<int, int> pose;  // UAV id -> channel
+    int formation = 0, links = 0, threats = 0, events = 0;
+  } foxglove_channels_;
+  std::string foxglove_threats_;  // the active threats last published
+  size_t foxglove_events_sent_ = 0;
+  std::unique_ptr<FoxgloveBridge> foxglove_;
   // Last: its server threads call into the members above, so it goes first.
   std::unique_ptr<Dashboard> dashboard_;
 };

@@ -297,3 +297,11 @@ if(FORMATION_BUILD_TESTS)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/recording/mcap_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(mcap_recording PROPERTIES LABELS "integration" RUN_SERIAL TRUE TIMEOUT 180)
 endif()
+
+if(FORMATION_BUILD_TESTS)
+  # The ground station's Foxglove bridge (docs/recording.md, "Live"): a
+  # client on @foxglove/ws-protocol during a real-time mission.
+  add_test(NAME foxglove_bridge_live
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/foxglove/foxglove_bridge_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(foxglove_bridge_live PROPERTIES LABELS "integration" TIMEOUT 120)
+endif()

@@ -105,7 +105,7 @@ TEST(Dashboard, ARequestFromAnotherOriginOrForAnotherHostIsRefusedWhateverItCarr
   r = post({{"Host", "evil.example:" + std::to_string(port)}, {"Origin", "http://evil.example:" + std::to_string(port)}});
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 403);
-  EXPECT_NE(r->body.find("not this dashboard's address"), std::string::npos);
+  EXPECT_NE(r->body.find("not this server's address"), std::string::npos);
   const auto state = client.Get("/api/state", {{"Authorization", "Bearer t0ken"}, {"Origin", "http://127.0.0.1:8000"}});
   ASSERT_TRUE(state);
   EXPECT_EQ(state->status, 403);
