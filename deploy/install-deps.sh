@@ -25,6 +25,7 @@ packages=(
   gnuplot-nox            # the plots in docs/ (deploy/coordination-study.sh)
   clang libclang-rt-14-dev    # libFuzzer targets (deploy/fuzz.sh)
   libcpp-httplib-dev     # the ground station's dashboard (HTTP on 127.0.0.1)
+  libwebsocketpp-dev libasio-dev   # the ground station's Foxglove WebSocket bridge
   chromium               # the dashboard and report tests (headless)
   nodejs                 # npm, for the front-end packages (deploy/install-web-deps.sh)
   cyclonedds-dev cyclonedds-tools   # a second DDS vendor: the ROS 2 names test reads the mission with it
