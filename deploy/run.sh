@@ -10,7 +10,8 @@ case "${1:-}" in -h|--help) sed -n '2,/^set -/{/^#/s/^# \{0,1\}//p}' "$0"; exit 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 scenario="${1:-$root/deploy/scenarios/paper-six-uav.yaml}"
 out="${2:-$root/out/paper-six-uav}"
-"$root/deploy/build.sh"
+# Only what flying needs: the tests' tool chains and builds are test.sh's.
+"$root/deploy/build.sh" --runtime
 echo "flying $scenario; the ground station reads operator commands on stdin (README.md)"
 "$root/deploy/run-local.sh" "$scenario" "$out"
 # The run as a recording Foxglove opens (docs/recording.md).
