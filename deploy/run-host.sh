@@ -222,7 +222,10 @@ what=""; $mine_station && what="the station, "
 echo "run-host: $me ($my_address): ${what}on DDS domain $domain${ROS_DISCOVERY_SERVER:+, discovery through $ROS_DISCOVERY_SERVER}${security:+, DDS Security}" >&2
 station_pid=""
 if $mine_station; then
-  "$station_bin" "${common[@]}" --out "$out" --commands "$commands" < /dev/null > "$out/ground_station.log" 2>&1 &
+  # Its log goes to the file and to this console too: the dashboard's
+  # address, progress, events and the summary are the operator's to see.
+  "$station_bin" "${common[@]}" --out "$out" --commands "$commands" < /dev/null \
+    > >(tee "$out/ground_station.log" >&2) 2>&1 &
   station_pid=$!; pids+=("$station_pid")
 fi
 for id in "${mine_uavs[@]}"; do
