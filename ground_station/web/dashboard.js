@@ -13,9 +13,13 @@
   const tracks = {};  // id -> [[x, y], ...], the last few hundred steps
   let scenario = null, lastStep = -1, lastChange = Date.now();
   const esc = (s) => String(s).replace(/[&<>"]/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;' }[c]));
-  const { ROLE_COLOURS, ROLE_NAMES, LINK_COLOURS } = FormationMap;
-  $('legend').innerHTML = ROLE_NAMES.map((n, k) => `<span style="color:${ROLE_COLOURS[k]}">● ${n}</span>`).join(' ') +
-    ' links: ' + Object.entries(LINK_COLOURS).filter(([k]) => k !== 'broken').map(([k, c]) => `<span style="color:${c}">— ${k}</span>`).join(' ') +
+  const { uavColour, ROLE_NAMES, LINK_COLOURS } = FormationMap;
+  const SHAPE_GLYPHS = ['●', '▲', '■'];
+  let colourOf = () => '#444';  // UAV id -> its colour, once the scenario is known
+  let lastState = null;
+  map.redraw = () => { if (lastState) show(lastState); };
+  $('legend').innerHTML = ROLE_NAMES.map((n, k) => `<span>${SHAPE_GLYPHS[k]} ${n}</span>`).join(' ') +
+    ' (one colour per UAV; wheel: zoom, drag: pan, double click: whole mission) links: ' + Object.entries(LINK_COLOURS).filter(([k]) => k !== 'broken').map(([k, c]) => `<span style="color:${c}">— ${k}</span>`).join(' ') +
     ' · red disc: radar range, dashed: missile range, brown: mountain';
 
   async function loadScenario() {
@@ -24,9 +28,12 @@
     scenario = await r.json();
     $('title').textContent = `${scenario.name}: mission ${scenario.mission} on DDS domain ${scenario.domain} (${scenario.mode})`;
     map.fit(scenario.bounds);
+    const index = Object.fromEntries(scenario.uavs.map((u, k) => [u.id, k]));
+    colourOf = (id) => uavColour(index[id] ?? 0);
   }
 
   function show(state) {
+    lastState = state;
     if (state.step == null || state.step < 0) {
       $('status').textContent = 'waiting for the agents…';
       return;
@@ -52,8 +59,9 @@
       .map((l) => ({ a: [byId[l.a].x, byId[l.a].y], b: [byId[l.b].x, byId[l.b].y], state: l.state }));
     map.draw({
       threats: state.threats, sectors: state.sectors || [], links,
-      tracks: state.uavs.map((u) => ({ role: u.role, points: tracks[u.id] || [] })),
-      uavs: state.uavs, markers: [], caption: `t = ${state.t.toFixed(1)} s`,
+      tracks: state.uavs.map((u) => ({ colour: colourOf(u.id), points: tracks[u.id] || [] })),
+      uavs: state.uavs.map((u) => Object.assign({ colour: colourOf(u.id) }, u)), markers: [],
+      caption: `t = ${state.t.toFixed(1)} s`,
     });
     $('events').innerHTML = '<tr><th>t [s]</th><th>source</th><th>command</th><th>outcome</th></tr>' +
       state.events.slice().reverse().map((e) => `<tr class="${e.outcome.startsWith('refused') ? 'refused' : ''}">` +

@@ -15,6 +15,99 @@ const bin = (name) => path.join(build, 'tools', name);
 const shots = path.join(build, 'tests', 'web-out');
 const CHARTS = ['altitude', 'separation', 'backbone', 'lambda2', 'radar', 'missile', 'solver'];
 
+// The map as drawn (FormationMap.Map.last: where each UAV, label, tick
+// and marker went), read back against the canvas's own pixels.
+async function checkMap(page, name) {
+  const state = () => page.evaluate(() => {
+    const { map, charts } = window.FORMATION_PAGE;
+    const g = map.canvas.getContext('2d');
+    const pixel = (x, y) => Array.from(g.getImageData(Math.round(x), Math.round(y), 1, 1).data.slice(0, 3));
+    return { span: map.span(), last: map.last, width: map.canvas.width, height: map.canvas.height,
+             pixels: map.last.uavs.map((u) => pixel(u.x, u.y)),
+             altitudeColours: charts[0].series.slice(1).map((s) => s._stroke || s.stroke) };
+  });
+  const hex = (rgb) => '#' + rgb.map((v) => v.toString(16).padStart(2, '0')).join('');
+  const at = async (step) => {
+    await page.locator('#step').fill(String(step));
+    await page.locator('#step').dispatchEvent('input');
+    return state();
+  };
+  const K0 = await page.evaluate(() => window.FORMATION_REPORT.t.length);
+  // One colour per UAV: each marker's centre pixel is its colour, the
+  // colour of its line in the altitude chart (alive UAVs).
+  let s = await at(10);
+  const ids = await page.evaluate(() => window.FORMATION_REPORT.uavs.map((u) => u.id));
+  let coloured = 0;
+  s.last.uavs.forEach((u, k) => {
+    if (!u.colour) return;
+    const c = ids.indexOf(u.id);
+    // (a marker another one is drawn over, in a dense formation, is not read)
+    const covered = s.last.uavs.some((v, j) => j > k && Math.hypot(v.x - u.x, v.y - u.y) < 12);
+    if (!covered)
+      check(hex(s.pixels[k]) === u.colour.toLowerCase(), `${name}: UAV ${u.id}'s marker is drawn in its colour (${hex(s.pixels[k])} vs ${u.colour})`);
+    check(String(s.altitudeColours[c]).toLowerCase() === u.colour.toLowerCase(),
+          `${name}: UAV ${u.id} has the same colour in the altitude chart (${s.altitudeColours[c]})`);
+    ++coloured;
+  });
+  check(coloured === ids.length, `${name}: every UAV on the map at t = 10 s (${coloured} of ${ids.length})`);
+  // Coordinates on both edges, each at its value's place on the grid.
+  const xs = s.last.ticks.filter((t) => t.axis === 'x'), ys = s.last.ticks.filter((t) => t.axis === 'y');
+  check(xs.length >= 3 && ys.length >= 3, `${name}: coordinates on the axes (${xs.length} on x, ${ys.length} on y)`);
+  const dx = (xs[1].px - xs[0].px) / (xs[1].value - xs[0].value), dy = (ys[1].py - ys[0].py) / (ys[1].value - ys[0].value);
+  check(Math.abs(dx + dy) < 1e-6 * Math.abs(dx) && dx > 0, `${name}: one scale on both axes, y up (${dx}, ${dy} px/m)`);
+  // Labels that do not collide.
+  const boxes = s.last.labels;
+  let overlaps = 0;
+  for (let i = 0; i < boxes.length; ++i)
+    for (let j = i + 1; j < boxes.length; ++j) {
+      const a = boxes[i], b = boxes[j];
+      if (a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1) ++overlaps;
+    }
+  check(boxes.length >= Math.min(ids.length, 6) && overlaps === 0,
+        `${name}: ${boxes.length} labels, none over another (${overlaps} overlaps)`);
+  // The wheel zooms in about the pointer; a double click fits again.
+  const box = await page.locator('#map').boundingBox();
+  await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+  for (let k = 0; k < 4; ++k) await page.mouse.wheel(0, -100);
+  const zoomed = await state();
+  check(zoomed.span < 0.7 * s.span, `${name}: the wheel zooms in (${s.span.toFixed(0)} m -> ${zoomed.span.toFixed(0)} m wide)`);
+  await page.mouse.dblclick(box.x + box.width / 2, box.y + box.height / 2);
+  check(Math.abs((await state()).span - s.span) < 1e-6 * s.span, `${name}: a double click shows the whole mission again`);
+  // Follow a UAV: it stays in the middle as the time moves.
+  const followed = ids[Math.min(2, ids.length - 1)];
+  await page.locator('#follow').selectOption(String(followed));
+  for (const step of [20, 40]) {
+    const f = await at(step);
+    const u = f.last.uavs.find((v) => v.id === followed);
+    check(u && Math.abs(u.x - f.width / 2) < 2 && Math.abs(u.y - f.height / 2) < 2,
+          `${name}: following UAV ${followed}, it is in the middle at step ${step} (${u && u.x.toFixed(1)}, ${u && u.y.toFixed(1)})`);
+  }
+  await page.locator('#follow').selectOption('');
+  await page.mouse.dblclick(box.x + box.width / 2, box.y + box.height / 2);
+  // The events list holds the threat map's changes, and a fault is marked
+  // on the map with what and when.
+  const events = await page.locator('#events').textContent();
+  const windows = await page.evaluate(() => {
+    const D = window.FORMATION_REPORT, end = D.t[D.t.length - 1];
+    return D.threat_versions[0].threats.filter((th) => th.appear > 0 && th.appear <= end)
+      .map((th) => `${th.kind} ${th.id} appears`);
+  });
+  for (const w of windows) check(events.includes(w), `${name}: the events list says '${w}'`);
+  const kills = await page.evaluate(() => window.FORMATION_REPORT.markers.filter((m) => m.kind === 'kill').length);
+  check(name !== 'paper' || kills > 0, `${name}: the killed UAV has a marker (${kills})`);
+  if (kills > 0) {
+    const last = (await at(K0 - 1)).last;
+    check(last.markers.some((m) => m.kind === 'kill') && last.labels.some((l) => /^kill \d+ @ /.test(l.text)),
+          `${name}: the kill is marked and labelled on the map (${last.labels.map((l) => l.text).join(', ')})`);
+  }
+  // Screenshots of the map at three times.
+  const K = await page.evaluate(() => window.FORMATION_REPORT.t.length);
+  for (const step of [Math.floor(K / 10), Math.floor(K / 2), K - 1]) {
+    await at(step);
+    await page.locator('#map').screenshot({ path: path.join(shots, `report-${name}-map-${step}.png`) });
+  }
+}
+
 async function checkReport(browser, dir, name, uavs) {
   const { context, page, problems } = await watchedPage(browser, null);
   await page.goto('file://' + path.join(dir, 'report.html'));
@@ -35,6 +128,7 @@ async function checkReport(browser, dir, name, uavs) {
   await page.locator('#step').dispatchEvent('input');
   check((await page.locator('#stepLabel').textContent()).startsWith('t = 10.0'), `${name}: the slider shows t = 10 s`);
   fs.mkdirSync(shots, { recursive: true });
+  await checkMap(page, name);
   await page.screenshot({ path: path.join(shots, `report-${name}.png`), fullPage: true });
   check(problems.length === 0, `${name}: no error and no network request (${problems.join('; ') || 'none'})`);
   await context.close();
@@ -44,9 +138,12 @@ async function checkReport(browser, dir, name, uavs) {
   const work = fs.mkdtempSync(path.join(os.tmpdir(), 'formation-report-page-'));
   let browser;
   try {
-    const paper = path.join(work, 'paper');
-    execFileSync(bin('formation_reference'), ['--scenario', path.join(root, 'deploy/scenarios/paper-six-uav.yaml'), '--out', paper],
-                 { stdio: 'inherit' });
+    // The paper mission with UAV 6 killed at 20 s: a fault marker and events.
+    const paper = path.join(work, 'paper'), paperFile = path.join(work, 'paper-kill.yaml');
+    const text = fs.readFileSync(path.join(root, 'deploy/scenarios/paper-six-uav.yaml'), 'utf8');
+    check(/^faults: \[\]$/m.test(text), 'the paper scenario has an empty faults list to fill');
+    fs.writeFileSync(paperFile, text.replace(/^faults: \[\]$/m, 'faults: [{at: 20, kind: kill_uav, uavs: [6]}]'));
+    execFileSync(bin('formation_reference'), ['--scenario', paperFile, '--out', paper], { stdio: 'inherit' });
     const big = path.join(work, 'gen24.yaml'), bigOut = path.join(work, 'gen24');
     execFileSync(bin('formation_scenario'), ['--uavs', '24', '--duration', '60', '--out', big], { stdio: 'inherit' });
     execFileSync(bin('formation_reference'), ['--scenario', big, '--policy', 'distributed', '--out', bigOut], { stdio: 'inherit' });

@@ -75,7 +75,7 @@ json markers_of(const RunRecord& run, const std::map<double, std::map<int, Eigen
     auto it = where.upper_bound(e.t + 1e-9);
     if (it == where.begin()) continue;
     --it;
-    const auto& at = it->second;
+    const auto& at = it->second;  // the alive UAVs' positions at that step
     std::string kind;
     std::vector<int> ids;
     std::smatch m;
@@ -93,8 +93,18 @@ json markers_of(const RunRecord& run, const std::map<double, std::map<int, Eigen
     }
     Eigen::Vector3d p = Eigen::Vector3d::Zero();
     int n = 0;
-    for (const auto& [id, q] : at)
-      if (ids.empty() || std::count(ids.begin(), ids.end(), id)) p += q, ++n;
+    if (ids.empty()) {
+      for (const auto& [id, q] : at) p += q, ++n;
+    } else {
+      // Each named UAV where it last flew alive at or before the event: a
+      // UAV killed at this step has no alive row of it any more.
+      for (int id : ids)
+        for (auto back = std::make_reverse_iterator(std::next(it)); back != where.rend(); ++back)
+          if (const auto q = back->second.find(id); q != back->second.end()) {
+            p += q->second, ++n;
+            break;
+          }
+    }
     if (n == 0) continue;
     p /= n;
     out.push_back({{"t", e.t}, {"kind", kind}, {"x", cm(p.x())}, {"y", cm(p.y())}, {"label", e.command}});

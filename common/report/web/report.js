@@ -8,11 +8,10 @@
   const $ = (id) => document.getElementById(id);
   const ids = D.uavs.map((u) => u.id);
   const K = D.t.length;
-  const { ROLE_COLOURS, ROLE_NAMES } = FormationMap;
-  // Distinct colours per UAV for the charts; the map colours by role.
-  const PALETTE = ['#1f77b4', '#ff7f0e', '#2ca02c', '#d62728', '#9467bd', '#8c564b', '#e377c2', '#7f7f7f',
-                   '#bcbd22', '#17becf', '#393b79', '#637939', '#8c6d31', '#843c39', '#7b4173', '#3182bd'];
-  const colour = (k) => PALETTE[k % PALETTE.length];
+  const { uavColour, ROLE_NAMES } = FormationMap;
+  // One colour per UAV, the same on the map and in every chart.
+  const colour = (k) => uavColour(k);
+  const SHAPE_GLYPHS = ['●', '▲', '■'];  // the map's marker per role
 
   // ---- figures and verdict ----
   const R = D.results;
@@ -56,28 +55,25 @@
   const at = (c, i) => [D.per_uav.x[c][i], D.per_uav.y[c][i]];
   const slider = $('step');
   slider.max = K - 1;
+  let current = K - 1;
   const drawStep = (i) => {
+    current = i;
     const t = D.t[i];
     const tracks = [];
     D.uavs.forEach((u, c) => {
-      // One polyline per stretch of one role (a reconfiguration may change it).
-      let points = [], role = null;
-      for (let j = 0; j <= i; ++j) {
-        const r = D.per_uav.role[c][j];
-        if (r !== role && points.length) { tracks.push({ role, points }); points = points.slice(-1); }
-        role = r == null || r < 0 ? role : r;
-        points.push(D.per_uav.x[c][j] == null ? null : at(c, j));
-      }
-      if (points.length) tracks.push({ role, points });
+      const points = [];
+      for (let j = 0; j <= i; ++j) points.push(D.per_uav.x[c][j] == null ? null : at(c, j));
+      tracks.push({ colour: colour(c), points });
       const future = [];
       for (let j = i; j < K; ++j) future.push(D.per_uav.x[c][j] == null ? null : at(c, j));
-      tracks.push({ role, points: future, faded: true });
+      tracks.push({ colour: colour(c), points: future, faded: true });
     });
     const uavs = [];
     D.uavs.forEach((u, c) => {
       if (D.per_uav.x[c][i] == null) return;
       const r = D.per_uav.role[c][i];
-      uavs.push({ id: u.id, role: r < 0 ? u.role : r, alive: r >= 0, x: D.per_uav.x[c][i], y: D.per_uav.y[c][i] });
+      uavs.push({ id: u.id, role: r < 0 ? u.role : r, alive: r >= 0, colour: colour(c),
+                  x: D.per_uav.x[c][i], y: D.per_uav.y[c][i] });
     });
     const index = Object.fromEntries(ids.map((id, c) => [id, c]));
     const links = D.backbone[i].map(([a, b]) => {
@@ -85,7 +81,11 @@
       const d = Math.hypot(pa[0] - pb[0], pa[1] - pb[1]);
       return { a: pa, b: pb, state: d > D.limits.link_limit ? 'stretched' : 'ok' };
     });
-    const markers = D.markers.filter((m) => m.t <= t + 1e-9);
+    // Each fault marker says what and when: "kill 6 @ 20 s".
+    const markers = D.markers.filter((m) => m.t <= t + 1e-9).map((m) => {
+      const ids = /(\d+(\s+\d+)*)\s*$/.exec(m.label || '');
+      return Object.assign({}, m, { label: `${m.kind}${ids && m.kind !== 'reconfiguration' ? ' ' + ids[1] : ''} @ ${fmt(m.t, 4)} s` });
+    });
     map.draw({ threats: threatsAt(t), sectors: D.sectors[i], tracks, uavs, links, markers,
                caption: `t = ${t.toFixed(1)} s   step ${i + 1} of ${K}` });
     $('stepLabel').textContent = `t = ${t.toFixed(1)} s`;
@@ -101,9 +101,16 @@
     }, 60);
   };
   slider.oninput = () => drawStep(Number(slider.value));
-  $('legend').innerHTML = ROLE_NAMES.map((n, k) => `<span style="color:${ROLE_COLOURS[k]}">● ${n}</span>`).join(' ') +
-    ' <span>red disc: radar range (dotted: burn-through), dashed maroon: missile range, yellow: jammed sector, ' +
-    'brown: mountain footprint, green/orange line: backbone link (orange: beyond R_comm − margin), ×: event</span>';
+  map.redraw = () => drawStep(current);
+  const follow = $('follow');
+  follow.innerHTML = '<option value="">follow: none</option>' +
+    D.uavs.map((u, c) => `<option value="${u.id}" style="color:${colour(c)}">follow UAV ${u.id}</option>`).join('');
+  follow.onchange = () => { map.follow = follow.value === '' ? null : Number(follow.value); drawStep(current); };
+  $('legend').innerHTML = D.uavs.map((u, c) => `<span style="color:${colour(c)}">${SHAPE_GLYPHS[u.role]} ${u.id}</span>`).join(' ') +
+    ' · ' + ROLE_NAMES.map((n, k) => `${SHAPE_GLYPHS[k]} ${n}`).join(', ') +
+    ' <span>· wheel: zoom, drag: pan, double click: whole mission · red disc: radar range (dotted: burn-through), ' +
+    'dashed maroon: missile range, yellow: jammed sector, brown: mountain footprint, green/orange line: backbone link ' +
+    '(orange: beyond R_comm − margin), ×: event</span>';
 
   // ---- charts ----
   const charts = [];
@@ -165,13 +172,39 @@
 
   // ---- events ----
   const esc = (s) => String(s).replace(/[&<>"]/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;' }[c]));
-  $('events').innerHTML = D.events.length
+  // events.csv, and the threat map's changes: each threat's window opening
+  // and closing, and each new version of the map (threats.json).
+  const changes = [];
+  const seen = new Set();
+  for (const v of D.threat_versions) {
+    if (v.from != null) changes.push({ t: v.from, step: Math.round(v.from / D.limits.dt), source: 'threat map',
+                                      command: 'new version', outcome: `${v.threats.length} threats` });
+    for (const th of v.threats) {
+      const open = `${th.id}@${th.appear}`, close = `${th.id}@${th.disappear}`;
+      if (th.appear > 0 && !seen.has(open)) {
+        seen.add(open);
+        changes.push({ t: th.appear, step: Math.round(th.appear / D.limits.dt), source: 'threat map',
+                       command: `${th.kind} ${th.id} appears`, outcome: 'active' });
+      }
+      if (th.disappear != null && !seen.has(close)) {
+        seen.add(close);
+        changes.push({ t: th.disappear, step: Math.round(th.disappear / D.limits.dt), source: 'threat map',
+                       command: `${th.kind} ${th.id} disappears`, outcome: 'inactive' });
+      }
+    }
+  }
+  const end = K ? D.t[K - 1] : 0;
+  const rows = D.events.concat(changes.filter((e) => e.t <= end + 1e-9)).sort((a, b) => a.t - b.t);
+  $('events').innerHTML = rows.length
     ? '<tr><th>t [s]</th><th>step</th><th>source</th><th>command</th><th>outcome</th></tr>' +
-      D.events.map((e) => `<tr class="${e.outcome.startsWith('refused') ? 'refused' : ''}"><td>${fmt(e.t, 5)}</td>` +
-                          `<td>${e.step}</td><td>${esc(e.source)}</td><td>${esc(e.command)}</td><td>${esc(e.outcome)}</td></tr>`).join('')
-    : '<tr><td>no events: no operator command, fault or reconfiguration</td></tr>';
+      rows.map((e) => `<tr class="${e.outcome.startsWith('refused') ? 'refused' : e.source === 'threat map' ? 'threat' : ''}">` +
+                      `<td>${fmt(e.t, 5)}</td><td>${e.step}</td><td>${esc(e.source)}</td><td>${esc(e.command)}</td>` +
+                      `<td>${esc(e.outcome)}</td></tr>`).join('')
+    : '<tr><td>no events: no operator command, fault, reconfiguration or threat change</td></tr>';
 
   drawStep(K - 1);
   slider.value = K - 1;
-  document.body.dataset.ready = 'true';  // for the headless tests
+  // For the headless tests: the map (what it drew where) and the charts.
+  window.FORMATION_PAGE = { map, charts, drawStep };
+  document.body.dataset.ready = 'true';
 })();
