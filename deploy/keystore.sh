@@ -7,7 +7,7 @@
 #   deploy/keystore.sh create DIR ID...   a new keystore in DIR (must not exist): the
 #                                         ground station, discovery servers 0 and 1, uav<ID>
 #   deploy/keystore.sh issue DIR NAME     (re)issues one identity and its permissions:
-#                                         NAME is ground_station, discovery<k> or uav<k>
+#                                         NAME is ground_station, discovery<k>, uav<k> or observer
 #   options (create and issue):
 #     --days N             identities and permissions valid N days from now (default 365)
 #     --not-before UTC --not-after UTC    explicit validity, YYYYMMDDHHMMSSZ (tests)
@@ -22,7 +22,9 @@
 #
 # Permissions: uav<k> publishes only uav<k>/*, reads the other UAVs' states,
 # the plans and prices addressed to it, and formation/*; only the ground
-# station publishes formation/*; a discovery server (discovery<k>) neither.
+# station publishes formation/*; a discovery server (discovery<k>) neither;
+# an observer (issue DIR observer: a recorder, a viewer) reads every topic
+# and writes none.
 # Each topic is granted under its ROS 2 name (rt/...) too.
 # Exit code 2 on bad arguments.
 # Usage: deploy/keystore.sh create DIR ID... | issue DIR NAME [--days N | --not-before UTC --not-after UTC]
@@ -112,6 +114,10 @@ write_permissions() {
     # A discovery server relays discovery data only; it writes and reads no topic.
     publish="<topic>formation-discovery-server-writes-nothing</topic>"
     subscribe="<topic>formation-discovery-server-reads-nothing</topic>"
+  elif [ "$name" = observer ]; then
+    # A recorder or a viewer (docs/security.md): reads every topic, writes none.
+    publish="<topic>formation-observer-writes-nothing</topic>"
+    subscribe="<topic>*</topic>"
   elif [ "$name" = ground_station ]; then
     publish="<topic>formation/*</topic>"
     subscribe="<topic>uav*/state</topic><topic>formation/*</topic>"
@@ -184,8 +190,8 @@ EOF
   write_permissions "$name"
 }
 
-valid_name() { [[ "$1" = ground_station || "$1" =~ ^(uav|discovery)[0-9]+$ ]] ||
-  die "participant names are ground_station, uav<k> or discovery<k>, got '$1'"; }
+valid_name() { [[ "$1" = ground_station || "$1" = observer || "$1" =~ ^(uav|discovery)[0-9]+$ ]] ||
+  die "participant names are ground_station, uav<k>, discovery<k> or observer, got '$1'"; }
 
 case "$verb" in
   create)

@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
   app.add_option("--mission", mission, "the mission it pretends to belong to (hex; default 0, another mission)");
   std::string keystore, identity = "rogue";
   app.add_option("--security", keystore, "a DDS Security keystore (deploy/keystore.sh)");
-  app.add_option("--identity", identity, "whose identity in it to use (ground_station, uav<k>)");
+  app.add_option("--identity", identity, "whose identity in it to use (ground_station, uav<k>, observer)");
   bool forge_stop = false;
   app.add_flag("--forge-stop", forge_stop, "also publish a 'stop' command on formation/commands");
   CLI11_PARSE(app, argc, argv);

@@ -117,6 +117,16 @@ TEST(Security, AnIdentityWritesOnlyTheTopicsItsPermissionsGrant) {
   for (const char* topic : {"uav3/state:", "uav3/round/uav2:", "uav3/round/uav6:"})
     EXPECT_NE(station.find(std::string("rogue: refused ") + topic), std::string::npos) << topic << "\n" << station;
   EXPECT_EQ(station.find("rogue: refused formation/threats"), std::string::npos) << station;
+  // The observer (keystore.sh issue DIR observer) reads every topic, what
+  // UAV 3 addresses to each UAV included, and may write none.
+  EXPECT_EQ(shell(std::string(FORMATION_KEYSTORE) + " issue " + keys.string() + " observer > " +
+                  (kWork / "observer-issue.log").string() + " 2>&1"),
+            0)
+      << file_text(kWork / "observer-issue.log");
+  const std::string observer = refusals("observer");
+  for (const char* topic : {"uav3/state:", "uav3/round/uav1:", "uav3/round/uav6:", "formation/threats:"})
+    EXPECT_NE(observer.find(std::string("rogue: refused ") + topic), std::string::npos) << topic << "\n" << observer;
+  EXPECT_EQ(observer.find("rogue: refused reading"), std::string::npos) << observer;
   // A UAV's identity may write its own topics.
   const fs::path own = kWork / "insider-own.log";
   EXPECT_EQ(shell(kRogue + " --domain " + std::to_string(domain) + " --victim 2 --seconds 1 --security " + keys.string() +
