@@ -6,7 +6,10 @@
 #    sample of every top-level type off the wire, and decode_test.cjs
 #    decodes each from the .msg definitions to the same values;
 #  - Cyclone DDS reads rt/uav1/state under the ROS 2 type name, and the
-#    samples it reads are this mission's.
+#    samples it reads are this mission's;
+#  - flown again with DDS Security, the keystore's observer identity takes
+#    every type off the wire (what each UAV addresses to another included),
+#    and the same decoding holds.
 # Usage: ros2_names_test.sh BUILD_DIR SOURCE_DIR WIRE_CAPTURE CYCLONE_READER
 set -uo pipefail
 build="$1"; src="$2"; capture_bin="$3"; cyclone_bin="$4"
@@ -75,3 +78,19 @@ checked=$(awk -F'[ =,]' '
 grep '^sample ' "$work/cyclone.log" | grep -v 'step=-1' | head -2
 echo "ok: Cyclone DDS read $samples samples of UAV 1 of this mission from rt/uav1/state as formation_msgs::msg::dds_::UavState_;" \
      "$checked round-0 states, each at its step's position in trajectory.csv"
+
+# A secure mission: the observer identity reads it all.
+"$src/deploy/keystore.sh" create "$work/keys" 1 2 3 4 5 6 > /dev/null || fail "keystore create"
+"$src/deploy/keystore.sh" issue "$work/keys" observer > /dev/null || fail "keystore issue observer"
+rm -rf "$work/capture-secure"
+domain=$(( (RANDOM % 200) + 1 ))
+"$capture_bin" --domain "$domain" --uavs 6 --out "$work/capture-secure" --seconds 120 --security "$work/keys" \
+  > "$work/capture-secure.log" 2>&1 &
+capture=$!; pids+=("$capture")
+sleep 1
+"$src/deploy/run-local.sh" "$scenario" "$work/secure" --ros2-names --security "$work/keys" --domain "$domain" \
+  --mission "$mission" < /dev/null > "$work/secure.log" 2>&1 || fail "the secure mission with --ros2-names exited $?"
+wait "$capture" || fail "the observer did not take every type off the secure mission's wire"
+cat "$work/capture-secure.log"
+node "$src/tests/ros2/decode_test.cjs" "$src" "$work/capture-secure" || fail "the secure mission's samples decode differently"
+echo "ok: with DDS Security, the observer identity read every type, and the .msg definitions decode them"

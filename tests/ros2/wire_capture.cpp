@@ -7,7 +7,7 @@
 // tests/ros2/decode_test.cjs decodes the .cdr from the .msg definitions and
 // must find the same fields.
 //
-//   wire_capture --domain N --uavs N --out DIR [--seconds S]
+//   wire_capture --domain N --uavs N --out DIR [--seconds S] [--security KEYS [--identity observer]]
 // Exit 0 when every type was captured, 1 when the time ran out first.
 #include <CLI/CLI.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -28,11 +28,13 @@
 #include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "formation/dds/naming.h"
+#include "formation/dds/security.h"
 #include "formationPubSubTypes.h"
 
 namespace {
@@ -246,8 +248,13 @@ class CaptureListener : public fdds::DataReaderListener {
 
 class Capturer {
  public:
-  Capturer(int domain, const std::filesystem::path& out) : out_(out) {
-    participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(domain, fdds::PARTICIPANT_QOS_DEFAULT);
+  // With `credentials`, a participant of a secure mission (the keystore's
+  // observer identity: it may read every topic).
+  Capturer(int domain, const std::filesystem::path& out, const std::optional<dds::Credentials>& credentials)
+      : out_(out) {
+    fdds::DomainParticipantQos qos = fdds::PARTICIPANT_QOS_DEFAULT;
+    if (credentials) dds::enable_security(*credentials, qos);
+    participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(domain, qos);
     if (!participant_) throw std::runtime_error("cannot join domain " + std::to_string(domain));
     subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   }
@@ -270,6 +277,7 @@ class Capturer {
       fdds::Topic* topic = participant_->create_topic(wire_topic, wire_type, fdds::TOPIC_QOS_DEFAULT);
       listeners_.push_back(std::make_unique<CaptureListener<T, PubSubType>>(*captures_.back(), short_name, wire_topic));
       fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
+      qos.data_sharing().off();  // every sample through the transport (and, secure, the crypto plugin)
       qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
       qos.durability().kind = latched ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
       if (!subscriber_->create_datareader(topic, qos, listeners_.back().get()))
@@ -301,6 +309,9 @@ int main(int argc, char** argv) {
   app.add_option("--uavs", uavs, "UAV ids 1..N")->required()->check(CLI::Range(2, 64));
   app.add_option("--out", out)->required();
   app.add_option("--seconds", seconds)->check(CLI::Range(1.0, 600.0));
+  std::string keystore, identity = "observer";
+  app.add_option("--security", keystore, "a DDS Security keystore (deploy/keystore.sh) of a secure mission");
+  app.add_option("--identity", identity, "the identity in it to read with (default: observer)");
   CLI11_PARSE(app, argc, argv);
   std::filesystem::create_directories(out);
   std::vector<std::string> states, rounds;
@@ -310,7 +321,9 @@ int main(int argc, char** argv) {
       if (j != k) rounds.push_back("uav" + std::to_string(k) + "/round/uav" + std::to_string(j));
   }
   try {
-    Capturer capturer(domain, out);
+    std::optional<formation::dds::Credentials> credentials;
+    if (!keystore.empty()) credentials = formation::dds::load_credentials(keystore, identity);
+    Capturer capturer(domain, out, credentials);
     capturer.read<msg::UavState, msg::UavStatePubSubType>(states);
     capturer.read<msg::RoundData, msg::RoundDataPubSubType>(rounds);
     capturer.read<msg::Threat, msg::ThreatPubSubType>({"formation/threats"}, true);
