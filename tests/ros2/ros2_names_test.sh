@@ -79,17 +79,21 @@ grep '^sample ' "$work/cyclone.log" | grep -v 'step=-1' | head -2
 echo "ok: Cyclone DDS read $samples samples of UAV 1 of this mission from rt/uav1/state as formation_msgs::msg::dds_::UavState_;" \
      "$checked round-0 states, each at its step's position in trajectory.csv"
 
-# A secure mission: the observer identity reads it all.
+# A secure mission: the observer identity reads it all. In real time (15 s
+# of the paper mission): a lockstep mission can end before the observer's
+# security handshakes with every participant complete.
 "$src/deploy/keystore.sh" create "$work/keys" 1 2 3 4 5 6 > /dev/null || fail "keystore create"
 "$src/deploy/keystore.sh" issue "$work/keys" observer > /dev/null || fail "keystore issue observer"
 rm -rf "$work/capture-secure"
 domain=$(( (RANDOM % 200) + 1 ))
-"$capture_bin" --domain "$domain" --uavs 6 --out "$work/capture-secure" --seconds 120 --security "$work/keys" \
+"$capture_bin" --domain "$domain" --uavs 6 --out "$work/capture-secure" --seconds 60 --security "$work/keys" \
   > "$work/capture-secure.log" 2>&1 &
 capture=$!; pids+=("$capture")
 sleep 1
-"$src/deploy/run-local.sh" "$scenario" "$work/secure" --ros2-names --security "$work/keys" --domain "$domain" \
-  --mission "$mission" < /dev/null > "$work/secure.log" 2>&1 || fail "the secure mission with --ros2-names exited $?"
+sed 's/duration: 200/duration: 15/' "$scenario" > "$work/paper-15.yaml"
+"$src/deploy/run-local.sh" "$work/paper-15.yaml" "$work/secure" --realtime --ros2-names --security "$work/keys" \
+  --domain "$domain" --mission "$mission" < /dev/null > "$work/secure.log" 2>&1 ||
+  fail "the secure mission with --ros2-names exited $?"
 wait "$capture" || fail "the observer did not take every type off the secure mission's wire"
 cat "$work/capture-secure.log"
 node "$src/tests/ros2/decode_test.cjs" "$src" "$work/capture-secure" || fail "the secure mission's samples decode differently"

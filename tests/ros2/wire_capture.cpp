@@ -226,7 +226,11 @@ bool telling(const msg::RoundData& r) {
   return r.plan().step() >= 1 && !r.plan().positions().empty() && !r.prices().couplings().empty();
 }
 bool telling(const msg::ConnectivityReport& c) { return c.step() >= 1 && !c.edges().empty(); }
-bool telling(const msg::Command& c) { return c.kind().to_string() == std::string("step") && c.step() >= 1; }
+// A lockstep step command, or a real-time mission's start (with its epoch).
+bool telling(const msg::Command& c) {
+  const std::string kind = c.kind().to_string();
+  return (kind == "step" && c.step() >= 1) || (kind == "start" && c.epoch_ns() != 0);
+}
 bool telling(const msg::Threat& t) { return t.active(); }
 
 template <class T, class PubSubType>
