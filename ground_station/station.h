@@ -152,6 +152,16 @@ class GroundStation {
   // state, the threats in force, jammed sectors, the latest events.
   void publish_dashboard(int step, double t, Clock::time_point start, bool finished);
 
+  // The links in range between the alive UAVs of the step just collected
+  // (indices into step_rows_), with their state: "cut" by the operator,
+  // "stretched" beyond the link limit, else "ok". The dashboard's and the
+  // Foxglove bridge's.
+  struct StepLink {
+    size_t a, b;
+    const char* state;
+  };
+  std::vector<StepLink> step_links() const;
+
   // The Foxglove bridge: its channels made at start, then each step
   // collected (station_foxglove.cpp).
   void start_foxglove();

@@ -35,6 +35,21 @@ nlohmann::json GroundStation::dashboard_scenario() const {
           {"bounds", bounds}};
 }
 
+std::vector<GroundStation::StepLink> GroundStation::step_links() const {
+  const model::Scenario& s = timeline_.current();
+  const double link_limit = s.safety.link_limit();
+  std::vector<StepLink> links;
+  for (size_t a = 0; a < step_rows_.size(); ++a)
+    for (size_t b = a + 1; b < step_rows_.size(); ++b) {
+      const auto &ra = step_rows_[a], &rb = step_rows_[b];
+      if (!ra.alive || !rb.alive) continue;
+      const double d = (ra.p - rb.p).norm();
+      if (d > s.safety.comm_range) continue;
+      links.push_back({a, b, faults_.radio().is_cut(ra.id, rb.id) ? "cut" : d > link_limit ? "stretched" : "ok"});
+    }
+  return links;
+}
+
 // The step just collected, for the page: positions, links and their
 // state, the threats in force, jammed sectors, the latest events.
 void GroundStation::publish_dashboard(int step, double t, Clock::time_point start, bool finished) {
@@ -48,16 +63,8 @@ void GroundStation::publish_dashboard(int step, double t, Clock::time_point star
                     {"x", r.p.x()}, {"y", r.p.y()}, {"z", r.p.z()}});
     alive += r.alive;
   }
-  const double link_limit = s.safety.link_limit();
-  for (size_t a = 0; a < step_rows_.size(); ++a)
-    for (size_t b = a + 1; b < step_rows_.size(); ++b) {
-      const auto &ra = step_rows_[a], &rb = step_rows_[b];
-      if (!ra.alive || !rb.alive) continue;
-      const double d = (ra.p - rb.p).norm();
-      if (d > s.safety.comm_range) continue;
-      const char* state = faults_.radio().is_cut(ra.id, rb.id) ? "cut" : d > link_limit ? "stretched" : "ok";
-      links.push_back({{"a", ra.id}, {"b", rb.id}, {"state", state}});
-    }
+  for (const StepLink& l : step_links())
+    links.push_back({{"a", step_rows_[l.a].id}, {"b", step_rows_[l.b].id}, {"state", l.state}});
   for (const auto& th : s.threats)
     if (th.active_at(t)) threats.push_back(report::map_threat(th));
   if (!step_rows_.empty())

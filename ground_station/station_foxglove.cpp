@@ -136,19 +136,15 @@ void GroundStation::publish_foxglove(double t) {
   // The links in range, coloured by state: cut red, stretched beyond the
   // link limit orange, else green.
   json lines = json::array();
-  for (size_t a = 0; a < step_rows_.size(); ++a)
-    for (size_t b = a + 1; b < step_rows_.size(); ++b) {
-      const auto &ra = step_rows_[a], &rb = step_rows_[b];
-      if (!ra.alive || !rb.alive) continue;
-      const double d = (ra.p - rb.p).norm();
-      if (d > s.safety.comm_range) continue;
-      const bool cut = faults_.radio().is_cut(ra.id, rb.id);
-      lines.push_back({{"type", 2}, {"pose", pose(0, 0, 0)}, {"thickness", 2.0}, {"scale_invariant", true},
-                       {"points", {{{"x", ra.p.x()}, {"y", ra.p.y()}, {"z", ra.p.z()}},
-                                   {{"x", rb.p.x()}, {"y", rb.p.y()}, {"z", rb.p.z()}}}},
-                       {"color", colour(cut ? "#d62728" : d > s.safety.link_limit() ? "#ff7f0e" : "#2ca02c", 0.8)},
-                       {"colors", json::array()}, {"indices", json::array()}});
-    }
+  for (const StepLink& l : step_links()) {
+    const auto &ra = step_rows_[l.a], &rb = step_rows_[l.b];
+    const std::string state = l.state;
+    lines.push_back({{"type", 2}, {"pose", pose(0, 0, 0)}, {"thickness", 2.0}, {"scale_invariant", true},
+                     {"points", {{{"x", ra.p.x()}, {"y", ra.p.y()}, {"z", ra.p.z()}},
+                                 {{"x", rb.p.x()}, {"y", rb.p.y()}, {"z", rb.p.z()}}}},
+                     {"color", colour(state == "cut" ? "#d62728" : state == "stretched" ? "#ff7f0e" : "#2ca02c", 0.8)},
+                     {"colors", json::array()}, {"indices", json::array()}});
+  }
   json links = entity(t, "links");
   links["lines"] = std::move(lines);
   foxglove_->publish(foxglove_channels_.links, ns, scene(t, json::array({links})).dump());
