@@ -10,6 +10,7 @@
 #include <csignal>
 
 #include "formation/dds/command_line.h"
+#include "formation/dds/domain_ports.h"
 #include "formation/log/log.h"
 #include "formation/model/scenario.h"
 #include "formation/model/scenario_file.h"
@@ -126,6 +127,12 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (cli.check_only) return 0;
+  // As the ground station refuses it (exit 4): no participant here could
+  // discover any other on this domain.
+  if (const auto why = formation::dds::discovery_port_held(opt.domain)) {
+    spdlog::error("{}", *why);
+    return 4;
+  }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {

@@ -232,7 +232,7 @@ trap '' PIPE
 if $discovery; then start_discovery; fi
 
 for attempt in 1 2 3 4 5; do
-  [ -n "$pinned_domain" ] || domain=$(( (RANDOM % 200) + 1 ))
+  [ -n "$pinned_domain" ] || domain=$("$root/deploy/dds/random-domain.sh")
   echo "run-local: mission $mission on DDS domain $domain" >&2
   # Explicit stdin: a background job would otherwise read /dev/null.
   "$station_bin" --scenario "$scenario" --out "$out" $mode --domain "$domain" \
@@ -267,7 +267,7 @@ for attempt in 1 2 3 4 5; do
   if [ "$status" -eq 4 ]; then
     stop_all
     if [ -z "$pinned_domain" ] && [ "$attempt" -lt 5 ]; then
-      echo "run-local: DDS domain $domain is in use by another mission; trying another" >&2
+      echo "run-local: DDS domain $domain cannot be used (above); trying another" >&2
       continue
     fi
     break

@@ -81,7 +81,7 @@ trap 'echo "interrupted" >&2; exit 130' INT TERM
 echo "run-netns: hosts $name-0 .. $name-${#ids[@]} (removed at exit)" >&2
 # Every host's bytes on the wire, for OUTDIR/wire.csv.
 for i in $(seq 0 ${#ids[@]}); do "$netns" meter "$name" "$i" || exit 1; done
-domain=$(( (RANDOM % 200) + 1 ))
+domain=$("$root/deploy/dds/random-domain.sh")
 mission=$(od -An -N8 -tx8 /dev/urandom | tr -d ' \n')
 # The hosts file of this rehearsal, as an operator would write one.
 {

@@ -23,11 +23,13 @@
 #include <iostream>
 
 #include "formation/dds/command_line.h"
+#include "formation/dds/domain_ports.h"
 #include "formation/log/log.h"
 #include "formation/model/flight_record.h"
 #include "formation/model/output_dir.h"
 #include "formation/model/scenario_file.h"
 #include "formation/model/wire_bounds.h"
+#include "start_gate.h"
 #include "station.h"
 
 namespace {
@@ -172,6 +174,12 @@ int main(int argc, char** argv) {
   if (cli.check_only) {
     print_check(scenario);
     return 0;
+  }
+  // A domain this host cannot discover on is refused before anything is
+  // touched, as one another mission holds: the launcher tries another.
+  if (const auto why = formation::dds::discovery_port_held(opt.domain)) {
+    spdlog::error("{}", *why);
+    return formation::ground_station::kExitDomainInUse;
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);

@@ -69,7 +69,7 @@ if(FORMATION_BUILD_TESTS)
 endif()
 
 if(FORMATION_BUILD_TESTS)
-  add_executable(dds_tests dds/replace_reader_test.cpp dds/reader_liveliness_test.cpp)
+  add_executable(dds_tests dds/replace_reader_test.cpp dds/reader_liveliness_test.cpp dds/domain_ports_test.cpp)
   target_link_libraries(dds_tests PRIVATE formation::dds GTest::gtest_main formation::compiler_options)
   gtest_discover_tests(dds_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "integration" ${COMPUTES})
 

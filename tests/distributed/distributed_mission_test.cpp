@@ -5,6 +5,8 @@
 // threats, a killed UAV), refusal of bad DDS samples, and real time.
 
 #include <gtest/gtest.h>
+#include <sys/socket.h>
+#include <netinet/in.h>
 #include <sys/wait.h>
 
 #include <unistd.h>
@@ -359,7 +361,7 @@ TEST(DistributedMission, AKilledUavLeavesAndTheOthersFlyOn) {
 }
 
 TEST(DistributedMission, BadDdsSamplesAreRefused) {
-  const int domain = 150 + (static_cast<int>(::getpid()) % 50);
+  const int domain = 81 + (static_cast<int>(::getpid()) % 20);
   const fs::path out = kWork / "run-rogue";
   // An insider: it knows the mission's identity, so only the checks of
   // each sample's contents stand between it and the planners.
@@ -383,7 +385,7 @@ TEST(DistributedMission, BadDdsSamplesAreRefused) {
 // at whatever step the mission is at by then (steps 15 to 30 here): UAV 4
 // must have reported none of the second half.
 TEST(DistributedMission, AForeignWriterDoesNotKeepADeadUavAlive) {
-  const int domain = 100 + (static_cast<int>(::getpid()) % 50);
+  const int domain = 81 + (static_cast<int>(::getpid()) % 20);
   const fs::path file = scenario("paper-foreign-writer", 120), out = kWork / "foreign-writer";
   const fs::path log = kWork / "foreign-writer.log", rc = kWork / "foreign-writer.rc";
   fs::remove(rc);
@@ -417,13 +419,12 @@ TEST(DistributedMission, AForeignWriterDoesNotKeepADeadUavAlive) {
 // fail with that cleanup here either: it guards the new one.)
 TEST(DistributedMission, TwoMissionsOnOneHostBothComplete) {
   const fs::path file = scenario("paper-pair", 15), second = scenario("paper-pair-long", 30);
-  const int domain = 60 + static_cast<int>(::getpid() % 30);
+  const int domain = 81 + static_cast<int>(::getpid() % 10);
   const fs::path a = kWork / "pair-a", b = kWork / "pair-b";
   const fs::path rc_a = kWork / "pair-a.rc", rc_b = kWork / "pair-b.rc";
   fs::remove(rc_a);
   fs::remove(rc_b);
-  // The launchers' output is kept: a failure here (seen once in CI, mission
-  // B exiting 1 after 60 s, not reproduced in 12 runs by hand) says why.
+  // The launchers' output is kept: a failure here says why.
   const fs::path log_a = kWork / "pair-a.log", log_b = kWork / "pair-b.log";
   const std::string slow = " --round-timeout-ms 60000";
   // The short one starts first and ends first: the other's files appeared
@@ -432,7 +433,7 @@ TEST(DistributedMission, TwoMissionsOnOneHostBothComplete) {
                   " 2>&1; echo $? > " + rc_a.string() + ") &"),
             0);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  ASSERT_EQ(shell("(" + run_local(second, b, "--domain " + std::to_string(domain + 40) + slow) + " > " +
+  ASSERT_EQ(shell("(" + run_local(second, b, "--domain " + std::to_string(domain + 10) + slow) + " > " +
                   log_b.string() + " 2>&1; echo $? > " + rc_b.string() + ") &"),
             0);
   for (int i = 0; i < 1700 && !(fs::exists(rc_a) && fs::exists(rc_b)); ++i)
@@ -453,7 +454,7 @@ TEST(DistributedMission, OfTwoLaunchesOnOneDomainTheFirstFliesAndTheSecondYields
   std::ofstream(file) << std::regex_replace(
       file_text(fs::path(FORMATION_PAPER_SCENARIO).parent_path() / "crossing.yaml"), std::regex("duration: 120"),
       "duration: 300");
-  const int domain = 90 + static_cast<int>(::getpid() % 10);
+  const int domain = 81 + static_cast<int>(::getpid() % 20);
   const std::string on_domain = "--domain " + std::to_string(domain);
   const fs::path first = kWork / "launch-first", second = kWork / "launch-second";
   for (const fs::path& out : {first, second}) fs::remove(out.string() + ".rc");
@@ -482,13 +483,43 @@ TEST(DistributedMission, OfTwoLaunchesOnOneDomainTheFirstFliesAndTheSecondYields
 // mission flies exactly as alone: its trajectory.csv is the in-process
 // swarm's, byte for byte (mixed data would give another trajectory and
 // twice the messages).
+// A domain whose discovery port another program holds (any socket the
+// kernel gave an ephemeral port can land on one from domain 102 on) would let
+// nobody discover anybody: the station and the agents refuse it at once,
+// exit 4, and write nothing; run-local on a pinned domain passes that on.
+TEST(DistributedMission, ADomainWhoseDiscoveryPortIsHeldIsRefusedBeforeAnythingStarts) {
+  const int domain = 81 + static_cast<int>(::getpid() % 20);
+  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(static_cast<uint16_t>(7400 + 250 * domain));
+  a.sin_addr.s_addr = htonl(INADDR_ANY);
+  ASSERT_EQ(::bind(fd, reinterpret_cast<const sockaddr*>(&a), sizeof a), 0) << "the port is in use already";
+  const fs::path out = kWork / "held-port", log = kWork / "held-port.log";
+  fs::remove_all(out);
+  const int code = shell(run_local(short_scenario(), out, "--domain " + std::to_string(domain)) + " > " + log.string() + " 2>&1");
+  const int agent = shell(std::string(FORMATION_BUILD_DIR) + "/agent/uav_agent --scenario " + short_scenario().string() +
+                          " --id 1 --domain " + std::to_string(domain) + " >> " + log.string() + " 2>&1");
+  ::close(fd);
+  EXPECT_EQ(code, 4) << file_text(log);
+  EXPECT_EQ(agent, 4) << file_text(log);
+  const std::string text = file_text(log);
+  EXPECT_NE(text.find("DDS domain " + std::to_string(domain) + " cannot be used on this host: its discovery port, UDP " +
+                      std::to_string(7400 + 250 * domain)),
+            std::string::npos)
+      << text;
+  EXPECT_EQ(text.find("agents appeared within"), std::string::npos) << "refused before the wait, not after it";
+  EXPECT_FALSE(fs::exists(out / "trajectory.csv"));
+  EXPECT_FALSE(fs::exists(out / "results.json"));
+}
+
 TEST(DistributedMission, AnotherMissionOnTheDomainIsRefusedAndNeverMixed) {
   // Four UAVs crossing (separation binds), 40 s: cheap enough under ASan.
   const fs::path file = kWork / "crossing-shared-domain.yaml";
   std::ofstream(file) << std::regex_replace(
       file_text(fs::path(FORMATION_PAPER_SCENARIO).parent_path() / "crossing.yaml"), std::regex("duration: 120"),
       "duration: 40");
-  const int domain = 20 + static_cast<int>(::getpid() % 30);
+  const int domain = 81 + static_cast<int>(::getpid() % 20);
   const fs::path a = kWork / "shared-a", a_log = kWork / "shared-a.log", a_rc = kWork / "shared-a.rc";
   const fs::path b = kWork / "shared-b", b_log = kWork / "shared-b.log";
   fs::remove(a_rc);
@@ -605,7 +636,7 @@ TEST(DistributedMission, RealTimeModeFlysOnTheWallClock) {
   const auto resume = [&](const std::string& mission) {
     return shell(std::string(FORMATION_BUILD_DIR) + "/ground_station/ground_station --scenario " + file.string() +
                  " --out " + out.string() + " --realtime --resume --no-dashboard --commands '' --mission " + mission +
-                 " --domain 230 > " + log.string() + " 2>&1");
+                 " --domain 100 > " + log.string() + " 2>&1");
   };
   const std::string own = json["mission"].get<std::string>();
   EXPECT_EQ(resume(own), 2);

@@ -21,8 +21,15 @@
 namespace formation::test {
 namespace fs = std::filesystem;
 
-// Each test binary works in its own directory under the system's temp dir.
-inline const fs::path kWork = fs::temp_directory_path() / FORMATION_TEST_WORK_NAME;
+// Each test binary works in its own directory of its build tree, made
+// before any test runs: a test run alone (ctest runs each in a process of
+// its own, in any order) finds it, and two builds' suites running at once
+// on one host never share it.
+inline const fs::path kWork = [] {
+  const fs::path dir = fs::path(FORMATION_BUILD_DIR) / "test-work" / FORMATION_TEST_WORK_NAME;
+  fs::create_directories(dir);
+  return dir;
+}();
 
 inline int shell(const std::string& command) {
   const int status = std::system(command.c_str());

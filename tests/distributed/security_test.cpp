@@ -54,7 +54,7 @@ TEST(Security, TheMissionFliesTheSameWithSecurityOn) {
 // (not even to be refused: messages_dropped stays 0), and they hear nothing.
 TEST(Security, ParticipantsWithoutAnIdentityOfTheCaGetAndInjectNothing) {
   const fs::path keys = keystore("keys-outsiders"), foreign = keystore("keys-foreign");
-  const int domain = 150 + (static_cast<int>(::getpid()) % 50);
+  const int domain = 81 + (static_cast<int>(::getpid()) % 20);
   const std::string common = " --domain " + std::to_string(domain) + " --mission 5eed --victim 2 --seconds 8 --forge-stop";
   const fs::path plain_log = kWork / "outsider-plain.log", foreign_log = kWork / "outsider-foreign.log";
   // Verdicts on stdout, Fast DDS's log on stderr: in one file a log line could split a verdict.
@@ -96,7 +96,7 @@ TEST(Security, ParticipantsWithoutAnIdentityOfTheCaGetAndInjectNothing) {
 // the two apart) and no UAV's topics.
 TEST(Security, AnIdentityWritesOnlyTheTopicsItsPermissionsGrant) {
   const fs::path keys = keystore("keys-insiders");
-  const int domain = 100 + (static_cast<int>(::getpid()) % 50);
+  const int domain = 81 + (static_cast<int>(::getpid()) % 20);
   // The rogue's verdicts only (stdout): it sends Fast DDS's own log, which
   // writes from another thread in pieces, to stderr (rogue_publisher.cpp).
   const auto refusals = [&](const std::string& identity) {

@@ -131,7 +131,7 @@ TEST(LockstepFaults, ASigstoppedAgentCostsItsPauseNotTheMission) {
 TEST(RealTimeFaults, ASigkilledAgentRestartedWithRejoinIsBackInFormation) {
   const fs::path file = scenario("rejoin-realtime", 30);
   const fs::path out = kWork / "rejoin", log = kWork / "rejoin.log", agent_log = kWork / "rejoin-agent.log";
-  const int domain = 201 + static_cast<int>(getpid() % 30);
+  const int domain = 81 + static_cast<int>(getpid() % 10);
   const fs::path rc = launch("rejoin", run_local(file, out, "--realtime --mission 4e01 --domain " + std::to_string(domain)) + " > " +
                                            log.string() + " 2>&1");
   ASSERT_TRUE(wait_for_text(log, "mission start", 60)) << file_text(log);
@@ -369,7 +369,7 @@ TEST(RealTimeFaults, AClockOffTheStationsIsMeasuredAndRefusedAboveTheLimit) {
     fs::remove_all(out);
     fs::create_directories(out);
     // (Run from a script file: the shell of shell() would expand $gs.)
-    const int domain = 150 + static_cast<int>((getpid() + offset_ms) % 60);
+    const int domain = 91 + static_cast<int>((getpid() + offset_ms) % 10);
     const std::string common = " --scenario " + file.string() + " --realtime --domain " + std::to_string(domain);
     std::string script = bin + "/ground_station/ground_station" + common + " --out " + out.string() +
                          " --commands '' > " + (out / "gs.log").string() + " 2>&1 & gs=$!; ";

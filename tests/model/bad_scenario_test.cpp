@@ -2,6 +2,7 @@
 // 2, names the file, the key path and what is wrong, and writes nothing.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <sys/wait.h>
 
 #include <array>
@@ -63,7 +64,7 @@ TEST_P(BadScenario, ExitsWithCodeTwoAndAClearMessage) {
   const size_t at = text.find(c.from);
   ASSERT_NE(at, std::string::npos) << c.from;
   text.replace(at, std::string(c.from).size(), c.to);
-  const fs::path dir = fs::temp_directory_path() / ("bad-scenario-" + std::string(c.name));
+  const fs::path dir = fs::temp_directory_path() / ("bad-scenario-" + std::string(c.name) + "-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const fs::path file = dir / "scenario.yaml";

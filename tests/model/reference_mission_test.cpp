@@ -3,6 +3,7 @@
 // strictly less than the naive baseline on the same scenario.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 
@@ -57,7 +58,7 @@ TEST(ReferenceMission, LowerRadarAndMissileExposureThanNaive) {
 
 TEST(ReferenceMission, TrajectoryFileRoundTripsToTheSameResults) {
   const auto& r = runs();
-  const auto path = std::filesystem::temp_directory_path() / "reference-roundtrip.csv";
+  const auto path = std::filesystem::temp_directory_path() / ("reference-roundtrip-" + std::to_string(::getpid()) + ".csv");
   model::write_trajectory_csv(path.string(), r.log.trajectory);
   const auto rows = model::read_trajectory_csv(path.string());
   const auto again = model::compute_results(r.scenario, rows, r.log.solver, 0, "formation");

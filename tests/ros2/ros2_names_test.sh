@@ -32,7 +32,7 @@ mission=$(printf '%04x%04x%04x' $RANDOM $RANDOM $RANDOM)
 # The readers join first, on a domain of their own; a domain another
 # mission holds is refused by the launcher (exit 4): another one is tried.
 for attempt in 1 2 3; do
-  domain=$(( (RANDOM % 200) + 1 ))
+  domain=$("$src/deploy/dds/random-domain.sh")
   rm -rf "$work/capture"
   "$capture_bin" --domain "$domain" --uavs 6 --out "$work/capture" --seconds 90 > "$work/capture.log" 2>&1 &
   capture=$!; pids+=("$capture")
@@ -85,7 +85,7 @@ echo "ok: Cyclone DDS read $samples samples of UAV 1 of this mission from rt/uav
 "$src/deploy/keystore.sh" create "$work/keys" 1 2 3 4 5 6 > /dev/null || fail "keystore create"
 "$src/deploy/keystore.sh" issue "$work/keys" observer > /dev/null || fail "keystore issue observer"
 rm -rf "$work/capture-secure"
-domain=$(( (RANDOM % 200) + 1 ))
+domain=$("$src/deploy/dds/random-domain.sh")
 "$capture_bin" --domain "$domain" --uavs 6 --out "$work/capture-secure" --seconds 60 --security "$work/keys" \
   > "$work/capture-secure.log" 2>&1 &
 capture=$!; pids+=("$capture")
