@@ -41,6 +41,7 @@ install(TARGETS uav_agent ground_station formation_reference formation_report_to
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(PROGRAMS deploy/run-local.sh DESTINATION ${CMAKE_INSTALL_BINDIR} RENAME formation-run-local)
 install(PROGRAMS deploy/shm-clean.sh DESTINATION ${CMAKE_INSTALL_BINDIR} RENAME formation-shm-clean)
+install(PROGRAMS deploy/dds/random-domain.sh DESTINATION ${CMAKE_INSTALL_BINDIR} RENAME formation-random-domain)
 install(PROGRAMS deploy/run-host.sh DESTINATION ${CMAKE_INSTALL_BINDIR} RENAME formation-run-host)
 install(PROGRAMS deploy/keystore.sh DESTINATION ${CMAKE_INSTALL_BINDIR} RENAME formation-keystore)
 install(FILES deploy/dds/formation_qos.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/uav_formation/dds)

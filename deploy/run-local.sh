@@ -51,10 +51,12 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 if [ -z "${FORMATION_BIN_DIR:-}" ] && [ -x "$here/uav_agent" ] && [ -x "$here/ground_station" ]; then
   # Installed (cmake --install): bin/formation-run-local beside the programs.
   station_bin="$here/ground_station"; agent_bin="$here/uav_agent"; shm_clean="$here/formation-shm-clean"
+  random_domain="$here/formation-random-domain"
 else
   root="$(cd "$here/.." && pwd)"
   bin="${FORMATION_BIN_DIR:-$root/build}"
   station_bin="$bin/ground_station/ground_station"; agent_bin="$bin/agent/uav_agent"; shm_clean="$root/deploy/shm-clean.sh"
+  random_domain="$root/deploy/dds/random-domain.sh"
 fi
 if [ $# -lt 2 ]; then
   echo "usage: $0 SCENARIO OUTDIR [--domain N] [--realtime] [--commands FILE] [--rounds R | --max-rounds M] [--round-timeout-ms MS]" \
@@ -232,7 +234,7 @@ trap '' PIPE
 if $discovery; then start_discovery; fi
 
 for attempt in 1 2 3 4 5; do
-  [ -n "$pinned_domain" ] || domain=$("$root/deploy/dds/random-domain.sh")
+  [ -n "$pinned_domain" ] || domain=$("$random_domain")
   echo "run-local: mission $mission on DDS domain $domain" >&2
   # Explicit stdin: a background job would otherwise read /dev/null.
   "$station_bin" --scenario "$scenario" --out "$out" $mode --domain "$domain" \

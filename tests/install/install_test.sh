@@ -17,7 +17,7 @@ for p in uav_agent ground_station formation_reference formation_report formation
   [[ "$v" =~ ^uav_formation\ [0-9]+\.[0-9]+\.[0-9]+$ ]] || fail "$p --version printed '$v'"
 done
 echo "ok: every program installed and answers --version ($v)"
-for f in share/uav_formation/dds/formation_qos.xml share/uav_formation/scenarios/paper-six-uav.yaml bin/formation-run-local bin/formation-shm-clean bin/formation-run-host bin/formation-keystore; do
+for f in share/uav_formation/dds/formation_qos.xml share/uav_formation/scenarios/paper-six-uav.yaml bin/formation-run-local bin/formation-shm-clean bin/formation-random-domain bin/formation-run-host bin/formation-keystore; do
   [ -e "$prefix/$f" ] || fail "$f not installed"
 done
 # No installed file names the source tree or the build tree.
