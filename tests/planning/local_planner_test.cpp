@@ -137,6 +137,77 @@ TEST(LocalPlanner, MissingANeighboursRoundGuardsThePairAndStaysSafe) {
   }
 }
 
+// A reconnaissance UAV inside a radar's range, its radar jammer on the line
+// from the radar: the jammer's round-0 plan jams the radar for the UAV
+// (R_eff = the burn-through range). Its round-1 plan is far outside its
+// jamming range (the full range would apply), yet the UAV's round 2 keeps
+// the round-0 geometry: every round of a step coordinates one problem, the
+// joint reference's (docs/distributed.md, "Jamming and shielding"). The next
+// step's first round sees the far plan, so the test would tell.
+const char* kJammed = R"(
+name: jammed
+time:    {dt: 1.0, duration: 60, horizon: 20}
+limits:  {v_min: 15, v_max: 80, dv_max: 5, yaw_rate_max_deg: 2, climb_rate_max: 10}
+safety:  {d_min: 40, comm_range: 10000, link_margin: 500, terrain_clearance: 100}
+solver:  {max_iter: 100, tol: 0.01}
+leader:  {position: [0, 0, 2000], velocity: [40, 0, 0]}
+uavs:
+  - {id: 1, role: reconnaissance, position: [0, 0, 2000],    heading_deg: 0, speed: 40, slot: [0, 0, 0],       weight: 0.5}
+  - {id: 2, role: radar_jammer,   position: [0, 1500, 1000], heading_deg: 0, speed: 40, slot: [0, 1500, -1000], weight: 0.5, target: radar-1}
+threats:
+  - {id: radar-1, type: radar, position: [0, 2500, 0], range: 5000, jammed_range: 1500}
+faults: []
+)";
+
+std::vector<double> keep_out_ranges(const model::FormationProblem& problem) {
+  std::vector<double> out;
+  for (const auto& row : problem.data().rows)
+    if (row.kind == model::RowKind::kKeepOut) out.push_back(row.bound);
+  return out;
+}
+
+TEST(LocalPlanner, EveryRoundOfAStepSeesTheJammersRoundZeroPlans) {
+  const model::Scenario s = model::parse_scenario(kJammed, "jammed");
+  PlannerSettings settings;
+  settings.solver = solver_settings_for(s);
+  const mission::Radio radio{s.safety.comm_range};
+  LocalPlanner uav(s, 1, settings), jammer(s, 2, settings);
+  const int K = s.time.horizon;
+  const auto far_plan = [&](int step, int round) {
+    PlanMessage m{2, step, round, 0, {}};
+    for (int k = 0; k < K; ++k) m.positions.emplace_back(40.0 * (step + k + 1), 30000.0, 1000.0);
+    return m;
+  };
+  const auto rounds_of_step = [&](int step, const PlanMessage& round0) {
+    const auto ru = uav.open_step(step), rj = jammer.open_step(step);
+    uav.begin_step({{2, rj.state}}, radio);
+    const PriceMessage p0{2, step, 0, 0, {}};
+    const RoundReport r1 = uav.plan_round(1, {{2, {&round0, &p0}}});
+    EXPECT_EQ(r1.refused, 0) << (r1.refusals.empty() ? "" : r1.refusals.front());
+    EXPECT_EQ(r1.stale, 0) << "the round-0 data was exact";
+    const std::vector<double> first = keep_out_ranges(*uav.last_problem());
+    const PlanMessage far = far_plan(step, 1);
+    const PriceMessage p1{2, step, 1, 0, {}};
+    const RoundReport second = uav.plan_round(2, {{2, {&far, &p1}}});
+    EXPECT_TRUE(second.usable);
+    EXPECT_EQ(second.stale, 0) << "the round-1 data was exact";
+    uav.fly();
+    jammer.fly();
+    return std::make_pair(first, keep_out_ranges(*uav.last_problem()));
+  };
+  PlanMessage in_cone = jammer.open_step(0).plan;
+  const auto [round1, round2] = rounds_of_step(0, in_cone);
+  ASSERT_FALSE(round1.empty()) << "the UAV is within the radar's reach";
+  // Jammed at the near stages (the UAV inside the jammer's cone); the
+  // plans part slowly, so the last stages are out of it.
+  EXPECT_EQ(round1.front(), 1500.0) << "the jammer's round-0 plan jams the radar";
+  EXPECT_EQ(round2, round1) << "round 2 builds the radar rows from the round-0 plans, not round 1's";
+  // A step whose round 0 is the far plan: the full range.
+  const auto [next1, next2] = rounds_of_step(1, far_plan(1, 0));
+  ASSERT_FALSE(next1.empty());
+  for (double r : next1) EXPECT_EQ(r, 5000.0) << "no jamming from 30 km";
+}
+
 TEST(LocalPlanner, InconsistentInputsAreRefusedNeverUsed) {
   Pair p;
   p.fly_to(3);

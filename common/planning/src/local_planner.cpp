@@ -79,6 +79,7 @@ void LocalPlanner::resume(const model::VehicleState& state, int step) {
   v = state;
   plans_[self_] = model::extrapolate(v, step * s_.time.dt, s_.time.horizon, s_.time.dt);
   previous_.reset();
+  step_plans_of_ = -1;
   step_ = step;
 }
 
@@ -423,9 +424,16 @@ RoundReport LocalPlanner::plan_round(int round, const std::map<int, NeighbourRou
     if (!in.exact(c.neighbour)) guarded.insert(c.neighbour);
   report.guarded = static_cast<int>(guarded.size());
 
+  // The step's own rows see the plans of its first round only: the jammers'
+  // round-0 plans set every radar's effective range and every shield, so
+  // the rounds coordinate one fixed problem, the joint reference's.
+  if (step_plans_of_ != step_) {
+    step_plans_ = plans_;
+    step_plans_of_ = step_;
+  }
   const double t = step_ * s_.time.dt;
   RoundProblem problem;
-  problem.data = model::build_local(model::WorldSnapshot{&s_, t, states_, plans_}, self_, neighbours_,
+  problem.data = model::build_local(model::WorldSnapshot{&s_, t, states_, step_plans_}, self_, neighbours_,
                                     settings_.policy);
   // Coupling rows from the two round r − 1 plans, and the neighbour's price on its side.
   std::map<CouplingKey, std::vector<double>> new_shares;

@@ -175,6 +175,13 @@ class LocalPlanner {
   solver::InteriorPointSolver solver_;
   std::vector<model::VehicleState> states_;
   std::vector<model::Plan> plans_;
+  // Every UAV's plan as of the step's first round (the round-0 plans): the
+  // own rows (radar keep-out, missile exposure) and the jamming geometry
+  // in them are built from these in every round of the step, as the joint
+  // reference builds them from the step's shifted plans
+  // (docs/distributed.md, "Jamming and shielding").
+  std::vector<model::Plan> step_plans_;
+  int step_plans_of_ = -1;
   int step_ = -1;
   std::vector<int> neighbours_;  // scenario indices heard this step, ascending
   std::map<int, double> heard_;
