@@ -67,7 +67,7 @@ TEST(ReaderLiveliness, ASampleAfterTheLapseOutweighsACountOfZero) {
 // On the real transport: a writer's participant deleted lapses its
 // liveliness at the reader after the last sample it took.
 TEST(ReaderLiveliness, ADeletedWritersParticipantLapsesAfterItsLastSample) {
-  const int domain = 229 + static_cast<int>(::getpid() % 2);  // beside ReplaceReader's
+  const int domain = 91 + static_cast<int>(::getpid() % 2);  // beside ReplaceReader's
   const dds::MissionId mission = dds::mission_of_text("reader-liveliness-test " + std::to_string(::getpid()));
   dds::Node station("ground_station", dds::default_qos_file(), domain, mission);
   auto agent = std::make_unique<dds::Node>("uav1", dds::default_qos_file(), domain, mission);
@@ -101,7 +101,7 @@ TEST(ReaderLiveliness, ADeletedWritersParticipantLapsesAfterItsLastSample) {
 // before this mission's writer came, it leaves nothing that lapses, and
 // this mission's writer is counted when it comes.
 TEST(ReaderLiveliness, AnotherMissionsWriterComingAndGoingIsNoLapse) {
-  const int domain = 229 + static_cast<int>(::getpid() % 2);
+  const int domain = 91 + static_cast<int>(::getpid() % 2);
   const dds::MissionId ours = dds::mission_of_text("reader-liveliness-ours " + std::to_string(::getpid()));
   const dds::MissionId theirs = dds::mission_of_text("reader-liveliness-theirs " + std::to_string(::getpid()));
   dds::Node agent("uav1", dds::default_qos_file(), domain, ours);

@@ -40,7 +40,7 @@ msg::Threat threat(int order, int revision) {
 TEST(ReplaceReader, TheNewReaderGetsTheLatchedSamplesAndTheOldOneNothing) {
   // Above every other test's domains (a participant of another mission
   // would make a launcher on its domain yield).
-  const int domain = 231 + static_cast<int>(::getpid() % 2);
+  const int domain = 93 + static_cast<int>(::getpid() % 2);
   const dds::MissionId mission = dds::mission_of_text("replace-reader-test " + std::to_string(::getpid()));
   dds::Node station("ground_station", dds::default_qos_file(), domain, mission);
   dds::Node agent("uav1", dds::default_qos_file(), domain, mission);

@@ -369,7 +369,7 @@ TEST(RealTimeFaults, AClockOffTheStationsIsMeasuredAndRefusedAboveTheLimit) {
     fs::remove_all(out);
     fs::create_directories(out);
     // (Run from a script file: the shell of shell() would expand $gs.)
-    const int domain = 91 + static_cast<int>((getpid() + offset_ms) % 10);
+    const int domain = 95 + static_cast<int>((getpid() + offset_ms) % 6);
     const std::string common = " --scenario " + file.string() + " --realtime --domain " + std::to_string(domain);
     std::string script = bin + "/ground_station/ground_station" + common + " --out " + out.string() +
                          " --commands '' > " + (out / "gs.log").string() + " 2>&1 & gs=$!; ";
