@@ -16,8 +16,10 @@
 #                            [--discovery] [--security DIR] [--join-timeout-s S] [--ros2-names] [--foxglove-port P]
 # Every process carries one mission identity (--mission, default: a random
 # one per run) and refuses samples of any other; a domain another mission
-# uses is refused by the ground station before anything flies, and then a
-# new random domain is tried (not when --domain was given).
+# uses is refused by the ground station before anything flies, and so is one
+# whose discovery port another program holds (docs/deployment.md, "DDS
+# domains and ports"); then a new random domain is tried (not when --domain
+# was given).
 # --rounds R: exactly R exchange rounds per step (default 3); --max-rounds M:
 # rounds until each UAV and the neighbours it reads settled, at most M
 # (docs/distributed.md, "Rounds that stop on a residual").
