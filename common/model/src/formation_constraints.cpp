@@ -71,9 +71,7 @@ bool FormationProblem::inequalities(const Eigen::VectorXd& x, Eigen::Ref<Eigen::
         value = x[var(row.stage - 1, row.vehicle) + kV] - x[o + kV] - data_.limits.dv_max;
         break;
       case RowKind::kTerrain:
-        value = footprint_indicator(data_.mountains[row.mountain], data_.terrain_buffer, p.x(), p.y())
-                    .value -
-                p.z() / row.bound - x[o + kE];
+        value = footprints_[row.mountain].value(p.x(), p.y()) - p.z() / row.bound - x[o + kE];
         break;
       case RowKind::kKeepOut:
         value = 1 - (p - row.point).squaredNorm() / (row.bound * row.bound) - x[o + kE];
@@ -121,8 +119,7 @@ bool FormationProblem::inequality_jacobian(const Eigen::VectorXd& x,
         v[1] = 1;
         continue;
       case RowKind::kTerrain: {
-        const SmoothValue2 S =
-            footprint_indicator(data_.mountains[row.mountain], data_.terrain_buffer, p.x(), p.y());
+        const SmoothValue2 S = footprints_[row.mountain].indicator(p.x(), p.y());
         d << S.gradient, -1.0 / row.bound;
         break;
       }

@@ -28,6 +28,8 @@ using namespace detail;
 
 FormationProblem::FormationProblem(FormationProblemData data) : data_(std::move(data)) {
   n_ = num_vehicles();
+  footprints_.reserve(data_.mountains.size());
+  for (const Threat& mountain : data_.mountains) footprints_.emplace_back(mountain, data_.terrain_buffer);
   build_patterns();
 }
 
@@ -316,8 +318,7 @@ bool FormationProblem::hessian(const Eigen::VectorXd& x, double objective_factor
         break;
       case RowKind::kTerrain: {
         const Eigen::Vector3d p = position(x, row.stage, row.vehicle);
-        const SmoothValue2 S =
-            footprint_indicator(data_.mountains[row.mountain], data_.terrain_buffer, p.x(), p.y());
+        const SmoothValue2 S = footprints_[row.mountain].indicator(p.x(), p.y());
         Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
         H.topLeftCorner<2, 2>() = lam * S.hessian;
         add_p(row.stage, row.vehicle, H);

@@ -280,14 +280,16 @@ solver::PrimalDualPoint map_warm_start(const FormationProblem& from,
   ws.upper_bound_multipliers.setConstant(dims.num_variables, 1e-3);
   std::map<int, int> from_vehicle;
   for (int i = 0; i < from.num_vehicles(); ++i) from_vehicle[from.data().vehicles[i].id] = i;
-  const Eigen::VectorXd cold = [&] {
-    Eigen::VectorXd x(dims.num_variables);
-    to.initial_point(x);
-    return x;
-  }();
+  // The cold start, for a vehicle the previous solution does not have
+  // (made only then: it is a rollout and a constraint evaluation).
+  Eigen::VectorXd cold;
   for (int i = 0; i < to.num_vehicles(); ++i) {
     const auto it = from_vehicle.find(to.data().vehicles[i].id);
     if (it == from_vehicle.end()) {
+      if (cold.size() == 0) {
+        cold.resize(dims.num_variables);
+        to.initial_point(cold);
+      }
       for (int k = 0; k < K; ++k) ws.x.segment<8>(to.var(k, i)) = cold.segment<8>(to.var(k, i));
       continue;
     }
@@ -313,9 +315,20 @@ solver::PrimalDualPoint map_warm_start(const FormationProblem& from,
   ws.x = ws.x.cwiseMax(lo).cwiseMin(hi);
   to.fit_elastic(ws.x);
 
-  std::map<std::pair<RowTag, int>, int> from_row;
+  // The previous rows by (tag, stage), sorted for binary search; of rows
+  // with the same key the last one counts.
+  using RowKey = std::pair<RowTag, int>;
+  std::vector<std::pair<RowKey, int>> from_row;
   const auto& frows = from.data().rows;
-  for (size_t r = 0; r < frows.size(); ++r) from_row[{frows[r].tag, frows[r].stage}] = static_cast<int>(r);
+  from_row.reserve(frows.size());
+  for (size_t r = 0; r < frows.size(); ++r) from_row.push_back({{frows[r].tag, frows[r].stage}, static_cast<int>(r)});
+  std::stable_sort(from_row.begin(), from_row.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  auto previous_row = [&](const RowKey& key) {
+    auto it = std::upper_bound(from_row.begin(), from_row.end(), key,
+                               [](const RowKey& k, const auto& e) { return k < e.first; });
+    return it != from_row.begin() && (it - 1)->first == key ? (it - 1)->second : -1;
+  };
   Eigen::VectorXd g(dims.num_inequalities);
   to.inequalities(ws.x, g);
   ws.ineq_multipliers.resize(dims.num_inequalities);
@@ -323,13 +336,13 @@ solver::PrimalDualPoint map_warm_start(const FormationProblem& from,
   const auto& rows = to.data().rows;
   for (size_t r = 0; r < rows.size(); ++r) {
     const int ri = static_cast<int>(r);
-    const auto it = from_row.find({rows[r].tag, std::min(rows[r].stage + shift, from.horizon() - 1)});
+    const int previous = previous_row({rows[r].tag, std::min(rows[r].stage + shift, from.horizon() - 1)});
     // Slack from the new constraint values; multipliers carried over but
     // kept off zero so the barrier restarts near the central path
     // (complementarity >= kWarmMu) rather than at its end.
     const double slack = std::max(-g[ri], 1e-4);
     ws.slacks[ri] = slack;
-    const double carried = it != from_row.end() ? sol.ineq_multipliers[it->second] : 0.0;
+    const double carried = previous >= 0 ? sol.ineq_multipliers[previous] : 0.0;
     ws.ineq_multipliers[ri] = std::max(carried, kWarmMu / slack);
   }
   return ws;

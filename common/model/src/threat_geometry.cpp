@@ -1,6 +1,7 @@
 #include "formation/model/threat_geometry.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace formation::model {
@@ -118,31 +119,70 @@ Eigen::Vector3d reference_position(const Scenario& s, const UavSpec& uav, double
   return (1.0 - blend) * slot + blend * ideal;
 }
 
-namespace {
-// Outward face normals and the apothem of a regular polygon.
-struct Polygon {
-  std::vector<Eigen::Vector2d> normals;
-  double apothem = 0;
-};
-Polygon polygon_of(const Threat& m) {
-  Polygon poly;
-  const double step = 2.0 * M_PI / m.sides;
-  for (int k = 0; k < m.sides; ++k) {
-    const double a = m.rotation_deg * kDegToRad + (k + 0.5) * step;
-    poly.normals.emplace_back(std::cos(a), std::sin(a));
+MountainFootprint::MountainFootprint(const Threat& mountain, double buffer)
+    : center_(mountain.center.x(), mountain.center.y()), sides_(mountain.sides) {
+  const double step = 2.0 * M_PI / mountain.sides;
+  normals_.reserve(static_cast<size_t>(mountain.sides));
+  for (int k = 0; k < mountain.sides; ++k) {
+    const double a = mountain.rotation_deg * kDegToRad + (k + 0.5) * step;
+    normals_.emplace_back(std::cos(a), std::sin(a));
   }
-  poly.apothem = m.radius * std::cos(M_PI / m.sides);
-  return poly;
+  apothem_ = mountain.radius * std::cos(M_PI / mountain.sides);
+  // The edge sits far enough out that S >= σ(5) over the exact footprint:
+  // the log-sum-exp overshoot is at most log(n)/κ.
+  edge_ = apothem_ + std::max(buffer, 5.0 * kEdgeWidth + std::log(double(mountain.sides)) / kLseSharpness);
 }
-}  // namespace
 
-bool inside_polygon(const Threat& m, double x, double y) {
-  const Polygon poly = polygon_of(m);
-  const Eigen::Vector2d d(x - m.center.x(), y - m.center.y());
-  for (const auto& n : poly.normals)
-    if (n.dot(d) > poly.apothem) return false;
+bool MountainFootprint::contains(double x, double y) const {
+  const Eigen::Vector2d d(x - center_.x(), y - center_.y());
+  for (const auto& n : normals_)
+    if (n.dot(d) > apothem_) return false;
   return true;
 }
+
+double MountainFootprint::gauge(double x, double y, double* weights, double& sum) const {
+  const Eigen::Vector2d d(x - center_.x(), y - center_.y());
+  // G = (1/κ) log Σ exp(κ n_k·d) >= max_k n_k·d, a smooth polygon gauge.
+  double e_max = -1e300;
+  for (int k = 0; k < sides_; ++k) {
+    weights[k] = kLseSharpness * normals_[k].dot(d);
+    e_max = std::max(e_max, weights[k]);
+  }
+  sum = 0;
+  for (int k = 0; k < sides_; ++k) sum += (weights[k] = std::exp(weights[k] - e_max));
+  return (e_max + std::log(sum)) / kLseSharpness;
+}
+
+double MountainFootprint::value(double x, double y) const {
+  std::array<double, kMaxSides> weights;
+  double sum = 0;
+  const double z = (edge_ - gauge(x, y, weights.data(), sum)) / kEdgeWidth;
+  return 1.0 / (1.0 + std::exp(-z));
+}
+
+SmoothValue2 MountainFootprint::indicator(double x, double y) const {
+  std::array<double, kMaxSides> weights;
+  double sum = 0;
+  const double G = gauge(x, y, weights.data(), sum);
+  Eigen::Vector2d dG = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d nn = Eigen::Matrix2d::Zero();
+  for (int k = 0; k < sides_; ++k) {
+    const double pk = weights[k] / sum;
+    dG += pk * normals_[k];
+    nn += pk * normals_[k] * normals_[k].transpose();
+  }
+  const Eigen::Matrix2d d2G = kLseSharpness * (nn - dG * dG.transpose());
+  const double z = (edge_ - G) / kEdgeWidth;
+  SmoothValue2 out;
+  const double S = 1.0 / (1.0 + std::exp(-z));
+  const double s1 = S * (1.0 - S), s2 = s1 * (1.0 - 2.0 * S);
+  out.value = S;
+  out.gradient = -s1 / kEdgeWidth * dG;
+  out.hessian = s2 / (kEdgeWidth * kEdgeWidth) * dG * dG.transpose() - s1 / kEdgeWidth * d2G;
+  return out;
+}
+
+bool inside_polygon(const Threat& m, double x, double y) { return MountainFootprint(m, 0.0).contains(x, y); }
 
 double terrain_height(const Scenario& s, double x, double y, double t) {
   double h = 0;
@@ -153,38 +193,7 @@ double terrain_height(const Scenario& s, double x, double y, double t) {
 }
 
 SmoothValue2 footprint_indicator(const Threat& m, double buffer, double x, double y) {
-  const Polygon poly = polygon_of(m);
-  const Eigen::Vector2d d(x - m.center.x(), y - m.center.y());
-  // G = (1/κ) log Σ exp(κ n_k·d) >= max_k n_k·d, a smooth polygon gauge.
-  std::vector<double> e(poly.normals.size());
-  double e_max = -1e300;
-  for (size_t k = 0; k < e.size(); ++k) {
-    e[k] = kLseSharpness * poly.normals[k].dot(d);
-    e_max = std::max(e_max, e[k]);
-  }
-  double sum = 0;
-  for (double& ek : e) sum += (ek = std::exp(ek - e_max));
-  const double G = (e_max + std::log(sum)) / kLseSharpness;
-  Eigen::Vector2d dG = Eigen::Vector2d::Zero();
-  Eigen::Matrix2d nn = Eigen::Matrix2d::Zero();
-  for (size_t k = 0; k < e.size(); ++k) {
-    const double pk = e[k] / sum;
-    dG += pk * poly.normals[k];
-    nn += pk * poly.normals[k] * poly.normals[k].transpose();
-  }
-  const Eigen::Matrix2d d2G = kLseSharpness * (nn - dG * dG.transpose());
-  // The edge sits far enough out that S >= σ(5) over the exact footprint:
-  // the log-sum-exp overshoot is at most log(n)/κ.
-  const double edge = poly.apothem +
-                      std::max(buffer, 5.0 * kEdgeWidth + std::log(double(m.sides)) / kLseSharpness);
-  const double z = (edge - G) / kEdgeWidth;
-  SmoothValue2 out;
-  const double S = 1.0 / (1.0 + std::exp(-z));
-  const double s1 = S * (1.0 - S), s2 = s1 * (1.0 - 2.0 * S);
-  out.value = S;
-  out.gradient = -s1 / kEdgeWidth * dG;
-  out.hessian = s2 / (kEdgeWidth * kEdgeWidth) * dG * dG.transpose() - s1 / kEdgeWidth * d2G;
-  return out;
+  return MountainFootprint(m, buffer).indicator(x, y);
 }
 
 double radar_effective_range(const Scenario& s, int radar_index, const Eigen::Vector3d& p,

@@ -42,11 +42,19 @@ bool KktSystem::setup(const ProblemData& data, std::string* error) {
   }
   for (int i = 0; i < dim_; ++i) dg.push_back(add(i, i));
 
-  std::vector<int> order(slot_row.size());
+  // Slots in (col, row) order by two stable counting passes, by row then by
+  // column: linear in the slots, where a comparison sort was the largest
+  // part of a new pattern's setup.
+  std::vector<int> by_row(slot_row.size()), order(slot_row.size()), count(static_cast<size_t>(dim_) + 1);
+  auto counting_pass = [&](const std::vector<int>& key, const std::vector<int>& in, std::vector<int>& out) {
+    std::fill(count.begin(), count.end(), 0);
+    for (int slot : in) count[static_cast<size_t>(key[slot]) + 1] += 1;
+    for (int i = 0; i < dim_; ++i) count[static_cast<size_t>(i) + 1] += count[static_cast<size_t>(i)];
+    for (int slot : in) out[static_cast<size_t>(count[static_cast<size_t>(key[slot])]++)] = slot;
+  };
   std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](int a, int b) {
-    return slot_col[a] != slot_col[b] ? slot_col[a] < slot_col[b] : slot_row[a] < slot_row[b];
-  });
+  counting_pass(slot_row, order, by_row);
+  counting_pass(slot_col, by_row, order);
   std::vector<int> position(slot_row.size(), -1);
   col_starts_.assign(static_cast<size_t>(dim_) + 1, 0);
   row_indices_.clear();

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "formation/model/scenario.h"
+#include "formation/model/threat_geometry.h"
 #include "formation/solver/nlp_problem.h"
 
 namespace formation::model {
@@ -169,6 +170,7 @@ class FormationProblem final : public solver::NlpProblem {
   int slot_p(int stage, int vehicle, int a, int b) const;  // a, b in 0..2, any order
 
   FormationProblemData data_;
+  std::vector<MountainFootprint> footprints_;  // of data_.mountains, in its order
   int n_ = 0;
   solver::SparsityPattern jac_eq_, jac_ineq_, hess_;
   std::vector<int> ineq_offset_;   // first Jacobian value of each row

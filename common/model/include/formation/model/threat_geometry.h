@@ -47,6 +47,31 @@ struct SmoothValue2 {
 };
 SmoothValue2 footprint_indicator(const Threat& mountain, double buffer, double x, double y);
 
+// A mountain's footprint as the indicator evaluates it, with its face
+// normals, apothem and edge computed once: a problem evaluates the indicator
+// at every terrain row of every iterate, and the polygon does not change.
+class MountainFootprint {
+ public:
+  static constexpr int kMaxSides = 64;  // the scenario limit (limits.cpp)
+  MountainFootprint(const Threat& mountain, double buffer);
+  // The exact polygon (no buffer, no smoothing).
+  bool contains(double x, double y) const;
+  // S alone (a constraint value), and S with its derivatives.
+  double value(double x, double y) const;
+  SmoothValue2 indicator(double x, double y) const;
+
+ private:
+  // The log-sum-exp gauge G at (x, y); weights[k] = exp(κ n_k·d − max) and
+  // their sum, for the derivatives.
+  double gauge(double x, double y, double* weights, double& sum) const;
+
+  Eigen::Vector2d center_;
+  int sides_ = 0;
+  std::vector<Eigen::Vector2d> normals_;  // outward face normals
+  double apothem_ = 0;
+  double edge_ = 0;  // where S = 1/2
+};
+
 // Radar r's effective detection range for a UAV at p: the burn-through
 // range when a live radar jammer assigned to r is within its jamming range
 // of the radar and inside its aperture (the angle at the radar between the
