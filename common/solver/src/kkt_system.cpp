@@ -142,11 +142,19 @@ KktSystem::FactorOutcome KktSystem::factorize(const SolverSettings& settings,
   constexpr double kDeltaMin = 1e-20, kDecrease = 1.0 / 3.0, kIncrease = 8.0,
                    kFirstIncrease = 100.0;
   FactorOutcome outcome;
+  // δ_w = 0 factorizes the assembled values themselves; a correction
+  // copies them once and then changes only the primal diagonal per attempt.
+  bool copied = false;
   auto try_delta = [&](double delta) {
-    values_ = base_values_;
-    for (int i = 0; i < n_; ++i) values_[diag_[i]] += delta;
+    if (delta == 0.0) {
+      corrected_ = false;
+    } else {
+      if (!copied) values_ = base_values_, copied = true;
+      for (int i = 0; i < n_; ++i) values_[diag_[i]] = base_values_[diag_[i]] + delta;
+      corrected_ = true;
+    }
     Inertia inertia;
-    const bool nonsingular = ldl_.factorize(values_, &inertia);
+    const bool nonsingular = ldl_.factorize(factorized(), &inertia);
     outcome.attempts += 1;
     return nonsingular && inertia.positive == n_ && inertia.negative == m_eq_ + m_ineq_;
   };
@@ -172,11 +180,12 @@ KktSystem::FactorOutcome KktSystem::factorize(const SolverSettings& settings,
 }
 
 void KktSystem::multiply_unregularized(const Eigen::VectorXd& v, Eigen::VectorXd& out) const {
+  const std::vector<double>& values = factorized();
   out.setZero(dim_);
   for (int c = 0; c < dim_; ++c) {
     const double vc = v[c];
     for (int p = col_starts_[c]; p < col_starts_[c + 1]; ++p) {
-      out[row_indices_[p]] += values_[p] * vc;
+      out[row_indices_[p]] += values[p] * vc;
     }
   }
   out -= removed_regularization_.cwiseProduct(v);

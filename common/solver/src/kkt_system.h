@@ -61,7 +61,9 @@ class KktSystem {
   std::vector<int> hess_lo_, hess_up_, jac_eq_lo_, jac_eq_up_, jac_ineq_lo_, jac_ineq_up_;
   std::vector<int> diag_;
   std::vector<double> base_values_;  // assembled, without δ_w
-  std::vector<double> values_;       // what was factorized (with δ_w)
+  std::vector<double> values_;       // with δ_w > 0, when a correction was needed
+  bool corrected_ = false;           // the last factorization had δ_w > 0
+  const std::vector<double>& factorized() const { return corrected_ ? values_ : base_values_; }
   Eigen::VectorXd removed_regularization_;  // −δ_c on dual rows, 0 on primal rows
   LdlFactorization ldl_;
   Eigen::VectorXd residual_, correction_, solution_;
