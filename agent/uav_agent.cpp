@@ -13,9 +13,20 @@
 namespace formation::agent {
 
 UavAgent::UavAgent(const model::Scenario& scenario, const Options& options, const std::atomic<bool>& interrupted)
+    : UavAgent(scenario, options, interrupted,
+               std::make_unique<formation::dds::Node>("uav" + std::to_string(options.id), options.qos, options.domain,
+                                                      options.mission, options.transport, options.security,
+                                                      options.naming),
+               nullptr) {}
+
+UavAgent::UavAgent(const model::Scenario& scenario, const Options& options, const std::atomic<bool>& interrupted,
+                   formation::dds::Node& node)
+    : UavAgent(scenario, options, interrupted, std::unique_ptr<formation::dds::Node>(), &node) {}
+
+UavAgent::UavAgent(const model::Scenario& scenario, const Options& options, const std::atomic<bool>& interrupted,
+                   std::unique_ptr<formation::dds::Node> own, formation::dds::Node* shared)
     : s_(scenario), opt_(options), interrupted_(interrupted), radio_(scenario.safety.comm_range, scenario.links.loss, scenario.links.seed),
-      node_("uav" + std::to_string(options.id), options.qos, options.domain, options.mission, options.transport,
-            options.security, options.naming),
+      own_node_(std::move(own)), node_(shared ? *shared : *own_node_),
       planner_(scenario, options.id, planner_settings(scenario)) {
   const int id = options.id;
   for (const auto& uav : s_.uavs) members_.insert(uav.id);
@@ -208,7 +219,8 @@ UavAgent::Joined UavAgent::wait_for_peers() {
   bool all_participants = false;
   const auto say_participants = [&] {
     // The other n - 1 agents and the ground station.
-    if (all_participants || node_.mission_participants() < n) return;
+    // (Agents that share a participant cannot tell how many others there are.)
+    if (all_participants || !own_node_ || node_.mission_participants() < n) return;
     all_participants = true;
     spdlog::info("all {} participants discovered {:.2f} s after joining", n, seconds_since(joined_));
   };
@@ -412,13 +424,13 @@ void UavAgent::fill_report(msg::UavState& m) {
   m.round_received(mail_.round_received());
   m.state_received(mail_.state_received());
   m.dropped(dropped_ + rejected_ + exchange_->refused() + t.refused + mail_.refused_commands());
-  m.foreign(node_.foreign_samples());
+  m.foreign(opt_.reports_node_counters ? node_.foreign_samples() : 0);
   m.planning(formation::dds::to_msg(t));
   m.mean_age_s(exchange_->mean_age_s());
   m.wait_s(wait_s_ + exchange_->wait_s());
   m.publish_s(exchange_->publish_s());
   m.bytes_sent(exchange_->bytes_sent());
-  m.bytes_received(node_.bytes_received());
+  m.bytes_received(opt_.reports_node_counters ? node_.bytes_received() : 0);
   m.station_delay_s(station_delay_s_.load());
   m.sent_unix_ns(system_now_ns());
 }

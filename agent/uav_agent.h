@@ -48,12 +48,23 @@ struct Options {
   std::optional<formation::dds::Credentials> security;
   formation::dds::Naming naming = formation::dds::Naming::kFormation;  // names on the wire (dds/naming.h)
   double clock_offset_ms = 0;  // fault injection: this agent's clock is off by this much
+  // The node's counters (bytes taken, samples of other missions refused)
+  // go into this agent's reports: of the agents sharing a node only one
+  // says them, so the ground station's sums count each sample once.
+  bool reports_node_counters = true;
 };
 
 class UavAgent {
  public:
   using Clock = std::chrono::steady_clock;
+  // An agent with its own DDS participant (one UAV per process, the
+  // deployment on vehicles).
   UavAgent(const model::Scenario& scenario, const Options& options, const std::atomic<bool>& interrupted);
+  // An agent on a participant it shares with other agents of this process
+  // (simulation: uav_agent --ids). `node` outlives the agent's readers'
+  // callbacks: delete it before the agent.
+  UavAgent(const model::Scenario& scenario, const Options& options, const std::atomic<bool>& interrupted,
+           formation::dds::Node& node);
 
   // run()'s code for "join again with a new participant" (see wait_for_peers).
   static constexpr int kJoinAgain = -1;
@@ -61,6 +72,8 @@ class UavAgent {
   int run();
 
  private:
+  UavAgent(const model::Scenario& scenario, const Options& options, const std::atomic<bool>& interrupted,
+           std::unique_ptr<formation::dds::Node> own, formation::dds::Node* shared);
   static planning::PlannerSettings planner_settings(const model::Scenario& s);
 
   // This machine's system clock (shifted by --clock-offset-ms, the fault
@@ -163,7 +176,8 @@ class UavAgent {
   // Declared before the node: DDS threads write into it until the node is gone.
   Mailbox mail_;
   Clock::time_point joined_ = Clock::now();  // just before the participant is made
-  formation::dds::Node node_;
+  std::unique_ptr<formation::dds::Node> own_node_;  // none when the participant is shared
+  formation::dds::Node& node_;
   planning::LocalPlanner planner_;
   // After the node: its writers and readers go before the participant.
   std::unique_ptr<DdsExchange> exchange_;

@@ -46,6 +46,13 @@
 # --foxglove-port P: the ground station also serves the Foxglove WebSocket
 # protocol on port P (0: any free one; its address is in the log;
 # docs/recording.md, "Live").
+# --agents-per-process K: K agents in each uav_agent process, on one DDS
+# participant (uav_agent --ids; the trajectory is the same). Default: one
+# per process up to 12 UAVs; above, as many processes as cores, the UAVs
+# shared out among them (docs/deployment.md, "Agents that share a
+# process"). A signal to a process (SIGSTOP, SIGKILL) reaches all its
+# agents; the `kill` command still takes out one UAV. --security needs one
+# per process (an identity is one UAV's).
 set -uo pipefail
 # --help: this header, and nothing else is done.
 case "${1:-}" in -h|--help) sed -n '2,/^set -/{/^#/s/^# \{0,1\}//p}' "$0"; exit 0 ;; esac
@@ -63,13 +70,13 @@ fi
 if [ $# -lt 2 ]; then
   echo "usage: $0 SCENARIO OUTDIR [--domain N] [--realtime] [--commands FILE] [--rounds R | --max-rounds M] [--round-timeout-ms MS]" \
        "[--transport default|udp] [--no-reconfigure] [--mission HEX] [--discovery] [--security DIR] [--join-timeout-s S]" \
-       "[--ros2-names] [--foxglove-port P]" \
+       "[--ros2-names] [--foxglove-port P] [--agents-per-process K]" \
        "(--help: all of them)" >&2
   exit 2
 fi
 scenario="$1"; out="$2"; shift 2
 domain="${ROS_DOMAIN_ID:-}"; discovery=false; mission=""; mode=--lockstep; commands=-; rounds=(); round_count=3
-agent_timeout=(); station_timeout=(); transport=(); station_extra=(); security=(); join_s=""; naming=()
+agent_timeout=(); station_timeout=(); transport=(); station_extra=(); security=(); join_s=""; naming=(); per_process=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --domain)
@@ -90,6 +97,10 @@ while [ $# -gt 0 ]; do
       transport=(--transport "$2"); shift 2 ;;
     --no-reconfigure) station_extra+=(--no-reconfigure); shift ;;
     --ros2-names) naming=(--ros2-names); shift ;;
+    --agents-per-process)
+      [[ $# -ge 2 && "$2" =~ ^[0-9]+$ && "$2" -ge 1 && "$2" -le 10000 ]] ||
+        { echo "error: --agents-per-process needs an integer in [1, 10000]" >&2; exit 2; }
+      per_process="$2"; shift 2 ;;
     --foxglove-port)
       [[ $# -ge 2 && "$2" =~ ^[0-9]+$ && "$2" -le 65535 ]] || { echo "error: --foxglove-port needs a port in [0, 65535]" >&2; exit 2; }
       station_extra+=(--foxglove-port "$2"); shift 2 ;;
@@ -163,6 +174,26 @@ if [ "$n_agents" -gt 24 ]; then
        "to join (--join-timeout-s S to change)" >&2
 fi
 pinned_domain=$domain
+# The agents' processes: groups of K ids, "3" or "1,2,3".
+if [ ${#security[@]} -gt 0 ] && [ -n "$per_process" ] && [ "$per_process" -gt 1 ]; then
+  echo "error: --agents-per-process $per_process with --security: every agent needs its own participant under DDS Security" \
+       "(its identity is one UAV's)" >&2
+  exit 2
+fi
+if [ -z "$per_process" ]; then
+  per_process=1
+  cores=$(nproc 2>/dev/null || echo 1)
+  if [ ${#security[@]} -eq 0 ] && [ "$n_agents" -gt 12 ]; then per_process=$(( (n_agents + cores - 1) / cores )); fi
+fi
+groups=()
+group=""; in_group=0
+for id in $ids; do
+  group="${group:+$group,}$id"; in_group=$((in_group + 1))
+  if [ "$in_group" -eq "$per_process" ]; then groups+=("$group"); group=""; in_group=0; fi
+done
+[ -z "$group" ] || groups+=("$group")
+[ ${#groups[@]} -eq "$n_agents" ] ||
+  echo "run-local: $n_agents agents in ${#groups[@]} processes (up to $per_process each, one DDS participant per process)" >&2
 
 pids=()
 ds_pids=(); ds_dir=""
@@ -243,8 +274,9 @@ for attempt in 1 2 3 4 5; do
     --mission "$mission" --commands "$commands" --join-timeout-s "$join_s" "${station_timeout[@]}" "${transport[@]}" "${naming[@]}" \
     "${station_extra[@]}" "${security[@]}" 0<&0 &
   gs=$!; pids+=("$gs")
-  for id in $ids; do
-    "$agent_bin" --scenario "$scenario" --id "$id" $mode --domain "$domain" --mission "$mission" \
+  for g in "${groups[@]}"; do
+    if [[ "$g" == *,* ]]; then who=(--ids "$g"); else who=(--id "$g"); fi
+    "$agent_bin" --scenario "$scenario" "${who[@]}" $mode --domain "$domain" --mission "$mission" \
       --join-timeout-s "$join_s" "${rounds[@]}" "${agent_timeout[@]}" "${transport[@]}" "${naming[@]}" "${security[@]}" </dev/null &
     pids+=("$!")
   done
@@ -276,7 +308,7 @@ for attempt in 1 2 3 4 5; do
     fi
     break
   fi
-  agent_ids=($ids)
+  agent_ids=("${groups[@]}")
   agents=("${pids[@]:1}")
   any_alive() { for p in "${agents[@]}"; do kill -0 "$p" 2>/dev/null && return 0; done; return 1; }
   # Agents end on the ground station's stop command, or by themselves when
@@ -304,7 +336,8 @@ for attempt in 1 2 3 4 5; do
     if [ "$rc" -ne 0 ]; then
       why="exited $rc"
       [ "$rc" -gt 128 ] && why="was killed by signal $((rc - 128)) (exit $rc)"
-      echo "run-local: uav ${agent_ids[$i]} (pid $p) $why" >&2
+      label="uav ${agent_ids[$i]}"; [[ "${agent_ids[$i]}" == *,* ]] && label="uavs ${agent_ids[$i]}"
+      echo "run-local: $label (pid $p) $why" >&2
       [ "$status" -eq 0 ] && status=$rc
     fi
   done

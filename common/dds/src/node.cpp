@@ -273,14 +273,20 @@ std::string recipients_text(const std::optional<std::set<int>>& to) {
 ContentFilter states_for(int id) { return {kRecipientsFilter, std::to_string(id)}; }
 
 fdds::ContentFilteredTopic* Node::filtered(const std::string& name, const ContentFilter& filter) {
-  // One filter per topic and participant: the filtered topic's name is
-  // announced to the writers with the expression, and must be unique here.
-  const auto it = filtered_.find(name);
+  // One filtered topic per topic and expression: its name is announced to
+  // the writers with the expression, and must be unique in the participant.
+  // The first one keeps the plain name (a participant with one agent has
+  // one filter per topic).
+  const auto key = std::make_pair(name, filter.expression);
+  const auto it = filtered_.find(key);
   if (it != filtered_.end()) return it->second;
+  const bool first = std::none_of(filtered_.begin(), filtered_.end(), [&](const auto& f) { return f.first.first == name; });
+  std::string filtered_name = wire_topic_name(name, naming_) + "/filtered";
+  if (!first) filtered_name += "/" + filter.expression;
   fdds::ContentFilteredTopic* topic = participant_->create_contentfilteredtopic(
-      wire_topic_name(name, naming_) + "/filtered", topics_.at(name), filter.expression, {}, filter.filter_class.c_str());
+      filtered_name, topics_.at(name), filter.expression, {}, filter.filter_class.c_str());
   if (!topic) throw DdsError("cannot filter topic " + name + " by " + filter.expression);
-  filtered_[name] = topic;
+  filtered_[key] = topic;
   return topic;
 }
 

@@ -277,6 +277,7 @@ class Node {
 
   template <class T, class PubSubType>
   std::unique_ptr<Writer<T>> make_writer(const std::string& topic, const std::string& profile) {
+    std::lock_guard<std::recursive_mutex> lock(entities_mutex_);
     fdds::DataWriterQos qos;
     if (publisher_->get_datawriter_qos_from_profile(profile, qos) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
       throw DdsError("no data_writer profile " + profile + " in the QoS file");
@@ -324,6 +325,7 @@ class Node {
   template <class T, class PubSubType>
   Reader<T>* replace_reader(Reader<T>* old, const TopicSpec<T, PubSubType>& topic,
                             typename Reader<T>::Callback on_sample) {
+    std::lock_guard<std::recursive_mutex> lock(entities_mutex_);
     old->retire();
     subscriber_->delete_datareader(old->data_reader());
     return reader(topic, std::move(on_sample));
@@ -333,6 +335,7 @@ class Node {
   Reader<T>* make_reader(const std::string& topic, const std::string& profile,
                          typename Reader<T>::Callback on_sample,
                          const std::optional<ContentFilter>& filter = std::nullopt) {
+    std::lock_guard<std::recursive_mutex> lock(entities_mutex_);
     auto size = [type = std::make_shared<PubSubType>()](T& sample) { return type->getSerializedSizeProvider(&sample)(); };
     auto listener = std::make_unique<Reader<T>>(std::move(on_sample), mission_, &foreign_, size, &bytes_received_,
                                                 [this](const fdds::InstanceHandle_t& writer) {
@@ -387,7 +390,11 @@ class Node {
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;
   std::map<std::string, fdds::Topic*> topics_;
-  std::map<std::string, fdds::ContentFilteredTopic*> filtered_;  // by the topic's name
+  // By the topic's name and the filter's expression: the agents a process
+  // hosts (uav_agent --ids) read the same topics through their own filters.
+  std::map<std::pair<std::string, std::string>, fdds::ContentFilteredTopic*> filtered_;
+  // Entities are made by the threads of every agent a process hosts.
+  std::recursive_mutex entities_mutex_;
   std::vector<std::unique_ptr<fdds::DataReaderListener>> listeners_;
   double minimum_deadline_s_ = 0;
   Transport transport_ = Transport::kDefault;

@@ -18,4 +18,8 @@ void add_version_flag(CLI::App& app);
 // The default logger from now on, named `name` ("ground_station", "uav 3").
 void init(const std::string& name, const std::string& level);
 
+// The name this thread's lines carry instead of the logger's: each agent of
+// a process that hosts several (uav_agent --ids) logs as its own UAV.
+void set_thread_name(const std::string& name);
+
 }  // namespace formation::log
