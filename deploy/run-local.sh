@@ -48,9 +48,8 @@
 # docs/recording.md, "Live").
 # --agents-per-process K: K agents in each uav_agent process, on one DDS
 # participant (uav_agent --ids; the trajectory is the same). Default: one
-# per process up to 12 UAVs; above, as many processes as cores, the UAVs
-# shared out among them (docs/deployment.md, "Agents that share a
-# process"). A signal to a process (SIGSTOP, SIGKILL) reaches all its
+# per process up to 12 UAVs; above, six processes, the UAVs shared out
+# among them (docs/deployment.md, "Agents that share a process"). A signal to a process (SIGSTOP, SIGKILL) reaches all its
 # agents; the `kill` command still takes out one UAV. --security needs one
 # per process (an identity is one UAV's).
 set -uo pipefail
@@ -128,6 +127,11 @@ while [ $# -gt 0 ]; do
     *) echo "unknown option: $1" >&2; exit 2 ;;
   esac
 done
+if [ ${#security[@]} -gt 0 ] && [ -n "$per_process" ] && [ "$per_process" -gt 1 ]; then
+  echo "error: --agents-per-process $per_process with --security: every agent needs its own participant under DDS Security" \
+       "(its identity is one UAV's)" >&2
+  exit 2
+fi
 [ -f "$scenario" ] || { echo "error: $scenario: cannot open file" >&2; exit 2; }
 [[ -z "$domain" || ( "$domain" =~ ^[0-9]+$ && "$domain" -le 232 ) ]] ||
   { echo "error: ROS_DOMAIN_ID=$domain: expected an integer in [0, 232]" >&2; exit 2; }
@@ -175,15 +179,12 @@ if [ "$n_agents" -gt 24 ]; then
 fi
 pinned_domain=$domain
 # The agents' processes: groups of K ids, "3" or "1,2,3".
-if [ ${#security[@]} -gt 0 ] && [ -n "$per_process" ] && [ "$per_process" -gt 1 ]; then
-  echo "error: --agents-per-process $per_process with --security: every agent needs its own participant under DDS Security" \
-       "(its identity is one UAV's)" >&2
-  exit 2
-fi
 if [ -z "$per_process" ]; then
+  # Six processes above 12 UAVs: on 2 cores the 24-UAV mission flew fastest
+  # with 3 to 6 agents per process (docs/results.md, "Agents that share a
+  # process").
   per_process=1
-  cores=$(nproc 2>/dev/null || echo 1)
-  if [ ${#security[@]} -eq 0 ] && [ "$n_agents" -gt 12 ]; then per_process=$(( (n_agents + cores - 1) / cores )); fi
+  if [ ${#security[@]} -eq 0 ] && [ "$n_agents" -gt 12 ]; then per_process=$(( (n_agents + 5) / 6 )); fi
 fi
 groups=()
 group=""; in_group=0

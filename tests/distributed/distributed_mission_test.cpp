@@ -92,6 +92,25 @@ TEST(DistributedMission, BadCommandLinesAreRefusedWithoutOutput) {
     EXPECT_EQ(shell(bin + "/agent/uav_agent --scenario " + short_scenario().string() + " --id " + id + quiet), 2) << id;
   EXPECT_NE(file_text(kWork / "bad.log").find("no UAV with id 10"), std::string::npos) << "010 is UAV 10";
   EXPECT_EQ(shell(bin + "/agent/uav_agent --scenario " + short_scenario().string() + " --id 1 --mission xyz" + quiet), 2);
+  // Several agents in one process: a list of ids and ranges, all in the file.
+  for (const char* ids : {"5-1", "1,,2", "a", "1-", "-3", "1-3x", "0x1-3"}) {
+    EXPECT_EQ(shell(bin + "/agent/uav_agent --scenario " + short_scenario().string() + " --ids " + ids + quiet), 2) << ids;
+    EXPECT_NE(file_text(kWork / "bad.log").find("is not an id or a range"), std::string::npos) << ids;
+  }
+  EXPECT_EQ(shell(bin + "/agent/uav_agent --scenario " + short_scenario().string() + " --ids 1-7" + quiet), 2);
+  EXPECT_NE(file_text(kWork / "bad.log").find("no UAV with id 7"), std::string::npos);
+  EXPECT_EQ(shell(bin + "/agent/uav_agent --scenario " + short_scenario().string() + " --ids 1-3 --id 2" + quiet), 2);
+  EXPECT_EQ(shell(bin + "/agent/uav_agent --scenario " + short_scenario().string() + quiet), 2);
+  EXPECT_NE(file_text(kWork / "bad.log").find("give --id K"), std::string::npos);
+  EXPECT_EQ(shell(bin + "/agent/uav_agent --scenario " + short_scenario().string() + " --ids 1-3 --rejoin" + quiet), 2);
+  EXPECT_EQ(shell(bin + "/agent/uav_agent --scenario " + short_scenario().string() + " --ids 1-3 --security " +
+                  kWork.string() + quiet),
+            2);
+  EXPECT_NE(file_text(kWork / "bad.log").find("--ids with --security"), std::string::npos);
+  for (const char* k : {"0", "x", "-1"})
+    EXPECT_EQ(shell(run_local(short_scenario(), out, std::string("--agents-per-process ") + k) + quiet), 2) << k;
+  EXPECT_EQ(shell(run_local(short_scenario(), out, "--agents-per-process 2 --security " + kWork.string()) + quiet), 2);
+  EXPECT_NE(file_text(kWork / "bad.log").find("every agent needs its own participant"), std::string::npos);
   EXPECT_EQ(shell(run_local(short_scenario(), out, "--mission 12345678901234567") + quiet), 2);
   EXPECT_EQ(shell(run_local(short_scenario(), out, "--commands /nonexistent/commands") + quiet), 2);
   for (const char* join : {"0", "3601", "abc", "-5"})

@@ -40,8 +40,10 @@ TEST(DistributedMission, WithinTwoPercentOfTheCentralizedReference) {
 // write the same bytes. One test per scenario (each within the per-test
 // timeout under the sanitizers). `rounds`: the round options of both runs
 // (fixed 3 when empty; "--max-rounds 10": rounds that stop on a residual).
-void expect_dds_run_matches_swarm(const fs::path& file, const std::string& rounds = "") {
-  const std::string name = file.stem().string() + (rounds.empty() ? "" : "-settling");
+// `launch`: more options of run-local.sh alone (--agents-per-process K).
+void expect_dds_run_matches_swarm(const fs::path& file, const std::string& rounds = "", const std::string& launch = "") {
+  const std::string name =
+      file.stem().string() + (rounds.empty() ? "" : "-settling") + (launch.empty() ? "" : "-shared");
   const fs::path dds = kWork / ("dds-" + name), swarm = kWork / ("swarm-" + name);
   const fs::path log = kWork / ("dds-" + name + ".log");
   // No wait may expire (a late neighbour is flown around, which the swarm
@@ -49,7 +51,7 @@ void expect_dds_run_matches_swarm(const fs::path& file, const std::string& round
   // Both fly it to the end; a binding scenario may break a safety figure
   // (exit 3), and then both must say so alike.
   const int dds_code =
-      shell(run_local(file, dds, "--round-timeout-ms 60000 " + rounds) + " > " + log.string() + " 2>&1");
+      shell(run_local(file, dds, "--round-timeout-ms 60000 " + rounds + " " + launch) + " > " + log.string() + " 2>&1");
   ASSERT_TRUE(dds_code == 0 || dds_code == 3) << name << ":\n" << file_text(log);
   fs::remove_all(swarm);
   const int swarm_code = shell(std::string(FORMATION_REFERENCE_BIN) + " --policy distributed " + rounds +
@@ -142,6 +144,32 @@ TEST(DistributedMission, DdsRunMatchesTheInProcessSwarmUnderLossAndAKill) {
     for (const auto& row : t.rows)
       EXPECT_EQ(row[t.column("epoch")], std::stod(row[t.column("t")]) >= 10 ? "1" : "0") << dir;
   }
+}
+
+// Agents that share a process (uav_agent --ids, one DDS participant per
+// process) fly what one process per agent flies, through loss, a cut and
+// the kill of one agent of a shared process: {1, 2, 3} and {4, 5, 6}, UAV 3
+// killed at 10 s while 1 and 2 fly on in its process.
+TEST(DistributedMission, AgentsThatShareProcessesFlyWhatTheSwarmFlies) {
+  expect_dds_run_matches_swarm(scenario("paper-20s", 20), "", "--agents-per-process 3");
+  const fs::path file = scenario("paper-lossy", 25, [](std::string t) {
+    return std::regex_replace(t, std::regex("faults: \\[\\]"),
+                              "links: {loss: 0.3, seed: 7}\n"
+                              "faults:\n"
+                              "  - {at: 5, kind: cut_link, uavs: [1, 2]}\n"
+                              "  - {at: 10, kind: kill_uav, uavs: [3]}\n");
+  });
+  expect_dds_run_matches_swarm(file, "--max-rounds 10", "--agents-per-process 3");
+  const std::string log = file_text(kWork / "dds-paper-lossy-settling-shared.log");
+  EXPECT_NE(log.find("6 agents in 2 processes"), std::string::npos) << log;
+  // Each agent logs as its own UAV.
+  EXPECT_NE(log.find("[uav 3] [warning] lost by ground-station command at step 10"), std::string::npos) << log;
+  const Csv t = read_csv(kWork / "dds-paper-lossy-settling-shared" / "trajectory.csv");
+  int after_kill = 0;
+  for (const auto& row : t.rows)
+    if (std::stod(row[t.column("t")]) > 15 && (row[t.column("id")] == "1" || row[t.column("id")] == "2"))
+      after_kill += row[t.column("alive")] == "1";
+  EXPECT_GT(after_kill, 10) << "UAVs 1 and 2, in the killed agent's process, fly on";
 }
 
 // Fault commands that cannot apply are refused with the reason, logged in

@@ -151,5 +151,29 @@ TEST(ModelDerivatives, FootprintIndicatorGradientAndHessian) {
   EXPECT_GT(footprint_indicator(hill, 0, 250 + 0.99 * 150 * std::cos(M_PI / 5), 0).value, 0.99);
 }
 
+// The footprint a problem keeps (its polygon computed once) gives the
+// indicator's bits: the value alone (a constraint row) as with its
+// derivatives, and the exact polygon as inside_polygon.
+TEST(ModelDerivatives, AKeptFootprintGivesTheIndicatorsBits) {
+  Threat hill;
+  hill.kind = ThreatKind::kMountain;
+  hill.center = Eigen::Vector2d(250, 0);
+  hill.radius = 150;
+  hill.sides = 7;
+  hill.rotation_deg = 12;
+  const MountainFootprint kept(hill, 200);
+  for (double x = -200; x <= 700; x += 37.5)
+    for (double y = -450; y <= 450; y += 41.25) {
+      const SmoothValue2 fresh = footprint_indicator(hill, 200, x, y), held = kept.indicator(x, y);
+      EXPECT_EQ(held.value, fresh.value) << x << ", " << y;
+      EXPECT_EQ(kept.value(x, y), fresh.value) << x << ", " << y;
+      EXPECT_EQ(held.gradient, fresh.gradient) << x << ", " << y;
+      EXPECT_EQ(held.hessian, fresh.hessian) << x << ", " << y;
+      EXPECT_EQ(MountainFootprint(hill, 0).contains(x, y), inside_polygon(hill, x, y)) << x << ", " << y;
+    }
+  EXPECT_TRUE(MountainFootprint(hill, 0).contains(250, 0));
+  EXPECT_FALSE(MountainFootprint(hill, 0).contains(250 + 151, 0));
+}
+
 }  // namespace
 }  // namespace formation::model
