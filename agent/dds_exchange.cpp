@@ -10,10 +10,10 @@ DdsExchange::DdsExchange(dds::Node& node, Mailbox& mail, const model::Scenario& 
                          Deadline deadline, Clock::duration silence)
     : mail_(mail), s_(scenario), self_(self), deadline_(std::move(deadline)), silence_(silence) {
   state_w_ = node.writer(dds::state_topic(self));
-  // Plans and prices go to each neighbour on its own topic (neighbour-only
-  // delivery): a writer per possible receiver, a reader per possible sender.
-  for (const auto& uav : s_.uavs)
-    if (uav.id != self) round_to_[uav.id] = node.writer(dds::round_topic(self, uav.id));
+  // Plans and prices of a round in one sample on this UAV's round topic,
+  // naming its receivers (neighbour-only delivery): one writer, and a
+  // reader per possible sender filtered to what names this UAV.
+  round_w_ = node.writer(dds::round_topic(self));
   // The callbacks run on DDS threads until the node is gone, after this
   // exchange: they touch only the mailbox, which outlives the node.
   const int K = s_.time.horizon;
@@ -30,11 +30,17 @@ DdsExchange::DdsExchange(dds::Node& node, Mailbox& mail, const model::Scenario& 
           else box.refuse();
         },
         dds::states_for(self));
-    round_from_[other] = node.reader(dds::round_topic(other, self), [&box, other, K](const msg::RoundData& m) {
-      // check_round decoded both halves: the prices are known to decode.
-      if (dds::check_round(m, other, K).empty()) box.put_round(dds::from_msg(m.plan()), *dds::from_msg(m.prices()).prices);
-      else box.refuse();
-    });
+    round_from_[other] = node.reader(
+        dds::round_topic(other),
+        [&box, other, K, self](const msg::RoundData& m) {
+          // check_round decoded both halves: the prices are known to decode.
+          if (!dds::check_round(m, other, K).empty()) return box.refuse();
+          // Only the prices of this UAV's couplings with the sender are read.
+          planning::PriceMessage prices = *dds::from_msg(m.prices()).prices;
+          std::erase_if(prices.couplings, [self](const planning::CouplingPrice& c) { return c.other != self; });
+          box.put_round(dds::from_msg(m.plan()), prices);
+        },
+        dds::rounds_for(self));
   }
 }
 
@@ -75,15 +81,13 @@ int DdsExchange::send_reports_again(int first) {
 
 void DdsExchange::send_round(const planning::PlanMessage& plan, const planning::PriceMessage& prices,
                              const std::vector<int>& to) {
-  // Each receiver gets the prices of its own couplings with this UAV (the
-  // only ones it reads), not all of them.
-  for (int receiver : to) {
-    const auto w = round_to_.find(receiver);
-    if (w == round_to_.end()) continue;
-    planning::PriceMessage theirs = prices;
-    std::erase_if(theirs.couplings, [receiver](const planning::CouplingPrice& c) { return c.other != receiver; });
-    write(w->second, dds::round_sample(plan, theirs));
-  }
+  // One sample for every receiver, with the prices of all this UAV's
+  // couplings (each receiver reads its own). None when nobody is to get it.
+  std::set<int> receivers;
+  for (int receiver : to)
+    if (receiver != self_ && s_.uav_index(receiver) >= 0) receivers.insert(receiver);
+  if (receivers.empty()) return;
+  write(round_w_, dds::round_sample(plan, prices, dds::recipients_text(receivers)));
 }
 
 bool DdsExchange::delivered(const std::map<int, Heard>& heard, int id, planning::Awaited what,
@@ -178,10 +182,11 @@ std::map<int, planning::RoundInputs> DdsExchange::rounds(const std::set<int>& fr
 }
 
 int DdsExchange::peers_matched() const {
+  // Every peer's round reader matches this UAV's one round writer: matched
+  // peers cannot be more than its matches.
   int matched = 0;
-  for (const auto& [peer, w] : round_to_)
-    matched += w->matched() >= 1 && round_from_.at(peer)->matched() >= 1 && state_from_.at(peer)->matched() >= 1;
-  return matched;
+  for (const auto& [peer, r] : round_from_) matched += r->matched() >= 1 && state_from_.at(peer)->matched() >= 1;
+  return std::min(matched, round_w_->matched());
 }
 
 int DdsExchange::samples_of_step(int sender, int step) {
@@ -194,9 +199,7 @@ int DdsExchange::samples_of_step(int sender, int step) {
 }
 
 unsigned long long DdsExchange::bytes_sent() const {
-  unsigned long long bytes = state_w_->bytes_written();
-  for (const auto& [to, w] : round_to_) bytes += w->bytes_written();
-  return bytes;
+  return state_w_->bytes_written() + round_w_->bytes_written();
 }
 
 }  // namespace formation::agent

@@ -1,7 +1,7 @@
 #pragma once
-// The agent's transport (planning/exchange.h) over Fast DDS: its state on
-// its own topic, filtered at the writer to the UAVs it names; its plan and
-// prices to each receiver on that pair's topic; what arrives is checked by
+// The agent's transport (planning/exchange.h) over Fast DDS: its state and
+// its rounds (plan and prices) on its own topics, each sample filtered at
+// the writer to the UAVs it names; what arrives is checked by
 // its one contract (dds/conversions.h), decoded once and kept in the
 // mailbox. A wait ends when every awaited UAV has sent or at the round's
 // deadline; a UAV that made a wait expire, or is silent, is late and is not
@@ -89,7 +89,7 @@ class DdsExchange final : public planning::Exchange {
   Clock::duration silence_;
   Decorate decorate_;
   std::unique_ptr<dds::Writer<msg::UavState>> state_w_;
-  std::map<int, std::unique_ptr<dds::Writer<msg::RoundData>>> round_to_;  // by receiver
+  std::unique_ptr<dds::Writer<msg::RoundData>> round_w_;
   std::map<int, dds::Reader<msg::RoundData>*> round_from_;                // by sender
   std::map<int, dds::Reader<msg::UavState>*> state_from_;                 // by sender
   std::set<int> late_;

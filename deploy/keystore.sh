@@ -20,8 +20,8 @@
 #   DIR/private/ca.key                  the CA's key: keep it off the vehicles (copy
 #                                       DIR without private/ to them)
 #
-# Permissions: uav<k> publishes only uav<k>/*, reads the other UAVs' states,
-# the plans and prices addressed to it, and formation/*; only the ground
+# Permissions: uav<k> publishes only uav<k>/*, reads the other UAVs' states
+# and rounds (plans and prices), and formation/*; only the ground
 # station publishes formation/*; a discovery server (discovery<k>) neither;
 # an observer (issue DIR observer: a recorder, a viewer) reads every topic
 # and writes none.
@@ -123,10 +123,12 @@ write_permissions() {
     subscribe="<topic>uav*/state</topic><topic>formation/*</topic>"
   else
     publish="<topic>$name/*</topic>"
-    # Other UAVs' states (the radio picture), the plans and prices sent to
-    # this UAV (uav<j>/plan/<name>), and the ground station's topics.
+    # Other UAVs' states (the radio picture) and rounds (plans and prices,
+    # uav<j>/round: each sample names its receivers, and the writer sends a
+    # reader only what names its UAV; permissions cannot see inside a
+    # sample, docs/security.md), and the ground station's topics.
     subscribe="<topic>uav*/state</topic>"
-    subscribe+="<topic>uav*/round/$name</topic><topic>formation/*</topic>"
+    subscribe+="<topic>uav*/round</topic><topic>formation/*</topic>"
   fi
   # The same topics under their ROS 2 names (rt/..., --ros2-names,
   # docs/ros2.md): one keystore serves either naming.

@@ -7,7 +7,7 @@
 # and it has not changed for 2 s, so another mission's live files are
 # never touched (its processes hold them) and nor is a file being created
 # (shm_open, then mmap: a matter of microseconds).
-# Usage: deploy/shm-clean.sh [-v]
+# Usage: deploy/shm-clean.sh [-v]   (-v: each file removed, then how many)
 set -uo pipefail
 # --help: this header, and nothing else is done.
 case "${1:-}" in -h|--help) sed -n '2,/^set -/{/^#/s/^# \{0,1\}//p}' "$0"; exit 0 ;; esac
@@ -27,7 +27,7 @@ for f in "${candidates[@]}"; do
   grep -qxF "$f" <<< "$held" && continue
   age=$(( now - $(stat -c %Y "$f" 2>/dev/null || echo "$now") ))
   [ "$age" -ge 2 ] || continue
-  rm -f "$f" && removed=$((removed + 1))
+  rm -f "$f" && removed=$((removed + 1)) && { [ "$verbose" != "-v" ] || echo "shm-clean: removed $f"; }
 done
 report
 exit 0

@@ -23,11 +23,10 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"rogue DDS publisher (tests only)"};
-  int domain = 0, victim = 2, seconds = 3, uavs = 6;
+  int domain = 0, victim = 2, seconds = 3;
   app.add_option("--domain", domain)->required();
   app.add_option("--victim", victim, "UAV id whose topics are spoofed");
   app.add_option("--seconds", seconds);
-  app.add_option("--uavs", uavs, "the victim's plans and prices are forged to UAVs 1..N");
   std::string mission = "0";
   app.add_option("--mission", mission, "the mission it pretends to belong to (hex; default 0, another mission)");
   std::string keystore, identity = "rogue";
@@ -68,9 +67,7 @@ int main(int argc, char** argv) {
       }
     };
     auto state = try_writer(dds::state_topic(victim));
-    std::vector<decltype(try_writer(dds::round_topic(victim, 1)))> rounds;
-    for (int to = 1; to <= uavs; ++to)
-      if (to != victim) rounds.push_back(try_writer(dds::round_topic(victim, to)));
+    auto rounds = try_writer(dds::round_topic(victim));
     auto threats = try_writer(dds::threat_topic());
     auto commands = forge_stop ? try_writer(dds::command_topic()) : nullptr;
     std::atomic<int> heard{0};
@@ -82,15 +79,12 @@ int main(int argc, char** argv) {
     } catch (const dds::DdsError& e) {
       std::cout << "rogue: refused reading " << dds::state_topic(victim).name << ": " << e.what() << "\n";
     }
-    // The victim's plans addressed to each UAV: an identity may read only
-    // what is addressed to it (docs/security.md).
-    for (int to = 1; to <= uavs; ++to) {
-      if (to == victim) continue;
-      try {
-        node.reader(dds::round_topic(victim, to), [](const msg::RoundData&) {});
-      } catch (const dds::DdsError& e) {
-        std::cout << "rogue: refused reading " << dds::round_topic(victim, to).name << ": " << e.what() << "\n";
-      }
+    // The victim's rounds: a UAV's identity may read them (each sample is
+    // sent only to the readers it names), another's may not (docs/security.md).
+    try {
+      node.reader(dds::round_topic(victim), [](const msg::RoundData&) {});
+    } catch (const dds::DdsError& e) {
+      std::cout << "rogue: refused reading " << dds::round_topic(victim).name << ": " << e.what() << "\n";
     }
     const auto write = [](auto& writer, const auto& sample) {
       if (writer) writer->write(sample);
@@ -114,6 +108,7 @@ int main(int argc, char** argv) {
       write(state, s);  // someone else's id on the victim's topic
       msg::RoundData r;
       r.id(victim);
+      r.recipients("*");  // for every reader: a forger names whom it likes
       r.plan().id(victim);
       r.plan().step(step);
       r.plan().positions().push_back(p);
@@ -124,7 +119,7 @@ int main(int argc, char** argv) {
       c.price({-1.0});
       c.share({0.5});
       r.prices().couplings().push_back(c);  // a negative price
-      for (auto& w : rounds) write(w, r);
+      write(rounds, r);
       msg::Threat t;
       t.id("rogue-" + std::to_string(step % 4));
       t.kind(step % 2 ? "laser" : "radar");

@@ -91,7 +91,7 @@ TEST(Security, ParticipantsWithoutAnIdentityOfTheCaGetAndInjectNothing) {
 
 // Insiders hold a valid identity but may write only what their signed
 // permissions grant: uav2 neither another UAV's topics nor the ground
-// station's, and it may read only the plans addressed to it; the ground
+// station's, and it may read the other UAVs' rounds; the ground
 // station's identity may write formation/* (the control: the check can tell
 // the two apart) and no UAV's topics.
 TEST(Security, AnIdentityWritesOnlyTheTopicsItsPermissionsGrant) {
@@ -107,24 +107,24 @@ TEST(Security, AnIdentityWritesOnlyTheTopicsItsPermissionsGrant) {
     return file_text(log);
   };
   const std::string uav2 = refusals("uav2");
-  for (const char* topic : {"uav3/state:", "uav3/round/uav1:", "uav3/round/uav5:", "formation/threats:"})
+  for (const char* topic : {"uav3/state:", "uav3/round:", "formation/threats:"})
     EXPECT_NE(uav2.find(std::string("rogue: refused ") + topic), std::string::npos) << topic << "\n" << uav2;
-  // It may read what UAV 3 addresses to it, and nothing UAV 3 addresses to another.
-  EXPECT_EQ(uav2.find("rogue: refused reading uav3/round/uav2:"), std::string::npos) << uav2;
-  for (const char* topic : {"uav3/round/uav1:", "uav3/round/uav4:", "uav3/round/uav6:"})
-    EXPECT_NE(uav2.find(std::string("rogue: refused reading ") + topic), std::string::npos) << topic << "\n" << uav2;
+  // It may read UAV 3's rounds (each sample reaches only the readers it
+  // names: the writer filters; docs/security.md says what that means).
+  EXPECT_EQ(uav2.find("rogue: refused reading uav3/round:"), std::string::npos) << uav2;
   const std::string station = refusals("ground_station");
-  for (const char* topic : {"uav3/state:", "uav3/round/uav2:", "uav3/round/uav6:"})
+  for (const char* topic : {"uav3/state:", "uav3/round:"})
     EXPECT_NE(station.find(std::string("rogue: refused ") + topic), std::string::npos) << topic << "\n" << station;
+  EXPECT_NE(station.find("rogue: refused reading uav3/round:"), std::string::npos) << station;
   EXPECT_EQ(station.find("rogue: refused formation/threats"), std::string::npos) << station;
-  // The observer (keystore.sh issue DIR observer) reads every topic, what
-  // UAV 3 addresses to each UAV included, and may write none.
+  // The observer (keystore.sh issue DIR observer) reads every topic, the
+  // rounds included, and may write none.
   EXPECT_EQ(shell(std::string(FORMATION_KEYSTORE) + " issue " + keys.string() + " observer > " +
                   (kWork / "observer-issue.log").string() + " 2>&1"),
             0)
       << file_text(kWork / "observer-issue.log");
   const std::string observer = refusals("observer");
-  for (const char* topic : {"uav3/state:", "uav3/round/uav1:", "uav3/round/uav6:", "formation/threats:"})
+  for (const char* topic : {"uav3/state:", "uav3/round:", "formation/threats:"})
     EXPECT_NE(observer.find(std::string("rogue: refused ") + topic), std::string::npos) << topic << "\n" << observer;
   EXPECT_EQ(observer.find("rogue: refused reading"), std::string::npos) << observer;
   // A UAV's identity may write its own topics.

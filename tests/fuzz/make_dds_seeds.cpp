@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
   prices.couplings.push_back({4, formation::planning::CouplingKind::kCollision, std::vector<double>(20, 0.5),
                               std::vector<double>(20, 0.5)});
   write<msg::DualPricesPubSubType>(dir, "prices", 2, fd::to_msg(prices));
-  write<msg::RoundDataPubSubType>(dir, "round", 6, fd::round_sample(plan, prices));
+  write<msg::RoundDataPubSubType>(dir, "round", 6, fd::round_sample(plan, prices, ",1,3,"));
   for (size_t i = 0; i < scenario.threats.size(); ++i)
     write<msg::ThreatPubSubType>(dir, "threat-" + scenario.threats[i].id, 3,
                                  fd::to_msg(scenario.threats[i], 0.0, static_cast<int>(i), 1,

@@ -131,7 +131,11 @@ json to_json(const msg::DualPrices& d) {
           {"couplings", list(d.couplings(), [](const msg::CouplingPrice& c) { return to_json(c); })}};
 }
 json to_json(const msg::RoundData& r) {
-  return {{"mission", u64(r.mission())}, {"id", r.id()}, {"plan", to_json(r.plan())}, {"prices", to_json(r.prices())}};
+  return {{"mission", u64(r.mission())},
+          {"id", r.id()},
+          {"recipients", r.recipients().to_string()},
+          {"plan", to_json(r.plan())},
+          {"prices", to_json(r.prices())}};
 }
 json to_json(const msg::Threat& t) {
   return {{"mission", u64(t.mission())},
@@ -321,8 +325,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> states, rounds;
   for (int k = 1; k <= uavs; ++k) {
     states.push_back("uav" + std::to_string(k) + "/state");
-    for (int j = 1; j <= uavs; ++j)
-      if (j != k) rounds.push_back("uav" + std::to_string(k) + "/round/uav" + std::to_string(j));
+    rounds.push_back("uav" + std::to_string(k) + "/round");
   }
   try {
     std::optional<formation::dds::Credentials> credentials;

@@ -241,9 +241,11 @@ msg::DualPrices to_msg(const planning::PriceMessage& p) {
   return m;
 }
 
-msg::RoundData round_sample(const planning::PlanMessage& plan, const planning::PriceMessage& prices) {
+msg::RoundData round_sample(const planning::PlanMessage& plan, const planning::PriceMessage& prices,
+                            const std::string& recipients) {
   msg::RoundData m;
   m.id(plan.id);
+  m.recipients(recipients);
   m.plan(to_msg(plan));
   m.prices(to_msg(prices));
   return m;

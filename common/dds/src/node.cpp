@@ -6,6 +6,8 @@
 #include <fastdds/dds/topic/IContentFilter.hpp>
 #include <fastdds/dds/topic/IContentFilterFactory.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastcdr/Cdr.h>
+#include <fastcdr/FastBuffer.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -211,27 +213,40 @@ namespace {
 // announced it (the writer's participant has the same factory), so a state
 // not for a reader is not sent to it. A sample that does not deserialize
 // passes: the reader's own checks refuse it and count it.
+// A round (RoundData) carries its recipients right after its mission and
+// key: only that prefix is read, not the plan and the prices.
 class RecipientsFilter final : public fdds::IContentFilter {
  public:
-  explicit RecipientsFilter(const fdds::TopicDataType* type, const std::string& id)
-      : type_(type), needle_("," + id + ",") {}
+  RecipientsFilter(const fdds::TopicDataType* type, const std::string& id, bool round)
+      : type_(type), needle_("," + id + ","), round_(round) {}
   bool evaluate(const SerializedPayload& payload, const FilterSampleInfo&, const GUID_t&) const override {
-    msg::UavState state;
+    std::string recipients;
     try {
-      // Deserializing reads the payload and leaves it as it was; the
-      // interface hands it over const.
-      if (!const_cast<fdds::TopicDataType*>(type_)->deserialize(const_cast<SerializedPayload*>(&payload), &state))
-        return true;
+      if (round_) {
+        eprosima::fastcdr::FastBuffer buffer(reinterpret_cast<char*>(payload.data), payload.length);
+        eprosima::fastcdr::Cdr cdr(buffer, eprosima::fastcdr::Cdr::DEFAULT_ENDIAN, eprosima::fastcdr::Cdr::DDS_CDR);
+        cdr.read_encapsulation();
+        std::uint64_t mission = 0;
+        std::int32_t id = 0;
+        cdr >> mission >> id >> recipients;
+      } else {
+        msg::UavState state;
+        // Deserializing reads the payload and leaves it as it was; the
+        // interface hands it over const.
+        if (!const_cast<fdds::TopicDataType*>(type_)->deserialize(const_cast<SerializedPayload*>(&payload), &state))
+          return true;
+        recipients = state.recipients().to_string();
+      }
     } catch (const std::exception&) {
       return true;
     }
-    const std::string recipients = state.recipients().to_string();
     return recipients == "*" || recipients.find(needle_) != std::string::npos;
   }
 
  private:
   const fdds::TopicDataType* type_;
   std::string needle_;
+  bool round_;
 };
 
 class RecipientsFilterFactory final : public fdds::IContentFilterFactory {
@@ -242,13 +257,16 @@ class RecipientsFilterFactory final : public fdds::IContentFilterFactory {
     const std::string id = expression ? expression : "";
     const bool numeric = !id.empty() && id.size() <= 10 &&
                          std::all_of(id.begin(), id.end(), [](unsigned char c) { return std::isdigit(c); });
-    const std::string state_type = msg::UavStatePubSubType().getName();
-    const bool a_state = type_name && (type_name == wire_type_name(state_type, Naming::kFormation) ||
-                                       type_name == wire_type_name(state_type, Naming::kRos2));
-    if (!type || !a_state || !numeric)
+    const auto is = [type_name](const std::string& name) {
+      return type_name && (type_name == wire_type_name(name, Naming::kFormation) ||
+                           type_name == wire_type_name(name, Naming::kRos2));
+    };
+    const bool a_state = is(msg::UavStatePubSubType().getName());
+    const bool a_round = is(msg::RoundDataPubSubType().getName());
+    if (!type || !(a_state || a_round) || !numeric)
       return ReturnCode_t::RETCODE_BAD_PARAMETER;
     delete static_cast<RecipientsFilter*>(filter);  // an update replaces the previous instance
-    filter = new RecipientsFilter(type, id);
+    filter = new RecipientsFilter(type, id, a_round);
     return ReturnCode_t::RETCODE_OK;
   }
   ReturnCode_t delete_content_filter(const char*, fdds::IContentFilter* filter) override {
@@ -271,6 +289,7 @@ std::string recipients_text(const std::optional<std::set<int>>& to) {
 }
 
 ContentFilter states_for(int id) { return {kRecipientsFilter, std::to_string(id)}; }
+ContentFilter rounds_for(int id) { return {kRecipientsFilter, std::to_string(id)}; }
 
 fdds::ContentFilteredTopic* Node::filtered(const std::string& name, const ContentFilter& filter) {
   // One filtered topic per topic and expression: its name is announced to

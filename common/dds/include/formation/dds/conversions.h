@@ -48,7 +48,9 @@ PricesOrError from_msg(const msg::DualPrices& m);
 // A round sample: the plan and the prices of one sender, with the ids, steps
 // and rounds of the two inner samples those of the sample. The one check of
 // it for the agents (and the fuzzer): empty, or why it cannot be used.
-msg::RoundData round_sample(const planning::PlanMessage& plan, const planning::PriceMessage& prices);
+// `recipients`: recipients_text of the UAVs the round is for (node.h).
+msg::RoundData round_sample(const planning::PlanMessage& plan, const planning::PriceMessage& prices,
+                            const std::string& recipients);
 std::string check_round(const msg::RoundData& m, int sender, int horizon);
 
 // The station's connectivity report of a step: at most the type's bound of

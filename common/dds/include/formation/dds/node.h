@@ -74,13 +74,11 @@ using CommandTopic = TopicSpec<msg::Command, msg::CommandPubSubType>;
 using ConnectivityTopic = TopicSpec<msg::ConnectivityReport, msg::ConnectivityReportPubSubType>;
 
 inline StateTopic state_topic(int uav) { return {"uav" + std::to_string(uav) + "/state", "stream_writer", "stream_reader"}; }
-// A UAV's plan and prices of a round go to one neighbour at a time
-// (neighbour-only delivery, docs/distributed.md): "uav<from>/round/uav<to>",
-// so only what is addressed to a UAV reaches it, and only `to` may read it
-// (docs/security.md).
-inline RoundTopic round_topic(int from, int to) {
-  return {"uav" + std::to_string(from) + "/round/uav" + std::to_string(to), "stream_writer", "stream_reader"};
-}
+// A UAV's plan and prices of a round, one sample for all the UAVs it is for
+// (neighbour-only delivery, docs/distributed.md): "uav<from>/round", each
+// sample naming its recipients, each reader filtered at the writer to what
+// names its UAV (rounds_for).
+inline RoundTopic round_topic(int from) { return {"uav" + std::to_string(from) + "/round", "stream_writer", "stream_reader"}; }
 inline ThreatTopic threat_topic() { return {"formation/threats", "latched_writer", "latched_reader"}; }
 inline CommandTopic command_topic() { return {"formation/commands", "latched_writer", "latched_reader"}; }
 // The ground station's last logged state of every UAV (keyed by id, kept
@@ -249,6 +247,8 @@ struct ContentFilter {
 std::string recipients_text(const std::optional<std::set<int>>& to);
 // The filter of UAV `id`'s state readers: the states that name it.
 ContentFilter states_for(int id);
+// The filter of UAV `id`'s round readers: the rounds that name it.
+ContentFilter rounds_for(int id);
 
 // kDefault: Fast DDS's builtin transports (shared memory and data sharing
 // between processes of one host, UDP otherwise). kUdp: UDPv4 only, data

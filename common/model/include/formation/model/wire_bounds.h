@@ -37,7 +37,7 @@ inline constexpr std::size_t kThreats = 256;
 // UavState.links, DualPrices.couplings (one per other UAV) and
 // Command.members (every UAV): sequence<_, 256>.
 inline constexpr std::size_t kUavs = 256;
-inline constexpr std::size_t kRecipientsChars = 2048;  // UavState.recipients: ",3,7," lists UAV ids
+inline constexpr std::size_t kRecipientsChars = 2048;  // UavState and RoundData.recipients: ",3,7," lists UAV ids
 inline constexpr std::size_t kEdges = 4096;            // ConnectivityReport.edges
 
 // One bound of idl/formation.idl: the type and field that carry it, and how
@@ -53,6 +53,7 @@ inline constexpr Bound kBounds[] = {
     {"UavState", "role", 32, "role names: the longest is missile_jammer"},
     {"UavState", "links", kUavs, "check_wire: at most 256 UAVs, so at most 255 neighbours"},
     {"UavState", "recipients", kRecipientsChars, "check_wire: the UAV ids, listed, fit in 2048 characters"},
+    {"RoundData", "recipients", kRecipientsChars, "check_wire: the UAV ids, listed, fit in 2048 characters"},
     {"PredictedPlan", "positions", 256, "the parser: time.horizon is at most 200 stages"},
     {"CouplingPrice", "price", 256, "the parser: time.horizon is at most 200 stages"},
     {"CouplingPrice", "share", 256, "the parser: time.horizon is at most 200 stages"},
