@@ -173,8 +173,8 @@ if [ -z "$join_s" ]; then
   if [ "$n_agents" -le 24 ]; then join_s=60; elif [ "$n_agents" -le 48 ]; then join_s=300; else join_s=1200; fi
 fi
 if [ "$n_agents" -gt 24 ]; then
-  echo "run-local: $n_agents agents on one host: DDS discovery takes long at this size (measured on 2 cores:" \
-       "24 agents 10 s, 48 agents 73 s, 64 agents 582 s; docs/results.md); waiting up to $join_s s for all" \
+  echo "run-local: $n_agents agents on one host: DDS discovery takes long at this size (measured on 2 cores," \
+       "six processes: 24 agents 2.4 s, 64 agents 32 s; docs/results.md); waiting up to $join_s s for all" \
        "to join (--join-timeout-s S to change)" >&2
 fi
 pinned_domain=$domain
