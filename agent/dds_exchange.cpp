@@ -29,7 +29,7 @@ DdsExchange::DdsExchange(dds::Node& node, Mailbox& mail, const model::Scenario& 
           if (dds::check_uav_state(m, other).empty()) box.put_state(dds::from_msg(m));
           else box.refuse();
         },
-        dds::states_for(self));
+        dds::addressed_to(self));
     round_from_[other] = node.reader(
         dds::round_topic(other),
         [&box, other, K, self](const msg::RoundData& m) {
@@ -40,7 +40,7 @@ DdsExchange::DdsExchange(dds::Node& node, Mailbox& mail, const model::Scenario& 
           std::erase_if(prices.couplings, [self](const planning::CouplingPrice& c) { return c.other != self; });
           box.put_round(dds::from_msg(m.plan()), prices);
         },
-        dds::rounds_for(self));
+        dds::addressed_to(self));
   }
 }
 

@@ -208,7 +208,7 @@ namespace {
 // deleted as what they are (RecipientsFilter), never through the interface.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wnon-virtual-dtor"
-// The recipients filter (states_for): takes a state that names the reader's
+// The recipients filter (addressed_to): takes a state or round that names the reader's
 // UAV, or "*". Fast DDS runs it at the writer for each matched reader that
 // announced it (the writer's participant has the same factory), so a state
 // not for a reader is not sent to it. A sample that does not deserialize
@@ -288,8 +288,7 @@ std::string recipients_text(const std::optional<std::set<int>>& to) {
   return text.size() <= 2048 ? text : "*";
 }
 
-ContentFilter states_for(int id) { return {kRecipientsFilter, std::to_string(id)}; }
-ContentFilter rounds_for(int id) { return {kRecipientsFilter, std::to_string(id)}; }
+ContentFilter addressed_to(int id) { return {kRecipientsFilter, std::to_string(id)}; }
 
 fdds::ContentFilteredTopic* Node::filtered(const std::string& name, const ContentFilter& filter) {
   // One filtered topic per topic and expression: its name is announced to

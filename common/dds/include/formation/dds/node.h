@@ -77,7 +77,7 @@ inline StateTopic state_topic(int uav) { return {"uav" + std::to_string(uav) + "
 // A UAV's plan and prices of a round, one sample for all the UAVs it is for
 // (neighbour-only delivery, docs/distributed.md): "uav<from>/round", each
 // sample naming its recipients, each reader filtered at the writer to what
-// names its UAV (rounds_for).
+// names its UAV (addressed_to).
 inline RoundTopic round_topic(int from) { return {"uav" + std::to_string(from) + "/round", "stream_writer", "stream_reader"}; }
 inline ThreatTopic threat_topic() { return {"formation/threats", "latched_writer", "latched_reader"}; }
 inline CommandTopic command_topic() { return {"formation/commands", "latched_writer", "latched_reader"}; }
@@ -245,10 +245,8 @@ struct ContentFilter {
 // A state's recipients on the wire (UavState::recipients): ",3,7," for UAVs
 // 3 and 7, "*" for everyone (nullopt, or a list too long for the field).
 std::string recipients_text(const std::optional<std::set<int>>& to);
-// The filter of UAV `id`'s state readers: the states that name it.
-ContentFilter states_for(int id);
-// The filter of UAV `id`'s round readers: the rounds that name it.
-ContentFilter rounds_for(int id);
+// The filter of UAV `id`'s state and round readers: the samples that name it.
+ContentFilter addressed_to(int id);
 
 // kDefault: Fast DDS's builtin transports (shared memory and data sharing
 // between processes of one host, UDP otherwise). kUdp: UDPv4 only, data
