@@ -108,6 +108,87 @@ async function checkMap(page, name) {
   }
 }
 
+// The 3D view (scene3d.js) as drawn: what it put where (Scene3D.last),
+// read back against the WebGL canvas's own pixels.
+async function check3d(page, name) {
+  const at = async (step) => {
+    await page.locator('#step').fill(String(step));
+    await page.locator('#step').dispatchEvent('input');
+    return page.evaluate(() => {
+      const { scene } = window.FORMATION_PAGE;
+      const c = document.getElementById('scene3d');
+      const copy = document.createElement('canvas');
+      copy.width = c.width; copy.height = c.height;
+      const g = copy.getContext('2d');
+      g.drawImage(c, 0, 0);
+      const pixel = (x, y) => Array.from(g.getImageData(Math.round(x), Math.round(y), 1, 1).data.slice(0, 3));
+      const D = window.FORMATION_REPORT;
+      const data = g.getImageData(0, 0, c.width, c.height).data;
+      let inked = 0;
+      for (let i = 0; i < data.length; i += 4) if (Math.abs(data[i] - 247) + Math.abs(data[i + 1] - 249) + Math.abs(data[i + 2] - 252) > 30) ++inked;
+      return { last: scene.last, pixels: scene.last.uavs.map((u) => pixel(u.x, u.y)), inked: inked / (c.width * c.height),
+               colours: D.uavs.map((_, k) => FormationMap.uavColour(k)), ids: D.uavs.map((u) => u.id),
+               width: c.width, height: c.height };
+    });
+  };
+  const expected = (step) => page.evaluate((i) => {
+    const D = window.FORMATION_REPORT, t = D.t[i];
+    let version = D.threat_versions[0];
+    for (const v of D.threat_versions) if (v.from == null || v.from <= t + 1e-9) version = v;
+    const active = version.threats.filter((th) => th.appear <= t + 1e-9 && (th.disappear == null || t < th.disappear - 1e-9));
+    return { mountains: active.filter((th) => th.kind === 'mountain').length,
+             domes: active.filter((th) => th.kind !== 'mountain').length,
+             flown: D.uavs.map((_, c) => D.per_uav.x[c].slice(0, i + 1).filter((v) => v != null).length) };
+  }, step);
+  check(await page.evaluate(() => window.FORMATION_PAGE.scene !== null), `${name}: the 3D view is drawn (WebGL)`);
+  const K = await page.evaluate(() => window.FORMATION_REPORT.t.length);
+  const hex = (rgb) => '#' + rgb.map((v) => v.toString(16).padStart(2, '0')).join('');
+  const near = (rgb, colour) => {
+    const want = [1, 3, 5].map((k) => parseInt(colour.slice(k, k + 2), 16));
+    return rgb.every((v, k) => Math.abs(v - want[k]) <= 4);
+  };
+  for (const step of [Math.floor(K / 10), Math.floor(K / 2), K - 1]) {
+    const s = await at(step), want = await expected(step);
+    check(s.inked > 0.2, `${name}: 3D at step ${step}: ${(100 * s.inked).toFixed(1)} % of its pixels drawn`);
+    check(s.last.mountains === want.mountains && s.last.domes === want.domes,
+          `${name}: 3D at step ${step}: the active threats, ${s.last.mountains} mountains and ${s.last.domes} domes ` +
+          `(${want.mountains} and ${want.domes} active)`);
+    check(s.last.tracks.every((n, c) => n === want.flown[c]),
+          `${name}: 3D at step ${step}: each track drawn up to the step (${s.last.tracks.join(' ')} points)`);
+    // Each UAV's marker (drawn over everything) is its colour at its
+    // projected centre, unless another marker covers it.
+    let seen = 0;
+    s.last.uavs.forEach((u, k) => {
+      const inside = u.visible && u.x >= 0 && u.y >= 0 && u.x < s.width && u.y < s.height;
+      const covered = s.last.uavs.some((v, j) => j > k && Math.hypot(v.x - u.x, v.y - u.y) < 11);
+      if (!inside || covered) return;
+      const alive = near(s.pixels[k], s.colours[u.index]) || near(s.pixels[k], '#bbbbbb');
+      check(alive, `${name}: 3D at step ${step}: UAV ${s.ids[u.index]}'s marker in its colour (${hex(s.pixels[k])} vs ${s.colours[u.index]})`);
+      ++seen;
+    });
+    check(seen >= Math.min(3, s.last.uavs.length), `${name}: 3D at step ${step}: ${seen} markers read back`);
+    await page.locator('#scene3d').screenshot({ path: path.join(shots, `report-${name}-3d-${step}.png`) });
+  }
+  // A drag orbits, the wheel zooms, a double click returns.
+  const box = await page.locator('#scene3d').boundingBox();
+  const before = await at(K - 1);
+  await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+  await page.mouse.down();
+  await page.mouse.move(box.x + box.width / 2 + 120, box.y + box.height / 2, { steps: 4 });
+  await page.mouse.up();
+  const turned = await at(K - 1);
+  check(Math.abs(turned.last.azimuth - before.last.azimuth) > 0.5 &&
+        turned.last.uavs.some((u, k) => Math.hypot(u.x - before.last.uavs[k].x, u.y - before.last.uavs[k].y) > 20),
+        `${name}: 3D: a drag orbits the view (azimuth ${before.last.azimuth.toFixed(2)} -> ${turned.last.azimuth.toFixed(2)})`);
+  for (let k = 0; k < 4; ++k) await page.mouse.wheel(0, -100);
+  const zoomed = await at(K - 1);
+  check(zoomed.last.distance < 0.7 * turned.last.distance, `${name}: 3D: the wheel zooms in (${turned.last.distance.toFixed(0)} m -> ${zoomed.last.distance.toFixed(0)} m)`);
+  await page.mouse.dblclick(box.x + box.width / 2, box.y + box.height / 2);
+  const home = await at(K - 1);
+  check(Math.abs(home.last.distance - before.last.distance) < 1e-6 * before.last.distance &&
+        Math.abs(home.last.azimuth - before.last.azimuth) < 1e-9, `${name}: 3D: a double click shows the whole mission again`);
+}
+
 async function checkReport(browser, dir, name, uavs) {
   const { context, page, problems } = await watchedPage(browser, null);
   await page.goto('file://' + path.join(dir, 'report.html'));
@@ -129,6 +210,7 @@ async function checkReport(browser, dir, name, uavs) {
   check((await page.locator('#stepLabel').textContent()).startsWith('t = 10.0'), `${name}: the slider shows t = 10 s`);
   fs.mkdirSync(shots, { recursive: true });
   await checkMap(page, name);
+  await check3d(page, name);
   await page.screenshot({ path: path.join(shots, `report-${name}.png`), fullPage: true });
   check(problems.length === 0, `${name}: no error and no network request (${problems.join('; ') || 'none'})`);
   await context.close();

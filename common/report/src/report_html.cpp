@@ -45,6 +45,7 @@ std::string report_html(const nlohmann::json& data) {
   // The data last: its text may contain the other marks.
   replace(page, "//@UPLOT_JS@", assets::kUplotJs);
   replace(page, "//@MAP_JS@", assets::kMapJs);
+  replace(page, "//@SCENE3D_JS@", assets::kScene3dJs);
   replace(page, "//@REPORT_JS@", assets::kReportJs);
   replace(page, "/*@DATA@*/", script_safe(data.dump()));
   return page;

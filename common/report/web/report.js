@@ -53,6 +53,27 @@
     return version.threats.filter((th) => th.appear <= t + 1e-9 && (th.disappear == null || t < th.disappear - 1e-9));
   };
   const at = (c, i) => [D.per_uav.x[c][i], D.per_uav.y[c][i]];
+  // ---- the 3D view (scene3d.js): heights exaggerated, said in its legend ----
+  const EXAGGERATION = 2;
+  let scene = null;
+  try {
+    const all = [];
+    for (const v of D.threat_versions) all.push(...v.threats);
+    scene = new FormationScene3D.Scene3D($('scene3d'), {
+      uavs: D.uavs.map((u, c) => ({ id: u.id, colour: colour(c) })),
+      threats: all,
+      tracks: D.uavs.map((u, c) => D.t.map((_, i) => (D.per_uav.x[c][i] == null ? null
+        : [D.per_uav.x[c][i], D.per_uav.y[c][i], D.per_uav.z[c][i]]))),
+    }, EXAGGERATION);
+    $('legend3d').textContent = `Heights ×${EXAGGERATION}. Drag: orbit, wheel: zoom, double click: whole mission. ` +
+      'Brown: mountains (the footprint prism the model flies over), red: radar range, maroon: missile range, ' +
+      'lines: the tracks flown so far, in each UAV\'s colour.';
+  } catch (e) {
+    // No WebGL (a browser without a GPU or software renderer): the rest of the page stands.
+    scene = null;
+    $('scene3d').style.display = 'none';
+    $('legend3d').textContent = '3D view unavailable: ' + e.message;
+  }
   const slider = $('step');
   slider.max = K - 1;
   let current = K - 1;
@@ -88,6 +109,9 @@
     });
     map.draw({ threats: threatsAt(t), sectors: D.sectors[i], tracks, uavs, links, markers,
                caption: `t = ${t.toFixed(1)} s   step ${i + 1} of ${K}` });
+    if (scene) scene.draw(i, threatsAt(t), D.uavs.map((u, c) => D.per_uav.x[c][i] == null ? null
+      : { index: c, x: D.per_uav.x[c][i], y: D.per_uav.y[c][i], z: D.per_uav.z[c][i], alive: D.per_uav.role[c][i] >= 0 })
+      .filter(Boolean));
     $('stepLabel').textContent = `t = ${t.toFixed(1)} s`;
     for (const u of charts) u.setCursor({ left: u.valToPos(t, 'x'), top: 10 }, false);
   };
@@ -102,6 +126,7 @@
   };
   slider.oninput = () => drawStep(Number(slider.value));
   map.redraw = () => drawStep(current);
+  if (scene) scene.redraw = () => drawStep(current);
   const follow = $('follow');
   follow.innerHTML = '<option value="">follow: none</option>' +
     D.uavs.map((u, c) => `<option value="${u.id}" style="color:${colour(c)}">follow UAV ${u.id}</option>`).join('');
@@ -205,6 +230,6 @@
   drawStep(K - 1);
   slider.value = K - 1;
   // For the headless tests: the map (what it drew where) and the charts.
-  window.FORMATION_PAGE = { map, charts, drawStep };
+  window.FORMATION_PAGE = { map, scene, charts, drawStep };
   document.body.dataset.ready = 'true';
 })();
