@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# Installs the front-end packages of common/report/web/package.json (uPlot,
-# bundled into report.html and the dashboard at build time; playwright-core,
-# which drives Debian's chromium in the dashboard test) from the npm registry,
+# Installs the front-end packages of common/report/web/package.json (uPlot
+# and three.js, bundled into report.html and the dashboard at build time with
+# esbuild; @mcap/core and @foxglove/schemas, which write run.mcap; the test
+# packages, playwright-core among them, which drives Debian's chromium in the
+# page tests) from the npm registry,
 # exactly as package-lock.json pins them, into build-web/node_modules: never
 # into the source tree. Idempotent: nothing happens while the installed lock
 # matches. --runtime: the dependencies only (npm ci --omit=dev: what the
