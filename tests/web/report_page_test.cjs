@@ -65,6 +65,14 @@ async function checkMap(page, name) {
     }
   check(boxes.length >= Math.min(ids.length, 6) && overlaps === 0,
         `${name}: ${boxes.length} labels, none over another (${overlaps} overlaps)`);
+  // Every active threat is named, through the same placer.
+  const active = await page.evaluate(() => {
+    const D = window.FORMATION_REPORT, t = D.t[10];
+    return D.threat_versions[0].threats.filter((th) => th.appear <= t + 1e-9 && (th.disappear == null || t < th.disappear - 1e-9))
+      .map((th) => th.id);
+  });
+  const named = boxes.filter((b) => b.threat).map((b) => b.text.split(' ')[0]);
+  check(active.every((id) => named.includes(id)), `${name}: every active threat named on the map (${named.join(', ')})`);
   // The wheel zooms in about the pointer; a double click fits again.
   const box = await page.locator('#map').boundingBox();
   await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);

@@ -115,9 +115,11 @@ const FormationMap = (() => {
       const T = this.transform();
       this.last = { uavs: [], labels: [], ticks: [], markers: [] };
       this.drawGrid(g, T);
-      for (const th of frame.threats || []) if (th.kind === 'mountain') this.drawMountain(g, T, th);
+      // Threat names go through the label placer below, as the others do.
+      const siteLabels = [];
+      for (const th of frame.threats || []) if (th.kind === 'mountain') siteLabels.push(this.drawMountain(g, T, th));
       for (const s of frame.sectors || []) this.drawSector(g, T, s);
-      for (const th of frame.threats || []) if (th.kind !== 'mountain') this.drawSite(g, T, th);
+      for (const th of frame.threats || []) if (th.kind !== 'mountain') siteLabels.push(this.drawSite(g, T, th));
       for (const tr of frame.tracks || []) {
         g.strokeStyle = tr.colour || '#444';
         g.globalAlpha = tr.faded ? 0.25 : 0.8;
@@ -143,7 +145,7 @@ const FormationMap = (() => {
       }
       g.setLineDash([]);
       // Labels placed where they overlap no other label nor marker.
-      const boxes = [];
+      const boxes = siteLabels.filter((l) => l.box).map((l) => l.box);
       const free = (b) => b.x0 >= 0 && b.y0 >= 0 && b.x1 <= c.width && b.y1 <= c.height &&
                           boxes.every((o) => b.x1 <= o.x0 || b.x0 >= o.x1 || b.y1 <= o.y0 || b.y0 >= o.y1);
       const place = (text, x, y, font) => {
@@ -185,6 +187,15 @@ const FormationMap = (() => {
         g.fillStyle = MARKER_COLOURS[m.kind] || '#000';
         g.fillText(m.label, at[0], at[1]);
         this.last.labels.push(Object.assign({ text: m.label }, at[2]));
+      }
+      // Threat names after the events' labels, before the UAVs' (which
+      // move, and find another place from step to step).
+      for (const l of siteLabels) {
+        const at = place(l.text, l.x, l.y, '11px sans-serif');
+        if (!at) continue;
+        g.fillStyle = l.colour;
+        g.fillText(l.text, at[0], at[1]);
+        this.last.labels.push(Object.assign({ text: l.text, threat: true }, at[2]));
       }
       for (const u of frame.uavs || []) {
         const at = place(String(u.id), T.px(u.x), T.py(u.y), '11px sans-serif');
@@ -258,9 +269,8 @@ const FormationMap = (() => {
       g.closePath();
       g.fill();
       g.stroke();
-      g.fillStyle = '#3d2d18';
-      g.font = '11px sans-serif';
-      g.fillText(th.id + ' ' + Math.round(th.height) + ' m', T.px(th.x) - 20, T.py(th.y));
+      // Its name and height, placed by draw() about the footprint's centre.
+      return { text: th.id + ' ' + Math.round(th.height) + ' m', x: T.px(th.x), y: T.py(th.y), colour: '#3d2d18' };
     }
 
     drawSite(g, T, th) {
@@ -281,9 +291,10 @@ const FormationMap = (() => {
       }
       g.setLineDash([]);
       g.fillStyle = g.strokeStyle;
-      g.fillRect(T.px(th.x) - 4, T.py(th.y) - 4, 8, 8);
-      g.font = '11px sans-serif';
-      g.fillText(th.id, T.px(th.x) + 6, T.py(th.y) + 12);
+      const x = T.px(th.x), y = T.py(th.y);
+      g.fillRect(x - 4, y - 4, 8, 8);
+      // Its name, placed by draw() about the site; the site's square is kept clear.
+      return { text: th.id, x, y, colour: g.strokeStyle, box: { x0: x - 5, y0: y - 5, x1: x + 5, y1: y + 5 } };
     }
 
     // s: [jammer, threat, site x, site y, bearing, half angle, inner, outer]
