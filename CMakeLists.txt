@@ -37,7 +37,7 @@ add_subdirectory(tools)
 # <prefix>/share/uav_formation/dds (common/dds/qos_file.h), never in the source tree.
 include(GNUInstallDirs)
 install(TARGETS uav_agent ground_station formation_reference formation_report_tool formation_scenario
-                formation_compare formation_rounds
+                formation_compare formation_rounds formation_record
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(PROGRAMS deploy/run-local.sh DESTINATION ${CMAKE_INSTALL_BINDIR} RENAME formation-run-local)
 install(PROGRAMS deploy/shm-clean.sh DESTINATION ${CMAKE_INSTALL_BINDIR} RENAME formation-shm-clean)

@@ -296,6 +296,11 @@ if(FORMATION_BUILD_TESTS)
   add_test(NAME mcap_recording
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/recording/mcap_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(mcap_recording PROPERTIES LABELS "integration" RUN_SERIAL TRUE TIMEOUT 180)
+  # A mission recorded live from DDS (docs/recording.md, "Recorded live"),
+  # in lockstep and under DDS Security with the observer identity.
+  add_test(NAME mcap_live_recording
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/recording/live_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(mcap_live_recording PROPERTIES LABELS "integration" RUN_SERIAL TRUE TIMEOUT 240)
 endif()
 
 if(FORMATION_BUILD_TESTS)

@@ -25,3 +25,9 @@ target_link_libraries(formation_rounds PRIVATE formation::sim formation::model C
 add_executable(formation_report_tool formation_report.cpp)
 set_target_properties(formation_report_tool PROPERTIES OUTPUT_NAME formation_report)
 target_link_libraries(formation_report_tool PRIVATE formation::report CLI11::CLI11 formation::log formation::compiler_options)
+
+# A mission recorded live from DDS (docs/recording.md): JSON lines that
+# tools/mcap/record-mcap.cjs makes into an MCAP recording.
+add_executable(formation_record formation_record.cpp)
+target_link_libraries(formation_record PRIVATE formation::dds formation::model CLI11::CLI11 formation::log
+                      formation::compiler_options)

@@ -17,12 +17,12 @@ add_custom_command(
   COMMENT "fastddsgen idl/formation.idl"
   VERBATIM)
 
-add_library(formation_dds STATIC src/node.cpp src/domain_ports.cpp src/conversions.cpp src/qos_file.cpp src/security.cpp src/command_line.cpp src/naming.cpp ${_gen}/formation.cxx ${_gen}/formationPubSubTypes.cxx)
+add_library(formation_dds STATIC src/node.cpp src/domain_ports.cpp src/conversions.cpp src/qos_file.cpp src/security.cpp src/command_line.cpp src/naming.cpp src/sample_json.cpp ${_gen}/formation.cxx ${_gen}/formationPubSubTypes.cxx)
 add_library(formation::dds ALIAS formation_dds)
 target_include_directories(formation_dds PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${_gen}>)
-target_link_libraries(formation_dds PUBLIC formation::model formation::planning fastrtps fastcdr PRIVATE OpenSSL::Crypto formation::log formation::compiler_options)
+target_link_libraries(formation_dds PUBLIC formation::model formation::planning fastrtps fastcdr nlohmann_json::nlohmann_json PRIVATE OpenSSL::Crypto formation::log formation::compiler_options)
 # The generated code is not ours: no extra warnings on it.
 set_source_files_properties(${_gen}/formation.cxx ${_gen}/formationPubSubTypes.cxx
   PROPERTIES COMPILE_OPTIONS "-w")
