@@ -103,6 +103,7 @@ int main(int argc, char** argv) {
   app.add_option("--identity", identity, "under --security: the keystore identity to read with")
       ->capture_default_str();
   fd::add_participant_options(app, participant, "samples of another mission are not recorded (counted)");
+  app.footer("The recorder talks UDPv4 unless --transport default is given (docs/recording.md, \"Recorded live\").");
   formation::log::add_log_level_option(app, log_level);
   formation::log::add_version_flag(app);
   try {

@@ -11,7 +11,7 @@ trap 'rm -rf "$work"' EXIT
 prefix="$work/prefix"
 cmake --install "$build" --prefix "$prefix" > "$work/install.log"
 fail() { echo "FAILED: $*" >&2; exit 1; }
-for p in uav_agent ground_station formation_reference formation_report formation_scenario formation_compare formation_rounds; do
+for p in uav_agent ground_station formation_reference formation_report formation_scenario formation_compare formation_rounds formation_record; do
   [ -x "$prefix/bin/$p" ] || fail "$p not installed"
   v=$("$prefix/bin/$p" --version) || fail "$p --version exited $?"
   [[ "$v" =~ ^uav_formation\ [0-9]+\.[0-9]+\.[0-9]+$ ]] || fail "$p --version printed '$v'"
