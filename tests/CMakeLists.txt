@@ -182,6 +182,13 @@ if(FORMATION_BUILD_TESTS)
     PROPERTIES LABELS "faults" TIMEOUT 240)
   gtest_discover_tests(fault_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "NetnsHosts.*" TEST_PREFIX "root:"
     PROPERTIES LABELS "netns" TIMEOUT 240)
+  # docs/deployment.md's multi-machine example, as the page writes it, on
+  # namespace hosts at its addresses.
+  add_test(NAME root:DocumentedMultiHostExampleFlies
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/launchers/documented_multi_host_test.sh ${PROJECT_SOURCE_DIR}
+                   ${PROJECT_BINARY_DIR})
+  set_tests_properties(root:DocumentedMultiHostExampleFlies PROPERTIES LABELS "netns" TIMEOUT 240
+                       SKIP_RETURN_CODE 77)
 endif()
 
 if(FORMATION_BUILD_TESTS)
