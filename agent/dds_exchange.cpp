@@ -7,13 +7,17 @@
 namespace formation::agent {
 
 DdsExchange::DdsExchange(dds::Node& node, Mailbox& mail, const model::Scenario& scenario, int self,
-                         Deadline deadline, Clock::duration silence)
-    : mail_(mail), s_(scenario), self_(self), deadline_(std::move(deadline)), silence_(silence) {
+                         Deadline deadline, Clock::duration silence, SharedInbox* inbox)
+    : mail_(mail), s_(scenario), self_(self), deadline_(std::move(deadline)), silence_(silence), inbox_(inbox) {
   state_w_ = node.writer(dds::state_topic(self));
   // Plans and prices of a round in one sample on this UAV's round topic,
   // naming its receivers (neighbour-only delivery): one writer, and a
   // reader per possible sender filtered to what names this UAV.
   round_w_ = node.writer(dds::round_topic(self));
+  if (inbox_) {
+    inbox_->attach(self, mail_);
+    return;
+  }
   // The callbacks run on DDS threads until the node is gone, after this
   // exchange: they touch only the mailbox, which outlives the node.
   const int K = s_.time.horizon;
@@ -181,12 +185,34 @@ std::map<int, planning::RoundInputs> DdsExchange::rounds(const std::set<int>& fr
   return out;
 }
 
+std::set<dds::ParticipantKey> DdsExchange::writers_of(int sender) const {
+  if (inbox_) return inbox_->writers_of(sender);
+  const auto s = state_from_.find(sender);
+  const auto r = round_from_.find(sender);
+  if (s == state_from_.end() || r == round_from_.end()) return {};
+  return dds::writers_of_both(*s->second, *r->second);
+}
+
 int DdsExchange::peers_matched() const {
-  // Every peer's round reader matches this UAV's one round writer: matched
-  // peers cannot be more than its matches.
+  // By participant, not by count: the agents of one process share their
+  // readers (SharedInbox), so a writer's count of matched readers is not
+  // its count of peers.
+  const auto state_readers = state_w_->reader_participants(), round_readers = round_w_->reader_participants();
   int matched = 0;
-  for (const auto& [peer, r] : round_from_) matched += r->matched() >= 1 && state_from_.at(peer)->matched() >= 1;
-  return std::min(matched, round_w_->matched());
+  for (const auto& uav : s_.uavs) {
+    if (uav.id == self_) continue;
+    for (const auto& p : writers_of(uav.id))
+      if (state_readers.count(p) && round_readers.count(p)) {
+        ++matched;
+        break;
+      }
+  }
+  return matched;
+}
+
+bool DdsExchange::state_read_by(const std::set<dds::ParticipantKey>& participants) const {
+  const auto readers = state_w_->reader_participants();
+  return std::any_of(participants.begin(), participants.end(), [&](const auto& p) { return readers.count(p) > 0; });
 }
 
 int DdsExchange::samples_of_step(int sender, int step) {

@@ -19,6 +19,7 @@
 #include "formation/model/scenario.h"
 #include "formation/planning/exchange.h"
 #include "mailbox.h"
+#include "shared_inbox.h"
 
 namespace formation::agent {
 
@@ -39,8 +40,10 @@ class DdsExchange final : public planning::Exchange {
   // The writers and readers of UAV `self` on `node`, all made now so that
   // none is still being discovered mid-mission. `silence`: a UAV none of
   // whose samples arrived for this long is silent.
+  // With `inbox`, the process's shared readers deliver to `mail`
+  // (uav_agent --ids), and this exchange makes none of its own.
   DdsExchange(dds::Node& node, Mailbox& mail, const model::Scenario& scenario, int self, Deadline deadline,
-              Clock::duration silence);
+              Clock::duration silence, SharedInbox* inbox = nullptr);
 
   void send_state(const planning::StateMessage& state, const model::Control& applied,
                   const std::optional<std::set<int>>& to) override;
@@ -58,10 +61,11 @@ class DdsExchange final : public planning::Exchange {
   // history). Returns how many.
   int send_reports_again(int first);
   // Discovery: the peers all of whose endpoints with this UAV matched both
-  // ways (its state reader, the round topics each way), and the readers
-  // of this UAV's state (the ground station's among them).
+  // ways: one participant writes the peer's state and rounds to this UAV's
+  // readers and reads this UAV's state and rounds.
   int peers_matched() const;
-  int state_readers() const { return state_w_->matched(); }
+  // Whether one of `participants` (the ground station's) reads this UAV's state.
+  bool state_read_by(const std::set<dds::ParticipantKey>& participants) const;
 
   // Samples of `step` that arrived from `sender` (lost to the radio or not).
   int samples_of_step(int sender, int step);
@@ -81,6 +85,8 @@ class DdsExchange final : public planning::Exchange {
   void write(W& writer, const S& sample);
   bool delivered(const std::map<int, Heard>& heard, int id, planning::Awaited what, planning::Stamp at) const;
   bool silent_in(const std::map<int, Heard>& heard, int id) const;
+  // The participants writing both of `sender`'s topics to this UAV's readers.
+  std::set<dds::ParticipantKey> writers_of(int sender) const;
 
   Mailbox& mail_;
   const model::Scenario& s_;
@@ -90,7 +96,8 @@ class DdsExchange final : public planning::Exchange {
   Decorate decorate_;
   std::unique_ptr<dds::Writer<msg::UavState>> state_w_;
   std::unique_ptr<dds::Writer<msg::RoundData>> round_w_;
-  std::map<int, dds::Reader<msg::RoundData>*> round_from_;                // by sender
+  SharedInbox* inbox_ = nullptr;
+  std::map<int, dds::Reader<msg::RoundData>*> round_from_;                // by sender (none with an inbox)
   std::map<int, dds::Reader<msg::UavState>*> state_from_;                 // by sender
   std::set<int> late_;
   std::map<int, msg::UavState> reports_;  // every report sent, by step

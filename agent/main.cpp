@@ -144,12 +144,16 @@ int host(const formation::model::Scenario& scenario, const Options& base, const 
   std::vector<std::unique_ptr<UavAgent>> agents;
   auto node = std::make_unique<formation::dds::Node>(name, base.qos, base.domain, base.mission, base.transport,
                                                      std::nullopt, base.naming);
+  // One state and one round reader per UAV for the whole process, not per
+  // agent: endpoints and the samples taken fall by the agents it hosts.
+  formation::agent::SharedInbox inbox(*node, scenario, ids);
   for (size_t i = 0; i < ids.size(); ++i) {
     Options o = base;
     o.id = ids[i];
     o.reports_node_counters = i == 0;
-    agents.push_back(std::make_unique<UavAgent>(scenario, o, g_interrupted, *node));
+    agents.push_back(std::make_unique<UavAgent>(scenario, o, g_interrupted, *node, inbox));
   }
+  inbox.open();
   std::vector<int> codes(ids.size(), 0);
   std::vector<std::thread> threads;
   for (size_t i = 0; i < ids.size(); ++i)

@@ -17,14 +17,14 @@ UavAgent::UavAgent(const model::Scenario& scenario, const Options& options, cons
                std::make_unique<formation::dds::Node>("uav" + std::to_string(options.id), options.qos, options.domain,
                                                       options.mission, options.transport, options.security,
                                                       options.naming),
-               nullptr) {}
+               nullptr, nullptr) {}
 
 UavAgent::UavAgent(const model::Scenario& scenario, const Options& options, const std::atomic<bool>& interrupted,
-                   formation::dds::Node& node)
-    : UavAgent(scenario, options, interrupted, std::unique_ptr<formation::dds::Node>(), &node) {}
+                   formation::dds::Node& node, SharedInbox& inbox)
+    : UavAgent(scenario, options, interrupted, std::unique_ptr<formation::dds::Node>(), &node, &inbox) {}
 
 UavAgent::UavAgent(const model::Scenario& scenario, const Options& options, const std::atomic<bool>& interrupted,
-                   std::unique_ptr<formation::dds::Node> own, formation::dds::Node* shared)
+                   std::unique_ptr<formation::dds::Node> own, formation::dds::Node* shared, SharedInbox* inbox)
     : s_(scenario), opt_(options), interrupted_(interrupted), radio_(scenario.safety.comm_range, scenario.links.loss, scenario.links.seed),
       own_node_(std::move(own)), node_(shared ? *shared : *own_node_),
       planner_(scenario, options.id, planner_settings(scenario)) {
@@ -33,7 +33,7 @@ UavAgent::UavAgent(const model::Scenario& scenario, const Options& options, cons
   for (const auto& pair : s_.links.pairs) radio_.set_loss(pair.a, pair.b, pair.loss);
   node_.set_minimum_deadline(3.0 * s_.time.dt);
   exchange_ = std::make_unique<DdsExchange>(
-      node_, mail_, s_, id, [this](int step, int round) { return round_deadline(step, round); }, silence());
+      node_, mail_, s_, id, [this](int step, int round) { return round_deadline(step, round); }, silence(), inbox);
   exchange_->decorate_states([this](msg::UavState& m) { fill_report(m); });
   runner_ = std::make_unique<planning::StepRunner>(planner_, *exchange_, radio_);
   threat_reader_ = node_.reader(formation::dds::threat_topic(), [this](const msg::Threat& m) { on_threat(m); });
@@ -213,8 +213,12 @@ UavAgent::Joined UavAgent::wait_for_peers() {
     // 45 24-UAV lockstep runs: the runs parted from the swarm's at step 0,
     // and in the one that named it, the late agent was the last to join,
     // its hello sent the moment its own endpoints matched.
-    if (command_reader_->matched() < 1 || threat_reader_->matched() < 1) --matched;
-    return std::min(matched, exchange_->state_readers());
+    // And the station reads this UAV's state (the station: the participant
+    // that writes the commands).
+    if (command_reader_->matched() < 1 || threat_reader_->matched() < 1 ||
+        !exchange_->state_read_by(command_reader_->writer_participants()))
+      --matched;
+    return matched;
   };
   bool all_participants = false;
   const auto say_participants = [&] {

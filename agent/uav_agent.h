@@ -64,7 +64,7 @@ class UavAgent {
   // (simulation: uav_agent --ids). `node` outlives the agent's readers'
   // callbacks: delete it before the agent.
   UavAgent(const model::Scenario& scenario, const Options& options, const std::atomic<bool>& interrupted,
-           formation::dds::Node& node);
+           formation::dds::Node& node, SharedInbox& inbox);
 
   // run()'s code for "join again with a new participant" (see wait_for_peers).
   static constexpr int kJoinAgain = -1;
@@ -73,7 +73,7 @@ class UavAgent {
 
  private:
   UavAgent(const model::Scenario& scenario, const Options& options, const std::atomic<bool>& interrupted,
-           std::unique_ptr<formation::dds::Node> own, formation::dds::Node* shared);
+           std::unique_ptr<formation::dds::Node> own, formation::dds::Node* shared, SharedInbox* inbox);
   static planning::PlannerSettings planner_settings(const model::Scenario& s);
 
   // This machine's system clock (shifted by --clock-offset-ms, the fault

@@ -54,14 +54,16 @@ fs::path commands_file(const std::string& name, const std::string& text) {
 // Bad input to the launcher and the two programs: exit code 2, a message,
 // and nothing written.
 // A formation too large to discover quickly on one host is said before the
-// wait, with how long the launcher will wait (here cut to 2 s: the station
-// then names how many agents appeared).
+// wait, with how long the launcher will wait (here cut to 2 s, with one
+// process per agent, whose 31 participants take longer than that to
+// discover each other: the station then names how many agents appeared).
 TEST(DistributedMission, ALargeFormationIsToldBeforeTheWaitWhyItTakesLong) {
   const fs::path file = kWork / "thirty.yaml", out = kWork / "thirty", log = kWork / "thirty.log";
   ASSERT_EQ(shell(std::string(FORMATION_BUILD_DIR) + "/tools/formation_scenario --uavs 30 --duration 5 --out " +
                   file.string() + " > /dev/null 2>&1"),
             0);
-  EXPECT_NE(shell(run_local(file, out, "--join-timeout-s 2") + " > " + log.string() + " 2>&1"), 0);
+  EXPECT_NE(shell(run_local(file, out, "--join-timeout-s 2 --agents-per-process 1") + " > " + log.string() + " 2>&1"),
+            0);
   const std::string text = file_text(log);
   const size_t said = text.find("run-local: 30 agents on one host: DDS discovery takes long at this size");
   ASSERT_NE(said, std::string::npos) << text;

@@ -217,8 +217,15 @@ namespace {
 // key: only that prefix is read, not the plan and the prices.
 class RecipientsFilter final : public fdds::IContentFilter {
  public:
-  RecipientsFilter(const fdds::TopicDataType* type, const std::string& id, bool round)
-      : type_(type), needle_("," + id + ","), round_(round) {}
+  // `ids`: one id, or several separated by commas (the agents one process
+  // hosts share a reader: a sample naming any of them passes).
+  RecipientsFilter(const fdds::TopicDataType* type, const std::string& ids, bool round) : type_(type), round_(round) {
+    for (size_t at = 0; at <= ids.size();) {
+      const size_t comma = std::min(ids.find(',', at), ids.size());
+      needles_.push_back(std::string(",").append(ids, at, comma - at).append(","));
+      at = comma + 1;
+    }
+  }
   bool evaluate(const SerializedPayload& payload, const FilterSampleInfo&, const GUID_t&) const override {
     std::string recipients;
     try {
@@ -240,12 +247,15 @@ class RecipientsFilter final : public fdds::IContentFilter {
     } catch (const std::exception&) {
       return true;
     }
-    return recipients == "*" || recipients.find(needle_) != std::string::npos;
+    if (recipients == "*") return true;
+    for (const auto& needle : needles_)
+      if (recipients.find(needle) != std::string::npos) return true;
+    return false;
   }
 
  private:
   const fdds::TopicDataType* type_;
-  std::string needle_;
+  std::vector<std::string> needles_;
   bool round_;
 };
 
@@ -255,8 +265,15 @@ class RecipientsFilterFactory final : public fdds::IContentFilterFactory {
                                      const char* expression, const ParameterSeq&,
                                      fdds::IContentFilter*& filter) override {
     const std::string id = expression ? expression : "";
-    const bool numeric = !id.empty() && id.size() <= 10 &&
-                         std::all_of(id.begin(), id.end(), [](unsigned char c) { return std::isdigit(c); });
+    // One id, or ids separated by single commas, each of 1 to 10 digits.
+    bool numeric = !id.empty() && id.size() <= 4096 && id.front() != ',' && id.back() != ',' &&
+                   id.find(",,") == std::string::npos &&
+                   std::all_of(id.begin(), id.end(), [](unsigned char c) { return std::isdigit(c) || c == ','; });
+    for (size_t at = 0; numeric && at < id.size();) {
+      const size_t comma = std::min(id.find(',', at), id.size());
+      numeric = comma - at <= 10;
+      at = comma + 1;
+    }
     const auto is = [type_name](const std::string& name) {
       return type_name && (type_name == wire_type_name(name, Naming::kFormation) ||
                            type_name == wire_type_name(name, Naming::kRos2));
@@ -289,6 +306,18 @@ std::string recipients_text(const std::optional<std::set<int>>& to) {
 }
 
 ContentFilter addressed_to(int id) { return {kRecipientsFilter, std::to_string(id)}; }
+
+ContentFilter addressed_to(const std::set<int>& ids) {
+  std::string expression;
+  for (int id : ids) expression += (expression.empty() ? "" : ",") + std::to_string(id);
+  return {kRecipientsFilter, expression};
+}
+
+ParticipantKey participant_of(const fdds::InstanceHandle_t& endpoint) {
+  eprosima::fastrtps::rtps::GUID_t guid;
+  eprosima::fastrtps::rtps::iHandle2GUID(guid, endpoint);
+  return guid.guidPrefix;
+}
 
 fdds::ContentFilteredTopic* Node::filtered(const std::string& name, const ContentFilter& filter) {
   // One filtered topic per topic and expression: its name is announced to

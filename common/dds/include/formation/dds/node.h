@@ -6,6 +6,7 @@
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
@@ -105,10 +106,46 @@ MissionId mission_of_file(const std::string& path);  // of its bytes (0 bytes if
 // its scenario; nullopt for text that is not 1 to 16 hex digits.
 std::optional<MissionId> mission_option(const std::string& text, const std::string& scenario_path);
 
+// A participant, as the GUID prefix its endpoints share.
+using ParticipantKey = eprosima::fastrtps::rtps::GuidPrefix_t;
+ParticipantKey participant_of(const fdds::InstanceHandle_t& endpoint);
+
+// The participants of the endpoints matched with one of ours, kept as the
+// matched-status callbacks report them (Fast DDS 2.9 has no
+// get_matched_subscriptions): who reads a writer, or writes to a reader.
+// The callbacks come on DDS threads.
+class MatchedParticipants {
+ public:
+  void update(const fdds::InstanceHandle_t& endpoint, int change) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (change > 0) endpoints_.insert(endpoint);
+    else if (change < 0) endpoints_.erase(endpoint);
+  }
+  std::set<ParticipantKey> participants() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::set<ParticipantKey> out;
+    for (const auto& e : endpoints_) out.insert(participant_of(e));
+    return out;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::set<fdds::InstanceHandle_t> endpoints_;
+};
+
+class WriterMatches final : public fdds::DataWriterListener {
+ public:
+  void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& status) override {
+    matched.update(status.last_subscription_handle, status.current_count_change);
+  }
+  MatchedParticipants matched;
+};
+
 template <class T>
 class Writer {
  public:
-  Writer(fdds::DataWriter* writer, MissionId mission) : writer_(writer), type_(writer->get_type()), mission_(mission) {}
+  Writer(fdds::DataWriter* writer, MissionId mission, const WriterMatches* matches = nullptr)
+      : writer_(writer), type_(writer->get_type()), mission_(mission), matches_(matches) {}
   bool write(const T& sample) {
     T stamped = sample;
     stamped.mission(mission_);
@@ -125,11 +162,16 @@ class Writer {
     writer_->get_publication_matched_status(status);
     return status.current_count;
   }
+  // The participants whose readers this writer matched.
+  std::set<ParticipantKey> reader_participants() const {
+    return matches_ ? matches_->matched.participants() : std::set<ParticipantKey>{};
+  }
 
  private:
   fdds::DataWriter* writer_;
   fdds::TypeSupport type_;  // held once: get_type() copies it
   MissionId mission_;
+  const WriterMatches* matches_;
   unsigned long long bytes_ = 0;
 };
 
@@ -161,6 +203,11 @@ class Reader : public fdds::DataReaderListener {
       on_sample_(sample);
     }
   }
+  void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& status) override {
+    matches_.update(status.last_publication_handle, status.current_count_change);
+  }
+  // The participants whose writers this reader matched.
+  std::set<ParticipantKey> writer_participants() const { return matches_.participants(); }
   void on_requested_deadline_missed(fdds::DataReader*, const fdds::RequestedDeadlineMissedStatus& status) override {
     deadline_misses_ = status.total_count;
   }
@@ -229,7 +276,19 @@ class Reader : public fdds::DataReaderListener {
   std::atomic<std::chrono::steady_clock::rep> lapsed_at_{0};  // steady clock, when the count last fell to 0
   std::atomic<int> deadline_misses_{0};
   std::atomic<bool> retired_{false};
+  MatchedParticipants matches_;
 };
+
+// The participants whose writers both readers matched (a UAV's state and
+// round writers are on one participant).
+template <class A, class B>
+std::set<ParticipantKey> writers_of_both(const Reader<A>& a, const Reader<B>& b) {
+  const auto x = a.writer_participants(), y = b.writer_participants();
+  std::set<ParticipantKey> both;
+  for (const auto& p : x)
+    if (y.count(p)) both.insert(p);
+  return both;
+}
 
 // A reader's content filter: a filter class registered by every Node and its
 // expression. Fast DDS evaluates it at the writer, so a
@@ -247,6 +306,9 @@ struct ContentFilter {
 std::string recipients_text(const std::optional<std::set<int>>& to);
 // The filter of UAV `id`'s state and round readers: the samples that name it.
 ContentFilter addressed_to(int id);
+// Of a reader that several UAVs share (the agents one process hosts): the
+// samples that name any of them.
+ContentFilter addressed_to(const std::set<int>& ids);
 
 // kDefault: Fast DDS's builtin transports (shared memory and data sharing
 // between processes of one host, UDP otherwise). kUdp: UDPv4 only, data
@@ -281,9 +343,11 @@ class Node {
       throw DdsError("no data_writer profile " + profile + " in the QoS file");
     raise_deadline(qos.deadline());
     if (transport_ == Transport::kUdp || secure_) qos.data_sharing().off();
-    fdds::DataWriter* w = publisher_->create_datawriter(topic_for<PubSubType>(topic), qos);
+    auto matches = std::make_unique<WriterMatches>();
+    fdds::DataWriter* w = publisher_->create_datawriter(topic_for<PubSubType>(topic), qos, matches.get());
     if (!w) throw DdsError("cannot create a writer on " + topic + " with profile " + profile);
-    return std::make_unique<Writer<T>>(w, mission_);
+    writer_listeners_.push_back(std::move(matches));
+    return std::make_unique<Writer<T>>(w, mission_, writer_listeners_.back().get());
   }
 
   MissionId mission() const { return mission_; }
@@ -394,6 +458,7 @@ class Node {
   // Entities are made by the threads of every agent a process hosts.
   std::recursive_mutex entities_mutex_;
   std::vector<std::unique_ptr<fdds::DataReaderListener>> listeners_;
+  std::vector<std::unique_ptr<WriterMatches>> writer_listeners_;  // live as long as the writers: the node's
   double minimum_deadline_s_ = 0;
   Transport transport_ = Transport::kDefault;
   Naming naming_ = Naming::kFormation;
