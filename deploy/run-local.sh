@@ -164,18 +164,18 @@ for f in "${outputs[@]}"; do
 done
 
 [ -n "$mission" ] || mission=$(od -An -N8 -tx8 /dev/urandom | tr -d ' \n')
-# Discovery on one host grows steeply with the number of participants (each
-# agent's ~2N endpoints matched with every other's: docs/results.md,
-# "Discovery on one host"): a large formation is told so before the wait,
-# and waited for long enough.
+# Discovery on one host grows steeply with the number of participants and
+# endpoints (2N readers per process, docs/results.md, "Discovery on one
+# host"): a large formation is told so before the wait, and waited for long
+# enough.
 n_agents=$(wc -w <<< "$ids")
 if [ -z "$join_s" ]; then
   if [ "$n_agents" -le 24 ]; then join_s=60; elif [ "$n_agents" -le 48 ]; then join_s=300; else join_s=1200; fi
 fi
 if [ "$n_agents" -gt 24 ]; then
   echo "run-local: $n_agents agents on one host: DDS discovery takes long at this size (measured on 2 cores," \
-       "six processes: 24 agents 2.4 s, 64 agents 32 s; docs/results.md); waiting up to $join_s s for all" \
-       "to join (--join-timeout-s S to change)" >&2
+       "six processes sharing their readers: 24 agents 0.8 s, 64 agents 2.1 s; one process per agent: 24" \
+       "agents 4-5 s; docs/results.md); waiting up to $join_s s for all to join (--join-timeout-s S to change)" >&2
 fi
 pinned_domain=$domain
 # The agents' processes: groups of K ids, "3" or "1,2,3".
