@@ -66,7 +66,10 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
 # under ASan) to check names and formats: the names are unit-tested under
 # ASan (WireNames.*), and report data, which the recording is made from,
 # in the report tests. The Foxglove bridge's test flies a real-time mission,
-# which, as the faults label's, runs in the Release pass only.
+# which, as the faults label's, runs in the Release pass only; so does the
+# live recording's, which flies the paper mission in lockstep and a secure
+# one in real time (the recorder's JSON and the MCAP writer it feeds are
+# the ROS 2 capture's and run.mcap's).
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:new_delete_type_mismatch=0 \
   ctest --test-dir "$root/build-asan" --output-on-failure -j "$slots" -L integration \
-    -E 'WithinTwoPercentOfTheCentralizedReference|ShortRadioWithinTwoPercentOfTheReference|TwoLockstepRunsGiveIdenticalResults|^web_|DdsRunMatchesTheInProcessSwarm(ThroughTheFallbacks|WithTwelveUavs|UnderLossAndAKill)|^install_from_prefix$|Security.TheMissionFliesTheSameWithSecurityOn|Security.ParticipantsWithoutAnIdentityOfTheCaGetAndInjectNothing|TwoMissionsOnOneHostBothComplete|AForeignWriterDoesNotKeepADeadUavAlive|CompletesSafelyAndConnected|ThreatsAddedAndRemovedAllMissionLongNeverFillTheMap|AFullDiskNamesTheFileKeepsTheVerdictAndLeavesNoPartialFile|OfTwoLaunchesOnOneDomainTheFirstFliesAndTheSecondYields|AKilledStationLeavesEveryStepItLoggedOnDisk|ALargeFormationIsToldBeforeTheWaitWhyItTakesLong|AnInjectedThreatIsAvoided|AUavBeyondCommRangeIsNeverUsed|ACutLinkIsNotUsedUntilRestored|^ros2_names_on_the_wire$|^mcap_recording$|^foxglove_bridge_live$'
+    -E 'WithinTwoPercentOfTheCentralizedReference|ShortRadioWithinTwoPercentOfTheReference|TwoLockstepRunsGiveIdenticalResults|^web_|DdsRunMatchesTheInProcessSwarm(ThroughTheFallbacks|WithTwelveUavs|UnderLossAndAKill)|^install_from_prefix$|Security.TheMissionFliesTheSameWithSecurityOn|Security.ParticipantsWithoutAnIdentityOfTheCaGetAndInjectNothing|TwoMissionsOnOneHostBothComplete|AForeignWriterDoesNotKeepADeadUavAlive|CompletesSafelyAndConnected|ThreatsAddedAndRemovedAllMissionLongNeverFillTheMap|AFullDiskNamesTheFileKeepsTheVerdictAndLeavesNoPartialFile|OfTwoLaunchesOnOneDomainTheFirstFliesAndTheSecondYields|AKilledStationLeavesEveryStepItLoggedOnDisk|ALargeFormationIsToldBeforeTheWaitWhyItTakesLong|AnInjectedThreatIsAvoided|AUavBeyondCommRangeIsNeverUsed|ACutLinkIsNotUsedUntilRestored|^ros2_names_on_the_wire$|^mcap_recording$|^mcap_live_recording$|^foxglove_bridge_live$'
