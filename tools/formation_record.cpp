@@ -19,7 +19,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -154,36 +153,32 @@ int main(int argc, char** argv) {
       };
     };
     // The participant and its readers.
-    const auto join = [&] {
-      auto node = std::make_unique<fd::Node>("formation_record", joined->qos, joined->domain, joined->mission,
-                                             joined->transport, joined->security, joined->naming);
-      // A reader's requested deadline must be at least every writer's
-      // offered one (3 dt for the agents and the station): the recorder acts
-      // on no deadline, so it asks for an hour and matches whatever the dt.
-      node->set_minimum_deadline(3600.0);
-      for (const auto& uav : scenario.uavs) {
-        const auto on_state = record(fd::state_topic(uav.id).name);
-        node->reader(fd::state_topic(uav.id),
-                     std::function<void(const msg::UavState&)>([&, on_state](const msg::UavState& st) {
-                       on_state(st);
-                       std::lock_guard<std::mutex> lock(heard_mutex);
-                       auto [it, first] = heard.try_emplace(st.id(), 0L, since_start());
-                       ++it->second.first;
-                     }));
-        node->reader(fd::round_topic(uav.id),
-                     std::function<void(const msg::RoundData&)>(record(fd::round_topic(uav.id).name)));
-      }
-      node->reader(fd::threat_topic(), std::function<void(const msg::Threat&)>(record(fd::threat_topic().name)));
-      node->reader(fd::connectivity_topic(),
-                   std::function<void(const msg::ConnectivityReport&)>(record(fd::connectivity_topic().name)));
-      const auto on_command = record(fd::command_topic().name);
-      node->reader(fd::command_topic(), std::function<void(const msg::Command&)>([&, on_command](const msg::Command& c) {
-                     on_command(c);
-                     if (c.kind().to_string() == "stop") stopped = true;
-                   }));
-      return node;
-    };
-    std::unique_ptr<fd::Node> node = join();
+    fd::Node node("formation_record", joined->qos, joined->domain, joined->mission, joined->transport,
+                  joined->security, joined->naming);
+    // A reader's requested deadline must be at least every writer's
+    // offered one (3 dt for the agents and the station): the recorder acts
+    // on no deadline, so it asks for an hour and matches whatever the dt.
+    node.set_minimum_deadline(3600.0);
+    for (const auto& uav : scenario.uavs) {
+      const auto on_state = record(fd::state_topic(uav.id).name);
+      node.reader(fd::state_topic(uav.id),
+                  std::function<void(const msg::UavState&)>([&, on_state](const msg::UavState& st) {
+                    on_state(st);
+                    std::lock_guard<std::mutex> lock(heard_mutex);
+                    auto [it, first] = heard.try_emplace(st.id(), 0L, since_start());
+                    ++it->second.first;
+                  }));
+      node.reader(fd::round_topic(uav.id),
+                  std::function<void(const msg::RoundData&)>(record(fd::round_topic(uav.id).name)));
+    }
+    node.reader(fd::threat_topic(), std::function<void(const msg::Threat&)>(record(fd::threat_topic().name)));
+    node.reader(fd::connectivity_topic(),
+                std::function<void(const msg::ConnectivityReport&)>(record(fd::connectivity_topic().name)));
+    const auto on_command = record(fd::command_topic().name);
+    node.reader(fd::command_topic(), std::function<void(const msg::Command&)>([&, on_command](const msg::Command& c) {
+                  on_command(c);
+                  if (c.kind().to_string() == "stop") stopped = true;
+                }));
     spdlog::info("recording mission {} on DDS domain {}{} into {}", fd::to_hex(joined->mission), joined->domain,
                  joined->security ? " (DDS Security, identity " + identity + ")" : "", out);
     std::string reason = "--seconds";
@@ -213,7 +208,7 @@ int main(int argc, char** argv) {
       if (!silent.empty()) spdlog::warn("no state heard from UAV{}", silent);
     }
     const long samples = journal.lines() - 1;
-    const unsigned long long foreign = node->foreign_samples();
+    const unsigned long long foreign = node.foreign_samples();
     journal.line({{"end", {{"reason", reason}, {"samples", samples}, {"foreign", foreign}}}});
     journal.finish();
     spdlog::info("{} samples recorded into {} ({}; {} of another mission refused)", samples, out, reason, foreign);

@@ -25,52 +25,12 @@ if (!source || !run || !file || !['complete', 'from-first'].includes(mode)) {
   process.exit(2);
 }
 const modules = path.resolve(source, 'build-web', 'node_modules');
-const {McapStreamReader} = require(path.join(modules, '@mcap/core'));
-const foxglove = require(path.join(modules, '@foxglove/schemas', 'jsonschema'));
-const Ajv = require(path.join(modules, 'ajv'));
+const {csv, readMcap, validateAll} = require('./mcap_read.cjs');
 
-function csv(f) {
-  const lines = fs.readFileSync(f, 'utf8').trim().split('\n');
-  const head = lines[0].split(',');
-  return lines.slice(1).filter(Boolean).map((l) => Object.fromEntries(l.split(',').map((v, i) => [head[i], v])));
-}
 const trajectory = csv(path.join(run, 'trajectory.csv'));
-
-const reader = new McapStreamReader({validateCrcs: true});
-reader.append(fs.readFileSync(file));
-const schemas = new Map(), channels = new Map(), byTopic = new Map();
-let ended = false;
-for (let record; (record = reader.nextRecord());) {
-  if (record.type === 'Schema') schemas.set(record.id, record);
-  if (record.type === 'Channel') channels.set(record.id, record);
-  if (record.type === 'Message') {
-    const channel = channels.get(record.channelId);
-    assert.ok(channel, `a message on channel ${record.channelId}, never declared`);
-    if (!byTopic.has(channel.topic)) byTopic.set(channel.topic, []);
-    byTopic.get(channel.topic).push({t: Number(record.logTime) / 1e9, message: JSON.parse(new TextDecoder().decode(record.data))});
-  }
-  if (record.type === 'Footer') ended = true;
-}
-assert.ok(ended && reader.done(), 'the file ends with its footer');
-
-const ajv = new Ajv({strict: false, allErrors: true});
-let validated = 0;
-for (const channel of channels.values()) {
-  const schema = schemas.get(channel.schemaId);
-  assert.strictEqual(schema.encoding, 'jsonschema', `${channel.topic}: schema encoding`);
-  assert.strictEqual(channel.messageEncoding, 'json', `${channel.topic}: message encoding`);
-  const parsed = JSON.parse(new TextDecoder().decode(schema.data));
-  if (schema.name.startsWith('foxglove.'))
-    assert.deepStrictEqual(parsed, foxglove[schema.name.slice('foxglove.'.length)],
-                           `${channel.topic}: ${schema.name} is @foxglove/schemas' own`);
-  else
-    assert.ok(['formation.Connectivity', 'formation.Planning'].includes(schema.name), `${channel.topic}: unknown schema ${schema.name}`);
-  const validate = ajv.compile(parsed);
-  for (const {message} of byTopic.get(channel.topic) || []) {
-    assert.ok(validate(message), `${channel.topic}: ${ajv.errorsText(validate.errors)}`);
-    ++validated;
-  }
-}
+const recording = readMcap(file, modules);
+const {channels, byTopic} = recording;
+const validated = validateAll(recording, modules, ['formation.Connectivity', 'formation.Planning']);
 
 const dt = Number(trajectory.find((r) => Number(r.t) > 0).t);
 const ids = [...new Set(trajectory.map((r) => Number(r.id)))];

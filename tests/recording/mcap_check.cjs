@@ -20,55 +20,16 @@ if (!source || !run || !originText) {
   process.exit(2);
 }
 const modules = path.resolve(source, 'build-web', 'node_modules');
-const {McapStreamReader} = require(path.join(modules, '@mcap/core'));
-const foxglove = require(path.join(modules, '@foxglove/schemas', 'jsonschema'));
-const Ajv = require(path.join(modules, 'ajv'));
+const {csv, readMcap, validateAll} = require('./mcap_read.cjs');
 const [lat0, lon0, alt0] = originText.split(',').map(Number);
 
-function csv(file) {
-  const lines = fs.readFileSync(file, 'utf8').trim().split('\n');
-  const head = lines[0].split(',');
-  return lines.slice(1).filter(Boolean).map((l) => Object.fromEntries(l.split(',').map((v, i) => [head[i], v])));
-}
 const trajectory = csv(path.join(run, 'trajectory.csv'));
 const events = csv(path.join(run, 'events.csv'));
 
-const reader = new McapStreamReader({validateCrcs: true});
-reader.append(fs.readFileSync(path.join(run, 'run.mcap')));
-const schemas = new Map(), channels = new Map(), byTopic = new Map();
-let ended = false;
-for (let record; (record = reader.nextRecord());) {
-  if (record.type === 'Schema') schemas.set(record.id, record);
-  if (record.type === 'Channel') channels.set(record.id, record);
-  if (record.type === 'Message') {
-    const channel = channels.get(record.channelId);
-    assert.ok(channel, `a message on channel ${record.channelId}, never declared`);
-    if (!byTopic.has(channel.topic)) byTopic.set(channel.topic, []);
-    byTopic.get(channel.topic).push({t: Number(record.logTime) / 1e9, message: JSON.parse(new TextDecoder().decode(record.data))});
-  }
-  if (record.type === 'Footer') ended = true;
-}
-assert.ok(ended && reader.done(), 'the file ends with its footer');
-
 // Schemas and every message against them.
-const ajv = new Ajv({strict: false, allErrors: true});
-let validated = 0;
-for (const channel of channels.values()) {
-  const schema = schemas.get(channel.schemaId);
-  assert.strictEqual(schema.encoding, 'jsonschema', `${channel.topic}: schema encoding`);
-  assert.strictEqual(channel.messageEncoding, 'json', `${channel.topic}: message encoding`);
-  const parsed = JSON.parse(new TextDecoder().decode(schema.data));
-  if (schema.name.startsWith('foxglove.'))
-    assert.deepStrictEqual(parsed, foxglove[schema.name.slice('foxglove.'.length)],
-                           `${channel.topic}: ${schema.name} is @foxglove/schemas' own`);
-  else
-    assert.strictEqual(schema.name, 'formation.Connectivity', `${channel.topic}: an unknown schema ${schema.name}`);
-  const validate = ajv.compile(parsed);
-  for (const {message} of byTopic.get(channel.topic) || []) {
-    assert.ok(validate(message), `${channel.topic}: ${ajv.errorsText(validate.errors)}`);
-    ++validated;
-  }
-}
+const recording = readMcap(path.join(run, 'run.mcap'), modules);
+const {schemas, channels, byTopic} = recording;
+const validated = validateAll(recording, modules, ['formation.Connectivity']);
 const topicSchema = (topic) => schemas.get([...channels.values()].find((c) => c.topic === topic).schemaId).name;
 
 // Poses and fixes, one per trajectory row, at the row's position.

@@ -14,7 +14,7 @@
 'use strict';
 const fs = require('fs');
 const {kFrame, colour, uavColour, time, pose, yaw, entity, text, scene, geodetic, threatEntities, versionAt, sectorEntity,
-       writeMcap, InputError, parseOrigin, locationFix} = require('./foxglove.cjs');
+       writeMcap, InputError, takeOrigin, locationFix} = require('./foxglove.cjs');
 
 // Every message of the recording, by channel, from the report's data.
 function messagesOf(data, origin) {
@@ -81,13 +81,7 @@ function messagesOf(data, origin) {
 
 async function main(argv) {
   const args = [...argv];
-  let origin = null;
-  const o = args.indexOf('--origin');
-  if (o >= 0) {
-    if (o + 1 >= args.length) throw new InputError('--origin needs LAT,LON[,ALT]');
-    origin = parseOrigin(args[o + 1]);
-    args.splice(o, 2);
-  }
+  let origin = takeOrigin(args);
   if (args.length !== 2) throw new InputError('usage: export-mcap.cjs DATA.json OUT.mcap [--origin LAT,LON[,ALT]]');
   const [dataFile, out] = args;
   let data;

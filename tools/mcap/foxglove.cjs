@@ -234,6 +234,17 @@ function parseOrigin(text) {
   return {latitude_deg: lat, longitude_deg: lon, altitude_m: alt};
 }
 
+// `--origin LAT,LON[,ALT]` taken out of a command line's arguments: the
+// origin, or null when not given.
+function takeOrigin(args) {
+  const o = args.indexOf('--origin');
+  if (o < 0) return null;
+  if (o + 1 >= args.length) throw new InputError('--origin needs LAT,LON[,ALT]');
+  const origin = parseOrigin(args[o + 1]);
+  args.splice(o, 2);
+  return origin;
+}
+
 // A fix of the east-north-up point p (with heading psi) at `origin`.
 function locationFix(origin, t, id, p, index) {
   const g = geodetic(origin, p.x, p.y, p.z);
@@ -246,4 +257,4 @@ function locationFix(origin, t, id, p, index) {
 }
 
 module.exports = {kFrame, colour, uavColour, time, pose, yaw, entity, text, scene, geodetic, threatEntities, versionAt,
-                  sectorEntity, schemaOf, writeMcap, InputError, parseOrigin, locationFix};
+                  sectorEntity, schemaOf, writeMcap, InputError, takeOrigin, locationFix};

@@ -13,7 +13,7 @@
 'use strict';
 const fs = require('fs');
 const {kFrame, colour, uavColour, time, pose, yaw, entity, text, scene, threatEntities, versionAt, writeMcap,
-       InputError, parseOrigin, locationFix} = require('./foxglove.cjs');
+       InputError, takeOrigin, locationFix} = require('./foxglove.cjs');
 
 // A threat sample of the wire as the threat scene draws it (the mountain's
 // footprint as the model tests it: formation_report's polygon).
@@ -165,13 +165,7 @@ function messagesOf(header, samples, origin) {
 
 async function main(argv) {
   const args = [...argv];
-  let origin = null;
-  const o = args.indexOf('--origin');
-  if (o >= 0) {
-    if (o + 1 >= args.length) throw new InputError('--origin needs LAT,LON[,ALT]');
-    origin = parseOrigin(args[o + 1]);
-    args.splice(o, 2);
-  }
+  const origin = takeOrigin(args);
   if (args.length !== 2) throw new InputError('usage: record-mcap.cjs LIVE.ndjson OUT.mcap [--origin LAT,LON[,ALT]]');
   const [liveFile, out] = args;
   let lines;
