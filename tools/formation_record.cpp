@@ -8,7 +8,9 @@
 // observer identity (read-only on every topic). It stops at the station's
 // stop command (after a short drain), at --seconds, or at SIGINT/SIGTERM,
 // and only then renames FILE.part to FILE: no half-written recording
-// under the final name.
+// under the final name. Under DDS Security a participant whose handshake
+// with some writer of the mission never completes is replaced (Ear,
+// below).
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
@@ -23,6 +25,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
+#include <unordered_set>
+#include <vector>
 
 #include "formation/dds/command_line.h"
 #include "formation/dds/node.h"
@@ -56,9 +60,33 @@ class Journal {
   // After finish() (a DDS thread may still deliver), a line is dropped.
   void line(const json& j) {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (!out_.is_open()) return;
-    out_ << j.dump() << '\n';
+    write(j);
+  }
+  // One sample of `topic`, unless it is one already recorded: a latched
+  // topic's (a replacement participant is given its writers' histories
+  // afresh), or any topic's while two participants of the recorder overlap
+  // and a while after (both take every sample). Whether it was recorded.
+  bool sample(const std::string& topic, bool latched, double received_s, const json& sample) {
+    const std::string text = sample.dump();
+    const std::size_t key = std::hash<std::string>{}(topic + '\n' + text);
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!out_.is_open()) return false;
+    if (latched) {
+      if (!latched_.insert(key).second) return false;
+    } else if (std::chrono::steady_clock::now() < overlap_until_) {
+      if (!overlap_.insert(key).second) return false;
+    } else if (!overlap_.empty()) {
+      overlap_.clear();
+    }
+    out_ << R"({"topic":)" << json(topic).dump() << R"(,"received_s":)" << json(received_s).dump()
+         << R"(,"sample":)" << text << "}\n";
     ++lines_;
+    return true;
+  }
+  // Streams are deduplicated until `until` (Ear replacement).
+  void overlap_until(std::chrono::steady_clock::time_point until) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    overlap_until_ = until;
   }
   long lines() const {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -66,6 +94,7 @@ class Journal {
   }
   void finish() {
     std::lock_guard<std::mutex> lock(mutex_);
+    if (!out_.is_open()) return;
     out_.flush();
     const bool ok = static_cast<bool>(out_);
     out_.close();
@@ -74,13 +103,135 @@ class Journal {
   }
 
  private:
+  void write(const json& j) {
+    if (!out_.is_open()) return;
+    out_ << j.dump() << '\n';
+    ++lines_;
+  }
   std::string path_, part_;
   mutable std::mutex mutex_;
   std::ofstream out_;
   long lines_ = 0;
+  // Hashes of the samples recorded (of latched topics: all; of streams:
+  // those of the overlap window).
+  std::unordered_set<std::size_t> latched_, overlap_;
+  std::chrono::steady_clock::time_point overlap_until_{};
 };
 
+using Clock = std::chrono::steady_clock;
+// As the agents' (UavAgent::kJoinPatience): a handshake not done in 8 s
+// did not complete in the 10-30 s after either.
+constexpr auto kPatience = std::chrono::seconds(8);
+constexpr int kMaxRejoins = 5;  // a writer that is not there (a UAV gone) is not waited for forever
+// After the replaced participant is deleted, samples sent to both just
+// before can still arrive at the new one.
+constexpr auto kOverlapTail = std::chrono::seconds(5);
+
+// What every sample goes to: the journal, and the tallies of the summary.
+struct Sinks {
+  explicit Sinks(Journal& j) : journal(j) {}
+  double since_start() const { return std::chrono::duration<double>(Clock::now() - start).count(); }
+  Journal& journal;
+  const Clock::time_point start = Clock::now();
+  std::mutex heard_mutex;
+  std::map<int, std::pair<long, double>> heard;  // UAV id -> states recorded, the first at [s]
+  std::atomic<bool> stopped{false};              // the station's stop command
+  std::atomic<bool> station_heard{false};        // a command or a threat
+};
+
+// One participant of the recorder with its readers, and the writers it
+// expects to match: every UAV's state and the station's commands. Under
+// DDS Security, Fast DDS 2.9.1 sometimes never completes the handshake of
+// two participants (docs/security.md); the agents then join again with a
+// new participant, and the recorder does so too (main), keeping this one
+// until the new one has matched every writer this one has.
+class Ear {
+ public:
+  Ear(const fd::Participation& joined, const formation::model::Scenario& scenario, Sinks& sinks)
+      : node_("formation_record", joined.qos, joined.domain, joined.mission, joined.transport, joined.security,
+              joined.naming),
+        made_(Clock::now()) {
+    // A reader's requested deadline must be at least every writer's
+    // offered one (3 dt for the agents and the station): the recorder acts
+    // on no deadline, so it asks for an hour and matches whatever the dt.
+    node_.set_minimum_deadline(3600.0);
+    const auto record = [&sinks](const std::string& topic, bool latched) {
+      return [&sinks, topic, latched](const auto& sample) {
+        return sinks.journal.sample(topic, latched, sinks.since_start(), fd::to_json(sample));
+      };
+    };
+    for (const auto& uav : scenario.uavs) {
+      const auto on_state = record(fd::state_topic(uav.id).name, false);
+      auto* states = node_.reader(
+          fd::state_topic(uav.id), std::function<void(const msg::UavState&)>([&sinks, on_state](const msg::UavState& st) {
+            if (!on_state(st)) return;
+            std::lock_guard<std::mutex> lock(sinks.heard_mutex);
+            auto [it, first] = sinks.heard.try_emplace(st.id(), 0L, sinks.since_start());
+            ++it->second.first;
+          }));
+      expected_.push_back({"UAV " + std::to_string(uav.id), [states] { return states->matched() > 0; }});
+      const auto on_round = record(fd::round_topic(uav.id).name, false);
+      node_.reader(fd::round_topic(uav.id),
+                   std::function<void(const msg::RoundData&)>([on_round](const msg::RoundData& r) { on_round(r); }));
+    }
+    const auto on_threat = record(fd::threat_topic().name, true);
+    node_.reader(fd::threat_topic(), std::function<void(const msg::Threat&)>([&sinks, on_threat](const msg::Threat& t) {
+                   if (on_threat(t)) sinks.station_heard = true;
+                 }));
+    const auto on_connectivity = record(fd::connectivity_topic().name, false);
+    node_.reader(fd::connectivity_topic(), std::function<void(const msg::ConnectivityReport&)>(
+                                               [on_connectivity](const msg::ConnectivityReport& c) { on_connectivity(c); }));
+    const auto on_command = record(fd::command_topic().name, true);
+    auto* commands = node_.reader(
+        fd::command_topic(), std::function<void(const msg::Command&)>([&sinks, on_command](const msg::Command& c) {
+          if (!on_command(c)) return;
+          sinks.station_heard = true;
+          if (c.kind().to_string() == "stop") sinks.stopped = true;
+        }));
+    expected_.push_back({"the ground station", [commands] { return commands->matched() > 0; }});
+  }
+
+  // The expected writers not matched yet, by name ("UAV 4", "the ground station").
+  std::vector<std::string> unmatched() const {
+    std::vector<std::string> out;
+    for (const auto& e : expected_)
+      if (!e.matched()) out.push_back(e.what);
+    return out;
+  }
+  // Whether this one has matched every expected writer `other` has.
+  bool matches_all_of(const Ear& other) const {
+    for (std::size_t i = 0; i < expected_.size(); ++i)
+      if (other.expected_[i].matched() && !expected_[i].matched()) return false;
+    return true;
+  }
+  // When it first matched an expected writer (polled): a handshake that
+  // stalls is judged from there, when the mission was known to be there.
+  std::optional<Clock::time_point> first_match() {
+    if (!first_match_ && unmatched().size() < expected_.size()) first_match_ = Clock::now();
+    return first_match_;
+  }
+  Clock::time_point made() const { return made_; }
+  unsigned long long foreign_samples() const { return node_.foreign_samples(); }
+
+ private:
+  struct Expected {
+    std::string what;
+    std::function<bool()> matched;
+  };
+  fd::Node node_;
+  std::vector<Expected> expected_;
+  Clock::time_point made_;
+  std::optional<Clock::time_point> first_match_;
+};
+
+std::string joined_names(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
 }  // namespace
+
 
 int main(int argc, char** argv) {
   CLI::App app{"Records a mission live from DDS as JSON lines (tools/mcap/record-mcap.cjs makes run.mcap of them)"};
@@ -140,75 +291,81 @@ int main(int argc, char** argv) {
                     {"domain", joined->domain},
                     {"secure", joined->security.has_value()},
                     {"naming", joined->naming == fd::Naming::kRos2 ? "ros2" : "formation"}}}});
-    std::atomic<bool> stopped{false};
-    const auto since_start = [start = std::chrono::steady_clock::now()] {
-      return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    };
-    // Who was heard (for the summary): UAV id -> states recorded, first at [s].
-    std::mutex heard_mutex;
-    std::map<int, std::pair<long, double>> heard;
-    const auto record = [&](const std::string& topic) {
-      return [&journal, &since_start, topic](const auto& sample) {
-        journal.line({{"topic", topic}, {"received_s", since_start()}, {"sample", fd::to_json(sample)}});
-      };
-    };
-    // The participant and its readers.
-    fd::Node node("formation_record", joined->qos, joined->domain, joined->mission, joined->transport,
-                  joined->security, joined->naming);
-    // A reader's requested deadline must be at least every writer's
-    // offered one (3 dt for the agents and the station): the recorder acts
-    // on no deadline, so it asks for an hour and matches whatever the dt.
-    node.set_minimum_deadline(3600.0);
-    for (const auto& uav : scenario.uavs) {
-      const auto on_state = record(fd::state_topic(uav.id).name);
-      node.reader(fd::state_topic(uav.id),
-                  std::function<void(const msg::UavState&)>([&, on_state](const msg::UavState& st) {
-                    on_state(st);
-                    std::lock_guard<std::mutex> lock(heard_mutex);
-                    auto [it, first] = heard.try_emplace(st.id(), 0L, since_start());
-                    ++it->second.first;
-                  }));
-      node.reader(fd::round_topic(uav.id),
-                  std::function<void(const msg::RoundData&)>(record(fd::round_topic(uav.id).name)));
-    }
-    node.reader(fd::threat_topic(), std::function<void(const msg::Threat&)>(record(fd::threat_topic().name)));
-    node.reader(fd::connectivity_topic(),
-                std::function<void(const msg::ConnectivityReport&)>(record(fd::connectivity_topic().name)));
-    const auto on_command = record(fd::command_topic().name);
-    node.reader(fd::command_topic(), std::function<void(const msg::Command&)>([&, on_command](const msg::Command& c) {
-                  on_command(c);
-                  if (c.kind().to_string() == "stop") stopped = true;
-                }));
+    Sinks sinks(journal);
+    auto ear = std::make_unique<Ear>(*joined, scenario, sinks);
+    std::unique_ptr<Ear> replaced;  // the one `ear` replaces, kept until `ear` hears as much
+    int rejoins = 0;
+    unsigned long long foreign = 0;  // of the participants deleted so far
     spdlog::info("recording mission {} on DDS domain {}{} into {}", fd::to_hex(joined->mission), joined->domain,
                  joined->security ? " (DDS Security, identity " + identity + ")" : "", out);
     std::string reason = "--seconds";
     double stop_seen = -1;
-    while (since_start() < seconds) {
+    while (sinks.since_start() < seconds) {
       if (g_interrupted) {
         reason = "signal";
         break;
       }
-      if (stopped && stop_seen < 0) stop_seen = since_start();
-      if (stop_seen >= 0 && since_start() - stop_seen >= drain) {
+      if (sinks.stopped && stop_seen < 0) stop_seen = sinks.since_start();
+      if (stop_seen >= 0 && sinks.since_start() - stop_seen >= drain) {
         reason = "the station's stop";
         break;
       }
+      const auto now = Clock::now();
+      const auto patience = std::chrono::duration_cast<std::chrono::seconds>(kPatience).count();
+      if (replaced && ear->matches_all_of(*replaced)) {
+        journal.overlap_until(now + kOverlapTail);
+        foreign += replaced->foreign_samples();
+        replaced.reset();
+      } else if (replaced && now - ear->made() > kPatience) {
+        // The new participant's own handshake with a writer the old one
+        // has stalled: the old one stays, and another new one is tried.
+        foreign += ear->foreign_samples();
+        ear.reset();
+        if (rejoins < kMaxRejoins) {
+          ++rejoins;
+          spdlog::warn("DDS Security: the new participant did not match all the old one had after {} s; "
+                       "trying another ({} of {})", patience, rejoins, kMaxRejoins);
+          ear = std::make_unique<Ear>(*joined, scenario, sinks);
+        } else {
+          ear = std::move(replaced);
+          journal.overlap_until(now + kOverlapTail);
+        }
+      }
+      // Under DDS Security: a writer of the mission still unmatched
+      // kPatience after the first one matched is a handshake that stalled.
+      const auto first = ear->first_match();
+      if (joined->security && !replaced && stop_seen < 0 && rejoins < kMaxRejoins && first && now - *first > kPatience) {
+        const auto missing = ear->unmatched();
+        if (!missing.empty()) {
+          ++rejoins;
+          spdlog::warn("DDS Security: {} not matched after {} s; joining again with a new participant ({} of {})",
+                       joined_names(missing), patience, rejoins, kMaxRejoins);
+          journal.overlap_until(Clock::time_point::max());
+          replaced = std::move(ear);
+          ear = std::make_unique<Ear>(*joined, scenario, sinks);
+        }
+      }
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
+    foreign += ear->foreign_samples() + (replaced ? replaced->foreign_samples() : 0);
+    replaced.reset();
+    ear.reset();
     {
       // A UAV never heard is said by name: under DDS Security a participant
       // whose handshake with the recorder never completed is one.
-      std::lock_guard<std::mutex> lock(heard_mutex);
+      std::lock_guard<std::mutex> lock(sinks.heard_mutex);
       std::string silent;
       for (const auto& uav : scenario.uavs) {
-        const auto it = heard.find(uav.id);
-        if (it == heard.end()) silent += " " + std::to_string(uav.id);
+        const auto it = sinks.heard.find(uav.id);
+        if (it == sinks.heard.end()) silent += " " + std::to_string(uav.id);
         else spdlog::info("UAV {}: {} states, the first {:.2f} s after joining", uav.id, it->second.first, it->second.second);
       }
       if (!silent.empty()) spdlog::warn("no state heard from UAV{}", silent);
+      if (!sinks.station_heard)
+        spdlog::warn("no command and no threat heard from the ground station{}",
+                     joined->security ? " (under DDS Security: or its handshake with the recorder never completed)" : "");
     }
     const long samples = journal.lines() - 1;
-    const unsigned long long foreign = node.foreign_samples();
     journal.line({{"end", {{"reason", reason}, {"samples", samples}, {"foreign", foreign}}}});
     journal.finish();
     spdlog::info("{} samples recorded into {} ({}; {} of another mission refused)", samples, out, reason, foreign);

@@ -6,7 +6,7 @@
 #    UAV per alive row of trajectory.csv, at its position, the plans and the
 #    planner's figures of every UAV, the threat scenes, the station's stop;
 #  - a secure real-time mission (DDS Security), recorded with the keystore's
-#    observer identity from 3 s in: the same, from the first step the
+#    observer identity from its start on: the same, from the first step the
 #    recorder heard of each UAV (once its handshake with it completed) to
 #    the end;
 #  - a recorder stopped by SIGTERM leaves its recording whole; bad input
@@ -51,26 +51,42 @@ node "$src/tests/recording/live_check.cjs" "$src" "$work/plain" "$work/plain.mca
   fail "the lockstep recording does not hold the mission"
 
 # DDS Security, real time (30 s), the observer identity joining the running
-# mission (3 s in). A recorder that joins as the others do has its
-# handshakes with some of them lost and resent for 10-30 s (Fast DDS 2.9:
-# docs/recording.md); one that joins a running mission took 0.2-7.4 s.
+# mission, once the station has started it, as docs/recording.md says to.
+# A recorder that joins while the others still join has its handshakes
+# with some of them lost and resent for 10-30 s, or never completed (Fast
+# DDS 2.9); the agents' own handshakes can take 10 s before the start.
 "$src/deploy/keystore.sh" create "$work/keys" 1 2 3 4 5 6 > /dev/null || fail "keystore create"
 "$src/deploy/keystore.sh" issue "$work/keys" observer > /dev/null || fail "keystore issue observer"
 sed "s/duration: 200/duration: 30/" "$scenario" > "$work/paper-30.yaml"
+# The recorder is told of a UAV 7 that does not fly: the writer it never
+# matches is what a stalled handshake looks like, so it joins again with a
+# new participant (every 8 s or so, at most 5 times), and the recording
+# must come out whole across each replacement: one pose per step, none
+# missing from the first on.
+sed '/- {id: 6,/a\  - {id: 7, role: reconnaissance, position: [-2000, -2000, 2000], heading_deg: 0, speed: 40, slot: [-1500, -1500, 0], weight: 0.1}' \
+  "$work/paper-30.yaml" > "$work/paper-30-and-7.yaml"
 domain=$("$src/deploy/dds/random-domain.sh")
 "$src/deploy/run-local.sh" "$work/paper-30.yaml" "$work/secure" --realtime --security "$work/keys" \
   --domain "$domain" --mission "$mission" < /dev/null > "$work/secure.log" 2>&1 &
 launcher=$!; pids+=("$launcher")
-sleep 3
-"$record" --scenario "$work/paper-30.yaml" --out "$work/secure.ndjson" --domain "$domain" --mission "$mission" \
+for _ in $(seq 600); do
+  grep -q "mission start" "$work/secure.log" 2>/dev/null && break
+  kill -0 "$launcher" 2>/dev/null || break
+  sleep 0.1
+done
+grep -q "mission start" "$work/secure.log" || fail "the secure mission did not start within 60 s"
+"$record" --scenario "$work/paper-30-and-7.yaml" --out "$work/secure.ndjson" --domain "$domain" --mission "$mission" \
   --security "$work/keys" --seconds 90 > "$work/record-secure.log" 2>&1 &
 recorder=$!; pids+=("$recorder")
 wait "$launcher" || fail "the secure mission exited $?"
 wait "$recorder" || fail "formation_record (observer) exited $?"
 grep -q "DDS Security, identity observer" "$work/record-secure.log" || fail "the recorder did not read as the observer"
+grep -q "UAV 7 not matched after 8 s; joining again with a new participant" "$work/record-secure.log" ||
+  fail "the recorder did not join again for the UAV it never matched"
 node "$src/tools/mcap/record-mcap.cjs" "$work/secure.ndjson" "$work/secure.mcap" || fail "record-mcap exited $?"
 node "$src/tests/recording/live_check.cjs" "$src" "$work/secure" "$work/secure.mcap" from-first 8 ||
   fail "the secure recording does not hold the mission"
+grep -o "DDS Security: .*" "$work/record-secure.log"
 
 # Stopped by a signal: the recording is whole (header, samples, end line).
 domain=$("$src/deploy/dds/random-domain.sh")
