@@ -389,11 +389,17 @@ TEST(DistributedMission, BadDdsSamplesAreRefused) {
   const std::string rogue = std::string(FORMATION_ROGUE_BIN) + " --domain " + std::to_string(domain) +
                             " --mission 5eed --seconds 4 > " + (kWork / "rogue.log").string() + " 2>&1 &";
   ASSERT_EQ(shell(rogue), 0);
+  // And an outsider: another mission's samples on the same topics, refused
+  // by their mission id and counted apart.
+  ASSERT_EQ(shell(std::string(FORMATION_ROGUE_BIN) + " --domain " + std::to_string(domain) + " --mission 0 --seconds 4 > " +
+                  (kWork / "rogue-outsider.log").string() + " 2>&1 &"),
+            0);
   ASSERT_EQ(shell(run_local(scenario("paper-20", 20), out, "--domain " + std::to_string(domain) + " --mission 5eed")), 0);
   const auto r = results(out);
   EXPECT_EQ(r["steps"], 20);
   EXPECT_TRUE(r["lost_uavs"].empty());
   EXPECT_GT(r["comms"]["messages_dropped"].get<double>(), 0) << "no rogue sample was counted as refused";
+  EXPECT_GT(r["comms"]["foreign_samples_refused"].get<double>(), 0) << "no sample of another mission was counted";
   EXPECT_EQ(r["threat_map_changes"], 0);
   EXPECT_EQ(r["collisions"], 0);
 }
