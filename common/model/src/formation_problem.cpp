@@ -235,7 +235,7 @@ double FormationProblem::vehicle_objective(const Eigen::VectorXd& x, int i) cons
   }
   for (const auto& term : data_.exposure)
     if (term.vehicle == i)
-      f += w.missile_exposure * exposure(term, x.segment<3>(var(term.stage, i) + kPx)).value;
+      f += w.missile_exposure * exposure<Derivatives::kValue>(term, x.segment<3>(var(term.stage, i) + kPx)).value;
   return veh.weight * f;
 }
 
@@ -266,7 +266,7 @@ bool FormationProblem::gradient(const Eigen::VectorXd& x, Eigen::Ref<Eigen::Vect
   for (const auto& term : data_.exposure) {
     const int o = var(term.stage, term.vehicle);
     const double scale = data_.vehicles[term.vehicle].weight * w.missile_exposure;
-    grad.segment<3>(o + kPx) += scale * exposure(term, x.segment<3>(o + kPx)).gradient;
+    grad.segment<3>(o + kPx) += scale * exposure<Derivatives::kGradient>(term, x.segment<3>(o + kPx)).gradient;
   }
   for (const auto& term : data_.linear_costs) grad.segment<3>(var(term.stage, term.vehicle) + kPx) += term.gradient;
   return grad.allFinite();

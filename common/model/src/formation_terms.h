@@ -48,40 +48,62 @@ struct Scalar3d {
   Eigen::Matrix3d hessian = Eigen::Matrix3d::Zero();
 };
 
-// Exposure E(p) = Σ φ(z_j(p)), see docs/model.md (g3).
+// How far exposure() differentiates: the objective needs the value only
+// (line-search trials evaluate it most often), the gradient no Hessian.
+enum class Derivatives { kValue, kGradient, kHessian };
+
+// Exposure E(p) = Σ φ(z_j(p)), see docs/model.md (g3), with its derivatives
+// up to `D` (the others left zero). Each order is computed by the same
+// operations whatever D, so the three agree to the bit.
+template <Derivatives D = Derivatives::kHessian>
 inline Scalar3d exposure(const ExposureTerm& term, const Eigen::Vector3d& p) {
+  constexpr bool kGrad = D != Derivatives::kValue, kHess = D == Derivatives::kHessian;
   Scalar3d out;
   const Eigen::Vector3d r = p - term.site;
   const double rho = std::max(r.norm(), 1e-6);
   const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
-  const Eigen::Vector3d drho = r / rho;
-  const Eigen::Matrix3d d2rho = (I - drho * drho.transpose()) / rho;
-  auto add = [&](double z, const Eigen::Vector3d& dz, const Eigen::Matrix3d& d2z) {
+  // The derivatives of z, as the orders need them.
+  auto add = [&](double z, auto&& dz, auto&& d2z) {
     const Scalar3 phi = smooth_hinge(z);
     out.value += phi.f;
-    out.gradient += phi.d1 * dz;
-    out.hessian += phi.d2 * dz * dz.transpose() + phi.d1 * d2z;
+    if constexpr (kGrad) {
+      const Eigen::Vector3d g = dz();
+      out.gradient += phi.d1 * g;
+      if constexpr (kHess) out.hessian += phi.d2 * g * g.transpose() + phi.d1 * d2z();
+    }
   };
+  const auto drho = [&]() -> Eigen::Vector3d { return r / rho; };
+  const auto d2rho = [&]() -> Eigen::Matrix3d {
+    const Eigen::Vector3d u = r / rho;
+    return (I - u * u.transpose()) / rho;
+  };
+  const auto out_of_range_dz = [&]() -> Eigen::Vector3d { return -drho() / kExposureLength; };
+  const auto out_of_range_d2z = [&]() -> Eigen::Matrix3d { return -d2rho() / kExposureLength; };
   if (!term.has_jammer) {
     // No shield: the only protection is to leave the engagement range.
-    add((term.range - rho) / kExposureLength, -drho / kExposureLength, -d2rho / kExposureLength);
+    add((term.range - rho) / kExposureLength, out_of_range_dz, out_of_range_d2z);
     return out;
   }
   const Eigen::Vector3d axis = term.jammer - term.site;
   const double axis_len = std::max(axis.norm(), 1e-6);
   const Eigen::Vector3d e = axis / axis_len;
   // Behind the jammer: d_m = ‖p − p_m‖ − ‖p_o − p_m‖ >= 0.
-  add((axis_len - rho) / kExposureLength, -drho / kExposureLength, -d2rho / kExposureLength);
+  add((axis_len - rho) / kExposureLength, out_of_range_dz, out_of_range_d2z);
   // Inside the cone: CS = (r·e)/ρ >= cos(aperture).
   const double re = r.dot(e);
   const double cs = re / rho;
-  const Eigen::Vector3d dcs = e / rho - re * r / (rho * rho * rho);
-  const Eigen::Matrix3d d2cs = -(e * r.transpose() + r * e.transpose()) / (rho * rho * rho) -
-                               re * I / (rho * rho * rho) +
-                               3 * re * r * r.transpose() / std::pow(rho, 5);
   // z = 1 about 5° outside a 10° cone.
   const double width = kConeWidth;
-  add((term.cos_aperture - cs) / width, -dcs / width, -d2cs / width);
+  add((term.cos_aperture - cs) / width,
+      [&]() -> Eigen::Vector3d {
+        const Eigen::Vector3d dcs = e / rho - re * r / (rho * rho * rho);
+        return -dcs / width;
+      },
+      [&]() -> Eigen::Matrix3d {
+        const Eigen::Matrix3d d2cs = -(e * r.transpose() + r * e.transpose()) / (rho * rho * rho) -
+                                     re * I / (rho * rho * rho) + 3 * re * r * r.transpose() / std::pow(rho, 5);
+        return -d2cs / width;
+      });
   return out;
 }
 
