@@ -37,8 +37,22 @@ std::vector<std::string> lines(const std::vector<model::TrajectoryRow>& rows) {
 
 Journal trajectory_journal(const fs::path& file) { return Journal(file.string(), model::trajectory_csv_header()); }
 
+// This process's directory of test files, removed when its tests end.
+const fs::path& work_dir() {
+  static const fs::path dir = fs::temp_directory_path() / ("formation-journal-test-" + std::to_string(::getpid()));
+  return dir;
+}
+class RemoveWorkDir : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    std::error_code ignored;
+    fs::remove_all(work_dir(), ignored);
+  }
+};
+[[maybe_unused]] const auto* const kRemoveWorkDir = ::testing::AddGlobalTestEnvironment(new RemoveWorkDir);
+
 fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("formation-journal-test-" + std::to_string(::getpid())) / name;
+  const fs::path dir = work_dir() / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

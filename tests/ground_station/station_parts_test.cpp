@@ -3,6 +3,9 @@
 // the sums of the agents' reports.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <unistd.h>
+
 #include <atomic>
 #include <fstream>
 
@@ -105,7 +108,12 @@ TEST(CommsTotals, SumTheAgentsLastReports) {
 // station.json: what a successor needs reads back, and what is not a
 // record is refused with the file's name and the field.
 TEST(StationRecord, ReadsBackAndRefusesWhatIsNotARecord) {
-  const std::string path = ::testing::TempDir() + "station-record-test.json";
+  // This process's own file (two suites may run at once), removed after.
+  const std::string path = ::testing::TempDir() + "station-record-test-" + std::to_string(::getpid()) + ".json";
+  struct Removed {
+    std::string path;
+    ~Removed() { std::remove(path.c_str()); }
+  } removed{path};
   write_station_record(path, {0x5eedULL, 0xabcdef0123456789ULL, 1760000000123456789LL});
   const StationRecord back = read_station_record(path);
   EXPECT_EQ(back.mission, 0x5eedULL);

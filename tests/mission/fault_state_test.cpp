@@ -5,6 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <unistd.h>
+
 #include <fstream>
 
 #include "paper_scenario.h"
@@ -95,7 +98,12 @@ TEST(Radio, LosesSamplesDeterministicallyAtTheRateAsked) {
 // events.csv reads back as written (a successor station replays it), and a
 // line that does not parse is named.
 TEST(EventsCsv, ReadsBackAsWrittenAndNamesABadLine) {
-  const std::string path = ::testing::TempDir() + "events-test.csv";
+  // This process's own file (two suites may run at once), removed after.
+  const std::string path = ::testing::TempDir() + "events-test-" + std::to_string(::getpid()) + ".csv";
+  struct Removed {
+    std::string path;
+    ~Removed() { std::remove(path.c_str()); }
+  } removed{path};
   const std::vector<MissionEvent> events = {{0, 0, "scenario", "at 0 set_loss all 0.1", "applied"},
                                             {12.5, 12, "operator", "add radar r9 at 1000,200 range 800", "applied"},
                                             {13, 13, "ground_station", "lost 4", "no report"},
