@@ -8,7 +8,8 @@ case "${1:-}" in -h|--help) sed -n '2,/^set -/{/^#/s/^# \{0,1\}//p}' "$0"; exit 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/deploy/build.sh" "$@"
 # Two slots per core: a test that computes takes two (tests/CMakeLists.txt,
-# COMPUTES), a real-time mission, which mostly waits for the clock, one.
+# COMPUTES), and so does a fault or namespace test's real-time mission;
+# another real-time run, which mostly waits for the clock, takes one.
 slots=$((2 * $(nproc)))
 
 if [ "${1:-}" != "--sanitize" ]; then

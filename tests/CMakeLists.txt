@@ -3,10 +3,10 @@ find_package(CLI11 REQUIRED)
 include(GoogleTest)
 
 # ctest runs with -j 2·nproc (deploy/test.sh). A test that computes takes two
-# slots, so no more of them run at once than there are cores; a real-time
-# mission, which waits for the wall clock nearly all the time (a few per
-# cent of one core), takes one, and flies beside them or beside other
-# real-time missions.
+# slots, so no more of them run at once than there are cores. So do the
+# fault and namespace tests' real-time missions, which wait for the wall
+# clock most of the time but whose lateness is what they judge (below);
+# another real-time run takes one.
 set(COMPUTES PROCESSORS 2)
 
 # Test problems defined once, shared by the tests and the benchmark.
@@ -173,26 +173,29 @@ if(FORMATION_BUILD_TESTS)
   target_link_libraries(fault_tests PRIVATE
     formation::model nlohmann_json::nlohmann_json GTest::gtest_main formation::compiler_options)
   add_dependencies(fault_tests uav_agent ground_station)
-  # A real-time mission spends its wall time waiting for the clock (a few
-  # per cent of one core), so two of them may fly side by side, or beside
-  # one single-threaded unit test: each namespace rehearsal has its own
-  # namespaces, switch and domain, each local one its own mission id and
-  # work directory. The lockstep run (CPU-bound) and the clock measurement
-  # (which a loaded machine would skew) still run alone.
+  # A real-time mission spends most of its wall time waiting for the clock,
+  # so two of them may fly side by side, or beside one single-threaded unit
+  # test: each namespace rehearsal has its own namespaces, switch and
+  # domain, each local one its own mission id and work directory. Not
+  # more: with four at once (three local, one across namespaces) on two
+  # cores a restarted agent's reports came late enough to be judged lost
+  # again and again (12 epochs where 2 are flown). So each takes two of
+  # the suite's 2·nproc slots (COMPUTES). The lockstep run (CPU-bound) and
+  # the clock measurement (which a loaded machine would skew) run alone.
   gtest_discover_tests(fault_tests DISCOVERY_TIMEOUT 60
     TEST_FILTER "LockstepFaults.*:HostsFile.*:RealTimeFaults.AClockOffTheStationsIsMeasuredAndRefusedAboveTheLimit"
     PROPERTIES LABELS "faults" RUN_SERIAL TRUE TIMEOUT 240)
   gtest_discover_tests(fault_tests DISCOVERY_TIMEOUT 60
     TEST_FILTER "RealTimeFaults.*-RealTimeFaults.AClockOffTheStationsIsMeasuredAndRefusedAboveTheLimit"
-    PROPERTIES LABELS "faults" TIMEOUT 240)
+    PROPERTIES LABELS "faults" ${COMPUTES} TIMEOUT 240)
   gtest_discover_tests(fault_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "NetnsHosts.*" TEST_PREFIX "root:"
-    PROPERTIES LABELS "netns" TIMEOUT 240)
+    PROPERTIES LABELS "netns" ${COMPUTES} TIMEOUT 240)
   # docs/deployment.md's multi-machine example, as the page writes it, on
   # namespace hosts at its addresses.
   add_test(NAME root:DocumentedMultiHostExampleFlies
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/launchers/documented_multi_host_test.sh ${PROJECT_SOURCE_DIR}
                    ${PROJECT_BINARY_DIR})
-  set_tests_properties(root:DocumentedMultiHostExampleFlies PROPERTIES LABELS "netns" TIMEOUT 240
+  set_tests_properties(root:DocumentedMultiHostExampleFlies PROPERTIES LABELS "netns" ${COMPUTES} TIMEOUT 240
                        SKIP_RETURN_CODE 77)
 endif()
 
