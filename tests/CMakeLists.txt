@@ -79,7 +79,7 @@ if(FORMATION_BUILD_TESTS)
   gtest_discover_tests(agent_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit" ${COMPUTES})
   # The readers the agents of one process share, on the real transport.
   add_executable(agent_dds_tests agent/shared_inbox_test.cpp ${PROJECT_SOURCE_DIR}/agent/shared_inbox.cpp)
-  target_include_directories(agent_dds_tests PRIVATE ${PROJECT_SOURCE_DIR}/agent)
+  target_include_directories(agent_dds_tests PRIVATE ${PROJECT_SOURCE_DIR}/agent ${CMAKE_CURRENT_SOURCE_DIR}/dds)
   target_link_libraries(agent_dds_tests PRIVATE formation::dds GTest::gtest_main formation::compiler_options)
   gtest_discover_tests(agent_dds_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "integration" ${COMPUTES})
 endif()

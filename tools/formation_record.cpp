@@ -170,17 +170,15 @@ class Ear {
             ++it->second.first;
           }));
       expected_.push_back({"UAV " + std::to_string(uav.id), [states] { return states->matched() > 0; }});
-      const auto on_round = record(fd::round_topic(uav.id).name, false);
       node_.reader(fd::round_topic(uav.id),
-                   std::function<void(const msg::RoundData&)>([on_round](const msg::RoundData& r) { on_round(r); }));
+                   std::function<void(const msg::RoundData&)>(record(fd::round_topic(uav.id).name, false)));
     }
     const auto on_threat = record(fd::threat_topic().name, true);
     node_.reader(fd::threat_topic(), std::function<void(const msg::Threat&)>([&sinks, on_threat](const msg::Threat& t) {
                    if (on_threat(t)) sinks.station_heard = true;
                  }));
-    const auto on_connectivity = record(fd::connectivity_topic().name, false);
-    node_.reader(fd::connectivity_topic(), std::function<void(const msg::ConnectivityReport&)>(
-                                               [on_connectivity](const msg::ConnectivityReport& c) { on_connectivity(c); }));
+    node_.reader(fd::connectivity_topic(),
+                 std::function<void(const msg::ConnectivityReport&)>(record(fd::connectivity_topic().name, false)));
     const auto on_command = record(fd::command_topic().name, true);
     auto* commands = node_.reader(
         fd::command_topic(), std::function<void(const msg::Command&)>([&sinks, on_command](const msg::Command& c) {

@@ -14,6 +14,7 @@
 
 #include "formation/dds/conversions.h"
 #include "formation/dds/qos_file.h"
+#include "eventually.h"
 #include "formation/model/scenario_file.h"
 #include "formation/model/scenario_generator.h"
 
@@ -25,13 +26,6 @@ namespace planning = formation::planning;
 using formation::agent::Mailbox;
 using formation::agent::SharedInbox;
 using namespace std::chrono_literals;
-
-template <class Pred>
-bool eventually(Pred pred, std::chrono::seconds patience = 20s) {
-  const auto end = std::chrono::steady_clock::now() + patience;
-  while (!pred() && std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(10ms);
-  return pred();
-}
 
 // What a mailbox holds from `sender` at (step, round): the plan, and the
 // couplings of the prices.

@@ -11,19 +11,13 @@
 
 #include "formation/dds/node.h"
 #include "formation/dds/qos_file.h"
+#include "eventually.h"
 
 namespace {
 
 namespace dds = formation::dds;
 namespace msg = formation::msg;
 using namespace std::chrono_literals;
-
-template <class Pred>
-bool eventually(Pred pred, std::chrono::seconds patience = 20s) {
-  const auto end = std::chrono::steady_clock::now() + patience;
-  while (!pred() && std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(10ms);
-  return pred();
-}
 
 msg::Threat threat(int order, int revision) {
   msg::Threat t;
