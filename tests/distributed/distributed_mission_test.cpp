@@ -390,11 +390,22 @@ TEST(DistributedMission, BadDdsSamplesAreRefused) {
                             " --mission 5eed --seconds 4 > " + (kWork / "rogue.log").string() + " 2>&1 &";
   ASSERT_EQ(shell(rogue), 0);
   // And an outsider: another mission's samples on the same topics, refused
-  // by their mission id and counted apart.
+  // by their mission id and counted apart. It joins after the station (a
+  // mission there first would make the station refuse the domain, which
+  // AnotherMissionOnTheDomainIsRefusedAndNeverMixed tests), while the
+  // station waits at least a second for discovery.
+  const fs::path log = kWork / "run-rogue.log", rc = kWork / "run-rogue.rc";
+  fs::remove(log);
+  fs::remove(rc);
+  ASSERT_EQ(shell("(" + run_local(scenario("paper-20", 20), out, "--domain " + std::to_string(domain) + " --mission 5eed") +
+                  " > " + log.string() + " 2>&1; echo $? > " + rc.string() + ") &"),
+            0);
+  ASSERT_TRUE(wait_for_text(log, "mission 0000000000005eed on DDS domain", 60)) << file_text(log);
   ASSERT_EQ(shell(std::string(FORMATION_ROGUE_BIN) + " --domain " + std::to_string(domain) + " --mission 0 --seconds 4 > " +
                   (kWork / "rogue-outsider.log").string() + " 2>&1 &"),
             0);
-  ASSERT_EQ(shell(run_local(scenario("paper-20", 20), out, "--domain " + std::to_string(domain) + " --mission 5eed")), 0);
+  for (int i = 0; i < 1200 && !fs::exists(rc); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  ASSERT_EQ(file_text(rc), "0\n") << file_text(log);
   const auto r = results(out);
   EXPECT_EQ(r["steps"], 20);
   EXPECT_TRUE(r["lost_uavs"].empty());
