@@ -174,8 +174,8 @@ std::map<int, planning::RoundInputs> DdsExchange::rounds(const std::set<int>& fr
         return [&, channel](const auto& m) { return keep(sender, channel, planning::stamp_of(m)); };
       };
       planning::RoundInputs in;
-      if (const auto* p = h.plans.at_or_before(at, kept(mission::Channel::kPlan))) in.plan = *p;
-      if (const auto* p = h.prices.at_or_before(at, kept(mission::Channel::kPrices))) in.prices = *p;
+      if (const auto* p = h.plans.at_or_before(at, kept(mission::Channel::kRound))) in.plan = *p;
+      if (const auto* p = h.prices.at_or_before(at, kept(mission::Channel::kRound))) in.prices = *p;
       age_sum_ += seconds_since(h.received);
       ++age_n_;
       if (in.plan || in.prices) out[sender] = std::move(in);

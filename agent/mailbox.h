@@ -31,6 +31,7 @@ using planning::History;
 using planning::Stamp;
 
 struct Heard {
+  explicit Heard(int state_steps) : states(state_steps) {}
   History<planning::StateMessage> states;
   History<planning::PlanMessage> plans;
   History<planning::PriceMessage> prices;
@@ -49,22 +50,25 @@ struct PendingCommand {
 
 class Mailbox {
  public:
+  // `state_steps`: how many steps of each sender's states are kept
+  // (planning::state_steps of the horizon).
+  explicit Mailbox(int state_steps = History<planning::StateMessage>::kSteps) : state_steps_(state_steps) {}
   // `received` is the time of the newest sample of any kind from that UAV:
   // how its silence is judged, from its own samples only.
   void put_state(const planning::StateMessage& s) {
     std::lock_guard lock(mutex_);
-    Heard& h = heard_[s.id];
+    Heard& h = heard_.try_emplace(s.id, state_steps_).first->second;
     h.states.put(s);
     h.received = std::chrono::steady_clock::now();
     ++received_;
     if (s.step >= 0) ++state_received_;
     wake();
   }
-  // A round sample: its plan and its prices, kept apart, as the radio loses
-  // them apart (mission/radio.h).
+  // A round sample: its plan and its prices (the radio loses the two
+  // together, as the wire does: mission/radio.h).
   void put_round(const planning::PlanMessage& plan, const planning::PriceMessage& prices) {
     std::lock_guard lock(mutex_);
-    Heard& h = heard_[plan.id];
+    Heard& h = heard_.try_emplace(plan.id, state_steps_).first->second;
     h.plans.put(plan);
     h.prices.put(prices);
     h.received = std::chrono::steady_clock::now();
@@ -287,6 +291,7 @@ class Mailbox {
   std::mutex mutex_;
   std::condition_variable changed_;
   std::function<bool()> waiting_for_;  // set while the agent loop waits
+  int state_steps_;
   std::map<int, Heard> heard_;
   struct HeldThreat {
     int revision = 0;

@@ -26,7 +26,7 @@ UavAgent::UavAgent(const model::Scenario& scenario, const Options& options, cons
 UavAgent::UavAgent(const model::Scenario& scenario, const Options& options, const std::atomic<bool>& interrupted,
                    std::unique_ptr<formation::dds::Node> own, formation::dds::Node* shared, SharedInbox* inbox)
     : s_(scenario), opt_(options), interrupted_(interrupted), radio_(scenario.safety.comm_range, scenario.links.loss, scenario.links.seed),
-      own_node_(std::move(own)), node_(shared ? *shared : *own_node_),
+      mail_(planning::state_steps(scenario.time.horizon)), own_node_(std::move(own)), node_(shared ? *shared : *own_node_),
       planner_(scenario, options.id, planner_settings(scenario)) {
   const int id = options.id;
   for (const auto& uav : s_.uavs) members_.insert(uav.id);

@@ -58,6 +58,29 @@ TEST(Mailbox, OldStepsAreForgotten) {
   EXPECT_EQ(h.at_or_before(Stamp::of(2, 0)), nullptr);
 }
 
+// A state up to a horizon old still couples a pair: under heavy loss a
+// neighbour whose last five states were all lost is guarded from the
+// newest one kept, not forgotten (plans and prices keep three steps).
+TEST(Mailbox, StatesAreKeptForAHorizon) {
+  EXPECT_EQ(formation::planning::state_steps(20), 21);
+  EXPECT_EQ(formation::planning::state_steps(1), History<formation::planning::StateMessage>::kSteps);
+  History<formation::planning::StateMessage> states(formation::planning::state_steps(20)), short_lived;
+  for (int step = 0; step <= 30; ++step) {
+    formation::planning::StateMessage st;
+    st.id = 2;
+    st.step = step;
+    states.put(st);
+    short_lived.put(st);
+  }
+  const auto lost_after_25 = [](const formation::planning::StateMessage& m) { return m.step <= 25; };
+  const auto* kept = states.at_or_before(Stamp::of(30, 0), lost_after_25);
+  ASSERT_NE(kept, nullptr);
+  EXPECT_EQ(kept->step, 25);
+  EXPECT_EQ(short_lived.at_or_before(Stamp::of(30, 0), lost_after_25), nullptr);
+  EXPECT_EQ(states.at_or_before(Stamp::of(30, 0), [](const auto& m) { return m.step <= 8; }), nullptr)
+      << "older than the horizon: gone";
+}
+
 TEST(Mailbox, AThreatRevisionCountsOnlyWhenComplete) {
   Mailbox box;
   msg::Command step0;

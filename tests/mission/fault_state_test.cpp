@@ -74,10 +74,10 @@ TEST(Radio, LosesSamplesDeterministicallyAtTheRateAsked) {
   int lost = 0, same = 0, differs = 0;
   const int n = 20000;
   for (int k = 0; k < n; ++k) {
-    const bool d = a.drops(1, 2, Channel::kPlan, k / 4, k % 4);
+    const bool d = a.drops(1, 2, Channel::kRound, k / 4, k % 4);
     lost += d;
-    same += d == b.drops(1, 2, Channel::kPlan, k / 4, k % 4);
-    differs += d != other_seed.drops(1, 2, Channel::kPlan, k / 4, k % 4);
+    same += d == b.drops(1, 2, Channel::kRound, k / 4, k % 4);
+    differs += d != other_seed.drops(1, 2, Channel::kRound, k / 4, k % 4);
   }
   EXPECT_EQ(same, n);
   EXPECT_NEAR(lost / double(n), 0.3, 0.015);
@@ -88,10 +88,10 @@ TEST(Radio, LosesSamplesDeterministicallyAtTheRateAsked) {
   EXPECT_GT(asymmetric, 100);
   a.set_loss(1, 2, 0.0);
   a.set_loss(3, 4, 1.0);
-  EXPECT_FALSE(a.drops(2, 1, Channel::kPrices, 5, 1));
-  EXPECT_TRUE(a.drops(4, 3, Channel::kPrices, 5, 1));
+  EXPECT_FALSE(a.drops(2, 1, Channel::kRound, 5, 1));
+  EXPECT_TRUE(a.drops(4, 3, Channel::kRound, 5, 1));
   a.set_loss_all(0.0);
-  EXPECT_FALSE(a.drops(4, 3, Channel::kPrices, 5, 1)) << "loss all clears the per-link values";
+  EXPECT_FALSE(a.drops(4, 3, Channel::kRound, 5, 1)) << "loss all clears the per-link values";
   EXPECT_THROW(a.set_loss(1, 2, 2.0), std::invalid_argument);
 }
 

@@ -2,8 +2,10 @@
 // property over random plans, the allowances, the direction of the share
 // update, and the coupling gradient.
 #include "formation/planning/coupling.h"
+#include "formation/model/vehicle.h"
 
 #include <gtest/gtest.h>
+#include <cmath>
 
 #include <limits>
 #include <random>
@@ -210,6 +212,56 @@ TEST(CouplingGradient, IsTheDerivativeOfTheCouplingInMetres) {
 namespace formation::planning {
 namespace {
 
+model::VehicleLimits paper_limits() {
+  model::VehicleLimits lim;  // v 15..80 m/s, 5 m/s per step, 2 deg/s, 10 m/s climb
+  return lim;
+}
+
+// Flies `state` for `steps` steps of the vehicle model with random
+// commands, saturated as the vehicle saturates them.
+Eigen::Vector3d fly_randomly(model::VehicleState state, const model::VehicleLimits& lim, int steps, std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int i = 0; i < steps; ++i) {
+    // Mostly the extremes: that is where the bound is tight.
+    const auto pick = [&](double lo, double hi) {
+      const double x = u(rng);
+      return x > 0.5 ? hi : x < -0.5 ? lo : lo + (hi - lo) * (x + 1) / 2;
+    };
+    const model::Control wanted{pick(0, 200), pick(-1, 1), pick(-50, 50)};
+    state = model::step(state, model::saturate(wanted, state, lim), 1.0);
+  }
+  return state.position();
+}
+
+TEST(CouplingGuard, TheReachHoldsEveryPositionTheVehicleCanFlyTo) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const model::VehicleLimits lim = paper_limits();
+  double tightest = 0;  // the largest share of the radius a flown position used
+  for (int trial = 0; trial < 400; ++trial) {
+    model::VehicleState x;
+    x.pose << u(rng) * 2000, u(rng) * 2000, 1500 + u(rng) * 500, u(rng) * M_PI;
+    x.speed = lim.v_min + (lim.v_max - lim.v_min) * (u(rng) + 1) / 2;
+    const int stage = trial % 20, age = trial % 3;
+    const Reach reach = neighbour_reach(x, lim, 1.0, stage, age);
+    for (int probe = 0; probe < 50; ++probe) {
+      const double off = (fly_randomly(x, lim, stage + 1 + age, rng) - reach.centre).norm();
+      EXPECT_LE(off, reach.radius) << "stage " << stage << " age " << age;
+      tightest = std::max(tightest, off / reach.radius);
+    }
+  }
+  EXPECT_GT(tightest, 0.5) << "the bound is meant to be tight, not only safe";
+  // At the paper's limits, from 40 m/s: about 11 m one step ahead and 160 m
+  // six steps ahead (the ball of (v_max + climb_max) dt n around the state
+  // would be 91 m and 546 m).
+  model::VehicleState x;
+  x.speed = 40;
+  EXPECT_NEAR(neighbour_reach(x, lim, 1.0, 0, 0).radius, 1.01 * std::hypot(5.0, 10.0), 1e-9);
+  EXPECT_LT(neighbour_reach(x, lim, 1.0, 5, 0).radius, 170.0);
+  EXPECT_GT(neighbour_reach(x, lim, 1.0, 5, 2).radius, neighbour_reach(x, lim, 1.0, 5, 0).radius);
+  EXPECT_NEAR(neighbour_reach(x, lim, 1.0, 3, 0).centre.x(), 4 * 40.0, 1e-9) << "straight and level at its speed";
+}
+
 TEST(CouplingGuard, HoldsAgainstAnyPositionTheNeighbourCanReach) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(-1, 1);
@@ -217,14 +269,18 @@ TEST(CouplingGuard, HoldsAgainstAnyPositionTheNeighbourCanReach) {
     Eigen::Vector3d v(u(rng), u(rng), u(rng));
     return Eigen::Vector3d(v.normalized());
   };
+  const model::VehicleLimits lim = paper_limits();
   int free_collision = 0, free_link = 0, pinned = 0;
   for (int trial = 0; trial < 2000; ++trial) {
-    const Eigen::Vector3d x(u(rng) * 2000, u(rng) * 2000, 1500 + u(rng) * 500);
-    const Eigen::Vector3d own = x + random_unit() * (3000 * std::abs(u(rng)));
-    const double reach = neighbour_reach(80, 10, 1.0, trial % 20, trial % 3);
+    model::VehicleState x;
+    x.pose << u(rng) * 2000, u(rng) * 2000, 1500 + u(rng) * 500, u(rng) * M_PI;
+    x.speed = 40 + 20 * u(rng);
+    const int stage = trial % 20, age = trial % 3;
+    const Reach reach = neighbour_reach(x, lim, 1.0, stage, age);
+    const Eigen::Vector3d own = reach.centre + random_unit() * (3000 * std::abs(u(rng)));
     const double d = 40, r = 2500;
     for (CouplingKind kind : {CouplingKind::kCollision, CouplingKind::kLink}) {
-      const GuardRow g = guard_stage(kind, own, x, reach, kind == CouplingKind::kCollision ? d : r);
+      const GuardRow g = guard_stage(kind, own, reach, kind == CouplingKind::kCollision ? d : r);
       if (g.pinned) {
         ++pinned;
         continue;
@@ -234,20 +290,20 @@ TEST(CouplingGuard, HoldsAgainstAnyPositionTheNeighbourCanReach) {
         EXPECT_GE(g.normal.dot(own), g.bound);
         ++free_collision;
       } else {
-        EXPECT_LE((own - x).norm(), g.bound);
+        EXPECT_LE((own - reach.centre).norm(), g.bound);
         ++free_link;
       }
       // ... and any position meeting it is safe against any position the
-      // neighbour can reach, whatever it plans.
+      // neighbour can fly to, whatever it plans.
       for (int probe = 0; probe < 20; ++probe) {
-        const Eigen::Vector3d q = x + random_unit() * (reach * std::abs(u(rng)));
+        const Eigen::Vector3d q = fly_randomly(x, lim, stage + 1 + age, rng);
         Eigen::Vector3d p = own + random_unit() * 300 * std::abs(u(rng));
         if (kind == CouplingKind::kCollision) {
           const double excess = g.bound - g.normal.dot(p);
           if (excess > 0) p += g.normal * excess;  // onto the row's boundary
           EXPECT_GE((p - q).norm(), d - 1e-9);
         } else {
-          if ((p - x).norm() > g.bound) p = x + (p - x).normalized() * g.bound;
+          if ((p - reach.centre).norm() > g.bound) p = reach.centre + (p - reach.centre).normalized() * g.bound;
           EXPECT_LE((p - q).norm(), r + 1e-9);
         }
       }
@@ -259,14 +315,11 @@ TEST(CouplingGuard, HoldsAgainstAnyPositionTheNeighbourCanReach) {
 }
 
 TEST(CouplingGuard, PinsAStageTheGuardCannotContain) {
-  const Eigen::Vector3d x(0, 0, 1000);
-  EXPECT_TRUE(guard_stage(CouplingKind::kCollision, x + Eigen::Vector3d(100, 0, 0), x, 200, 40).pinned);
-  EXPECT_FALSE(guard_stage(CouplingKind::kCollision, x + Eigen::Vector3d(300, 0, 0), x, 200, 40).pinned);
-  EXPECT_TRUE(guard_stage(CouplingKind::kLink, x + Eigen::Vector3d(900, 0, 0), x, 200, 1000).pinned);
-  EXPECT_FALSE(guard_stage(CouplingKind::kLink, x + Eigen::Vector3d(700, 0, 0), x, 200, 1000).pinned);
-  // The reach grows with the stage and with the age of the state it starts from.
-  EXPECT_GT(neighbour_reach(80, 10, 1, 5, 2), neighbour_reach(80, 10, 1, 5, 0));
-  EXPECT_NEAR(neighbour_reach(80, 10, 1, 0, 0), 1.01 * 90, 1e-9);
+  const Reach reach{Eigen::Vector3d(0, 0, 1000), 200};
+  EXPECT_TRUE(guard_stage(CouplingKind::kCollision, reach.centre + Eigen::Vector3d(100, 0, 0), reach, 40).pinned);
+  EXPECT_FALSE(guard_stage(CouplingKind::kCollision, reach.centre + Eigen::Vector3d(300, 0, 0), reach, 40).pinned);
+  EXPECT_TRUE(guard_stage(CouplingKind::kLink, reach.centre + Eigen::Vector3d(900, 0, 0), reach, 1000).pinned);
+  EXPECT_FALSE(guard_stage(CouplingKind::kLink, reach.centre + Eigen::Vector3d(700, 0, 0), reach, 1000).pinned);
 }
 
 }  // namespace

@@ -100,7 +100,7 @@ TEST(LocalPlanner, MissingANeighboursRoundGuardsThePairAndStaysSafe) {
   p.open(10);
   p.round(1);
   const PlanMessage b_before = p.plan_b;
-  const Eigen::Vector3d a_at = p.a.state().position();
+  const model::VehicleState a_state = p.a.state();
   const auto [ra, rb] = p.round(2, /*b_hears_a=*/false);
   EXPECT_FALSE(ra.held);
   EXPECT_TRUE(ra.solved);
@@ -108,12 +108,11 @@ TEST(LocalPlanner, MissingANeighboursRoundGuardsThePairAndStaysSafe) {
   EXPECT_TRUE(rb.solved);
   EXPECT_FALSE(rb.held);
   // Each stage of B's plan is pinned to its round-1 plan or out of A's reach.
-  const auto& lim = p.s.limits;
   int pinned = 0;
   for (size_t k = 0; k < b_before.positions.size(); ++k) {
-    const double reach = neighbour_reach(lim.v_max, lim.climb_rate_max, p.s.time.dt, static_cast<int>(k), 0);
+    const Reach reach = neighbour_reach(a_state, p.s.limits, p.s.time.dt, static_cast<int>(k), 0);
     const bool near_pin = (p.plan_b.positions[k] - b_before.positions[k]).norm() <= kPinRadius + 0.05;
-    const bool out_of_reach = (p.plan_b.positions[k] - a_at).norm() >= p.s.safety.d_min + reach - 0.5;
+    const bool out_of_reach = (p.plan_b.positions[k] - reach.centre).norm() >= p.s.safety.d_min + reach.radius - 0.5;
     EXPECT_TRUE(near_pin || out_of_reach) << "stage " << k;
     pinned += near_pin && !out_of_reach;
   }

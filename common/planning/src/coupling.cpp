@@ -75,24 +75,36 @@ Eigen::Vector3d coupling_gradient(CouplingKind kind, bool self_is_lo, const Eige
   return kind == CouplingKind::kCollision ? Eigen::Vector3d(-d_distance) : d_distance;
 }
 
-double neighbour_reach(double v_max, double climb_max, double dt, int stage, int age) {
-  return 1.01 * (v_max + climb_max) * dt * (stage + 1 + std::max(0, age));
+Reach neighbour_reach(const model::VehicleState& state, const model::VehicleLimits& limits, double dt, int stage,
+                      int age) {
+  const int n = stage + 1 + std::max(0, age);
+  const double v = state.speed, psi = state.pose[3];
+  const double speed_room = std::max(std::abs(limits.v_max - v), std::abs(v - limits.v_min));
+  const double fastest = std::max(limits.v_max, v);
+  double horizontal = 0;
+  for (int i = 0; i < n; ++i)
+    horizontal += dt * (std::min(limits.dv_max * (i + 1), speed_room) +
+                        fastest * std::min(limits.yaw_rate_max() * dt * i, 2.0));
+  const double vertical = n * dt * limits.climb_rate_max;
+  Reach r;
+  r.centre = state.position() + n * dt * v * Eigen::Vector3d(std::cos(psi), std::sin(psi), 0);
+  r.radius = 1.01 * std::hypot(horizontal, vertical);
+  return r;
 }
 
-GuardRow guard_stage(CouplingKind kind, const Eigen::Vector3d& own_previous, const Eigen::Vector3d& neighbour,
-                     double reach, double requirement) {
+GuardRow guard_stage(CouplingKind kind, const Eigen::Vector3d& own_previous, const Reach& reach, double requirement) {
   GuardRow g;
-  const Eigen::Vector3d offset = own_previous - neighbour;
+  const Eigen::Vector3d offset = own_previous - reach.centre;
   const double distance = offset.norm();
   if (kind == CouplingKind::kCollision) {
-    if (distance < requirement + reach + kGuardSlack) return g;
+    if (distance < requirement + reach.radius + kGuardSlack) return g;
     g.pinned = false;
     g.normal = offset / distance;
-    g.bound = g.normal.dot(neighbour) + requirement + reach;
+    g.bound = g.normal.dot(reach.centre) + requirement + reach.radius;
   } else {
-    if (distance > requirement - reach - kGuardSlack) return g;
+    if (distance > requirement - reach.radius - kGuardSlack) return g;
     g.pinned = false;
-    g.bound = requirement - reach;
+    g.bound = requirement - reach.radius;
   }
   return g;
 }

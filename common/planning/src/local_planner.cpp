@@ -374,14 +374,12 @@ void LocalPlanner::add_guard_rows(int u, model::FormationProblemData& data) cons
   const std::vector<Eigen::Vector3d>& q_self = plan_msg_.positions;
   const bool collision = couplings_.count({other, CouplingKind::kCollision}) > 0;
   const bool link = couplings_.count({other, CouplingKind::kLink}) > 0;
-  const Eigen::Vector3d& x = states_[u].position();
   for (int k = 0; k < K; ++k) {
-    const double reach =
-        neighbour_reach(s_.limits.v_max, s_.limits.climb_rate_max, s_.time.dt, k, neighbour_age_.at(u));
+    const Reach reach = neighbour_reach(states_[u], s_.limits, s_.time.dt, k, neighbour_age_.at(u));
     const GuardRow gc =
-        collision ? guard_stage(CouplingKind::kCollision, q_self[k], x, reach, s_.safety.d_min) : GuardRow{false};
+        collision ? guard_stage(CouplingKind::kCollision, q_self[k], reach, s_.safety.d_min) : GuardRow{false};
     const GuardRow gl =
-        link ? guard_stage(CouplingKind::kLink, q_self[k], x, reach, s_.safety.link_limit()) : GuardRow{false};
+        link ? guard_stage(CouplingKind::kLink, q_self[k], reach, s_.safety.link_limit()) : GuardRow{false};
     model::InequalityRow row;
     row.stage = k;
     row.vehicle = 0;
@@ -403,7 +401,7 @@ void LocalPlanner::add_guard_rows(int u, model::FormationProblemData& data) cons
     }
     if (link) {
       row.kind = model::RowKind::kBall;
-      row.point = x;
+      row.point = reach.centre;
       row.bound = gl.bound;
       row.tag = model::row_tag(model::RowKind::kBall, id_, other);
       data.rows.push_back(row);

@@ -50,8 +50,8 @@ class MemoryPort final : public Exchange {
       const auto it = network_.sent_.find(sender);
       if (it == network_.sent_.end()) continue;
       RoundInputs in;
-      if (const auto* p = it->second.plans.at_or_before(at, kept(sender, Channel::kPlan, keep))) in.plan = p->message;
-      if (const auto* p = it->second.prices.at_or_before(at, kept(sender, Channel::kPrices, keep)))
+      if (const auto* p = it->second.plans.at_or_before(at, kept(sender, Channel::kRound, keep))) in.plan = p->message;
+      if (const auto* p = it->second.prices.at_or_before(at, kept(sender, Channel::kRound, keep)))
         in.prices = p->message;
       if (in.plan || in.prices) out[sender] = std::move(in);
     }
@@ -77,7 +77,7 @@ class MemoryPort final : public Exchange {
   std::vector<Addressed<PriceMessage>> prices_;
 };
 
-MemoryNetwork::MemoryNetwork() = default;
+MemoryNetwork::MemoryNetwork(int state_steps) : state_steps_(state_steps) {}
 MemoryNetwork::~MemoryNetwork() = default;
 
 Exchange& MemoryNetwork::port(int id) {
@@ -87,7 +87,7 @@ Exchange& MemoryNetwork::port(int id) {
 }
 
 void MemoryNetwork::deliver() {
-  for (auto& [id, port] : ports_) port->flush(sent_[id]);
+  for (auto& [id, port] : ports_) port->flush(sent_.try_emplace(id, state_steps_).first->second);
 }
 
 }  // namespace formation::sim

@@ -43,7 +43,7 @@ using planning::Telemetry;
 class Swarm {
  public:
   Swarm(const model::Scenario& s, const SwarmOptions& options)
-      : s_(s), options_(options), faults_(s, options.reconfigure) {
+      : s_(s), options_(options), faults_(s, options.reconfigure), network_(planning::state_steps(s.time.horizon)) {
     PlannerSettings settings;
     settings.solver = solver_settings_for(s);
     settings.price_weight = options.price_weight;

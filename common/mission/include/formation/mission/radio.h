@@ -22,7 +22,10 @@
 
 namespace formation::mission {
 
-enum class Channel : std::uint8_t { kState = 0, kPlan = 1, kPrices = 2 };
+// A round is one sample on the wire (idl RoundData: the plan and the prices
+// together), so a loss takes both: a receiver never holds a plan of one
+// round with the prices of another.
+enum class Channel : std::uint8_t { kState = 0, kRound = 1 };
 
 class Radio {
  public:

@@ -36,6 +36,8 @@
 
 #include <Eigen/Core>
 
+#include "formation/model/scenario.h"
+#include "formation/model/vehicle.h"
 #include "formation/planning/messages.h"
 
 namespace formation::planning {
@@ -115,25 +117,41 @@ double price_cap(double local_objective);
 // lost or refused): the pair's split cannot be derived, but the neighbour
 // may have this UAV's round r − 1 plan P and split from it. Each stage k is
 // then guarded by a row that holds whatever the neighbour plans, from the
-// neighbour's reach alone: its stage-k position lies within
-// reach = 1.01 (v_max + climb_max) dt (k + 1 + age) of its newest known state
-// x (age: steps since that state). A collision stage whose P_k is at least
-// d + reach (+ kGuardSlack) from x keeps n·p ≥ n·x + d + reach (n from x
-// toward P_k: outside the reach ball grown by d); a link stage whose P_k is
-// within r − reach (− kGuardSlack) of x keeps ‖p − x‖ ≤ r − reach. A stage
+// neighbour's reach alone (neighbour_reach: a ball that holds every position
+// its limits let it fly to by then). A collision stage whose P_k is at
+// least d + R (+ kGuardSlack) from the ball's centre c keeps n·p ≥ n·c + d +
+// R (n from c toward P_k: outside the ball grown by d); a link stage whose
+// P_k is within r − R (− kGuardSlack) of c keeps ‖p − c‖ ≤ r − R. A stage
 // where the guard would not contain P_k is pinned to P_k (‖p − P_k‖ ≤
 // kPinRadius): P_k lies in this UAV's region of every split the neighbour
 // can derive from P (above), so the pair stays safe either way.
 constexpr double kGuardSlack = 1.0;  // [m]
 constexpr double kPinRadius = 0.25;  // [m], below the solver's tolerance on d_min-sized rows
-double neighbour_reach(double v_max, double climb_max, double dt, int stage, int age);
+// Where a UAV can be at stage k (k + 1 steps after its state) when its
+// state is `age` steps old: within `radius` of `centre`, its state flown
+// straight and level at its speed. Over n = k + 1 + age steps of the
+// vehicle model (vehicle.h: the speed of each step within dv_max of the
+// last and within [v_min, v_max], the heading turning by at most ω_max dt
+// per step, the climb within its limit), the horizontal distance from the
+// straight line is at most Σ_{i<n} dt (|v_i − v| + max(v_max, v) |e(ψ_i) −
+// e(ψ)|), with |v_i − v| ≤ min(dv_max (i + 1), the speed limits' room) and
+// |e(ψ_i) − e(ψ)| ≤ min(ω_max dt i, 2); the vertical at most n dt
+// climb_max. The radius is their norm, 1 % over. At the paper's limits
+// this is 11 m one step ahead and 160 m six steps ahead, where the ball of
+// radius (v_max + climb_max) dt n around the state (the guard's reach
+// before) is 91 m and 546 m.
+struct Reach {
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  double radius = 0;
+};
+Reach neighbour_reach(const model::VehicleState& state, const model::VehicleLimits& limits, double dt, int stage,
+                      int age);
 struct GuardRow {
   bool pinned = true;
   Eigen::Vector3d normal = Eigen::Vector3d::Zero();  // collision: n·p ≥ bound
-  double bound = 0;                                  // collision: the plane; link: the ball's radius around x
+  double bound = 0;                                  // collision: the plane; link: the ball's radius around the centre
 };
-GuardRow guard_stage(CouplingKind kind, const Eigen::Vector3d& own_previous, const Eigen::Vector3d& neighbour,
-                     double reach, double requirement);
+GuardRow guard_stage(CouplingKind kind, const Eigen::Vector3d& own_previous, const Reach& reach, double requirement);
 
 // d c / d p_self of the coupling in metres, c ≤ 0 being d − ‖p_hi − p_lo‖
 // (collision) or ‖p_hi − p_lo‖ − r (link), at the previous plans. The

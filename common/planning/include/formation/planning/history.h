@@ -6,6 +6,7 @@
 // mailbox and the in-process swarm keep the same history, so a lost sample
 // is replaced by the same older one on both transports.
 
+#include <algorithm>
 #include <iterator>
 #include <map>
 
@@ -29,12 +30,16 @@ inline Stamp stamp_of(const PriceMessage& m) { return {m.step, m.round}; }
 template <class M>
 class History {
  public:
-  // Keeps samples of the last `kSteps` steps only.
+  // Keeps samples of the last `steps` steps only (3 by default: plans and
+  // prices older than that are not used; states are kept for a horizon,
+  // state_steps()).
   static constexpr int kSteps = 3;
+  explicit History(int steps = kSteps) : steps_(steps) {}
+  int steps() const { return steps_; }
   void put(const M& m) {
     const Stamp s = stamp_of(m);
     samples_[s.order()] = m;
-    while (!samples_.empty() && stamp_of(samples_.begin()->second).step < s.step - kSteps)
+    while (!samples_.empty() && stamp_of(samples_.begin()->second).step < s.step - steps_)
       samples_.erase(samples_.begin());
   }
   // The newest sample made at or before `s` that `keep(sample)` accepts
@@ -61,7 +66,14 @@ class History {
   bool reached(Stamp s) const { return !samples_.empty() && samples_.rbegin()->first >= s.order(); }
 
  private:
+  int steps_;
   std::map<long long, M> samples_;
 };
+
+// How many steps of a UAV's states a receiver keeps: a state up to a
+// horizon old still couples a pair (LocalPlanner::begin_step), so under
+// heavy loss a neighbour whose last few states were all lost is guarded
+// from the newest one kept, never forgotten while it could be in reach.
+inline int state_steps(int horizon) { return std::max(History<StateMessage>::kSteps, horizon + 1); }
 
 }  // namespace formation::planning

@@ -37,7 +37,9 @@ class MemoryPort;
 
 class MemoryNetwork {
  public:
-  MemoryNetwork();
+  // `state_steps`: how many steps of each sender's states are kept
+  // (planning::state_steps of the horizon).
+  explicit MemoryNetwork(int state_steps = planning::History<planning::StateMessage>::kSteps);
   ~MemoryNetwork();
   MemoryNetwork(const MemoryNetwork&) = delete;
   MemoryNetwork& operator=(const MemoryNetwork&) = delete;
@@ -50,10 +52,12 @@ class MemoryNetwork {
  private:
   friend class MemoryPort;
   struct Sent {
+    explicit Sent(int state_steps) : states(state_steps) {}
     planning::History<Addressed<planning::StateMessage>> states;
     planning::History<Addressed<planning::PlanMessage>> plans;
     planning::History<Addressed<planning::PriceMessage>> prices;
   };
+  int state_steps_;
   std::map<int, Sent> sent_;  // by sender, delivered
   std::map<int, std::unique_ptr<MemoryPort>> ports_;
 };
