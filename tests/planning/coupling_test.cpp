@@ -251,7 +251,7 @@ TEST(CouplingGuard, TheReachHoldsEveryPositionTheVehicleCanFlyTo) {
     }
   }
   EXPECT_GT(tightest, 0.5) << "the bound is meant to be tight, not only safe";
-  // At the paper's limits, from 40 m/s: about 11 m one step ahead and 160 m
+  // At the paper's limits, from 40 m/s: 11 m one step ahead and 125 m
   // six steps ahead (the ball of (v_max + climb_max) dt n around the state
   // would be 91 m and 546 m).
   model::VehicleState x;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "formation/model/problem_builder.h"
+#include "formation/model/reach.h"
 
 namespace formation::planning {
 
@@ -78,18 +79,7 @@ Eigen::Vector3d coupling_gradient(CouplingKind kind, bool self_is_lo, const Eige
 Reach neighbour_reach(const model::VehicleState& state, const model::VehicleLimits& limits, double dt, int stage,
                       int age) {
   const int n = stage + 1 + std::max(0, age);
-  const double v = state.speed, psi = state.pose[3];
-  const double speed_room = std::max(std::abs(limits.v_max - v), std::abs(v - limits.v_min));
-  const double fastest = std::max(limits.v_max, v);
-  double horizontal = 0;
-  for (int i = 0; i < n; ++i)
-    horizontal += dt * (std::min(limits.dv_max * (i + 1), speed_room) +
-                        fastest * std::min(limits.yaw_rate_max() * dt * i, 2.0));
-  const double vertical = n * dt * limits.climb_rate_max;
-  Reach r;
-  r.centre = state.position() + n * dt * v * Eigen::Vector3d(std::cos(psi), std::sin(psi), 0);
-  r.radius = 1.01 * std::hypot(horizontal, vertical);
-  return r;
+  return {model::straight_line_position(state, dt, n), model::straight_line_deviation(limits, dt, state.speed, n)};
 }
 
 GuardRow guard_stage(CouplingKind kind, const Eigen::Vector3d& own_previous, const Reach& reach, double requirement) {

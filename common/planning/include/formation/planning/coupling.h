@@ -129,17 +129,11 @@ constexpr double kGuardSlack = 1.0;  // [m]
 constexpr double kPinRadius = 0.25;  // [m], below the solver's tolerance on d_min-sized rows
 // Where a UAV can be at stage k (k + 1 steps after its state) when its
 // state is `age` steps old: within `radius` of `centre`, its state flown
-// straight and level at its speed. Over n = k + 1 + age steps of the
-// vehicle model (vehicle.h: the speed of each step within dv_max of the
-// last and within [v_min, v_max], the heading turning by at most ω_max dt
-// per step, the climb within its limit), the horizontal distance from the
-// straight line is at most Σ_{i<n} dt (|v_i − v| + max(v_max, v) |e(ψ_i) −
-// e(ψ)|), with |v_i − v| ≤ min(dv_max (i + 1), the speed limits' room) and
-// |e(ψ_i) − e(ψ)| ≤ min(ω_max dt i, 2); the vertical at most n dt
-// climb_max. The radius is their norm, 1 % over. At the paper's limits
-// this is 11 m one step ahead and 160 m six steps ahead, where the ball of
-// radius (v_max + climb_max) dt n around the state (the guard's reach
-// before) is 91 m and 546 m.
+// straight and level at its speed for n = k + 1 + age steps, the radius the
+// bound of model/reach.h on what its limits let it fly away from that line
+// (the test that couples pairs). At the paper's limits from 40 m/s that is
+// 11 m one step ahead and 125 m six steps ahead, where the ball of
+// (v_max + climb_max) dt n around the state would be 91 m and 546 m.
 struct Reach {
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   double radius = 0;
