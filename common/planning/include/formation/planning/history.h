@@ -35,7 +35,6 @@ class History {
   // state_steps()).
   static constexpr int kSteps = 3;
   explicit History(int steps = kSteps) : steps_(steps) {}
-  int steps() const { return steps_; }
   void put(const M& m) {
     const Stamp s = stamp_of(m);
     samples_[s.order()] = m;
