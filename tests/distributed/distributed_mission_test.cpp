@@ -715,8 +715,10 @@ TEST(DistributedMission, BadFaultCommandsAreRefusedInTheEventLog) {
                                   "at 4 kill 3\nat 2 loss all 0.2\nat 5 loss 4 5 0.9\n"
                                   "at 6 add {id: trap, type: mountain, center: [0, 0], radius: 3000, height: 1800}\n"
                                   "at 6 add {id: low, type: mountain, center: [0, 0], radius: 3000, height: 200}\n");
-  const fs::path out = kWork / "bad-faults";
-  ASSERT_EQ(shell(run_local(file, out, "--commands " + cmds.string()) + " > /dev/null 2>&1"), 0);
+  const fs::path out = kWork / "bad-faults", log = kWork / "bad-faults.log";
+  // The log is kept: a run once exited 135 (an agent's SIGBUS) with nothing to read.
+  ASSERT_EQ(shell(run_local(file, out, "--commands " + cmds.string()) + " > " + log.string() + " 2>&1"), 0)
+      << file_text(log);
   const Csv events = read_csv(out / "events.csv");
   std::map<std::string, std::string> outcome;
   for (const auto& row : events.rows) outcome[row[events.column("command")]] += row[events.column("outcome")];
