@@ -121,13 +121,68 @@ TEST(ModelDerivatives, LocalProblemMatchesFiniteDifferences) {
     data.rows.push_back({RowKind::kBall, k, 0, -1, w.plans[0].positions[k] + Eigen::Vector3d(100, 0, 0), 900, 1,
                          -1, row_tag(RowKind::kBall, s.uavs[0].id, s.uavs[2].id)});
     data.linear_costs.push_back({k, 0, Eigen::Vector3d(0.01, -0.02, 0.005)});
+    InequalityRow away;  // a guarded stage's cone, its apex a few metres off the plan
+    away.kind = RowKind::kAwayCone;
+    away.stage = k;
+    away.point = w.plans[0].positions[k] + Eigen::Vector3d(2, 1.5, -0.5);
+    away.axis = Eigen::Vector3d(0.8, 0.1, 0.2).normalized();
+    away.bound = 40;
+    away.cone_sin = 0.6;
+    away.cone_smoothing = 0.2;
+    away.tag = row_tag(RowKind::kAwayCone, s.uavs[0].id, s.uavs[2].id);
+    data.rows.push_back(away);
   }
   FormationProblem problem(std::move(data));
   const auto present = kinds(problem);
   EXPECT_TRUE(present.count(RowKind::kHalfSpace));
   EXPECT_TRUE(present.count(RowKind::kBall));
+  EXPECT_TRUE(present.count(RowKind::kAwayCone));
   const auto report = solver::check_derivatives(problem, test_point(problem));
   EXPECT_TRUE(report.ok) << report.summary();
+}
+
+// The smoothed cone row never admits a point the exact cone (apex `point`,
+// half-angle 90° − α around −axis) does not: its guard's safety argument
+// is the exact cone's.
+TEST(ModelRows, AnAwayConeRowLiesInsideItsCone) {
+  const Scenario s = fixtures::near_threats();
+  const WorldSnapshot w = world_of(s);
+  FormationProblemData data = build_local(w, 0, {}, Policy::kFormation);
+  data.rows.clear();
+  InequalityRow away;
+  away.kind = RowKind::kAwayCone;
+  away.point = w.plans[0].positions[0];
+  away.axis = Eigen::Vector3d(0.3, -0.9, 0.3).normalized();
+  away.bound = 100;
+  away.cone_sin = 0.8;
+  away.cone_smoothing = 0.05;
+  data.rows.push_back(away);
+  FormationProblem problem(std::move(data));
+  Eigen::VectorXd x(problem.dimensions().num_variables);
+  problem.initial_point(x);
+  Eigen::VectorXd g(1);
+  const double cos_a = std::sqrt(1 - 0.64);
+  int admitted = 0, refused = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    const double size = trial % 4 == 0 ? 0.1 : 30.0;  // near the apex too, where ε rounds it
+    const Eigen::Vector3d u = size * Eigen::Vector3d::Random();
+    x.segment<3>(problem.var(0, 0) + FormationProblem::kPx) = away.point + u;
+    ASSERT_TRUE(problem.inequalities(x, g));
+    const double along = away.axis.dot(u), across = (u - along * away.axis).norm();
+    const bool in_cone = away.cone_sin * across + cos_a * along <= 0;
+    if (g[0] <= 0) {
+      EXPECT_TRUE(in_cone) << "u = " << u.transpose();
+      ++admitted;
+    } else {
+      ++refused;
+    }
+    // Away from the apex the row is the cone: the rounding costs at most ε sin α.
+    if (in_cone && away.cone_sin * across + cos_a * along < -away.cone_sin * away.cone_smoothing) {
+      EXPECT_LE(g[0], 0) << "u = " << u.transpose();
+    }
+  }
+  EXPECT_GT(admitted, 200);
+  EXPECT_GT(refused, 200);
 }
 
 TEST(ModelDerivatives, FootprintIndicatorGradientAndHessian) {

@@ -262,6 +262,15 @@ TEST(CouplingGuard, TheReachHoldsEveryPositionTheVehicleCanFlyTo) {
   EXPECT_NEAR(neighbour_reach(x, lim, 1.0, 3, 0).centre.x(), 4 * 40.0, 1e-9) << "straight and level at its speed";
 }
 
+// A position meeting an away guard (exactly: the cone with its apex
+// kPinRadius toward the ball; the model's row lies inside it).
+bool meets_away(const GuardRow& g, const Eigen::Vector3d& own, const Eigen::Vector3d& p) {
+  const Eigen::Vector3d u = p - (own + kPinRadius * g.normal);
+  const double along = g.normal.dot(u);
+  const double across = (u - along * g.normal).norm();
+  return g.sin_angle * across + std::sqrt(1 - g.sin_angle * g.sin_angle) * along <= 0;
+}
+
 TEST(CouplingGuard, HoldsAgainstAnyPositionTheNeighbourCanReach) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(-1, 1);
@@ -270,56 +279,73 @@ TEST(CouplingGuard, HoldsAgainstAnyPositionTheNeighbourCanReach) {
     return Eigen::Vector3d(v.normalized());
   };
   const model::VehicleLimits lim = paper_limits();
-  int free_collision = 0, free_link = 0, pinned = 0;
+  int outside = 0, inside = 0, away = 0, pinned = 0, away_probes = 0;
   for (int trial = 0; trial < 2000; ++trial) {
     model::VehicleState x;
     x.pose << u(rng) * 2000, u(rng) * 2000, 1500 + u(rng) * 500, u(rng) * M_PI;
     x.speed = 40 + 20 * u(rng);
     const int stage = trial % 20, age = trial % 3;
     const Reach reach = neighbour_reach(x, lim, 1.0, stage, age);
-    const Eigen::Vector3d own = reach.centre + random_unit() * (3000 * std::abs(u(rng)));
     const double d = 40, r = 2500;
+    // Every other trial just outside the reach, where the away guard applies.
+    const double distance = trial % 2 ? 3000 * std::abs(u(rng)) : reach.radius + (d + 10) * std::abs(u(rng));
+    const Eigen::Vector3d own = reach.centre + random_unit() * distance;
     for (CouplingKind kind : {CouplingKind::kCollision, CouplingKind::kLink}) {
       const GuardRow g = guard_stage(kind, own, reach, kind == CouplingKind::kCollision ? d : r);
-      if (g.pinned) {
-        ++pinned;
-        continue;
-      }
       // The guard contains this UAV's previous plan (so a solve can start there) ...
-      if (kind == CouplingKind::kCollision) {
-        EXPECT_GE(g.normal.dot(own), g.bound);
-        ++free_collision;
-      } else {
-        EXPECT_LE((own - reach.centre).norm(), g.bound);
-        ++free_link;
+      switch (g.mode) {
+        case GuardMode::kPin: ++pinned; continue;
+        case GuardMode::kOutside: EXPECT_GE(g.normal.dot(own), g.bound); ++outside; break;
+        case GuardMode::kInside: EXPECT_LE((own - reach.centre).norm(), g.bound); ++inside; break;
+        case GuardMode::kAway: EXPECT_TRUE(meets_away(g, own, own)); ++away; break;
       }
+      EXPECT_EQ(g.mode == GuardMode::kInside, kind == CouplingKind::kLink) << "a link is guarded inside or pinned";
       // ... and any position meeting it is safe against any position the
-      // neighbour can fly to, whatever it plans.
+      // neighbour can fly to, whatever it plans: outside the grown ball,
+      // inside the link's, or (away) no nearer to any of them than the
+      // previous plan along the line between the two, up to kPinRadius: on
+      // the previous plan's side of every collision split through a
+      // neighbour plan.
       for (int probe = 0; probe < 20; ++probe) {
         const Eigen::Vector3d q = fly_randomly(x, lim, stage + 1 + age, rng);
         Eigen::Vector3d p = own + random_unit() * 300 * std::abs(u(rng));
-        if (kind == CouplingKind::kCollision) {
+        if (g.mode == GuardMode::kOutside) {
           const double excess = g.bound - g.normal.dot(p);
           if (excess > 0) p += g.normal * excess;  // onto the row's boundary
           EXPECT_GE((p - q).norm(), d - 1e-9);
-        } else {
+        } else if (g.mode == GuardMode::kInside) {
           if ((p - reach.centre).norm() > g.bound) p = reach.centre + (p - reach.centre).normalized() * g.bound;
           EXPECT_LE((p - q).norm(), r + 1e-9);
+        } else {
+          if (!meets_away(g, own, p)) continue;
+          ++away_probes;
+          const Eigen::Vector3d toward = (q - own).normalized();
+          EXPECT_LE(toward.dot(p - own), kPinRadius + 1e-9);
         }
       }
     }
   }
-  EXPECT_GT(free_collision, 100);
-  EXPECT_GT(free_link, 100);
+  EXPECT_GT(outside, 100);
+  EXPECT_GT(inside, 100);
+  EXPECT_GT(away, 100);
+  EXPECT_GT(away_probes, 200);
   EXPECT_GT(pinned, 100);
 }
 
-TEST(CouplingGuard, PinsAStageTheGuardCannotContain) {
+TEST(CouplingGuard, PinsOnlyAStageTheGuardCannotContain) {
   const Reach reach{Eigen::Vector3d(0, 0, 1000), 200};
-  EXPECT_TRUE(guard_stage(CouplingKind::kCollision, reach.centre + Eigen::Vector3d(100, 0, 0), reach, 40).pinned);
-  EXPECT_FALSE(guard_stage(CouplingKind::kCollision, reach.centre + Eigen::Vector3d(300, 0, 0), reach, 40).pinned);
-  EXPECT_TRUE(guard_stage(CouplingKind::kLink, reach.centre + Eigen::Vector3d(900, 0, 0), reach, 1000).pinned);
-  EXPECT_FALSE(guard_stage(CouplingKind::kLink, reach.centre + Eigen::Vector3d(700, 0, 0), reach, 1000).pinned);
+  const auto mode = [&](CouplingKind kind, double x, double requirement) {
+    return guard_stage(kind, reach.centre + Eigen::Vector3d(x, 0, 0), reach, requirement).mode;
+  };
+  EXPECT_EQ(mode(CouplingKind::kCollision, 100, 40), GuardMode::kPin) << "inside the neighbour's reach";
+  EXPECT_EQ(mode(CouplingKind::kCollision, 215, 40), GuardMode::kPin) << "all but inside it";
+  EXPECT_EQ(mode(CouplingKind::kCollision, 230, 40), GuardMode::kAway);
+  EXPECT_EQ(mode(CouplingKind::kCollision, 300, 40), GuardMode::kOutside);
+  EXPECT_EQ(mode(CouplingKind::kLink, 900, 1000), GuardMode::kPin);
+  EXPECT_EQ(mode(CouplingKind::kLink, 700, 1000), GuardMode::kInside);
+  const GuardRow away = guard_stage(CouplingKind::kCollision, reach.centre + Eigen::Vector3d(230, 0, 0), reach, 40);
+  EXPECT_NEAR(away.normal.x(), -1, 1e-12) << "toward the ball";
+  EXPECT_NEAR(away.sin_angle, 200.0 / 230, 1e-12);
 }
 
 }  // namespace

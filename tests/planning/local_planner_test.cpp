@@ -107,16 +107,34 @@ TEST(LocalPlanner, MissingANeighboursRoundGuardsThePairAndStaysSafe) {
   EXPECT_EQ(rb.guarded, 1) << "B lacks A's round 1: the pair is guarded, not split";
   EXPECT_TRUE(rb.solved);
   EXPECT_FALSE(rb.held);
-  // Each stage of B's plan is pinned to its round-1 plan or out of A's reach.
-  int pinned = 0;
+  // Each stage of B's plan is out of A's reach, or moved only away from it
+  // (within the pin's radius toward it), or pinned to its round-1 plan.
+  int held = 0;
   for (size_t k = 0; k < b_before.positions.size(); ++k) {
     const Reach reach = neighbour_reach(a_state, p.s.limits, p.s.time.dt, static_cast<int>(k), 0);
-    const bool near_pin = (p.plan_b.positions[k] - b_before.positions[k]).norm() <= kPinRadius + 0.05;
-    const bool out_of_reach = (p.plan_b.positions[k] - reach.centre).norm() >= p.s.safety.d_min + reach.radius - 0.5;
-    EXPECT_TRUE(near_pin || out_of_reach) << "stage " << k;
-    pinned += near_pin && !out_of_reach;
+    const Eigen::Vector3d& before = b_before.positions[k];
+    const Eigen::Vector3d moved = p.plan_b.positions[k] - before;
+    const GuardRow g = guard_stage(CouplingKind::kCollision, before, reach, p.s.safety.d_min);
+    switch (g.mode) {
+      case GuardMode::kOutside:
+        EXPECT_GE((p.plan_b.positions[k] - reach.centre).norm(), p.s.safety.d_min + reach.radius - 0.5) << k;
+        break;
+      case GuardMode::kAway: {
+        // Toward no position in A's reach: the ball's nearest directions
+        // make the angle α with a, so the move's part along a is at most
+        // −sin α times its part across, plus the apex's shift.
+        const double along = g.normal.dot(moved), across = (moved - along * g.normal).norm();
+        const double cos_a = std::sqrt(1 - g.sin_angle * g.sin_angle);
+        EXPECT_LE(g.sin_angle * across + cos_a * along, cos_a * kPinRadius + 0.05) << k;
+        ++held;
+        break;
+      }
+      default:
+        EXPECT_LE(moved.norm(), kPinRadius + 0.05) << "stage " << k;
+        ++held;
+    }
   }
-  EXPECT_GT(pinned, 0) << "the case is meant to pin";
+  EXPECT_GT(held, 0) << "the case is meant to guard closer than the reach";
   EXPECT_EQ(p.plan_b.round, 2);
   // A moved against B's round-1 plan, which B kept: still apart.
   EXPECT_GE(p.closest_approach(), p.s.safety.d_min - 0.5);

@@ -94,6 +94,12 @@ bool FormationProblem::inequalities(const Eigen::VectorXd& x, Eigen::Ref<Eigen::
                     (row.bound * row.bound) -
                 1;
         break;
+      case RowKind::kAwayCone: {
+        const ConeParts c = cone_parts(row, p);
+        const double cos_a = std::sqrt(1 - row.cone_sin * row.cone_sin);
+        value = (row.cone_sin * c.norm + cos_a * row.axis.dot(p - row.point)) / row.bound;
+        break;
+      }
     }
     if (row.elastic && row.kind == RowKind::kHalfSpace) value -= x[var(row.stage, row.vehicle) + kE];
     g[static_cast<int>(r)] = value;
@@ -141,6 +147,12 @@ bool FormationProblem::inequality_jacobian(const Eigen::VectorXd& x,
         d = sign * 2 * (p - x.segment<3>(var(row.stage, row.other) + kPx)) /
             (row.bound * row.bound);
         for (int c = 0; c < 3; ++c) v[3 + c] = -d[c];
+        break;
+      }
+      case RowKind::kAwayCone: {
+        const ConeParts c = cone_parts(row, p);
+        const double cos_a = std::sqrt(1 - row.cone_sin * row.cone_sin);
+        d = (row.cone_sin * c.across / c.norm + cos_a * row.axis) / row.bound;  // ∂s/∂p = u⊥ / s
         break;
       }
     }

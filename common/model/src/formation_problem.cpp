@@ -20,6 +20,7 @@ const char* to_string(RowKind kind) {
     case RowKind::kLateral: return "lateral";
     case RowKind::kPairCollision: return "pair_collision";
     case RowKind::kPairLink: return "pair_link";
+    case RowKind::kAwayCone: return "away_cone";
   }
   return "?";
 }
@@ -341,6 +342,15 @@ bool FormationProblem::hessian(const Eigen::VectorXd& x, double objective_factor
         add_p(row.stage, row.other, c * Eigen::Matrix3d::Identity());
         // Cross block ∂²/∂p_b∂p_a = −c I, stored as 9 entries (row p_b, col p_a).
         for (int a = 0; a < 3; ++a) values[pair_slot_[r] + a * 3 + a] += -c;
+        break;
+      }
+      case RowKind::kAwayCone: {
+        // ∂²s/∂p² = ((I − aaᵀ) − u⊥u⊥ᵀ / s²) / s: positive semidefinite, the row is convex.
+        const ConeParts c = cone_parts(row, position(x, row.stage, row.vehicle));
+        const Eigen::Matrix3d across = Eigen::Matrix3d::Identity() - row.axis * row.axis.transpose();
+        add_p(row.stage, row.vehicle,
+              lam * row.cone_sin / (row.bound * c.norm) *
+                  (across - c.across * c.across.transpose() / (c.norm * c.norm)));
         break;
       }
     }

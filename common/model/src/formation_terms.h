@@ -24,6 +24,16 @@ inline Eigen::Vector3d lateral(const InequalityRow& row, const Eigen::Vector3d& 
   const Eigen::Vector3d d = p - row.point;
   return d - row.axis.dot(d) * row.axis;
 }
+// A kAwayCone row's parts at p: u's part across the axis and the smoothed
+// norm of it, s = √(‖u⊥‖² + ε²).
+struct ConeParts {
+  Eigen::Vector3d across;
+  double norm;
+};
+inline ConeParts cone_parts(const InequalityRow& row, const Eigen::Vector3d& p) {
+  const Eigen::Vector3d across = lateral(row, p);
+  return {across, std::sqrt(across.squaredNorm() + row.cone_smoothing * row.cone_smoothing)};
+}
 inline bool is_elastic(RowKind kind) { return kind == RowKind::kTerrain || kind == RowKind::kKeepOut; }
 inline bool is_elastic(const InequalityRow& row) { return is_elastic(row.kind) || (row.elastic && row.kind == RowKind::kHalfSpace); }
 inline bool is_speed(RowKind kind) {

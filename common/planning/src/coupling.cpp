@@ -87,13 +87,17 @@ GuardRow guard_stage(CouplingKind kind, const Eigen::Vector3d& own_previous, con
   const Eigen::Vector3d offset = own_previous - reach.centre;
   const double distance = offset.norm();
   if (kind == CouplingKind::kCollision) {
-    if (distance < requirement + reach.radius + kGuardSlack) return g;
-    g.pinned = false;
-    g.normal = offset / distance;
-    g.bound = g.normal.dot(reach.centre) + requirement + reach.radius;
-  } else {
-    if (distance > requirement - reach.radius - kGuardSlack) return g;
-    g.pinned = false;
+    if (distance >= requirement + reach.radius + kGuardSlack) {
+      g.mode = GuardMode::kOutside;
+      g.normal = offset / distance;
+      g.bound = g.normal.dot(reach.centre) + requirement + reach.radius;
+    } else if (distance > 0 && reach.radius < kAwaySinMax * distance) {
+      g.mode = GuardMode::kAway;
+      g.normal = -offset / distance;
+      g.sin_angle = reach.radius / distance;
+    }
+  } else if (distance <= requirement - reach.radius - kGuardSlack) {
+    g.mode = GuardMode::kInside;
     g.bound = requirement - reach.radius;
   }
   return g;

@@ -377,13 +377,13 @@ void LocalPlanner::add_guard_rows(int u, model::FormationProblemData& data) cons
   for (int k = 0; k < K; ++k) {
     const Reach reach = neighbour_reach(states_[u], s_.limits, s_.time.dt, k, neighbour_age_.at(u));
     const GuardRow gc =
-        collision ? guard_stage(CouplingKind::kCollision, q_self[k], reach, s_.safety.d_min) : GuardRow{false};
+        collision ? guard_stage(CouplingKind::kCollision, q_self[k], reach, s_.safety.d_min) : GuardRow{};
     const GuardRow gl =
-        link ? guard_stage(CouplingKind::kLink, q_self[k], reach, s_.safety.link_limit()) : GuardRow{false};
+        link ? guard_stage(CouplingKind::kLink, q_self[k], reach, s_.safety.link_limit()) : GuardRow{};
     model::InequalityRow row;
     row.stage = k;
     row.vehicle = 0;
-    if (gc.pinned || gl.pinned) {
+    if ((collision && gc.mode == GuardMode::kPin) || (link && gl.mode == GuardMode::kPin)) {
       row.kind = model::RowKind::kBall;
       row.point = q_self[k];
       row.bound = kPinRadius;
@@ -391,7 +391,7 @@ void LocalPlanner::add_guard_rows(int u, model::FormationProblemData& data) cons
       data.rows.push_back(row);
       continue;
     }
-    if (collision) {
+    if (collision && gc.mode == GuardMode::kOutside) {
       row.kind = model::RowKind::kHalfSpace;
       row.point = -gc.normal;
       row.bound = -gc.bound;
@@ -399,10 +399,24 @@ void LocalPlanner::add_guard_rows(int u, model::FormationProblemData& data) cons
       row.tag = split_tag(CouplingKind::kCollision, id_, other);
       data.rows.push_back(row);
     }
+    if (collision && gc.mode == GuardMode::kAway) {
+      row.kind = model::RowKind::kAwayCone;
+      row.point = q_self[k] + kPinRadius * gc.normal;
+      row.axis = gc.normal;
+      row.bound = kPinRadius;  // the row in units of the pin: −½ cos α at P_k, as well scaled as the pin
+      row.cone_sin = gc.sin_angle;
+      // ε < kPinRadius cot α keeps P_k strictly inside: the row is −½ cos α there.
+      const double cot = std::sqrt(1 - gc.sin_angle * gc.sin_angle) / gc.sin_angle;
+      row.cone_smoothing = std::min(kPinRadius, 0.5 * kPinRadius * cot);
+      row.tag = model::row_tag(model::RowKind::kAwayCone, id_, other);
+      data.rows.push_back(row);
+    }
     if (link) {
       row.kind = model::RowKind::kBall;
       row.point = reach.centre;
       row.bound = gl.bound;
+      row.axis = Eigen::Vector3d::UnitX();
+      row.cone_sin = row.cone_smoothing = 0;
       row.tag = model::row_tag(model::RowKind::kBall, id_, other);
       data.rows.push_back(row);
     }
@@ -440,6 +454,7 @@ RoundReport LocalPlanner::plan_round(int round, const std::map<int, NeighbourRou
     else add_split_rows(key, c, in.exact_prices.at(c.neighbour), problem, new_shares[key]);
   }
   for (int u : guarded) add_guard_rows(u, problem.data);
+  problem.guarded = !guarded.empty();
 
   const int shift = step_ - previous_step_;
   const WarmStart warm{previous_.get(), &previous_solution_, shift};

@@ -32,7 +32,7 @@ LadderSolve solve_with_fallbacks(solver::InteriorPointSolver& solver, const Roun
     if (attempt == 2 && !has_links) continue;
     out.problem = std::make_unique<model::FormationProblem>(attempt_rows(problem, attempt));
     solver::PrimalDualPoint start;
-    const bool warm_now = attempt == 0 && warm;
+    const bool warm_now = warm && (attempt == 0 || (attempt >= 2 && problem.guarded));
     if (warm_now) start = model::map_warm_start(*warm->problem, *warm->solution, *out.problem, warm->shift);
     out.result = solver.solve(*out.problem, warm_now ? &start : nullptr);
     report.solved = true;

@@ -50,6 +50,12 @@ enum class RowKind : std::uint8_t {
   kLateral,        // ‖(I − a aᵀ)(p − point)‖² / bound² − 1    <= 0  (lateral trust region of a g5 split, a = axis)
   kPairCollision,  // 1 − ‖p_a − p_b‖² / bound²                <= 0  (g4)
   kPairLink,       // ‖p_a − p_b‖² / bound² − 1                <= 0  (g5)
+  // (sin α √(‖(I − a aᵀ)u‖² + ε²) + cos α a·u) / bound <= 0, u = p − point,
+  // a = axis, sin α = cone_sin, ε = cone_smoothing: p moves only away from
+  // a ball seen from `point` within a half-angle α around a (the polar cone
+  // of the directions toward it; a guarded stage, common/planning/coupling.h).
+  // ε rounds the apex; the row is then inside the cone, never outside it.
+  kAwayCone,
 };
 const char* to_string(RowKind kind);
 
@@ -79,7 +85,9 @@ struct InequalityRow {
   // always are): the planner's last fallback when its split rows cannot
   // all be met (common/planning/local_planner.cpp).
   bool elastic = false;
-  Eigen::Vector3d axis = Eigen::Vector3d::UnitX();  // kLateral only: the unit link direction
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitX();  // kLateral: the unit link direction; kAwayCone: toward the ball
+  double cone_sin = 0;        // kAwayCone only: sin α
+  double cone_smoothing = 0;  // kAwayCone only: ε [m]
 };
 
 // Missile exposure cost of vehicle i at stage k (docs/model.md, g3).

@@ -117,16 +117,33 @@ double price_cap(double local_objective);
 // lost or refused): the pair's split cannot be derived, but the neighbour
 // may have this UAV's round r − 1 plan P and split from it. Each stage k is
 // then guarded by a row that holds whatever the neighbour plans, from the
-// neighbour's reach alone (neighbour_reach: a ball that holds every position
-// its limits let it fly to by then). A collision stage whose P_k is at
-// least d + R (+ kGuardSlack) from the ball's centre c keeps n·p ≥ n·c + d +
-// R (n from c toward P_k: outside the ball grown by d); a link stage whose
-// P_k is within r − R (− kGuardSlack) of c keeps ‖p − c‖ ≤ r − R. A stage
-// where the guard would not contain P_k is pinned to P_k (‖p − P_k‖ ≤
-// kPinRadius): P_k lies in this UAV's region of every split the neighbour
-// can derive from P (above), so the pair stays safe either way.
+// neighbour's reach alone (neighbour_reach: a ball B(c, R) that holds every
+// position its limits let it fly to by then):
+//  - kOutside: a collision stage whose P_k is at least d + R (+ kGuardSlack)
+//    from c keeps n·p ≥ n·c + d + R (n from c toward P_k: outside the ball
+//    grown by d), safe against any position in the ball;
+//  - kInside: a link stage whose P_k is within r − R (− kGuardSlack) of c
+//    keeps ‖p − c‖ ≤ r − R;
+//  - kAway: a collision stage nearer than that, but outside the ball (sin α =
+//    R / ‖c − P_k‖ ≤ kAwaySinMax), may move only away from the ball: p − P_k
+//    in the polar cone of the directions from P_k into it, the cone of
+//    half-angle 90° − α around −a (a from P_k toward c). Every neighbour plan
+//    Q_k lies in the ball, so (p − P_k)·(Q_k − P_k) ≤ 0: p stays on P_k's
+//    side of the plane of every collision split the neighbour can derive
+//    from P and its own plan (P_k is in this UAV's region of each), and
+//    against a neighbour that guards the same way the pair's distance does
+//    not shrink. The row's apex sits kPinRadius toward the ball, so P_k is
+//    strictly inside it (model::RowKind::kAwayCone);
+//  - kPin: every other stage is pinned to P_k (‖p − P_k‖ ≤ kPinRadius): P_k
+//    lies in this UAV's region of every split the neighbour can derive from
+//    P (above), so the pair stays safe either way.
+// The cone leaves the stage free to move away from the guarded neighbour
+// and sideways to it, where the pin would hold it against every other pair
+// too (a formation in which each UAV guards several neighbours froze).
 constexpr double kGuardSlack = 1.0;  // [m]
 constexpr double kPinRadius = 0.25;  // [m], below the solver's tolerance on d_min-sized rows
+// Beyond this the cone (half-angle 90° − α, 26° here) is all but a pin.
+constexpr double kAwaySinMax = 0.9;
 // Where a UAV can be at stage k (k + 1 steps after its state) when its
 // state is `age` steps old: within `radius` of `centre`, its state flown
 // straight and level at its speed for n = k + 1 + age steps, the radius the
@@ -140,10 +157,12 @@ struct Reach {
 };
 Reach neighbour_reach(const model::VehicleState& state, const model::VehicleLimits& limits, double dt, int stage,
                       int age);
+enum class GuardMode { kPin, kOutside, kInside, kAway };
 struct GuardRow {
-  bool pinned = true;
-  Eigen::Vector3d normal = Eigen::Vector3d::Zero();  // collision: n·p ≥ bound
-  double bound = 0;                                  // collision: the plane; link: the ball's radius around the centre
+  GuardMode mode = GuardMode::kPin;
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();  // kOutside: n·p ≥ bound; kAway: a, toward the ball
+  double bound = 0;      // kOutside: the plane; kInside: the ball's radius around the centre
+  double sin_angle = 0;  // kAway: sin α
 };
 GuardRow guard_stage(CouplingKind kind, const Eigen::Vector3d& own_previous, const Reach& reach, double requirement);
 

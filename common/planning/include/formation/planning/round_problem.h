@@ -24,6 +24,12 @@ struct RoundProblem {
   // Indices into data.rows of the link splits' rows: along the link and
   // the lateral trust region across it.
   std::set<size_t> link_rows;
+  // A coupled neighbour is guarded (coupling.h, guard_stage): its pins and
+  // cones are balls and cones a fraction of a metre across around the
+  // previous round's plan, which meets every one of them, so the elastic
+  // attempts start from that plan too (a cold start, from the rollout, fails
+  // to find them where a formation guards several neighbours at once).
+  bool guarded = false;
 };
 
 // Whether a half-space row is the link split's (its tag names the link's
@@ -53,7 +59,8 @@ struct LadderSolve {
   solver::SolverResult result;
 };
 // Solves attempt after attempt until a plan is usable: warm (when `warm`
-// is given), cold, then the elastic attempts (2 only with link rows).
+// is given), cold, then the elastic attempts (2 only with link rows), warm
+// when the problem is guarded and `warm` is given, cold otherwise.
 // Fills the report's solve fields (solved, status, outcome, usable,
 // fallback, iterations, solve_ms).
 LadderSolve solve_with_fallbacks(solver::InteriorPointSolver& solver, const RoundProblem& problem,
