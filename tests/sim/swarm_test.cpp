@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "formation/planning/coupling.h"
 
 #include "formation/model/metrics.h"
@@ -160,6 +162,53 @@ TEST(Swarm, ThirtyPercentLossOnEveryLinkStaysSafeAndRepeats) {
   const SwarmLog again = run_swarm_mission(s, options);
   ASSERT_EQ(again.trajectory.size(), log.trajectory.size());
   for (size_t i = 0; i < log.trajectory.size(); ++i) EXPECT_EQ(again.trajectory[i].p, log.trajectory[i].p);
+}
+
+// Two columns of UAVs that must swap sides, so every path crosses the other
+// column's: converging-eight's geometry with the column size, the columns'
+// offset and pitch, the slots' along-track shift and d_min drawn at random
+// (the radio and the limits as in that file: strangers never meet).
+model::Scenario random_converging_mission(std::mt19937& rng) {
+  model::Scenario s = scenario("suite/converging-eight");
+  std::uniform_real_distribution<double> u(0, 1);
+  const int per_column = 2 + static_cast<int>(u(rng) * 3);  // 2..4
+  const double offset = 400 + 300 * u(rng), pitch = 250 + 100 * u(rng), shift = -200 + 400 * u(rng);
+  s.safety.d_min = 100 + 100 * u(rng);
+  s.time.duration = 100;
+  const model::UavSpec prototype = s.uavs.front();
+  s.uavs.clear();
+  for (int side = 0; side < 2; ++side)
+    for (int i = 0; i < per_column; ++i) {
+      model::UavSpec uav = prototype;
+      uav.id = side * per_column + i + 1;
+      const double y = side == 0 ? offset : -offset, x = -pitch * i;
+      uav.position = {x, y, 1500};
+      uav.slot = {x + (side == 0 ? 0.0 : shift), -y, 0};
+      uav.weight = 1.0 / (2 * per_column);
+      s.uavs.push_back(uav);
+    }
+  return s;
+}
+
+TEST(Swarm, RandomConvergingMissionsUnderModerateLossKeepDMin) {
+  // What holds at 10-30 % loss on every link: within 2·kPinRadius of d_min
+  // (each side of a guarded pair may give up its pin's radius, or its away
+  // cone's apex shift). From 50 % it does not hold on every mission:
+  // docs/faults.md, "Where the argument has a gap".
+  std::mt19937 rng(2026);
+  int guarded = 0;
+  for (int trial = 0; trial < 8; ++trial) {
+    model::Scenario s = random_converging_mission(rng);
+    s.links.loss = trial % 2 == 0 ? 0.1 : 0.3;
+    s.links.seed = rng() % 1000 + 1;
+    const SwarmLog log = run_swarm_mission(s, SwarmOptions{});
+    const auto r = results_of(s, log);
+    EXPECT_GE(r.min_separation_m, s.safety.d_min - 2 * planning::kPinRadius)
+        << "trial " << trial << ": " << s.uavs.size() << " UAVs, d_min " << s.safety.d_min << ", loss "
+        << s.links.loss << ", seed " << s.links.seed;
+    guarded += log.planning.guarded;
+  }
+  EXPECT_GT(guarded, 0) << "the loss must have bitten";
 }
 
 TEST(Swarm, RefusedFaultsAreLoggedAndChangeNothing) {
