@@ -17,14 +17,16 @@ if [ "${1:-}" != "--sanitize" ]; then
   exit 0
 fi
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-# Unit tests with every check on, but for four long ones that check the
+# Unit tests with every check on, but for five long ones that check the
 # method's numbers (a reconfiguration beating its ablation, two runs alike, a
-# file round trip, exposure against naive): they run in the Release pass, and
-# took 350 s of CPU here under ASan, while the same code paths run under ASan
-# in shorter tests (the joint mission in KeepsSeparationTerrainAndConnectivity).
+# file round trip, exposure against naive, separation on random converging
+# missions under loss): they run in the Release pass, and took 630 s of CPU
+# here under ASan, while the same code paths run under ASan in shorter tests
+# (the joint mission in KeepsSeparationTerrainAndConnectivity, the guarded
+# rounds in LocalPlanner's and ThirtyPercentLossOnEveryLink...).
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
   ctest --test-dir "$root/build-asan" --output-on-failure -j "$slots" -L unit \
-    -E 'Swarm.KillingAJammerReconfiguresAndBeatsTheAblation|ReferenceMission.RepeatedRunsAreIdentical|ReferenceMission.TrajectoryFileRoundTripsToTheSameResults|ReferenceMission.LowerRadarAndMissileExposureThanNaive' 
+    -E 'Swarm.KillingAJammerReconfiguresAndBeatsTheAblation|Swarm.RandomConvergingMissionsUnderModerateLossKeepDMin|ReferenceMission.RepeatedRunsAreIdentical|ReferenceMission.TrajectoryFileRoundTripsToTheSameResults|ReferenceMission.LowerRadarAndMissileExposureThanNaive' 
 # The real processes (agents, ground station) too. Fast DDS 2.9.1 itself
 # deletes its StatisticsReaderImpl through a pointer of another size
 # (new-delete-type-mismatch inside libfastrtps at participant deletion),
