@@ -242,10 +242,10 @@ stop_all() {
 }
 cleanup() {
   stop_all
-  # Ports and segments of processes that died without closing them (a
-  # SIGKILL): `fastdds shm clean`, then the data-sharing segments it does
-  # not look at; only files no live process holds (deploy/shm-clean.sh):
-  # another mission's files are never touched.
+  # Ports, segments and data-sharing segments of processes that died
+  # without closing them (a SIGKILL); only files no live process holds and
+  # none younger than 2 s (deploy/shm-clean.sh): another mission's files
+  # are never touched, nor one another mission is creating.
   "$shm_clean"
 }
 # Interrupted: the ground station first, and given time to write results.json

@@ -1,19 +1,24 @@
 #!/usr/bin/env bash
-# Removes Fast DDS shared-memory files that no live process holds: first
-# Fast DDS's own `fastdds shm clean` (ports and segments with their locks),
-# then what it does not look at, the data-sharing segments
+# Removes Fast DDS shared-memory files that no live process holds: ports,
+# segments and their lock and mutex files, the data-sharing segments
 # (fast_datasharing_*) and port files left without their lock by a SIGKILL.
 # A file is removed only if no process on this host has it open or mapped
 # and it has not changed for 2 s, so another mission's live files are
 # never touched (its processes hold them) and nor is a file being created
 # (shm_open, then mmap: a matter of microseconds).
+# Fast DDS's own `fastdds shm clean` is not called: it removes a port or
+# segment whose lock file is not locked, which is also true between the
+# file's creation and its owner taking the lock, so a cleanup that ends
+# while another mission starts on this host can take a port from under it
+# (its participants then map a port of size zero, a SIGBUS, or split into
+# two ports of one name and never discover each other). The age and
+# holder checks below remove what it would, without that window.
 # Usage: deploy/shm-clean.sh [-v]   (-v: each file removed, then how many)
 set -uo pipefail
 # --help: this header, and nothing else is done.
 case "${1:-}" in -h|--help) sed -n '2,/^set -/{/^#/s/^# \{0,1\}//p}' "$0"; exit 0 ;; esac
 verbose="${1:-}"
 [ $# -eq 0 ] || { [ $# -eq 1 ] && [ "$1" = -v ]; } || { echo "usage: $0 [-v] (unknown: $*)" >&2; exit 2; }
-if command -v fastdds > /dev/null; then fastdds shm clean > /dev/null 2>&1 || true; fi
 shopt -s nullglob
 candidates=(/dev/shm/fast_datasharing_* /dev/shm/fastrtps_* /dev/shm/sem.fastrtps_*)
 removed=0
