@@ -6,13 +6,12 @@
 # and it has not changed for 2 s, so another mission's live files are
 # never touched (its processes hold them) and nor is a file being created
 # (shm_open, then mmap: a matter of microseconds).
-# Fast DDS's own `fastdds shm clean` is not called: it removes a port or
-# segment whose lock file is not locked, which is also true between the
-# file's creation and its owner taking the lock, so a cleanup that ends
-# while another mission starts on this host can take a port from under it
-# (its participants then map a port of size zero, a SIGBUS, or split into
-# two ports of one name and never discover each other). The age and
-# holder checks below remove what it would, without that window.
+# Fast DDS's own `fastdds shm clean` is not called: it has no age check,
+# removes any port or segment whose lock file it finds unlocked, and takes
+# each lock itself for a moment to test it, all beside missions that may
+# be starting on this host (agents starting beside other tests' cleanups
+# have died of a SIGBUS; the cause is not established, and this removes one
+# candidate). The holder and age checks below remove the same stale files.
 # Usage: deploy/shm-clean.sh [-v]   (-v: each file removed, then how many)
 set -uo pipefail
 # --help: this header, and nothing else is done.
