@@ -7,45 +7,13 @@
 namespace formation::agent {
 
 DdsExchange::DdsExchange(dds::Node& node, Mailbox& mail, const model::Scenario& scenario, int self,
-                         Deadline deadline, Clock::duration silence, SharedInbox* inbox)
-    : mail_(mail), s_(scenario), self_(self), deadline_(std::move(deadline)), silence_(silence), inbox_(inbox) {
+                         Deadline deadline, Clock::duration silence, SharedInbox& inbox)
+    : mail_(mail), s_(scenario), self_(self), deadline_(std::move(deadline)), silence_(silence), inbox_(&inbox) {
   state_w_ = node.writer(dds::state_topic(self));
-  // Plans and prices of a round in one sample on this UAV's round topic,
-  // naming its receivers (neighbour-only delivery): one writer, and a
-  // reader per possible sender filtered to what names this UAV.
+  // Plans and prices of a round in one sample on the round stream, naming
+  // its receivers (neighbour-only delivery).
   round_w_ = node.writer(dds::round_topic(self));
-  if (inbox_) {
-    inbox_->attach(self, mail_);
-    return;
-  }
-  // The callbacks run on DDS threads until the node is gone, after this
-  // exchange: they touch only the mailbox, which outlives the node.
-  const int K = s_.time.horizon;
-  Mailbox& box = mail_;
-  for (const auto& uav : s_.uavs) {
-    if (uav.id == self) continue;
-    const int other = uav.id;
-    // Only the states that name this UAV, filtered at the writer
-    // (planning/state_scope.h): the rest would be beyond radio range.
-    state_from_[other] = node.reader(
-        dds::state_topic(other),
-        [&box, other](const msg::UavState& m) {
-          if (dds::check_uav_state(m, other).empty()) box.put_state(dds::from_msg(m));
-          else box.refuse();
-        },
-        dds::addressed_to(self));
-    round_from_[other] = node.reader(
-        dds::round_topic(other),
-        [&box, other, K, self](const msg::RoundData& m) {
-          // check_round decoded both halves: the prices are known to decode.
-          if (!dds::check_round(m, other, K).empty()) return box.refuse();
-          // Only the prices of this UAV's couplings with the sender are read.
-          planning::PriceMessage prices = *dds::from_msg(m.prices()).prices;
-          std::erase_if(prices.couplings, [self](const planning::CouplingPrice& c) { return c.other != self; });
-          box.put_round(dds::from_msg(m.plan()), prices);
-        },
-        dds::addressed_to(self));
-  }
+  inbox_->attach(self, mail_);
 }
 
 template <class W, class S>
@@ -185,13 +153,7 @@ std::map<int, planning::RoundInputs> DdsExchange::rounds(const std::set<int>& fr
   return out;
 }
 
-std::set<dds::ParticipantKey> DdsExchange::writers_of(int sender) const {
-  if (inbox_) return inbox_->writers_of(sender);
-  const auto s = state_from_.find(sender);
-  const auto r = round_from_.find(sender);
-  if (s == state_from_.end() || r == round_from_.end()) return {};
-  return dds::writers_of_both(*s->second, *r->second);
-}
+std::set<dds::ParticipantKey> DdsExchange::writers_of(int sender) const { return inbox_->writers_of(sender); }
 
 int DdsExchange::peers_matched() const {
   // By participant, not by count: the agents of one process share their

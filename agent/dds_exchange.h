@@ -1,9 +1,9 @@
 #pragma once
 // The agent's transport (planning/exchange.h) over Fast DDS: its state and
-// its rounds (plan and prices) on its own topics, each sample filtered at
-// the writer to the UAVs it names; what arrives is checked by
-// its one contract (dds/conversions.h), decoded once and kept in the
-// mailbox. A wait ends when every awaited UAV has sent or at the round's
+// its rounds (plan and prices) on the UAVs' streams, written for this UAV,
+// each sample filtered at the writer to the UAVs it names; what arrives
+// (SharedInbox) is checked by its one contract (dds/conversions.h), decoded
+// once and kept in the mailbox. A wait ends when every awaited UAV has sent or at the round's
 // deadline; a UAV that made a wait expire, or is silent, is late and is not
 // waited for again until it has caught up.
 
@@ -40,10 +40,10 @@ class DdsExchange final : public planning::Exchange {
   // The writers and readers of UAV `self` on `node`, all made now so that
   // none is still being discovered mid-mission. `silence`: a UAV none of
   // whose samples arrived for this long is silent.
-  // With `inbox`, the process's shared readers deliver to `mail`
-  // (uav_agent --ids), and this exchange makes none of its own.
+  // The process's readers (`inbox`, one agent's own or the agents' of
+  // uav_agent --ids) deliver to `mail`.
   DdsExchange(dds::Node& node, Mailbox& mail, const model::Scenario& scenario, int self, Deadline deadline,
-              Clock::duration silence, SharedInbox* inbox = nullptr);
+              Clock::duration silence, SharedInbox& inbox);
 
   void send_state(const planning::StateMessage& state, const model::Control& applied,
                   const std::optional<std::set<int>>& to) override;
@@ -96,9 +96,7 @@ class DdsExchange final : public planning::Exchange {
   Decorate decorate_;
   std::unique_ptr<dds::Writer<msg::UavState>> state_w_;
   std::unique_ptr<dds::Writer<msg::RoundData>> round_w_;
-  SharedInbox* inbox_ = nullptr;
-  std::map<int, dds::Reader<msg::RoundData>*> round_from_;                // by sender (none with an inbox)
-  std::map<int, dds::Reader<msg::UavState>*> state_from_;                 // by sender
+  SharedInbox* inbox_;
   std::set<int> late_;
   std::map<int, msg::UavState> reports_;  // every report sent, by step
   Clock::time_point step_opened_ = Clock::now();

@@ -10,20 +10,13 @@ SharedInbox::SharedInbox(dds::Node& node, const model::Scenario& scenario, const
     : node_(node), s_(scenario), hosted_(hosted.begin(), hosted.end()) {}
 
 void SharedInbox::open() {
-  // Every UAV's topics: a hosted agent's own is read for the others it
+  // Every UAV's samples, a hosted agent's own among them for the others it
   // shares the process with (its own samples are never handed back to it).
-  for (const auto& uav : s_.uavs) {
-    const int sender = uav.id;
-    std::set<int> readers = hosted_;
-    readers.erase(sender);
-    if (readers.empty()) continue;
-    state_from_[sender] = node_.reader(
-        dds::state_topic(sender), [this, sender](const msg::UavState& m) { deliver_state(sender, m); },
-        dds::addressed_to(readers));
-    round_from_[sender] = node_.reader(
-        dds::round_topic(sender), [this, sender](const msg::RoundData& m) { deliver_round(sender, m); },
-        dds::addressed_to(readers));
-  }
+  // The reader takes each only from a writer that speaks for its UAV.
+  states_ = node_.reader(dds::state_topic(), [this](const msg::UavState& m) { deliver_state(m); },
+                         dds::addressed_to(hosted_));
+  rounds_ = node_.reader(dds::round_topic(), [this](const msg::RoundData& m) { deliver_round(m); },
+                         dds::addressed_to(hosted_));
 }
 
 std::vector<int> SharedInbox::named(int sender, const std::string& recipients) const {
@@ -34,24 +27,25 @@ std::vector<int> SharedInbox::named(int sender, const std::string& recipients) c
   return out;
 }
 
-void SharedInbox::deliver_state(int sender, const msg::UavState& m) {
+void SharedInbox::refuse(const std::vector<int>& to) {
+  for (int id : to) boxes_.at(id)->refuse();
+}
+
+void SharedInbox::deliver_state(const msg::UavState& m) {
+  const int sender = m.id();
   const std::vector<int> to = named(sender, m.recipients().to_string());
   if (to.empty()) return;
-  if (!dds::check_uav_state(m, sender).empty()) {
-    for (int id : to) boxes_.at(id)->refuse();
-    return;
-  }
+  // A UAV the scenario does not have is no neighbour (its writer may speak for it).
+  if (s_.uav_index(sender) < 0 || !dds::check_uav_state(m, sender).empty()) return refuse(to);
   const planning::StateMessage state = dds::from_msg(m);
   for (int id : to) boxes_.at(id)->put_state(state);
 }
 
-void SharedInbox::deliver_round(int sender, const msg::RoundData& m) {
+void SharedInbox::deliver_round(const msg::RoundData& m) {
+  const int sender = m.id();
   const std::vector<int> to = named(sender, m.recipients().to_string());
   if (to.empty()) return;
-  if (!dds::check_round(m, sender, s_.time.horizon).empty()) {
-    for (int id : to) boxes_.at(id)->refuse();
-    return;
-  }
+  if (s_.uav_index(sender) < 0 || !dds::check_round(m, sender, s_.time.horizon).empty()) return refuse(to);
   // check_round decoded both halves: the prices are known to decode.
   const planning::PlanMessage plan = dds::from_msg(m.plan());
   const planning::PriceMessage all = *dds::from_msg(m.prices()).prices;
@@ -64,10 +58,8 @@ void SharedInbox::deliver_round(int sender, const msg::RoundData& m) {
 }
 
 std::set<dds::ParticipantKey> SharedInbox::writers_of(int sender) const {
-  const auto s = state_from_.find(sender);
-  const auto r = round_from_.find(sender);
-  if (s == state_from_.end() || r == round_from_.end()) return {};
-  return dds::writers_of_both(*s->second, *r->second);
+  if (!states_ || !rounds_) return {};
+  return dds::writers_of_both(*states_, *rounds_, sender);
 }
 
 }  // namespace formation::agent

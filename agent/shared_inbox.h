@@ -1,11 +1,9 @@
 #pragma once
-// The state and round readers of the agents one process hosts
-// (uav_agent --ids): one reader per UAV's state topic and one per round
-// topic for the whole process, filtered at the writer to what names any
+// The state and round readers of the agents one process hosts: one reader
+// of the UAVs' states and one of their rounds for the whole process
+// (uav_agent --ids, or one agent), filtered at the writer to what names any
 // hosted agent, each sample checked and decoded once and handed to the
 // mailbox of every hosted agent it names (its own couplings' prices only).
-// One agent per process makes its own readers instead (DdsExchange); the
-// mailboxes receive the same samples either way.
 
 #include <map>
 #include <set>
@@ -26,21 +24,23 @@ class SharedInbox {
   // Makes the readers, once every hosted agent is attached.
   void open();
   // The participants whose writers of `sender`'s state and rounds the
-  // readers matched (both topics).
+  // readers matched (both streams).
   std::set<dds::ParticipantKey> writers_of(int sender) const;
 
  private:
-  void deliver_state(int sender, const msg::UavState& m);
-  void deliver_round(int sender, const msg::RoundData& m);
+  void deliver_state(const msg::UavState& m);
+  void deliver_round(const msg::RoundData& m);
   // The hosted agents other than `sender` that a sample's recipients name.
   std::vector<int> named(int sender, const std::string& recipients) const;
+  // Counts a sample refused by every hosted agent it names.
+  void refuse(const std::vector<int>& to);
 
   dds::Node& node_;
   const model::Scenario& s_;
   std::set<int> hosted_;
   std::map<int, Mailbox*> boxes_;
-  std::map<int, dds::Reader<msg::UavState>*> state_from_;
-  std::map<int, dds::Reader<msg::RoundData>*> round_from_;
+  dds::Reader<msg::UavState>* states_ = nullptr;
+  dds::Reader<msg::RoundData>* rounds_ = nullptr;
 };
 
 }  // namespace formation::agent

@@ -32,8 +32,12 @@ UavAgent::UavAgent(const model::Scenario& scenario, const Options& options, cons
   for (const auto& uav : s_.uavs) members_.insert(uav.id);
   for (const auto& pair : s_.links.pairs) radio_.set_loss(pair.a, pair.b, pair.loss);
   node_.set_minimum_deadline(3.0 * s_.time.dt);
+  // One agent in its process reads through an inbox of its own.
+  if (!inbox) own_inbox_ = std::make_unique<SharedInbox>(node_, s_, std::vector<int>{id});
   exchange_ = std::make_unique<DdsExchange>(
-      node_, mail_, s_, id, [this](int step, int round) { return round_deadline(step, round); }, silence(), inbox);
+      node_, mail_, s_, id, [this](int step, int round) { return round_deadline(step, round); }, silence(),
+      inbox ? *inbox : *own_inbox_);
+  if (own_inbox_) own_inbox_->open();
   exchange_->decorate_states([this](msg::UavState& m) { fill_report(m); });
   runner_ = std::make_unique<planning::StepRunner>(planner_, *exchange_, radio_);
   threat_reader_ = node_.reader(formation::dds::threat_topic(), [this](const msg::Threat& m) { on_threat(m); });
@@ -427,7 +431,8 @@ void UavAgent::fill_report(msg::UavState& m) {
   m.received(mail_.received());
   m.round_received(mail_.round_received());
   m.state_received(mail_.state_received());
-  m.dropped(dropped_ + rejected_ + exchange_->refused() + t.refused + mail_.refused_commands());
+  m.dropped(dropped_ + rejected_ + exchange_->refused() + t.refused + mail_.refused_commands() +
+            (opt_.reports_node_counters ? node_.misattributed_samples() : 0));
   m.foreign(opt_.reports_node_counters ? node_.foreign_samples() : 0);
   m.planning(formation::dds::to_msg(t));
   m.mean_age_s(exchange_->mean_age_s());

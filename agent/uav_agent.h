@@ -176,6 +176,8 @@ class UavAgent {
   // Declared before the node: DDS threads write into it until the node is gone.
   Mailbox mail_;
   Clock::time_point joined_ = Clock::now();  // just before the participant is made
+  // One agent in its process: its readers' callbacks run into it until the node is gone.
+  std::unique_ptr<SharedInbox> own_inbox_;
   std::unique_ptr<formation::dds::Node> own_node_;  // none when the participant is shared
   formation::dds::Node& node_;
   planning::LocalPlanner planner_;

@@ -20,8 +20,9 @@
 #   DIR/private/ca.key                  the CA's key: keep it off the vehicles (copy
 #                                       DIR without private/ to them)
 #
-# Permissions: uav<k> publishes only uav<k>/*, reads the other UAVs' states
-# and rounds (plans and prices), and formation/*; only the ground
+# Permissions: uav<k> publishes the UAVs' streams (uav/state, uav/round) only
+# in its partition uav<k>, reads every UAV's states and rounds (plans and
+# prices), and formation/*; only the ground
 # station publishes formation/*; a discovery server (discovery<k>) neither;
 # an observer (issue DIR observer: a recorder, a viewer) reads every topic
 # and writes none.
@@ -107,32 +108,41 @@ EOF
 # Every <topic>NAME</topic> of $1, and after it <topic>rt/NAME</topic>.
 ros2_too() { sed 's#<topic>\([^<]*\)</topic>#<topic>\1</topic><topic>rt/\1</topic>#g' <<< "$1"; }
 
-# What participant $1 may do.
+# What participant $1 may do. The UAVs' streams (uav/state, uav/round) are
+# one topic each for all UAVs; a UAV's writers of them sit in the partition
+# uav<k>, which only uav<k> may publish in, and every reader takes a sample
+# only from a writer whose partition names the sample's UAV (docs/security.md).
+# Readers of the streams sit in "uav*": subscribing is granted in any
+# partition ("*", which covers the station's default one too).
 write_permissions() {
-  local name="$1" out="$dir/$1/permissions.xml" publish subscribe
+  local name="$1" out="$dir/$1/permissions.xml" rules
+  # <publish> or <subscribe> of topics $2 in partitions $3 (none: the default partition only).
+  rule() {
+    local parts=""
+    [ -z "${3:-}" ] || parts="<partitions><partition>$3</partition></partitions>"
+    # The same topics under their ROS 2 names (rt/..., --ros2-names,
+    # docs/ros2.md): one keystore serves either naming.
+    echo "        <$1><topics>$(ros2_too "$2")</topics>$parts</$1>"
+  }
   if [[ "$name" =~ ^discovery[0-9]+$ ]]; then
     # A discovery server relays discovery data only; it writes and reads no topic.
-    publish="<topic>formation-discovery-server-writes-nothing</topic>"
-    subscribe="<topic>formation-discovery-server-reads-nothing</topic>"
+    rules="$(rule publish "<topic>formation-discovery-server-writes-nothing</topic>")
+$(rule subscribe "<topic>formation-discovery-server-reads-nothing</topic>")"
   elif [ "$name" = observer ]; then
     # A recorder or a viewer (docs/security.md): reads every topic, writes none.
-    publish="<topic>formation-observer-writes-nothing</topic>"
-    subscribe="<topic>*</topic>"
+    rules="$(rule publish "<topic>formation-observer-writes-nothing</topic>")
+$(rule subscribe "<topic>*</topic>" "*")"
   elif [ "$name" = ground_station ]; then
-    publish="<topic>formation/*</topic>"
-    subscribe="<topic>uav*/state</topic><topic>formation/*</topic>"
+    rules="$(rule publish "<topic>formation/*</topic>")
+$(rule subscribe "<topic>uav/state</topic><topic>formation/*</topic>" "*")"
   else
-    publish="<topic>$name/*</topic>"
-    # Other UAVs' states (the radio picture) and rounds (plans and prices,
-    # uav<j>/round: each sample names its receivers, and the writer sends a
-    # reader only what names its UAV; permissions cannot see inside a
-    # sample, docs/security.md), and the ground station's topics.
-    subscribe="<topic>uav*/state</topic>"
-    subscribe+="<topic>uav*/round</topic><topic>formation/*</topic>"
+    # Its own state and rounds; the other UAVs' states (the radio picture)
+    # and rounds (plans and prices: each sample names its receivers, and the
+    # writer sends a reader only what names its UAV; permissions cannot see
+    # inside a sample, docs/security.md), and the ground station's topics.
+    rules="$(rule publish "<topic>uav/state</topic><topic>uav/round</topic>" "$name")
+$(rule subscribe "<topic>uav/state</topic><topic>uav/round</topic><topic>formation/*</topic>" "*")"
   fi
-  # The same topics under their ROS 2 names (rt/..., --ros2-names,
-  # docs/ros2.md): one keystore serves either naming.
-  publish="$(ros2_too "$publish")"; subscribe="$(ros2_too "$subscribe")"
   cat > "$out" << EOF
 <?xml version="1.0" encoding="utf-8"?>
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
@@ -143,8 +153,7 @@ write_permissions() {
       <validity><not_before>$(xml_date "$not_before")</not_before><not_after>$(xml_date "$not_after")</not_after></validity>
       <allow_rule>
         <domains><id_range><min>0</min><max>232</max></id_range></domains>
-        <publish><topics>$publish</topics></publish>
-        <subscribe><topics>$subscribe</topics></subscribe>
+$rules
       </allow_rule>
       <default>DENY</default>
     </grant>

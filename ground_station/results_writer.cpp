@@ -81,13 +81,14 @@ bool GroundStation::write_results(int completed, double wall) {
   // The last reports carry each agent's cumulative counters.
   CommsTotals totals;
   for (const auto& [id, m] : last_) totals.add(m);
-  int deadline_misses = 0;
-  for (const auto& [id, reader] : readers_) deadline_misses += reader->deadline_misses();
+  // Per instance, one instance per UAV.
+  const int deadline_misses = states_->deadline_misses();
   const model::Scenario& s0 = timeline_.initial();
   const model::MissionResults results = model::compute_results(timeline_, rows_, solver_, wall, "distributed");
   nlohmann::json json = results.to_json();
   json["planning"] = planning::to_json(totals.planning);
-  json["comms"] = totals.comms_json(completed, rejected_, node_.foreign_samples(), deadline_misses);
+  json["comms"] = totals.comms_json(completed, rejected_ + node_.misattributed_samples(), node_.foreign_samples(),
+                                      deadline_misses);
   json["comms"]["station_resends"] = resends_;
   json["step_time_ms"] = totals.step_time_json(completed);
   // (Of the steps this station collected: a resumed one's wall time began later.)

@@ -62,7 +62,7 @@ std::optional<int> GroundStation::resume() {
   // (the ones killed before are among them only until the lease).
   for (const auto until = Clock::now() + std::chrono::seconds(5); Clock::now() < until && !interrupted_;) {
     bool all = true;
-    for (const auto& uav : s0.uavs) all = all && readers_.at(uav.id)->matched() > 0;
+    for (const auto& uav : s0.uavs) all = all && !states_->writer_participants(uav.id).empty();
     if (all) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }

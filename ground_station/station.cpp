@@ -39,13 +39,12 @@ GroundStation::GroundStation(const model::Scenario& s, const Options& opt, const
   threats_ = node_.writer(formation::dds::threat_topic());
   connectivity_ = node_.writer(formation::dds::connectivity_topic());
   tracks_ = node_.writer(formation::dds::track_topic());
-  for (const auto& uav : s.uavs) {
-    const int id = uav.id;
-    readers_[id] = node_.reader(formation::dds::state_topic(id), [this, id](const msg::UavState& m) {
-          if (valid(m, id)) reports_.put(m);
-          else ++rejected_;
-        });
-  }
+  for (const auto& uav : s.uavs) uav_ids_.insert(uav.id);
+  // Every UAV's states, each taken only from a writer that speaks for its UAV.
+  states_ = node_.reader(formation::dds::state_topic(), [this](const msg::UavState& m) {
+    if (uav_ids_.count(m.id()) && valid(m, m.id())) reports_.put(m);
+    else ++rejected_;
+  });
   for (const auto& f : s.faults) scheduled_.push_back(ground_station::command_of(f));
 }
 
@@ -210,7 +209,7 @@ bool GroundStation::silent(int id, const ReportCollector::View& heard) const {
   // lapsed and every last report old, and must hear them first.
   if (Clock::now() - awake_since_ < std::chrono::seconds(1)) return false;
   const auto last = heard.heard(id);
-  if (!readers_.at(id)->lapsed_after(last)) return false;
+  if (!states_->lapsed_after(id, last)) return false;
   return !last || Clock::now() - *last > std::chrono::seconds(1);
 }
 

@@ -227,7 +227,8 @@ class GroundStation {
   std::unique_ptr<formation::dds::Writer<msg::ConnectivityReport>> connectivity_;
   std::unique_ptr<formation::dds::Writer<msg::UavState>> tracks_;
   long long epoch_ns_ = 0;
-  std::map<int, formation::dds::Reader<msg::UavState>*> readers_;
+  formation::dds::Reader<msg::UavState>* states_ = nullptr;
+  std::set<int> uav_ids_;  // of the scenario file (a reconfiguration keeps them)
   std::vector<OperatorCommand> scheduled_;
   std::vector<mission::MissionEvent> events_;
   std::map<std::string, bool> was_active_;

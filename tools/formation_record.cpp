@@ -160,19 +160,20 @@ class Ear {
         return sinks.journal.sample(topic, latched, sinks.since_start(), fd::to_json(sample));
       };
     };
-    for (const auto& uav : scenario.uavs) {
-      const auto on_state = record(fd::state_topic(uav.id).name, false);
-      auto* states = node_.reader(
-          fd::state_topic(uav.id), std::function<void(const msg::UavState&)>([&sinks, on_state](const msg::UavState& st) {
-            if (!on_state(st)) return;
-            std::lock_guard<std::mutex> lock(sinks.heard_mutex);
-            auto [it, first] = sinks.heard.try_emplace(st.id(), 0L, sinks.since_start());
-            ++it->second.first;
-          }));
-      expected_.push_back({"UAV " + std::to_string(uav.id), [states] { return states->matched() > 0; }});
-      node_.reader(fd::round_topic(uav.id),
-                   std::function<void(const msg::RoundData&)>(record(fd::round_topic(uav.id).name, false)));
-    }
+    // Every UAV's states and rounds, one reader each (unfiltered: the
+    // recorder is named by no sample, so it takes them all).
+    const auto on_state = record(fd::state_topic().name, false);
+    auto* states = node_.reader(
+        fd::state_topic(), std::function<void(const msg::UavState&)>([&sinks, on_state](const msg::UavState& st) {
+          if (!on_state(st)) return;
+          std::lock_guard<std::mutex> lock(sinks.heard_mutex);
+          auto [it, first] = sinks.heard.try_emplace(st.id(), 0L, sinks.since_start());
+          ++it->second.first;
+        }));
+    for (const auto& uav : scenario.uavs)
+      expected_.push_back({"UAV " + std::to_string(uav.id),
+                           [states, id = uav.id] { return !states->writer_participants(id).empty(); }});
+    node_.reader(fd::round_topic(), std::function<void(const msg::RoundData&)>(record(fd::round_topic().name, false)));
     const auto on_threat = record(fd::threat_topic().name, true);
     node_.reader(fd::threat_topic(), std::function<void(const msg::Threat&)>([&sinks, on_threat](const msg::Threat& t) {
                    if (on_threat(t)) sinks.station_heard = true;

@@ -30,8 +30,9 @@
       </rtps>
     </participant>
 
-    <!-- Per-round streams: state, plan, prices. Reliable, deep enough for
-         every round of a few steps, volatile (old rounds are useless). -->
+    <!-- The UAVs' streams: states, rounds (plan and prices). Reliable, deep
+         enough for every round of a few steps, volatile (old rounds are
+         useless). -->
     <data_writer profile_name="stream_writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
@@ -50,6 +51,14 @@
     <data_reader profile_name="stream_reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+        <!-- One stream for all UAVs, keyed by the UAV's id: an instance per
+             UAV (at most 1000, model/scenario_file.cpp), each its 64 samples.
+             Fast DDS's default is 10 instances. -->
+        <resourceLimitsQos>
+          <max_samples>65536</max_samples>
+          <max_instances>1024</max_instances>
+          <max_samples_per_instance>64</max_samples_per_instance>
+        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>

@@ -2,7 +2,8 @@
 // uav_agent --ids), on the real transport: a sample reaches the mailbox of
 // every hosted agent it names and of no other, never the sender's own,
 // with only the receiver's couplings' prices; a participant that hosts no
-// named agent is not sent it (the writer-side filter takes a list of ids).
+// named agent is not sent it (the writer-side filter takes a list of ids);
+// a sample is taken only from a writer that speaks for the UAV it names.
 #include "shared_inbox.h"
 
 #include <gtest/gtest.h>
@@ -96,7 +97,7 @@ TEST(SharedInbox, EachHostedAgentGetsWhatNamesItAndNeverItsOwn) {
     lone.open();
     auto from1 = sender.writer(dds::round_topic(1));
     auto from2 = host.writer(dds::round_topic(2));
-    // writers_of: the participants that write both of a UAV's topics.
+    // writers_of: the participants that write both of a UAV's streams.
     ASSERT_FALSE(eventually([&] { return !inbox.writers_of(1).empty() || !lone.writers_of(1).empty(); }, 2s))
         << "a participant writing UAV 1's rounds but not its state counted as UAV 1's";
     auto state1 = sender.writer(dds::state_topic(1));
@@ -122,6 +123,19 @@ TEST(SharedInbox, EachHostedAgentGetsWhatNamesItAndNeverItsOwn) {
     EXPECT_FALSE(held(box3, 1, 0, 1).plan) << "UAV 3 was handed a round for UAV 2";
     EXPECT_FALSE(held(box5, 1, 0, 1).plan) << "a process hosting neither 2 nor 3 was handed a round for UAV 2";
     EXPECT_EQ(box5.refused_samples(), 0u);
+    // Who wrote it: a writer that speaks for UAV 4 writes a round that says
+    // it is UAV 1's. The reader refuses it, the node counts it, no mailbox
+    // has it; UAV 4's own round from the same writer is handed on.
+    auto as4 = sender.writer(dds::round_topic(4));
+    ASSERT_TRUE(eventually([&] { return as4->matched() >= 2; }));
+    ASSERT_TRUE(as4->write(round(1, 0, 4, K, ",2,", {2})));
+    ASSERT_TRUE(as4->write(round(4, 0, 4, K, ",2,", {2})));
+    ASSERT_TRUE(eventually([&] { return held(box2, 4, 0, 4).plan; }));
+    EXPECT_FALSE(held(box2, 1, 0, 4).plan) << "a round UAV 4's writer said was UAV 1's was taken as UAV 1's";
+    EXPECT_EQ(host.misattributed_samples(), 1u);
+    EXPECT_EQ(box2.refused_samples(), 0u);
+    // A stream writer speaks for one UAV: none is made without.
+    EXPECT_THROW(sender.writer(dds::state_topic()), dds::DdsError);
     // A malformed round for 2 and 3 is refused once per named agent.
     msg::RoundData bad = round(1, 0, 3, K, ",2,3,", {});
     bad.plan().positions().resize(1);

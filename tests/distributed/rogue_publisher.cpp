@@ -62,7 +62,7 @@ int main(int argc, char** argv) {
       try {
         return node.writer(topic);
       } catch (const dds::DdsError& e) {
-        std::cout << "rogue: refused " << topic.name << ": " << e.what() << "\n";
+        std::cout << "rogue: refused " << topic.label() << ": " << e.what() << "\n";
         return decltype(node.writer(topic))();
       }
     };
@@ -73,18 +73,18 @@ int main(int argc, char** argv) {
     std::atomic<int> heard{0};
     try {
       // Its own samples (NaN positions, or another id) come back to it: not counted.
-      node.reader(dds::state_topic(victim), [&](const msg::UavState& m) {
+      node.reader(dds::state_topic(), [&](const msg::UavState& m) {
         if (m.id() == victim && std::isfinite(m.position().x())) ++heard;
       });
     } catch (const dds::DdsError& e) {
-      std::cout << "rogue: refused reading " << dds::state_topic(victim).name << ": " << e.what() << "\n";
+      std::cout << "rogue: refused reading " << dds::state_topic().label() << ": " << e.what() << "\n";
     }
     // The victim's rounds: a UAV's identity may read them (each sample is
     // sent only to the readers it names), another's may not (docs/security.md).
     try {
-      node.reader(dds::round_topic(victim), [](const msg::RoundData&) {});
+      node.reader(dds::round_topic(), [](const msg::RoundData&) {});
     } catch (const dds::DdsError& e) {
-      std::cout << "rogue: refused reading " << dds::round_topic(victim).name << ": " << e.what() << "\n";
+      std::cout << "rogue: refused reading " << dds::round_topic().label() << ": " << e.what() << "\n";
     }
     const auto write = [](auto& writer, const auto& sample) {
       if (writer) writer->write(sample);
@@ -136,7 +136,7 @@ int main(int argc, char** argv) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
     std::cout << "rogue: " << sent << " bad samples published\n";
-    std::cout << "rogue: received " << heard << " samples of uav" << victim << "/state\n";
+    std::cout << "rogue: received " << heard << " states of uav" << victim << "\n";
   } catch (const std::exception& e) {
     std::cerr << "rogue: " << e.what() << "\n";
     return 1;

@@ -85,7 +85,7 @@ TEST(Security, ParticipantsWithoutAnIdentityOfTheCaGetAndInjectNothing) {
   for (const fs::path& log : {plain_log, foreign_log}) {
     const std::string text = file_text(log);
     EXPECT_NE(text.find("bad samples published"), std::string::npos) << log << ": " << text;
-    EXPECT_NE(text.find("rogue: received 0 samples of uav2/state"), std::string::npos) << log << ": " << text;
+    EXPECT_NE(text.find("rogue: received 0 states of uav2"), std::string::npos) << log << ": " << text;
   }
 }
 
@@ -107,15 +107,15 @@ TEST(Security, AnIdentityWritesOnlyTheTopicsItsPermissionsGrant) {
     return file_text(log);
   };
   const std::string uav2 = refusals("uav2");
-  for (const char* topic : {"uav3/state:", "uav3/round:", "formation/threats:"})
+  for (const char* topic : {"uav/state of uav3:", "uav/round of uav3:", "formation/threats:"})
     EXPECT_NE(uav2.find(std::string("rogue: refused ") + topic), std::string::npos) << topic << "\n" << uav2;
   // It may read UAV 3's rounds (each sample reaches only the readers it
   // names: the writer filters; docs/security.md says what that means).
-  EXPECT_EQ(uav2.find("rogue: refused reading uav3/round:"), std::string::npos) << uav2;
+  EXPECT_EQ(uav2.find("rogue: refused reading uav/round:"), std::string::npos) << uav2;
   const std::string station = refusals("ground_station");
-  for (const char* topic : {"uav3/state:", "uav3/round:"})
+  for (const char* topic : {"uav/state of uav3:", "uav/round of uav3:"})
     EXPECT_NE(station.find(std::string("rogue: refused ") + topic), std::string::npos) << topic << "\n" << station;
-  EXPECT_NE(station.find("rogue: refused reading uav3/round:"), std::string::npos) << station;
+  EXPECT_NE(station.find("rogue: refused reading uav/round:"), std::string::npos) << station;
   EXPECT_EQ(station.find("rogue: refused formation/threats"), std::string::npos) << station;
   // The observer (keystore.sh issue DIR observer) reads every topic, the
   // rounds included, and may write none.
@@ -124,7 +124,7 @@ TEST(Security, AnIdentityWritesOnlyTheTopicsItsPermissionsGrant) {
             0)
       << file_text(kWork / "observer-issue.log");
   const std::string observer = refusals("observer");
-  for (const char* topic : {"uav3/state:", "uav3/round:", "formation/threats:"})
+  for (const char* topic : {"uav/state of uav3:", "uav/round of uav3:", "formation/threats:"})
     EXPECT_NE(observer.find(std::string("rogue: refused ") + topic), std::string::npos) << topic << "\n" << observer;
   EXPECT_EQ(observer.find("rogue: refused reading"), std::string::npos) << observer;
   // A UAV's identity may write its own topics.
@@ -132,7 +132,8 @@ TEST(Security, AnIdentityWritesOnlyTheTopicsItsPermissionsGrant) {
   EXPECT_EQ(shell(kRogue + " --domain " + std::to_string(domain) + " --victim 2 --seconds 1 --security " + keys.string() +
                   " --identity uav2 > " + own.string() + " 2> " + own.string() + ".err"),
             0);
-  EXPECT_EQ(count(file_text(own), "rogue: refused uav2/"), 0) << file_text(own);
+  EXPECT_EQ(count(file_text(own), "rogue: refused uav/state of uav2"), 0) << file_text(own);
+  EXPECT_EQ(count(file_text(own), "rogue: refused uav/round of uav2"), 0) << file_text(own);
 }
 
 // A keystore that is missing, tampered with, expired, or holding another
@@ -151,14 +152,14 @@ TEST(Security, BadKeystoresAreRefusedAtStart) {
   EXPECT_EQ(agent(kWork / "no-such-keystore"), 2);
   EXPECT_NE(file_text(log).find("no keystore directory"), std::string::npos) << file_text(log);
 
-  // Permissions edited after signing: uav2 granting itself every topic.
+  // Permissions edited after signing: uav2 granting itself every UAV's partition.
   const fs::path tampered = kWork / "keys-tampered";
   fs::remove_all(tampered);
   fs::copy(keys, tampered, fs::copy_options::recursive);
   {
     const fs::path p = tampered / "uav2" / "permissions.p7s";
     const std::string text = file_text(p);
-    std::ofstream(p) << std::regex_replace(text, std::regex("<topic>uav2/\\*</topic>"), "<topic>*</topic>");
+    std::ofstream(p) << std::regex_replace(text, std::regex("<partition>uav2</partition>"), "<partition>*</partition>");
     ASSERT_NE(file_text(p), text);
   }
   EXPECT_EQ(agent(tampered, 2), 2);

@@ -1,8 +1,9 @@
 /* A second DDS vendor reads a --ros2-names mission: Cyclone DDS, with the
  * type code idlc generates from idl/formation.idl, subscribes to the ROS 2
- * name of uav<K>/state (rt/uav<K>/state) under the ROS 2 type name
- * (formation_msgs::msg::dds_::UavState_), as a ROS 2 node on rmw_cyclonedds
- * would. It prints one line per sample:
+ * name of the UAVs' state stream uav/state (rt/uav/state) under the ROS 2
+ * type name (formation_msgs::msg::dds_::UavState_), as a ROS 2 node on
+ * rmw_cyclonedds would, and keeps UAV K's samples. It prints one line per
+ * sample of UAV K:
  *   sample id=1 mission=<hex> step=12 round=-1 role=lead x=... y=... z=...
  * and exits 0 after COUNT samples, 1 if they did not come within SECONDS.
  *
@@ -25,7 +26,7 @@ int main(int argc, char** argv) {
   const int uav = atoi(argv[2]), count = atoi(argv[3]);
   const dds_time_t patience = DDS_SECS(atoi(argv[4]));
   char topic_name[64];
-  snprintf(topic_name, sizeof topic_name, "rt/uav%d/state", uav);
+  snprintf(topic_name, sizeof topic_name, "rt/uav/state");
 
   /* The IDL's type under the name a ROS 2 node gives it: the same CDR. */
   dds_topic_descriptor_t descriptor = formation_msg_UavState_desc;
@@ -67,6 +68,7 @@ int main(int argc, char** argv) {
     while (got < count && (n = dds_take(reader, samples, info, 1, 1)) > 0) {
       if (!info[0].valid_data) continue;
       const formation_msg_UavState* s = sample;
+      if (s->id != uav) continue; /* the stream carries every UAV's states */
       printf("sample id=%" PRId32 " mission=%016" PRIx64 " step=%" PRId32 " round=%" PRId32
              " role=%s links=%" PRIu32 " x=%.17g y=%.17g z=%.17g\n",
              s->id, s->mission, s->step, s->round, s->role, s->links._length, s->position.x, s->position.y,

@@ -5,7 +5,7 @@
 #  - wire_capture, a Fast DDS participant on the ROS 2 names, takes one
 #    sample of every top-level type off the wire, and decode_test.cjs
 #    decodes each from the .msg definitions to the same values;
-#  - Cyclone DDS reads rt/uav1/state under the ROS 2 type name, and the
+#  - Cyclone DDS reads rt/uav/state under the ROS 2 type name, and the
 #    samples it reads are this mission's;
 #  - flown again with DDS Security, the keystore's observer identity takes
 #    every type off the wire (what each UAV addresses to another included),
@@ -34,7 +34,7 @@ mission=$(printf '%04x%04x%04x' $RANDOM $RANDOM $RANDOM)
 for attempt in 1 2 3; do
   domain=$("$src/deploy/dds/random-domain.sh")
   rm -rf "$work/capture"
-  "$capture_bin" --domain "$domain" --uavs 6 --out "$work/capture" --seconds 90 > "$work/capture.log" 2>&1 &
+  "$capture_bin" --domain "$domain" --out "$work/capture" --seconds 90 > "$work/capture.log" 2>&1 &
   capture=$!; pids+=("$capture")
   "$cyclone_bin" "$domain" 1 100 90 > "$work/cyclone.log" 2>&1 &
   cyclone=$!; pids+=("$cyclone")
@@ -54,11 +54,11 @@ wait "$capture" || fail "wire_capture did not take every type off the wire"
 cat "$work/capture.log"
 node "$src/tests/ros2/decode_test.cjs" "$src" "$work/capture" || fail "the .msg definitions decode the wire differently"
 
-wait "$cyclone" || fail "Cyclone DDS did not read rt/uav1/state"
+wait "$cyclone" || fail "Cyclone DDS did not read rt/uav/state"
 samples=$(grep -c '^sample ' "$work/cyclone.log")
 ours=$(grep -c "^sample id=1 mission=0*$mission " "$work/cyclone.log")
 [ "$samples" -ge 60 ] && [ "$ours" -eq "$samples" ] ||
-  fail "Cyclone read $samples samples of rt/uav1/state, $ours of them UAV 1's of mission $mission"
+  fail "Cyclone read $samples samples of rt/uav/state, $ours of them UAV 1's of mission $mission"
 # Every round-0 state Cyclone read (the state at its step's start) is
 # UAV 1's row of that step in trajectory.csv (dt = 1 s: t is the step).
 checked=$(awk -F'[ =,]' '
@@ -76,7 +76,7 @@ checked=$(awk -F'[ =,]' '
   fail "the states Cyclone read are not the trajectory's"
 [ "$checked" -ge 10 ] || fail "Cyclone read only $checked round-0 states of the mission's steps"
 grep '^sample ' "$work/cyclone.log" | grep -v 'step=-1' | head -2
-echo "ok: Cyclone DDS read $samples samples of UAV 1 of this mission from rt/uav1/state as formation_msgs::msg::dds_::UavState_;" \
+echo "ok: Cyclone DDS read $samples samples of UAV 1 of this mission from rt/uav/state as formation_msgs::msg::dds_::UavState_;" \
      "$checked round-0 states, each at its step's position in trajectory.csv"
 
 # A secure mission: the observer identity reads it all. In real time (15 s
@@ -86,7 +86,7 @@ echo "ok: Cyclone DDS read $samples samples of UAV 1 of this mission from rt/uav
 "$src/deploy/keystore.sh" issue "$work/keys" observer > /dev/null || fail "keystore issue observer"
 rm -rf "$work/capture-secure"
 domain=$("$src/deploy/dds/random-domain.sh")
-"$capture_bin" --domain "$domain" --uavs 6 --out "$work/capture-secure" --seconds 60 --security "$work/keys" \
+"$capture_bin" --domain "$domain" --out "$work/capture-secure" --seconds 60 --security "$work/keys" \
   > "$work/capture-secure.log" 2>&1 &
 capture=$!; pids+=("$capture")
 sleep 1

@@ -7,7 +7,7 @@
 // tests/ros2/decode_test.cjs decodes the .cdr from the .msg definitions and
 // must find the same fields.
 //
-//   wire_capture --domain N --uavs N --out DIR [--seconds S] [--security KEYS [--identity observer]]
+//   wire_capture --domain N --out DIR [--seconds S] [--security KEYS [--identity observer]]
 // Exit 0 when every type was captured, 1 when the time ran out first.
 #include <CLI/CLI.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -131,15 +131,21 @@ class Capturer {
     participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(domain, qos);
     if (!participant_) throw std::runtime_error("cannot join domain " + std::to_string(domain));
     subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+    // Under DDS Security each UAV writes its streams in its own partition
+    // (docs/security.md): the streams are read in all of them.
+    fdds::SubscriberQos streams = fdds::SUBSCRIBER_QOS_DEFAULT;
+    if (credentials) streams.partition().push_back("uav*");
+    streams_subscriber_ = participant_->create_subscriber(streams);
   }
   ~Capturer() {
     participant_->delete_contained_entities();
     fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
   }
   // Every topic in `topics` read as the ROS 2 name of PubSubType's type;
-  // `latched`: transient local, for the ground station's latched topics.
+  // `latched`: transient local, for the ground station's latched topics;
+  // `stream`: one of the UAVs' streams.
   template <class T, class PubSubType>
-  void read(const std::vector<std::string>& topics, bool latched = false) {
+  void read(const std::vector<std::string>& topics, bool latched = false, bool stream = false) {
     fdds::TypeSupport type(new CapturingType<PubSubType>());
     const std::string idl_name = type.get_type_name();
     const std::string short_name = idl_name.substr(idl_name.rfind(':') + 1);
@@ -154,7 +160,7 @@ class Capturer {
       qos.data_sharing().off();  // every sample through the transport (and, secure, the crypto plugin)
       qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
       qos.durability().kind = latched ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
-      if (!subscriber_->create_datareader(topic, qos, listeners_.back().get()))
+      if (!(stream ? streams_subscriber_ : subscriber_)->create_datareader(topic, qos, listeners_.back().get()))
         throw std::runtime_error("cannot read " + wire_topic);
     }
   }
@@ -168,6 +174,7 @@ class Capturer {
   std::filesystem::path out_;
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;
+  fdds::Subscriber* streams_subscriber_ = nullptr;
   std::vector<std::unique_ptr<Capture>> captures_;
   std::vector<std::unique_ptr<fdds::DataReaderListener>> listeners_;
 };
@@ -176,11 +183,10 @@ class Capturer {
 
 int main(int argc, char** argv) {
   CLI::App app{"Captures one sample of each type from a --ros2-names mission"};
-  int domain = 0, uavs = 0;
+  int domain = 0;
   double seconds = 60;
   std::string out;
   app.add_option("--domain", domain)->required()->check(CLI::Range(0, 232));
-  app.add_option("--uavs", uavs, "UAV ids 1..N")->required()->check(CLI::Range(2, 64));
   app.add_option("--out", out)->required();
   app.add_option("--seconds", seconds)->check(CLI::Range(1.0, 600.0));
   std::string keystore, identity = "observer";
@@ -188,17 +194,12 @@ int main(int argc, char** argv) {
   app.add_option("--identity", identity, "the identity in it to read with (default: observer)");
   CLI11_PARSE(app, argc, argv);
   std::filesystem::create_directories(out);
-  std::vector<std::string> states, rounds;
-  for (int k = 1; k <= uavs; ++k) {
-    states.push_back("uav" + std::to_string(k) + "/state");
-    rounds.push_back("uav" + std::to_string(k) + "/round");
-  }
   try {
     std::optional<formation::dds::Credentials> credentials;
     if (!keystore.empty()) credentials = formation::dds::load_credentials(keystore, identity);
     Capturer capturer(domain, out, credentials);
-    capturer.read<msg::UavState, msg::UavStatePubSubType>(states);
-    capturer.read<msg::RoundData, msg::RoundDataPubSubType>(rounds);
+    capturer.read<msg::UavState, msg::UavStatePubSubType>({"uav/state"}, false, true);
+    capturer.read<msg::RoundData, msg::RoundDataPubSubType>({"uav/round"}, false, true);
     capturer.read<msg::Threat, msg::ThreatPubSubType>({"formation/threats"}, true);
     capturer.read<msg::Command, msg::CommandPubSubType>({"formation/commands"}, true);
     capturer.read<msg::ConnectivityReport, msg::ConnectivityReportPubSubType>({"formation/connectivity"});

@@ -98,8 +98,25 @@ std::optional<Announcement> parse_announcement(const std::string& data) {
 // authenticated count: anyone can announce anything in clear.
 class Node::Discovery : public fdds::DomainParticipantListener {
  public:
-  Discovery(MissionId mission, long long joined_ms, bool secure)
-      : ours_(to_hex(mission)), secure_(secure), ours_joined_ms_(joined_ms) {}
+  Discovery(MissionId mission, long long joined_ms, bool secure, std::shared_ptr<WriterOwners> owners)
+      : ours_(to_hex(mission)), secure_(secure), ours_joined_ms_(joined_ms), owners_(std::move(owners)) {}
+  // Who wrote it (WriterOwners): reported before the writer is matched with
+  // any of this participant's readers. Under DDS Security the owner is the
+  // writer's one partition, which its permissions had to grant; the user
+  // data, which anyone can set, is not looked at.
+  void on_publisher_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
+    using Status = eprosima::fastrtps::rtps::WriterDiscoveryInfo::DISCOVERY_STATUS;
+    if (info.status != Status::DISCOVERED_WRITER && info.status != Status::CHANGED_QOS_WRITER) return;
+    int owner = -1;
+    if (secure_) {
+      const auto& partitions = info.info.m_qos.m_partition;
+      if (partitions.size() == 1) owner = owner_from_marker(partitions.names().front());
+    } else {
+      const auto& bytes = info.info.m_qos.m_userData.data_vec();
+      owner = owner_from_marker(std::string(bytes.begin(), bytes.end()));
+    }
+    owners_->set(info.info.guid(), owner);
+  }
   void on_participant_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
     if (info.status != eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT) return;
     anyone_ = true;
@@ -181,7 +198,44 @@ class Node::Discovery : public fdds::DomainParticipantListener {
   std::set<std::string> refused_, authenticated_;
   std::set<std::string> ours_seen_;
   std::atomic<bool> anyone_{false};
+  std::shared_ptr<WriterOwners> owners_;
 };
+
+std::string owner_marker(int owner) { return "uav" + std::to_string(owner); }
+
+int owner_from_marker(const std::string& marker) {
+  if (marker.size() < 4 || marker.size() > 12 || marker.rfind("uav", 0) != 0) return -1;
+  int owner = 0;
+  for (size_t i = 3; i < marker.size(); ++i) {
+    if (!std::isdigit(static_cast<unsigned char>(marker[i]))) return -1;
+    owner = owner * 10 + (marker[i] - '0');
+    if (owner > 1'000'000) return -1;
+  }
+  return owner_marker(owner) == marker ? owner : -1;  // no leading zeros: one marker per UAV
+}
+
+fdds::Publisher* Node::publisher_for(int owner) {
+  if (owner < 0 || !secure_) return publisher_;
+  auto it = owner_publishers_.find(owner);
+  if (it != owner_publishers_.end()) return it->second;
+  fdds::PublisherQos qos = fdds::PUBLISHER_QOS_DEFAULT;
+  qos.partition().push_back(owner_marker(owner).c_str());
+  fdds::Publisher* p = participant_->create_publisher(qos);
+  if (!p) throw DdsError("cannot create the publisher of uav" + std::to_string(owner) + "'s streams");
+  owner_publishers_[owner] = p;
+  return p;
+}
+
+fdds::Subscriber* Node::subscriber_for(bool uav_stream) {
+  if (!uav_stream || !secure_) return subscriber_;
+  if (!stream_subscriber_) {
+    fdds::SubscriberQos qos = fdds::SUBSCRIBER_QOS_DEFAULT;
+    qos.partition().push_back("uav*");
+    stream_subscriber_ = participant_->create_subscriber(qos);
+    if (!stream_subscriber_) throw DdsError("cannot create the subscriber of the UAVs' streams");
+  }
+  return stream_subscriber_;
+}
 
 std::vector<std::string> Node::older_missions() const { return discovery_->older(); }
 
@@ -342,7 +396,7 @@ Node::Node(const std::string& name, const std::string& qos_file, int domain, Mis
     : transport_(transport), naming_(naming), secure_(security.has_value()), mission_(mission),
       joined_ms_(std::chrono::duration_cast<std::chrono::milliseconds>(
                      std::chrono::system_clock::now().time_since_epoch()).count()),
-      discovery_(std::make_unique<Discovery>(mission, joined_ms_, security.has_value())) {
+      discovery_(std::make_unique<Discovery>(mission, joined_ms_, security.has_value(), owners_)) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   // --log-level debug also shows Fast DDS's own warnings (by default only
   // its errors), security handshakes among them.

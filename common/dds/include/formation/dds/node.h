@@ -26,6 +26,7 @@
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <fastcdr/exceptions/Exception.h>
@@ -59,14 +60,22 @@ class SafeType : public PubSubType {
 };
 
 // Every topic of the mission, declared once: its name, its type and the QoS
-// profiles (deploy/dds/formation_qos.xml) of its writers and readers. Per-UAV
-// topics so that a DDS Security permissions file can let UAV k write only
-// its own; the formation/* topics are the ground station's.
+// profiles (deploy/dds/formation_qos.xml) of its writers and readers.
+// The UAVs' streams (states, rounds) are one topic each for all UAVs, so a
+// participant has a handful of endpoints whatever the formation's size
+// (discovery grows with endpoints times participants). A stream writer
+// speaks for one UAV, its `owner`; every reader of a stream takes a sample
+// only from a writer whose owner is the sample's id (Node, "Who wrote it").
+// The formation/* topics are the ground station's.
 template <class T, class PubSubType>
 struct TopicSpec {
   std::string name;
   const char* writer_profile;
   const char* reader_profile;
+  bool uav_stream = false;
+  int owner = -1;  // the UAV a stream writer speaks for; -1 for readers and the station's topics
+  // "uav/state" or, for one UAV's writer, "uav/state of uav3" (the log's).
+  std::string label() const { return owner < 0 ? name : name + " of uav" + std::to_string(owner); }
 };
 using StateTopic = TopicSpec<msg::UavState, msg::UavStatePubSubType>;
 using RoundTopic = TopicSpec<msg::RoundData, msg::RoundDataPubSubType>;
@@ -74,12 +83,14 @@ using ThreatTopic = TopicSpec<msg::Threat, msg::ThreatPubSubType>;
 using CommandTopic = TopicSpec<msg::Command, msg::CommandPubSubType>;
 using ConnectivityTopic = TopicSpec<msg::ConnectivityReport, msg::ConnectivityReportPubSubType>;
 
-inline StateTopic state_topic(int uav) { return {"uav" + std::to_string(uav) + "/state", "stream_writer", "stream_reader"}; }
-// A UAV's plan and prices of a round, one sample for all the UAVs it is for
-// (neighbour-only delivery, docs/distributed.md): "uav<from>/round", each
-// sample naming its recipients, each reader filtered at the writer to what
-// names its UAV (addressed_to).
-inline RoundTopic round_topic(int from) { return {"uav" + std::to_string(from) + "/round", "stream_writer", "stream_reader"}; }
+// Every UAV's state, each sample naming its recipients (the station reads
+// them all; a UAV's readers are filtered at the writer to what names it).
+// state_topic(k): UAV k's writer of it.
+inline StateTopic state_topic(int owner = -1) { return {"uav/state", "stream_writer", "stream_reader", true, owner}; }
+// Every UAV's plan and prices of a round, one sample for all the UAVs it is
+// for (neighbour-only delivery, docs/distributed.md), each reader filtered
+// at the writer to what names its UAV (addressed_to). round_topic(k): UAV k's writer.
+inline RoundTopic round_topic(int owner = -1) { return {"uav/round", "stream_writer", "stream_reader", true, owner}; }
 inline ThreatTopic threat_topic() { return {"formation/threats", "latched_writer", "latched_reader"}; }
 inline CommandTopic command_topic() { return {"formation/commands", "latched_writer", "latched_reader"}; }
 // The ground station's last logged state of every UAV (keyed by id, kept
@@ -122,9 +133,15 @@ class MatchedParticipants {
     else if (change < 0) endpoints_.erase(endpoint);
   }
   std::set<ParticipantKey> participants() const {
+    return participants([](const fdds::InstanceHandle_t&) { return true; });
+  }
+  // Of the endpoints `keep` keeps.
+  template <class Keep>
+  std::set<ParticipantKey> participants(const Keep& keep) const {
     std::lock_guard<std::mutex> lock(mutex_);
     std::set<ParticipantKey> out;
-    for (const auto& e : endpoints_) out.insert(participant_of(e));
+    for (const auto& e : endpoints_)
+      if (keep(e)) out.insert(participant_of(e));
     return out;
   }
 
@@ -132,6 +149,44 @@ class MatchedParticipants {
   mutable std::mutex mutex_;
   std::set<fdds::InstanceHandle_t> endpoints_;
 };
+
+// Who wrote it: the UAV a writer of a stream speaks for, as the writer
+// announces it. Under DDS Security in its partition, "uav<k>", which the
+// signed permissions grant UAV k's identity alone and every participant
+// checks against the writer's permissions before it matches it; without
+// security in its user data, "uav<k>" (unauthenticated, as is everything on
+// an unsecured domain). Filled from discovery, which reports a remote
+// writer before it is matched with any reader (so before any of its samples
+// arrives), and by the node for its own writers.
+std::string owner_marker(int owner);
+// The UAV a marker names ("uav3": 3), or -1.
+int owner_from_marker(const std::string& marker);
+
+class WriterOwners {
+ public:
+  void set(const eprosima::fastrtps::rtps::GUID_t& writer, int owner) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    owners_[writer] = owner;
+  }
+  // -1 for a writer that announced no owner, or is not known.
+  int owner_of(const fdds::InstanceHandle_t& writer) const {
+    const auto guid = eprosima::fastrtps::rtps::iHandle2GUID(writer);
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto it = owners_.find(guid);
+    return it == owners_.end() ? -1 : it->second;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::map<eprosima::fastrtps::rtps::GUID_t, int> owners_;
+};
+
+// The UAV a stream sample says it is from (its key); -1 for other types.
+template <class T>
+int stream_sender(const T& sample) {
+  if constexpr (std::is_same_v<T, msg::UavState> || std::is_same_v<T, msg::RoundData>) return sample.id();
+  else return -1;
+}
 
 class WriterMatches final : public fdds::DataWriterListener {
  public:
@@ -199,6 +254,10 @@ class Reader : public fdds::DataReaderListener {
         ++*foreign_;
         continue;
       }
+      if (owners_ && owners_->owner_of(info.publication_handle) != stream_sender(sample)) {
+        ++*misattributed_;
+        continue;
+      }
       *bytes_ += size_(sample);
       on_sample_(sample);
     }
@@ -208,6 +267,18 @@ class Reader : public fdds::DataReaderListener {
   }
   // The participants whose writers this reader matched.
   std::set<ParticipantKey> writer_participants() const { return matches_.participants(); }
+  // Of a stream: the participants whose writers for UAV `owner` it matched.
+  std::set<ParticipantKey> writer_participants(int owner) const {
+    if (!owners_) return {};
+    return matches_.participants([&](const fdds::InstanceHandle_t& w) { return owners_->owner_of(w) == owner; });
+  }
+  // A stream's reader takes a sample only from a writer that speaks for the
+  // sample's UAV (WriterOwners); the others are counted in `refused`. Set
+  // before the DataReader is made.
+  void take_only_from_owners(std::shared_ptr<const WriterOwners> owners, std::atomic<unsigned long long>* refused) {
+    owners_ = std::move(owners);
+    misattributed_ = refused;
+  }
   void on_requested_deadline_missed(fdds::DataReader*, const fdds::RequestedDeadlineMissedStatus& status) override {
     deadline_misses_ = status.total_count;
   }
@@ -227,12 +298,33 @@ class Reader : public fdds::DataReaderListener {
         alive_counted_.erase(status.last_publication_handle);
       alive = static_cast<int>(alive_counted_.size());
     }
+    if (owners_) {
+      std::lock_guard<std::mutex> lock(liveliness_mutex_);
+      const auto& h = status.last_publication_handle;
+      if (status.alive_count_change > 0 && (!counts_ || counts_(h))) {
+        if (const int owner = owners_->owner_of(h); owner >= 0) {
+          OwnerLiveliness& l = by_owner_[owner];
+          l.alive.insert(h);
+          l.ever = true;
+        }
+      } else if (status.alive_count_change < 0) {
+        for (auto& [owner, l] : by_owner_)
+          if (l.alive.erase(h) && l.alive.empty()) l.lapsed_at = std::chrono::steady_clock::now();
+      }
+    }
     const bool was_alive = alive_writers_ > 0;
     alive_writers_ = alive;
     if (alive > 0) ever_alive_ = true;
     if (alive == 0 && (was_alive || !counts_)) lapsed_at_ = std::chrono::steady_clock::now().time_since_epoch().count();
   }
   int alive_writers() const { return alive_writers_; }
+  // Of a stream, lapsed_after for UAV `owner`'s writers alone.
+  bool lapsed_after(int owner, std::optional<std::chrono::steady_clock::time_point> last_sample) const {
+    std::lock_guard<std::mutex> lock(liveliness_mutex_);
+    const auto it = by_owner_.find(owner);
+    if (it == by_owner_.end() || !it->second.ever || !it->second.alive.empty()) return false;
+    return !last_sample || it->second.lapsed_at >= *last_sample;
+  }
   // A writer was alive, none is now, and the count fell to zero after
   // `last_sample` (the last sample this side took from the writer; none:
   // nullopt). A sample taken after the lapse proves a writer alive whatever
@@ -269,8 +361,16 @@ class Reader : public fdds::DataReaderListener {
   Size size_;
   std::atomic<unsigned long long>* bytes_;
   Counts counts_;
-  std::mutex liveliness_mutex_;  // liveliness callbacks come on more than one DDS thread
+  mutable std::mutex liveliness_mutex_;  // liveliness callbacks come on more than one DDS thread
   std::set<fdds::InstanceHandle_t> alive_counted_;
+  std::shared_ptr<const WriterOwners> owners_;
+  std::atomic<unsigned long long>* misattributed_ = nullptr;
+  struct OwnerLiveliness {
+    std::set<fdds::InstanceHandle_t> alive;
+    bool ever = false;
+    std::chrono::steady_clock::time_point lapsed_at;
+  };
+  std::map<int, OwnerLiveliness> by_owner_;
   std::atomic<int> alive_writers_{0};
   std::atomic<bool> ever_alive_{false};
   std::atomic<std::chrono::steady_clock::rep> lapsed_at_{0};  // steady clock, when the count last fell to 0
@@ -279,11 +379,11 @@ class Reader : public fdds::DataReaderListener {
   MatchedParticipants matches_;
 };
 
-// The participants whose writers both readers matched (a UAV's state and
-// round writers are on one participant).
+// The participants whose writers for UAV `owner` both stream readers
+// matched (a UAV's state and round writers are on one participant).
 template <class A, class B>
-std::set<ParticipantKey> writers_of_both(const Reader<A>& a, const Reader<B>& b) {
-  const auto x = a.writer_participants(), y = b.writer_participants();
+std::set<ParticipantKey> writers_of_both(const Reader<A>& a, const Reader<B>& b, int owner) {
+  const auto x = a.writer_participants(owner), y = b.writer_participants(owner);
   std::set<ParticipantKey> both;
   for (const auto& p : x)
     if (y.count(p)) both.insert(p);
@@ -335,17 +435,24 @@ class Node {
   // with a long control period publishes less often than the XML's default.
   void set_minimum_deadline(double seconds) { minimum_deadline_s_ = seconds; }
 
+  // `owner` >= 0: a stream writer that speaks for UAV `owner` (WriterOwners).
   template <class T, class PubSubType>
-  std::unique_ptr<Writer<T>> make_writer(const std::string& topic, const std::string& profile) {
+  std::unique_ptr<Writer<T>> make_writer(const std::string& topic, const std::string& profile, int owner = -1) {
     std::lock_guard<std::recursive_mutex> lock(entities_mutex_);
     fdds::DataWriterQos qos;
     if (publisher_->get_datawriter_qos_from_profile(profile, qos) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
       throw DdsError("no data_writer profile " + profile + " in the QoS file");
     raise_deadline(qos.deadline());
     if (transport_ == Transport::kUdp || secure_) qos.data_sharing().off();
+    if (owner >= 0) {
+      const std::string marker = owner_marker(owner);
+      qos.user_data().data_vec(std::vector<eprosima::fastrtps::rtps::octet>(marker.begin(), marker.end()));
+    }
     auto matches = std::make_unique<WriterMatches>();
-    fdds::DataWriter* w = publisher_->create_datawriter(topic_for<PubSubType>(topic), qos, matches.get());
-    if (!w) throw DdsError("cannot create a writer on " + topic + " with profile " + profile);
+    fdds::DataWriter* w = publisher_for(owner)->create_datawriter(topic_for<PubSubType>(topic), qos, matches.get());
+    if (!w) throw DdsError("cannot create a writer on " + topic + (owner >= 0 ? " for uav" + std::to_string(owner) : "") +
+                           " with profile " + profile);
+    if (owner >= 0) owners_->set(w->guid(), owner);
     writer_listeners_.push_back(std::move(matches));
     return std::make_unique<Writer<T>>(w, mission_, writer_listeners_.back().get());
   }
@@ -371,13 +478,20 @@ class Node {
 
   template <class T, class PubSubType>
   std::unique_ptr<Writer<T>> writer(const TopicSpec<T, PubSubType>& topic) {
-    return make_writer<T, PubSubType>(topic.name, topic.writer_profile);
+    if (topic.uav_stream && topic.owner < 0) throw DdsError("a writer of " + topic.name + " must speak for a UAV");
+    return make_writer<T, PubSubType>(topic.name, topic.writer_profile, topic.uav_stream ? topic.owner : -1);
   }
+  // A stream's reader takes every UAV's samples, each only from a writer
+  // that speaks for its UAV.
   template <class T, class PubSubType>
   Reader<T>* reader(const TopicSpec<T, PubSubType>& topic, typename Reader<T>::Callback on_sample,
                     const std::optional<ContentFilter>& filter = std::nullopt) {
-    return make_reader<T, PubSubType>(topic.name, topic.reader_profile, std::move(on_sample), filter);
+    return make_reader<T, PubSubType>(topic.name, topic.reader_profile, std::move(on_sample), filter,
+                                      topic.uav_stream);
   }
+  // Samples of a stream refused because their writer does not speak for
+  // the UAV they name.
+  unsigned long long misattributed_samples() const { return misattributed_; }
 
   // A new reader in place of `old` on its topic, with the same callback
   // (the old one's DataReader is deleted; its listener is kept, retired,
@@ -389,14 +503,14 @@ class Node {
                             typename Reader<T>::Callback on_sample) {
     std::lock_guard<std::recursive_mutex> lock(entities_mutex_);
     old->retire();
-    subscriber_->delete_datareader(old->data_reader());
+    subscriber_for(topic.uav_stream)->delete_datareader(old->data_reader());
     return reader(topic, std::move(on_sample));
   }
 
   template <class T, class PubSubType>
   Reader<T>* make_reader(const std::string& topic, const std::string& profile,
                          typename Reader<T>::Callback on_sample,
-                         const std::optional<ContentFilter>& filter = std::nullopt) {
+                         const std::optional<ContentFilter>& filter = std::nullopt, bool uav_stream = false) {
     std::lock_guard<std::recursive_mutex> lock(entities_mutex_);
     auto size = [type = std::make_shared<PubSubType>()](T& sample) { return type->getSerializedSizeProvider(&sample)(); };
     auto listener = std::make_unique<Reader<T>>(std::move(on_sample), mission_, &foreign_, size, &bytes_received_,
@@ -410,7 +524,8 @@ class Node {
     if (transport_ == Transport::kUdp || secure_) qos.data_sharing().off();
     fdds::TopicDescription* description = topic_for<PubSubType>(topic);
     if (filter) description = filtered(topic, *filter);
-    fdds::DataReader* r = subscriber_->create_datareader(description, qos, listener.get());
+    if (uav_stream) listener->take_only_from_owners(owners_, &misattributed_);
+    fdds::DataReader* r = subscriber_for(uav_stream)->create_datareader(description, qos, listener.get());
     if (!r) throw DdsError("cannot create a reader on " + topic + " with profile " + profile);
     Reader<T>* raw = listener.get();
     raw->bind(r);
@@ -424,6 +539,13 @@ class Node {
     if (deadline.period.to_ns() < static_cast<int64_t>(minimum_deadline_s_ * 1e9))
       deadline.period = eprosima::fastrtps::Duration_t(minimum_deadline_s_);
   }
+
+  // The publisher of UAV `owner`'s stream writers: under DDS Security one
+  // per UAV, in the partition its marker names; the node's own otherwise.
+  fdds::Publisher* publisher_for(int owner);
+  // Under DDS Security, the stream readers' subscriber: in every UAV's
+  // partition ("uav*"); the node's own otherwise.
+  fdds::Subscriber* subscriber_for(bool uav_stream);
 
   // Whether `writer` belongs to a participant discovered as another
   // mission's (one not discovered yet counts as this mission's).
@@ -451,6 +573,10 @@ class Node {
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;
+  std::map<int, fdds::Publisher*> owner_publishers_;  // under DDS Security, by UAV
+  fdds::Subscriber* stream_subscriber_ = nullptr;     // under DDS Security
+  std::shared_ptr<WriterOwners> owners_ = std::make_shared<WriterOwners>();
+  std::atomic<unsigned long long> misattributed_{0};
   std::map<std::string, fdds::Topic*> topics_;
   // By the topic's name and the filter's expression: the agents a process
   // hosts (uav_agent --ids) read the same topics through their own filters.
