@@ -152,8 +152,9 @@ if(FORMATION_BUILD_TESTS)
     FORMATION_RUN_LOCAL="${PROJECT_SOURCE_DIR}/deploy/run-local.sh"
     FORMATION_TEST_WORK_NAME="formation-security-test"
     FORMATION_PAPER_SCENARIO="${PROJECT_SOURCE_DIR}/deploy/scenarios/paper-six-uav.yaml")
+  target_include_directories(security_tests PRIVATE dds)
   target_link_libraries(security_tests PRIVATE
-    formation::model nlohmann_json::nlohmann_json GTest::gtest_main formation::compiler_options)
+    formation::model formation::dds nlohmann_json::nlohmann_json GTest::gtest_main formation::compiler_options)
   add_dependencies(security_tests uav_agent ground_station rogue_publisher)
   gtest_discover_tests(security_tests DISCOVERY_TIMEOUT 60
     PROPERTIES LABELS "integration" RUN_SERIAL TRUE TIMEOUT 180)

@@ -416,7 +416,7 @@ TEST(DistributedMission, BadDdsSamplesAreRefused) {
 }
 
 // Liveliness is judged per UAV from its own samples: another participant
-// that merely holds a writer on uav4/state (and sends only refused samples)
+// that merely holds a writer speaking for UAV 4 on uav/state (and sends only refused samples)
 // must not keep UAV 4 alive once its agent is dead. Main waited the full
 // step timeout for it at every step (one step every ~6 s): 120 steps would
 // not fit in this test's timeout. The kill comes 0.3 s after the start,

@@ -1,7 +1,8 @@
 // DDS Security on real processes (docs/security.md): a keystore from
 // deploy/keystore.sh, the paper mission flown with it, participants without
 // an identity of the keystore's CA, an identity writing topics its signed
-// permissions do not grant, and keystores refused at start.
+// permissions do not grant or that speaks for another UAV, and keystores
+// refused at start.
 
 #include <gtest/gtest.h>
 
@@ -10,6 +11,13 @@
 #include <regex>
 #include <string>
 
+#include <atomic>
+#include <unistd.h>
+
+#include "eventually.h"
+#include "formation/dds/node.h"
+#include "formation/dds/qos_file.h"
+#include "formation/dds/security.h"
 #include "mission_harness.h"
 
 namespace {
@@ -134,6 +142,41 @@ TEST(Security, AnIdentityWritesOnlyTheTopicsItsPermissionsGrant) {
             0);
   EXPECT_EQ(count(file_text(own), "rogue: refused uav/state of uav2"), 0) << file_text(own);
   EXPECT_EQ(count(file_text(own), "rogue: refused uav/round of uav2"), 0) << file_text(own);
+}
+
+// Who wrote it, under DDS Security: uav2's identity may not make a writer
+// that speaks for UAV 3 (its permissions grant only the partition uav2),
+// and a sample it writes for itself that names UAV 3 is refused by the
+// reader (counted, never handed on), while its own are taken.
+TEST(Security, AUavCannotSpeakForAnother) {
+  namespace dds = formation::dds;
+  namespace msg = formation::msg;
+  const fs::path keys = keystore("keys-speak-for");
+  const int domain = 81 + (static_cast<int>(::getpid()) % 20);
+  const dds::MissionId mission = dds::mission_of_text("speak-for " + std::to_string(::getpid()));
+  std::atomic<int> as2{0}, as3{0};
+  {
+    dds::Node reader_node("uav1", dds::default_qos_file(), domain, mission, dds::Transport::kDefault,
+                          dds::load_credentials(keys.string(), "uav1"));
+    dds::Node forger("uav2", dds::default_qos_file(), domain, mission, dds::Transport::kDefault,
+                     dds::load_credentials(keys.string(), "uav2"));
+    EXPECT_THROW(forger.writer(dds::state_topic(3)), dds::DdsError);
+    auto own = forger.writer(dds::state_topic(2));
+    reader_node.reader(dds::state_topic(), [&](const msg::UavState& m) { ++(m.id() == 2 ? as2 : as3); });
+    ASSERT_TRUE(eventually([&] { return own->matched() > 0; }, std::chrono::seconds(30))) << "no handshake";
+    msg::UavState m;
+    m.recipients("*");
+    for (int k = 0; k < 5; ++k) {
+      m.step(k);
+      m.id(3);
+      ASSERT_TRUE(own->write(m));
+      m.id(2);
+      ASSERT_TRUE(own->write(m));
+    }
+    ASSERT_TRUE(eventually([&] { return as2 == 5; })) << as2 << " of UAV 2's own samples arrived";
+    EXPECT_EQ(as3, 0) << "a sample uav2 wrote naming UAV 3 was taken";
+    EXPECT_EQ(reader_node.misattributed_samples(), 5u);
+  }
 }
 
 // A keystore that is missing, tampered with, expired, or holding another

@@ -1,9 +1,9 @@
 #pragma once
-// Names on the wire (docs/ros2.md). The formation's own: topic "uav1/state"
+// Names on the wire (docs/ros2.md). The formation's own: topic "uav/state"
 // of type "formation::msg::UavState", as idl/formation.idl declares them.
-// ROS 2's: topic "rt/uav1/state" of type
+// ROS 2's: topic "rt/uav/state" of type
 // "formation_msgs::msg::dds_::UavState_", the names rmw_fastrtps gives the
-// topic /uav1/state of formation_msgs/msg/UavState, so `ros2 topic echo`,
+// topic /uav/state of formation_msgs/msg/UavState, so `ros2 topic echo`,
 // rosbag2 and Foxglove's ROS 2 source see the mission's topics. The samples
 // are the same CDR either way (ros2/formation_msgs/msg/ is the IDL as .msg).
 
@@ -16,7 +16,7 @@ enum class Naming { kFormation, kRos2 };
 // The package of the .msg definitions (ros2/formation_msgs).
 inline constexpr const char* kRos2Package = "formation_msgs";
 
-// A topic's name on the wire: `topic` ("uav1/state") itself, or "rt/" + it.
+// A topic's name on the wire: `topic` ("uav/state") itself, or "rt/" + it.
 std::string wire_topic_name(const std::string& topic, Naming naming);
 
 // A type's name on the wire, from the IDL's ("formation::msg::UavState"):
