@@ -173,18 +173,21 @@ if [ -z "$join_s" ]; then
   if [ "$n_agents" -le 24 ]; then join_s=60; elif [ "$n_agents" -le 48 ]; then join_s=300; else join_s=1200; fi
 fi
 if [ "$n_agents" -gt 24 ]; then
-  echo "run-local: $n_agents agents on one host: DDS discovery takes long at this size (measured on 2 cores," \
-       "six processes sharing their readers: 24 agents 0.8 s, 64 agents 2.1 s; one process per agent: 24" \
-       "agents 4-5 s; docs/results.md); waiting up to $join_s s for all to join (--join-timeout-s S to change)" >&2
+  echo "run-local: $n_agents agents on one host: DDS discovery takes longer at this size (measured on 2 cores:" \
+       "24 agents, one process each, 1.1-1.9 s; 100 agents in 25 processes, 4 s; docs/results.md); waiting up" \
+       "to $join_s s for all to join (--join-timeout-s S to change)" >&2
 fi
 pinned_domain=$domain
 # The agents' processes: groups of K ids, "3" or "1,2,3".
 if [ -z "$per_process" ]; then
   # Six processes above 12 UAVs: on 2 cores the 24-UAV mission flew fastest
   # with 3 to 6 agents per process (docs/results.md, "Agents that share a
-  # process").
+  # process"). At most 4 agents a process: with 8 and more, rounds came late
+  # in 2 of 3 48-UAV runs (docs/deployment.md, "Not built yet").
   per_process=1
-  if [ ${#security[@]} -eq 0 ] && [ "$n_agents" -gt 12 ]; then per_process=$(( (n_agents + 5) / 6 )); fi
+  if [ ${#security[@]} -eq 0 ] && [ "$n_agents" -gt 12 ]; then
+    per_process=$(( (n_agents + 5) / 6 )); [ "$per_process" -le 4 ] || per_process=4
+  fi
 fi
 groups=()
 group=""; in_group=0
