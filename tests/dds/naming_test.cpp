@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "formation/dds/naming.h"
+#include "formation/dds/node.h"
 #include "formationPubSubTypes.h"
 
 namespace {
@@ -31,6 +32,14 @@ TEST(WireNames, ATypeOutsideTheIdlsModuleHasNoRos2Name) {
   EXPECT_THROW(dds::wire_type_name("other::msg::UavState", dds::Naming::kRos2), std::invalid_argument);
   EXPECT_THROW(dds::wire_type_name("formation::msg::", dds::Naming::kRos2), std::invalid_argument);
   EXPECT_THROW(dds::wire_type_name("formation::msg::inner::Type", dds::Naming::kRos2), std::invalid_argument);
+}
+
+// A stream writer's owner marker (its partition or user data, "Who wrote
+// it"): one marker per UAV, and nothing else reads as one.
+TEST(WireNames, AnOwnerMarkerNamesOneUavAndNothingElseIsOne) {
+  for (int id : {0, 1, 7, 42, 999, 1000000}) EXPECT_EQ(dds::owner_from_marker(dds::owner_marker(id)), id) << id;
+  for (const char* text : {"", "uav", "uav03", "uav-3", "uav3x", "xuav3", "UAV3", "uav 3", "uav10000000", "uav*"})
+    EXPECT_EQ(dds::owner_from_marker(text), -1) << "'" << text << "'";
 }
 
 }  // namespace
