@@ -173,7 +173,7 @@ if [ -z "$join_s" ]; then
   if [ "$n_agents" -le 24 ]; then join_s=60; elif [ "$n_agents" -le 48 ]; then join_s=300; else join_s=1200; fi
 fi
 if [ "$n_agents" -gt 24 ]; then
-  echo "run-local: $n_agents agents on one host: DDS discovery takes longer at this size (measured on 2 cores:" \
+  echo "run-local: $n_agents agents on one host: DDS discovery takes long at this size (measured on 2 cores:" \
        "24 agents, one process each, 1.1-1.9 s; 100 agents in 25 processes, 4 s; docs/results.md); waiting up" \
        "to $join_s s for all to join (--join-timeout-s S to change)" >&2
 fi
