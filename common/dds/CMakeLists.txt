@@ -17,7 +17,7 @@ add_custom_command(
   COMMENT "fastddsgen idl/formation.idl"
   VERBATIM)
 
-add_library(formation_dds STATIC src/node.cpp src/domain_ports.cpp src/conversions.cpp src/qos_file.cpp src/security.cpp src/command_line.cpp src/naming.cpp src/sample_json.cpp ${_gen}/formation.cxx ${_gen}/formationPubSubTypes.cxx)
+add_library(formation_dds STATIC src/node.cpp src/domain_ports.cpp src/conversions.cpp src/qos_file.cpp src/security.cpp src/command_line.cpp src/naming.cpp src/sample_json.cpp src/writer_owners.cpp ${_gen}/formation.cxx ${_gen}/formationPubSubTypes.cxx)
 add_library(formation::dds ALIAS formation_dds)
 target_include_directories(formation_dds PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
