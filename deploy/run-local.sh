@@ -48,8 +48,8 @@
 # docs/recording.md, "Live").
 # --agents-per-process K: K agents in each uav_agent process, on one DDS
 # participant (uav_agent --ids; the trajectory is the same). Default: one
-# per process up to 12 UAVs; above, six processes, the UAVs shared out
-# among them (docs/deployment.md, "Agents that share a process"). A signal to a process (SIGSTOP, SIGKILL) reaches all its
+# per process up to 12 UAVs; above, one process per core, the UAVs shared
+# out among them (docs/deployment.md, "Agents that share a process"). A signal to a process (SIGSTOP, SIGKILL) reaches all its
 # agents; the `kill` command still takes out one UAV. --security needs one
 # per process (an identity is one UAV's).
 set -uo pipefail
@@ -180,13 +180,13 @@ fi
 pinned_domain=$domain
 # The agents' processes: groups of K ids, "3" or "1,2,3".
 if [ -z "$per_process" ]; then
-  # Six processes above 12 UAVs: on 2 cores the 24-UAV mission flew fastest
-  # with 3 to 6 agents per process (docs/results.md, "Agents that share a
-  # process"). At most 4 agents a process: with 8 and more, rounds came late
-  # in 2 of 3 48-UAV runs (docs/deployment.md, "Not built yet").
+  # One process per core above 12 UAVs: with a participant's send buffers
+  # allowed to grow (formation_qos.xml), the larger the share the faster on
+  # 2 cores (docs/results.md, "Agents that share a process").
   per_process=1
   if [ ${#security[@]} -eq 0 ] && [ "$n_agents" -gt 12 ]; then
-    per_process=$(( (n_agents + 5) / 6 )); [ "$per_process" -le 4 ] || per_process=4
+    cores=$(nproc 2>/dev/null || echo 1)
+    per_process=$(( (n_agents + cores - 1) / cores ))
   fi
 fi
 groups=()

@@ -134,11 +134,12 @@ if(FORMATION_BUILD_TESTS)
     FORMATION_RUN_LOCAL="${PROJECT_SOURCE_DIR}/deploy/run-local.sh"
     FORMATION_SHM_CLEAN="${PROJECT_SOURCE_DIR}/deploy/shm-clean.sh"
     FORMATION_REFERENCE_BIN="$<TARGET_FILE:formation_reference>"
+    FORMATION_SCENARIO_BIN="$<TARGET_FILE:formation_scenario>"
     FORMATION_TEST_WORK_NAME="formation-distributed-test"
     FORMATION_PAPER_SCENARIO="${PROJECT_SOURCE_DIR}/deploy/scenarios/paper-six-uav.yaml")
   target_link_libraries(distributed_tests PRIVATE
     formation::model nlohmann_json::nlohmann_json GTest::gtest_main formation::compiler_options)
-  add_dependencies(distributed_tests uav_agent ground_station formation_reference rogue_publisher)
+  add_dependencies(distributed_tests uav_agent ground_station formation_reference formation_scenario rogue_publisher)
   # Real processes over DDS: run these one at a time, never beside each other.
   gtest_discover_tests(distributed_tests DISCOVERY_TIMEOUT 60
     PROPERTIES LABELS "integration" RUN_SERIAL TRUE TIMEOUT 180)

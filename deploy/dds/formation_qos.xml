@@ -21,6 +21,19 @@
              same sizes. -->
         <sendSocketBufferSize>4194304</sendSocketBufferSize>
         <listenSocketBufferSize>4194304</listenSocketBufferSize>
+        <!-- Send buffers that grow on demand. Fast DDS 2.9.1 preallocates
+             2 + one per reception thread and makes a sender wait for one to
+             be returned. Agents that share a participant write at once, and a
+             writer holding a buffer delivers to the process's own stream
+             reader under that reader's lock, while the event thread holds
+             the same lock and waits for a buffer to send an ACKNACK: with
+             eight agents a process that deadlocked the process
+             (docs/deployment.md, "Agents that share a process"). -->
+        <allocation>
+          <send_buffers>
+            <dynamic>true</dynamic>
+          </send_buffers>
+        </allocation>
         <builtin>
           <discovery_config>
             <leaseDuration><sec>10</sec></leaseDuration>
