@@ -164,18 +164,11 @@ for f in "${outputs[@]}"; do
 done
 
 [ -n "$mission" ] || mission=$(od -An -N8 -tx8 /dev/urandom | tr -d ' \n')
-# Discovery on one host grows steeply with the number of participants and
-# endpoints (2N readers per process, docs/results.md, "Discovery on one
-# host"): a large formation is told so before the wait, and waited for long
-# enough.
+# A large formation is waited for long enough (docs/results.md, "Discovery
+# on one host").
 n_agents=$(wc -w <<< "$ids")
 if [ -z "$join_s" ]; then
   if [ "$n_agents" -le 24 ]; then join_s=60; elif [ "$n_agents" -le 48 ]; then join_s=300; else join_s=1200; fi
-fi
-if [ "$n_agents" -gt 24 ]; then
-  echo "run-local: $n_agents agents on one host: DDS discovery takes long at this size (measured on 2 cores:" \
-       "24 agents, one process each, 1.1-1.9 s; 100 agents in 25 processes, 4 s; docs/results.md); waiting up" \
-       "to $join_s s for all to join (--join-timeout-s S to change)" >&2
 fi
 pinned_domain=$domain
 # The agents' processes: groups of K ids, "3" or "1,2,3".
@@ -198,6 +191,14 @@ done
 [ -z "$group" ] || groups+=("$group")
 [ ${#groups[@]} -eq "$n_agents" ] ||
   echo "run-local: $n_agents agents in ${#groups[@]} processes (up to $per_process each, one DDS participant per process)" >&2
+# Discovery's time grows with the participants, not the agents: many
+# processes are told so (100 agents in two processes are all heard within
+# a second).
+if [ ${#groups[@]} -gt 24 ]; then
+  echo "run-local: $n_agents agents on one host: DDS discovery takes long at this size (measured on 2 cores:" \
+       "24 agents, one process each, 1.1-1.9 s; 100 agents in 25 processes, 4 s; docs/results.md); waiting up" \
+       "to $join_s s for all to join (--join-timeout-s S to change)" >&2
+fi
 
 pids=()
 ds_pids=(); ds_dir=""
