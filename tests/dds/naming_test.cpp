@@ -6,7 +6,7 @@
 #include <stdexcept>
 
 #include "formation/dds/naming.h"
-#include "formation/dds/node.h"
+#include "formation/dds/writer_owners.h"
 #include "formationPubSubTypes.h"
 
 namespace {
