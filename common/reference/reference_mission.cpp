@@ -49,7 +49,7 @@ MissionLog run_reference_mission(const model::Scenario& s, const MissionOptions&
     states.push_back(model::initial_state(uav));
     plans.push_back(model::extrapolate(states.back(), 0.0, s.time.horizon, dt));
   }
-  solver::InteriorPointSolver solver(planning::solver_settings_for(s));
+  solver::InteriorPointSolver solver(planning::joint_solver_settings_for(s));
   std::unique_ptr<model::FormationProblem> previous;
   solver::PrimalDualPoint previous_solution;
   mission::FaultState faults(s, options.reconfigure);

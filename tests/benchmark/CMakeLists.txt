@@ -11,8 +11,8 @@ target_link_libraries(formation_ipopt_adapter
 
 add_executable(solver_benchmark solver_benchmark.cpp)
 target_link_libraries(solver_benchmark PRIVATE
-  formation_ipopt_adapter formation_test_problems CLI11::CLI11 nlohmann_json::nlohmann_json
-  formation::compiler_options)
+  formation_ipopt_adapter formation_test_problems formation::model CLI11::CLI11
+  nlohmann_json::nlohmann_json formation::compiler_options)
 
 # Smoke test only: the benchmark runs and both solvers agree. Never a timing assertion.
 if(FORMATION_BUILD_TESTS)

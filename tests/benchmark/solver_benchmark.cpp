@@ -1,6 +1,8 @@
 // Side-by-side benchmark of our interior-point solver and Ipopt (MUMPS) on
 // the same problem definitions: the Hock–Schittkowski set and the MPC-shaped
-// problems (one agent K = 20 cold and warm-started, K = 40, six UAVs jointly).
+// problems (one agent K = 20 cold and warm-started, K = 40, six UAVs jointly),
+// and the formation model's own joint problem of 24 UAVs, cold, as the joint
+// reference meets it at its first step.
 //
 // The two solvers are run interleaved, repetition by repetition, in one
 // process, so machine noise hits both alike (which is also why this is a
@@ -18,6 +20,10 @@
 #include <string>
 #include <vector>
 
+#include "formation/model/formation_problem.h"
+#include "formation/model/problem_builder.h"
+#include "formation/model/scenario_file.h"
+#include "formation/model/scenario_generator.h"
 #include "formation/solver/interior_point_solver.h"
 #include "ipopt_adapter.h"
 #include "problems/hs_problems.h"
@@ -33,7 +39,28 @@ struct Case {
   // problem one step later from the shifted solution.
   bool warm = false;
   int repetitions_scale = 1;  // slow cases run fewer repetitions
+  // The joint reference's solver settings instead of the shared strict ones.
+  bool joint_settings = false;
 };
+
+// The first, cold joint problem of a generated formation
+// (`formation_scenario --uavs N --comm-range R`): every UAV's horizon and
+// every pair row in one NLP, built as formation_reference builds it.
+std::unique_ptr<solver::NlpProblem> joint_problem(int uavs, double comm_range) {
+  model::GeneratorOptions options;
+  options.uavs = uavs;
+  options.comm_range = comm_range;
+  options.duration = 40;
+  const model::Scenario s = model::parse_scenario(model::generate_scenario_yaml(options), "generated");
+  std::vector<model::VehicleState> states;
+  std::vector<model::Plan> plans;
+  for (const auto& uav : s.uavs) {
+    states.push_back(model::initial_state(uav));
+    plans.push_back(model::extrapolate(states.back(), 0.0, s.time.horizon, s.time.dt));
+  }
+  const model::WorldSnapshot world{&s, 0.0, states, plans};
+  return std::make_unique<model::FormationProblem>(model::build_centralized(world, model::Policy::kFormation));
+}
 
 struct Stats {
   double median_ms = 0.0, p90_ms = 0.0;
@@ -59,6 +86,7 @@ std::vector<Case> all_cases() {
   cases.push_back({"MPC_K40", mpc(testing::single_agent_benchmark(40))});
   cases.push_back({"MPC_K40_warm", mpc(testing::single_agent_benchmark(40)), true});
   cases.push_back({"SIX_UAV_K20", mpc(testing::six_uav_benchmark(20)), false, 5});
+  cases.push_back({"JOINT_24_cold", [] { return joint_problem(24, 2000); }, false, 40, true});
   return cases;
 }
 
@@ -99,8 +127,17 @@ int main(int argc, char** argv) {
     if (!filter.empty() && c.name.find(filter) == std::string::npos) continue;
     auto problem = c.make();
     const auto dims = problem->dimensions();
-    solver::InteriorPointSolver ours(settings);
-    benchmark::IpoptRunner ipopt(tolerance);
+    // The joint case runs as the reference runs it on a generated scenario:
+    // the paper preset (C = 100, ξ = 0.01) with a central-path cold start
+    // (planning::joint_solver_settings_for); Ipopt gets the same ξ.
+    const double case_tolerance = c.joint_settings ? 0.01 : tolerance;
+    solver::SolverSettings case_settings = settings;
+    if (c.joint_settings) {
+      case_settings = solver::SolverSettings::paper();
+      case_settings.cold_multipliers = solver::ColdMultipliers::kCentralPath;
+    }
+    solver::InteriorPointSolver ours(case_settings);
+    benchmark::IpoptRunner ipopt(case_tolerance);
 
     std::unique_ptr<solver::NlpProblem> timed = std::move(problem);
     solver::PrimalDualPoint warm;

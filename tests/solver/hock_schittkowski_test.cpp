@@ -34,20 +34,13 @@ TEST_P(HockSchittkowski, DerivativesMatchFiniteDifferences) {
 // skipped with the reason, so the gap shows in every test log.
 const char* known_gap(const std::string& name, BarrierStrategy barrier) {
   if (name == "HS013")
-    return "degenerate optimum without KKT multipliers: the line search stalls near f = 1.001 "
+    return "degenerate optimum without KKT multipliers: the line search stalls near f = 1.003 "
            "(Ipopt 3.11.9 stops at f = 0.9946, also off by more than 1e-6)";
   if (barrier == BarrierStrategy::kMehrotra &&
-      (name == "HS071" || name == "HS100" || name == "HS108"))
+      (name == "HS071" || name == "HS108"))
     return "the Mehrotra predictor-corrector stalls (3000 iterations) on these; the default "
            "monotone barrier solves them";
   return nullptr;
-}
-
-// HS044 is nonconvex: the published f* = -15 is its global minimum, but from
-// the standard start every local method we ran (ours, Ipopt 3.11.9) reaches
-// the KKT point x = (3, 0, 4, 0) with f = -13. The test holds us to that.
-double expected_optimum(const TestProblem& tp) {
-  return tp.name == "HS044" ? -13.0 : tp.known_optimum;
 }
 
 void expect_solves(const TestProblem& tp, BarrierStrategy barrier) {
@@ -58,7 +51,7 @@ void expect_solves(const TestProblem& tp, BarrierStrategy barrier) {
   InteriorPointSolver solver(settings);
   const auto result = solver.solve(*problem);
   EXPECT_TRUE(solver::succeeded(result.status)) << tp.name << ": " << result.brief_report();
-  const double optimum = expected_optimum(tp);
+  const double optimum = tp.known_optimum;
   EXPECT_NEAR(result.objective, optimum, 1e-6 * std::max(1.0, std::abs(optimum)))
       << tp.name << ": " << result.brief_report();
   EXPECT_LE(result.primal_residual, 1e-6) << tp.name;
@@ -76,16 +69,16 @@ INSTANTIATE_TEST_SUITE_P(Problems, HockSchittkowski,
                          ::testing::ValuesIn(hock_schittkowski_problems()),
                          [](const auto& test_info) { return test_info.param.name; });
 
-TEST(HockSchittkowskiSet, AtLeast25ProblemsReachThePublishedOptimum) {
+TEST(HockSchittkowskiSet, AtLeast26ProblemsReachThePublishedOptimum) {
   int reached = 0;
   for (const auto& tp : hock_schittkowski_problems()) {
-    if (known_gap(tp.name, BarrierStrategy::kMonotone) || tp.name == "HS044") continue;
+    if (known_gap(tp.name, BarrierStrategy::kMonotone)) continue;
     auto problem = tp.make();
     const auto r = InteriorPointSolver(SolverSettings::strict()).solve(*problem);
     if (std::abs(r.objective - tp.known_optimum) <= 1e-6 * std::max(1.0, std::abs(tp.known_optimum)))
       ++reached;
   }
-  EXPECT_GE(reached, 25);
+  EXPECT_GE(reached, 26);
 }
 
 }  // namespace

@@ -15,6 +15,16 @@ solver::SolverSettings solver_settings_for(const model::Scenario& scenario) {
   settings.max_iterations = scenario.solver.max_iter;
   settings.tolerance = scenario.solver.tol;
   settings.acceptable_tolerance = std::max(settings.acceptable_tolerance, scenario.solver.tol);
+  // Unit multipliers, not the central path: with the central path the
+  // 600 m crossing's cold elastic attempts found plans that flew two UAVs
+  // to 66.6 m against d_min = 100 m (docs/solver.md, "Starting point").
+  settings.cold_multipliers = solver::ColdMultipliers::kUnit;
+  return settings;
+}
+
+solver::SolverSettings joint_solver_settings_for(const model::Scenario& scenario) {
+  solver::SolverSettings settings = solver_settings_for(scenario);
+  settings.cold_multipliers = solver::ColdMultipliers::kCentralPath;
   return settings;
 }
 

@@ -69,7 +69,7 @@ Eigen::VectorXd joint_of_planners(const Swarm& swarm, const model::FormationProb
 // e slightly above it).
 solver::SolverResult solve_joint(const Swarm& swarm, const model::Scenario& s, model::FormationProblem& joint,
                                  const std::map<int, int>& joint_vehicle, double& judged_objective) {
-  solver::InteriorPointSolver solver(solver_settings_for(s));
+  solver::InteriorPointSolver solver(planning::joint_solver_settings_for(s));
   Eigen::VectorXd start(joint.dimensions().num_variables);
   joint.initial_point(start);
   for (const LocalPlanner* p : swarm.planners()) {

@@ -90,6 +90,17 @@ void SolveRun::initial_duals_cold() {
   it_.zl.setOnes(nl_);
   it_.zu.setOnes(nu_);
   mu_ = st_.mu_initial;
+  if (st_.cold_multipliers != ColdMultipliers::kCentralPath) return;
+  // On the central path, s λ = μ₀, capped at 1: a row far from binding
+  // starts with a multiplier near 0 instead of 1. With λ = 1 on every row
+  // the constraints' curvature (the concave distance rows of thousands of
+  // pairs) entered the Hessian of the Lagrangian at full weight, the first
+  // steps needed δ_w ~ 1, μ fell before the iterate had moved, and a 24-UAV
+  // joint problem crept along in steps of 1e-3 to the iteration cap
+  // (docs/solver.md, "Starting point").
+  for (int i = 0; i < mi_; ++i) it_.lambda[i] = std::min(1.0, mu_ / it_.s[i]);
+  for (int k = 0; k < nl_; ++k) it_.zl[k] = std::min(1.0, mu_ / sl_[k]);
+  for (int k = 0; k < nu_; ++k) it_.zu[k] = std::min(1.0, mu_ / su_[k]);
 }
 
 StartStatus SolveRun::initialize(const PrimalDualPoint* warm, std::string* error) {

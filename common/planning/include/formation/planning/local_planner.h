@@ -55,8 +55,12 @@ struct PlannerSettings {
   ResidualTolerance residual;
 };
 
-// The paper preset with the scenario's C and ξ (shared with the reference).
+// The agents' local solves: the paper preset with the scenario's C and ξ,
+// cold starts with unit multipliers (docs/solver.md, "Starting point").
 solver::SolverSettings solver_settings_for(const model::Scenario& scenario);
+// A joint solve of the whole formation (the reference, the round study):
+// the same, cold starts on the central path.
+solver::SolverSettings joint_solver_settings_for(const model::Scenario& scenario);
 
 class LocalPlanner {
  public:

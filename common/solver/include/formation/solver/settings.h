@@ -13,6 +13,14 @@ enum class BarrierStrategy {
               // second-order corrector. Falls back to monotone if a step fails.
 };
 
+// The multipliers of a cold start (§4.2 Step 0 asks only (λ, s) > 0).
+enum class ColdMultipliers {
+  kCentralPath,  // s λ = μ₀ for each inequality row and bound, capped at 1: a
+                 // row far from binding starts near 0, its curvature out of
+                 // the Hessian of the Lagrangian. The default.
+  kUnit,         // λ = z = 1 on every row and bound.
+};
+
 // Merit function for the backtracking line search (§4.2 Step 5).
 enum class MeritFunction {
   kFilter,             // Ipopt's filter on (θ, φ) with second-order correction; default.
@@ -64,6 +72,7 @@ struct SolverSettings {
   // --- starting point -----------------------------------------------------
   double bound_push = 1e-2;           // κ₁: relative push of x0 and s0 into the interior
   double warm_start_push = 1e-8;      // push applied to a warm start (keeps it close)
+  ColdMultipliers cold_multipliers = ColdMultipliers::kCentralPath;
 
   // --- output -------------------------------------------------------------
   int print_level = 0;  // 0 silent, 1 one line per iteration on stderr
