@@ -157,9 +157,9 @@ nlohmann::json fly_swarm(const Options& o, const model::Scenario& scenario, log:
 }
 
 // The centralized reference (or the naive baseline, or an ablation): writes
-// events.csv and trajectory.csv.
-void fly_reference(const Options& o, const model::Scenario& scenario, log::Progress& progress,
-                   model::MissionResults& results) {
+// events.csv and trajectory.csv; returns results.json's "reference" block.
+nlohmann::json fly_reference(const Options& o, const model::Scenario& scenario, log::Progress& progress,
+                             model::MissionResults& results) {
   const std::filesystem::path out(o.out_dir);
   const int n_uavs = static_cast<int>(scenario.uavs.size());
   reference::MissionOptions options;
@@ -175,6 +175,8 @@ void fly_reference(const Options& o, const model::Scenario& scenario, log::Progr
   mission::write_events_csv((out / "events.csv").string(), log.events);
   results = model::compute_results(scenario, log.trajectory, log.solver, log.wall_s, o.policy);
   model::write_trajectory_csv((out / "trajectory.csv").string(), log.trajectory);
+  // Steps flown on the link fallback's plan (docs/model.md, "The joint reference").
+  return {{"link_fallbacks", log.link_fallbacks}};
 }
 
 // Flies the mission, writes every output file and the report; returns the exit code.
@@ -191,8 +193,9 @@ int fly(const Options& o, const model::Scenario& scenario, const std::string& sc
     json = results.to_json();
     json["swarm"] = swarm;
   } else {
-    fly_reference(o, scenario, progress, results);
+    const nlohmann::json reference = fly_reference(o, scenario, progress, results);
     json = results.to_json();
+    json["reference"] = reference;
   }
   model::write_text_atomically((out / "results.json").string(), json.dump(2) + "\n");
   // What formation_report needs besides the above, then the report itself.

@@ -1,6 +1,9 @@
-#include <spdlog/spdlog.h>
 #include "reference_mission.h"
 
+#include <spdlog/fmt/fmt.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -34,6 +37,41 @@ void report_violations(model::FormationProblem& problem, const Eigen::VectorXd& 
     }
   if (h.size() > 0 && h.lpNorm<Eigen::Infinity>() > 1e-4)
     spdlog::debug("    dynamics residual {:.3g}", h.lpNorm<Eigen::Infinity>());
+}
+
+// How much of its vehicle's e an elastic link row may use. The row is
+// d²/R² − 1 <= gain · e, so a stretch of δ metres costs e ≈ 2δ / (gain R),
+// against 2δ / R_k for δ metres inside a keep-out of radius R_k: at 0.01 a
+// metre of stretch at R = 2 km is priced as 250 m inside a 5 km radar
+// range, and the e a UAV already pays inside a keep-out (0.1, 250 m there)
+// lets its links stretch by only a metre. With a gain of 1 the fallback's
+// plans on the 24-UAV mission kept a link 89 m over its bound for 60 steps.
+constexpr double kLinkElasticGain = 0.01;
+
+// The link fallback's problem: the same rows, every backbone link elastic
+// (g <= gain · e, the vehicle's e of the stage, priced in the cost as the
+// terrain and keep-out rows are). Null when the problem has no link row.
+std::unique_ptr<model::FormationProblem> with_elastic_links(const model::FormationProblem& problem) {
+  model::FormationProblemData data = problem.data();
+  bool any = false;
+  for (auto& row : data.rows)
+    if (row.kind == model::RowKind::kPairLink) {
+      row.elastic = any = true;
+      row.elastic_gain = kLinkElasticGain;
+    }
+  return any ? std::make_unique<model::FormationProblem>(std::move(data)) : nullptr;
+}
+
+// How far the plan x stretches its longest backbone link beyond the
+// distance its row allows [m] (0: every link met).
+double longest_link_shortfall(const model::FormationProblem& problem, const Eigen::VectorXd& x) {
+  double worst = 0;
+  for (const auto& row : problem.data().rows) {
+    if (row.kind != model::RowKind::kPairLink) continue;
+    const double d = (problem.position(x, row.stage, row.vehicle) - problem.position(x, row.stage, row.other)).norm();
+    worst = std::max(worst, d - row.bound);
+  }
+  return worst;
 }
 }  // namespace
 
@@ -82,9 +120,35 @@ MissionLog run_reference_mission(const model::Scenario& s, const MissionOptions&
         world, options.policy, [&](int a, int b) { return !radio.is_cut(a, b); }));
     solver::PrimalDualPoint warm;
     if (previous) warm = model::map_warm_start(*previous, previous_solution, *problem, 1);
-    const solver::SolverResult result = solver.solve(*problem, previous ? &warm : nullptr);
+    solver::SolverResult result = solver.solve(*problem, previous ? &warm : nullptr);
+    double solve_ms = result.timings.total_s * 1e3;
+    if (planning::outcome_of(result) == planning::SolveOutcome::kFailed) {
+      // The link fallback, as the agents' ladder has one (round_problem.h):
+      // connectivity yields to feasibility. Where a link and the hard rows
+      // (dynamics bounds, separation) cannot all be met the solve fails
+      // with multipliers growing without bound; with the links elastic it
+      // finds the plan that stretches them least, which is flown rather
+      // than the previous plan shifted.
+      if (auto elastic = with_elastic_links(*problem)) {
+        solver::PrimalDualPoint elastic_warm;
+        if (previous) elastic_warm = model::map_warm_start(*previous, previous_solution, *elastic, 1);
+        solver::SolverResult fallback = solver.solve(*elastic, previous ? &elastic_warm : nullptr);
+        solve_ms += fallback.timings.total_s * 1e3;
+        const bool used = planning::outcome_of(fallback) != planning::SolveOutcome::kFailed;
+        log.events.push_back({t, step, "reference", "link fallback after " + std::string(solver::to_string(result.status)),
+                              used ? fmt::format("{}; longest link {:.1f} m over its bound",
+                                                 solver::to_string(fallback.status),
+                                                 longest_link_shortfall(*elastic, fallback.solution.x))
+                                   : std::string("failed: ") + solver::to_string(fallback.status)});
+        if (used) {
+          ++log.link_fallbacks;
+          problem = std::move(elastic);
+          result = std::move(fallback);
+        }
+      }
+    }
     const planning::SolveOutcome outcome = planning::outcome_of(result);
-    planning::count_solve(log.solver, result.timings.total_s * 1e3, outcome);
+    planning::count_solve(log.solver, solve_ms, outcome);
     const bool ok = outcome != planning::SolveOutcome::kFailed;
     if (options.verbose) {
       spdlog::debug("t={:6.1f} {}", t, result.brief_report());

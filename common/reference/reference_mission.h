@@ -32,7 +32,10 @@ struct MissionOptions {
 struct MissionLog {
   std::vector<model::TrajectoryRow> trajectory;
   std::vector<mission::MissionEvent> events;
+  // One entry per step: a step whose joint solve failed and whose link
+  // fallback solved counts as that solve (its time is both attempts').
   model::SolverStats solver;
+  int link_fallbacks = 0;  // steps flown on the link fallback's plan (events.csv says which)
   double wall_s = 0;
 };
 

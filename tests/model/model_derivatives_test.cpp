@@ -27,8 +27,9 @@ WorldSnapshot world_of(const Scenario& s) {
   return w;
 }
 
-// A point off the rollout: perturbed so no row sits at a kink.
-Eigen::VectorXd test_point(FormationProblem& problem) {
+// A point off the rollout: perturbed so no row sits at a kink; the elastic
+// variables as given (0), or `e` where the test wants them inside.
+Eigen::VectorXd test_point(FormationProblem& problem, double e = 0.0) {
   Eigen::VectorXd x(problem.dimensions().num_variables);
   problem.initial_point(x);
   Eigen::VectorXd noise = Eigen::VectorXd::Random(x.size());
@@ -38,6 +39,7 @@ Eigen::VectorXd test_point(FormationProblem& problem) {
                        : field == FormationProblem::kE     ? 0.0
                                                            : 3.0;
     x[i] += scale * noise[i];
+    if (field == FormationProblem::kE && e > 0) x[i] = e;
   }
   return x;
 }
@@ -58,6 +60,36 @@ TEST(ModelDerivatives, CentralizedProblemMatchesFiniteDifferences) {
   EXPECT_FALSE(problem.data().exposure.empty());
   const auto report = solver::check_derivatives(problem, test_point(problem));
   EXPECT_TRUE(report.ok) << report.summary();
+}
+
+// The joint reference's link fallback: every pair-link row elastic with a
+// gain, its Jacobian with the vehicle's e between the two UAVs' positions.
+TEST(ModelDerivatives, ElasticLinkRowsMatchFiniteDifferences) {
+  const Scenario s = fixtures::near_threats();
+  FormationProblemData data = build_centralized(world_of(s), Policy::kFormation);
+  int links = 0;
+  for (auto& row : data.rows) {
+    if (row.kind != RowKind::kPairLink) continue;
+    row.elastic = true;
+    row.elastic_gain = 0.25;
+    ++links;
+  }
+  ASSERT_GT(links, 0);
+  FormationProblem problem(std::move(data));
+  const Eigen::VectorXd x = test_point(problem, 1e-3);
+  const auto report = solver::check_derivatives(problem, x);
+  EXPECT_TRUE(report.ok) << report.summary();
+  // e lowers each elastic link row by exactly gain · e.
+  FormationProblemData rigid_data = problem.data();
+  for (auto& row : rigid_data.rows) row.elastic = false;
+  FormationProblem rigid(std::move(rigid_data));
+  Eigen::VectorXd g(problem.dimensions().num_inequalities), g_rigid(g.size());
+  problem.inequalities(x, g);
+  rigid.inequalities(x, g_rigid);
+  for (size_t r = 0; r < problem.data().rows.size(); ++r)
+    if (problem.data().rows[r].kind == RowKind::kPairLink) {
+      EXPECT_NEAR(g_rigid[static_cast<int>(r)] - g[static_cast<int>(r)], 0.25e-3, 1e-12);
+    }
 }
 
 // The energy-model cost (weights.energy) beside the quadratic one, and the

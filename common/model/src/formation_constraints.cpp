@@ -102,6 +102,7 @@ bool FormationProblem::inequalities(const Eigen::VectorXd& x, Eigen::Ref<Eigen::
       }
     }
     if (row.elastic && row.kind == RowKind::kHalfSpace) value -= x[var(row.stage, row.vehicle) + kE];
+    if (row.elastic && row.kind == RowKind::kPairLink) value -= row.elastic_gain * x[var(row.stage, row.vehicle) + kE];
     g[static_cast<int>(r)] = value;
   }
   return g.allFinite();
@@ -146,7 +147,10 @@ bool FormationProblem::inequality_jacobian(const Eigen::VectorXd& x,
         const double sign = row.kind == RowKind::kPairLink ? 1.0 : -1.0;
         d = sign * 2 * (p - x.segment<3>(var(row.stage, row.other) + kPx)) /
             (row.bound * row.bound);
-        for (int c = 0; c < 3; ++c) v[3 + c] = -d[c];
+        // The partner's positions follow this vehicle's e when the row has one
+        // (the pattern's order, formation_problem.cpp).
+        const int partner = is_elastic(row) ? 4 : 3;
+        for (int c = 0; c < 3; ++c) v[partner + c] = -d[c];
         break;
       }
       case RowKind::kAwayCone: {
@@ -157,7 +161,7 @@ bool FormationProblem::inequality_jacobian(const Eigen::VectorXd& x,
       }
     }
     for (int c = 0; c < 3; ++c) v[c] = d[c];
-    if (is_elastic(row)) v[3] = -1;
+    if (is_elastic(row)) v[3] = row.kind == RowKind::kPairLink ? -row.elastic_gain : -1;
   }
   return values.allFinite();
 }

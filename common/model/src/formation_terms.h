@@ -35,7 +35,9 @@ inline ConeParts cone_parts(const InequalityRow& row, const Eigen::Vector3d& p) 
   return {across, std::sqrt(across.squaredNorm() + row.cone_smoothing * row.cone_smoothing)};
 }
 inline bool is_elastic(RowKind kind) { return kind == RowKind::kTerrain || kind == RowKind::kKeepOut; }
-inline bool is_elastic(const InequalityRow& row) { return is_elastic(row.kind) || (row.elastic && row.kind == RowKind::kHalfSpace); }
+inline bool is_elastic(const InequalityRow& row) {
+  return is_elastic(row.kind) || (row.elastic && (row.kind == RowKind::kHalfSpace || row.kind == RowKind::kPairLink));
+}
 inline bool is_speed(RowKind kind) {
   return kind == RowKind::kSpeedIncrease || kind == RowKind::kSpeedDecrease;
 }

@@ -81,13 +81,21 @@ struct InequalityRow {
   double scale = 1;     // half-space only
   int mountain = -1;    // index into FormationProblemData::mountains
   RowTag tag;  // the stage is kept separately
-  // A half-space row made elastic (g <= e, as terrain and keep-out rows
-  // always are): the planner's last fallback when its split rows cannot
-  // all be met (common/planning/local_planner.cpp).
+  // A half-space or pair-link row made elastic (g <= e, as terrain and
+  // keep-out rows always are, with the vehicle's e of the stage): the
+  // planner's fallback when its split rows cannot all be met
+  // (common/planning/round_problem.h), and the joint reference's when its
+  // links cannot (common/reference/reference_mission.h).
   bool elastic = false;
   Eigen::Vector3d axis = Eigen::Vector3d::UnitX();  // kLateral: the unit link direction; kAwayCone: toward the ball
   double cone_sin = 0;        // kAwayCone only: sin α
   double cone_smoothing = 0;  // kAwayCone only: ε [m]
+  // An elastic pair-link row is g <= elastic_gain · e. Its vehicle's e is
+  // shared with that stage's terrain and keep-out rows, so with a gain of 1
+  // a UAV already inside a radar's keep-out would stretch its links for
+  // free; a small gain makes a metre of stretch dearer than one of radar
+  // penetration (reference_mission.cpp says by how much). Other rows: 1.
+  double elastic_gain = 1;
 };
 
 // Missile exposure cost of vehicle i at stage k (docs/model.md, g3).
