@@ -44,8 +44,9 @@ void report_violations(model::FormationProblem& problem, const Eigen::VectorXd& 
 // against 2δ / R_k for δ metres inside a keep-out of radius R_k: at 0.01 a
 // metre of stretch at R = 2 km is priced as 250 m inside a 5 km radar
 // range, and the e a UAV already pays inside a keep-out (0.1, 250 m there)
-// lets its links stretch by only a metre. With a gain of 1 the fallback's
-// plans on the 24-UAV mission kept a link 89 m over its bound for 60 steps.
+// lets its links stretch by only a metre. (On the 24-UAV suite mission the
+// fallback stretched a link by up to 89 m with a gain of 1 and with 0.01
+// alike: there the stretch is what the hard rows leave, not a free ride.)
 constexpr double kLinkElasticGain = 0.01;
 
 // The link fallback's problem: the same rows, every backbone link elastic
