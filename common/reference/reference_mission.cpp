@@ -38,33 +38,24 @@ void report_violations(model::FormationProblem& problem, const Eigen::VectorXd& 
   if (h.size() > 0 && h.lpNorm<Eigen::Infinity>() > 1e-4)
     spdlog::debug("    dynamics residual {:.3g}", h.lpNorm<Eigen::Infinity>());
 }
+}  // namespace
 
-// How much of its vehicle's e an elastic link row may use. The row is
-// d²/R² − 1 <= gain · e, so a stretch of δ metres costs e ≈ 2δ / (gain R),
-// against 2δ / R_k for δ metres inside a keep-out of radius R_k: at 0.01 a
-// metre of stretch at R = 2 km is priced as 250 m inside a 5 km radar
-// range, and the e a UAV already pays inside a keep-out (0.1, 250 m there)
-// lets its links stretch by only a metre. (On the 24-UAV suite mission the
-// fallback stretched a link by up to 89 m with a gain of 1 and with 0.01
-// alike: there the stretch is what the hard rows leave, not a free ride.)
-constexpr double kLinkElasticGain = 0.01;
-
-// The link fallback's problem: the same rows, every backbone link elastic
-// (g <= gain · e, the vehicle's e of the stage, priced in the cost as the
-// terrain and keep-out rows are). Null when the problem has no link row.
+// Every backbone link elastic: d²/R² − 1 <= e, with the vehicle's e of the
+// stage, priced in the cost as the terrain and keep-out rows are. The e is
+// shared with them, so a stretched link relaxes that stage's terrain and
+// keep-out rows by as much, relatively, and a UAV already inside a keep-out
+// may stretch its links as far at no cost (docs/model.md). A factor on the
+// link's e (tried: 0.01) prices the stretch higher but relaxes the other
+// rows a hundredfold more, and on the 24-UAV suite mission it gave the same
+// 89 m stretch.
 std::unique_ptr<model::FormationProblem> with_elastic_links(const model::FormationProblem& problem) {
   model::FormationProblemData data = problem.data();
   bool any = false;
   for (auto& row : data.rows)
-    if (row.kind == model::RowKind::kPairLink) {
-      row.elastic = any = true;
-      row.elastic_gain = kLinkElasticGain;
-    }
+    if (row.kind == model::RowKind::kPairLink) row.elastic = any = true;
   return any ? std::make_unique<model::FormationProblem>(std::move(data)) : nullptr;
 }
 
-// How far the plan x stretches its longest backbone link beyond the
-// distance its row allows [m] (0: every link met).
 double longest_link_shortfall(const model::FormationProblem& problem, const Eigen::VectorXd& x) {
   double worst = 0;
   for (const auto& row : problem.data().rows) {
@@ -74,7 +65,6 @@ double longest_link_shortfall(const model::FormationProblem& problem, const Eige
   }
   return worst;
 }
-}  // namespace
 
 MissionLog run_reference_mission(const model::Scenario& s, const MissionOptions& options) {
   const auto start = std::chrono::steady_clock::now();

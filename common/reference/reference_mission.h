@@ -3,10 +3,13 @@
 // solved jointly (exact coupling) over a receding horizon for the whole
 // mission. The distributed agents are measured against it.
 
+#include <Eigen/Core>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "formation/model/formation_problem.h"
 #include "formation/model/metrics.h"
 #include "formation/model/problem_builder.h"
 #include "formation/model/scenario.h"
@@ -40,5 +43,12 @@ struct MissionLog {
 };
 
 MissionLog run_reference_mission(const model::Scenario& scenario, const MissionOptions& options);
+
+// The link fallback's problem (docs/model.md, "The joint reference"): the
+// same rows, every backbone link elastic; null when there is no link row.
+std::unique_ptr<model::FormationProblem> with_elastic_links(const model::FormationProblem& problem);
+// How far the plan x stretches its longest backbone link beyond the
+// distance its row allows [m] (0: every link met).
+double longest_link_shortfall(const model::FormationProblem& problem, const Eigen::VectorXd& x);
 
 }  // namespace formation::reference

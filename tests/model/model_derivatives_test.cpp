@@ -62,8 +62,8 @@ TEST(ModelDerivatives, CentralizedProblemMatchesFiniteDifferences) {
   EXPECT_TRUE(report.ok) << report.summary();
 }
 
-// The joint reference's link fallback: every pair-link row elastic with a
-// gain, its Jacobian with the vehicle's e between the two UAVs' positions.
+// The joint reference's link fallback: every pair-link row elastic, its
+// Jacobian with the vehicle's e between the two UAVs' positions.
 TEST(ModelDerivatives, ElasticLinkRowsMatchFiniteDifferences) {
   const Scenario s = fixtures::near_threats();
   FormationProblemData data = build_centralized(world_of(s), Policy::kFormation);
@@ -71,7 +71,6 @@ TEST(ModelDerivatives, ElasticLinkRowsMatchFiniteDifferences) {
   for (auto& row : data.rows) {
     if (row.kind != RowKind::kPairLink) continue;
     row.elastic = true;
-    row.elastic_gain = 0.25;
     ++links;
   }
   ASSERT_GT(links, 0);
@@ -79,7 +78,7 @@ TEST(ModelDerivatives, ElasticLinkRowsMatchFiniteDifferences) {
   const Eigen::VectorXd x = test_point(problem, 1e-3);
   const auto report = solver::check_derivatives(problem, x);
   EXPECT_TRUE(report.ok) << report.summary();
-  // e lowers each elastic link row by exactly gain · e.
+  // e lowers each elastic link row by exactly its value.
   FormationProblemData rigid_data = problem.data();
   for (auto& row : rigid_data.rows) row.elastic = false;
   FormationProblem rigid(std::move(rigid_data));
@@ -88,7 +87,7 @@ TEST(ModelDerivatives, ElasticLinkRowsMatchFiniteDifferences) {
   rigid.inequalities(x, g_rigid);
   for (size_t r = 0; r < problem.data().rows.size(); ++r)
     if (problem.data().rows[r].kind == RowKind::kPairLink) {
-      EXPECT_NEAR(g_rigid[static_cast<int>(r)] - g[static_cast<int>(r)], 0.25e-3, 1e-12);
+      EXPECT_NEAR(g_rigid[static_cast<int>(r)] - g[static_cast<int>(r)], 1e-3, 1e-12);
     }
 }
 

@@ -1,13 +1,21 @@
 // The paper scenario end to end (shortened for CI, see tests/CMakeLists.txt):
 // safety invariants hold and the formation policy is detected and exposed
-// strictly less than the naive baseline on the same scenario.
+// strictly less than the naive baseline on the same scenario; and the
+// reference's link fallback on a link no plan can keep.
 
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 
+#include "formation/model/formation_problem.h"
 #include "formation/model/metrics.h"
+#include "formation/model/problem_builder.h"
+#include "formation/model/vehicle.h"
+#include "formation/planning/local_planner.h"
+#include "formation/planning/solve_outcome.h"
+#include "formation/solver/interior_point_solver.h"
 #include "formation/model/scenario.h"
 #include "formation/model/scenario_file.h"
 #include "reference_mission.h"
@@ -67,6 +75,48 @@ TEST(ReferenceMission, TrajectoryFileRoundTripsToTheSameResults) {
   EXPECT_DOUBLE_EQ(again.p_r.overall, r.formation.p_r.overall);
   EXPECT_DOUBLE_EQ(again.p_m.overall, r.formation.p_m.overall);
   std::filesystem::remove(path);
+}
+
+// The link fallback: a backbone link no plan can keep (1 m between two
+// UAVs about 400 m apart) fails the joint solve; with the links elastic the
+// same problem solves, keeps separation, and says how far the link is
+// stretched.
+TEST(ReferenceMission, TheLinkFallbackSolvesWhereALinkCannotBeKept) {
+  const model::Scenario& s = runs().scenario;
+  model::WorldSnapshot world{&s, 0.0, {}, {}};
+  for (const auto& uav : s.uavs) {
+    world.states.push_back(model::initial_state(uav));
+    world.plans.push_back(model::extrapolate(world.states.back(), 0.0, s.time.horizon, s.time.dt));
+  }
+  model::FormationProblemData data = model::build_centralized(world, model::Policy::kFormation);
+  const auto first_link = std::find_if(data.rows.begin(), data.rows.end(),
+                                       [](const auto& r) { return r.kind == model::RowKind::kPairLink; });
+  ASSERT_NE(first_link, data.rows.end());
+  const int a = first_link->vehicle, b = first_link->other;
+  for (auto& row : data.rows)
+    if (row.kind == model::RowKind::kPairLink && row.vehicle == a && row.other == b) row.bound = 1.0;
+  model::FormationProblem rigid(std::move(data));
+  solver::InteriorPointSolver solver(planning::joint_solver_settings_for(s));
+  EXPECT_EQ(planning::outcome_of(solver.solve(rigid)), planning::SolveOutcome::kFailed);
+
+  const auto elastic = reference::with_elastic_links(rigid);
+  ASSERT_NE(elastic, nullptr);
+  const auto result = solver.solve(*elastic);
+  ASSERT_NE(planning::outcome_of(result), planning::SolveOutcome::kFailed) << result.brief_report();
+  const Eigen::VectorXd& x = result.solution.x;
+  // Stretched by about their distance, and still apart.
+  EXPECT_GT(reference::longest_link_shortfall(*elastic, x), s.safety.d_min);
+  for (int k = 0; k < elastic->horizon(); ++k)
+    for (int i = 0; i < elastic->num_vehicles(); ++i)
+      for (int j = i + 1; j < elastic->num_vehicles(); ++j)
+        EXPECT_GE((elastic->position(x, k, i) - elastic->position(x, k, j)).norm(), s.safety.d_min - 0.5)
+            << "stage " << k << ", vehicles " << i << " and " << j;
+  // The other links are kept.
+  for (const auto& row : elastic->data().rows) {
+    if (row.kind != model::RowKind::kPairLink || (row.vehicle == a && row.other == b)) continue;
+    EXPECT_LE((elastic->position(x, row.stage, row.vehicle) - elastic->position(x, row.stage, row.other)).norm(),
+              row.bound + 1.0);
+  }
 }
 
 TEST(ReferenceMission, RepeatedRunsAreIdentical) {

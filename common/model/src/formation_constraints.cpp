@@ -101,8 +101,8 @@ bool FormationProblem::inequalities(const Eigen::VectorXd& x, Eigen::Ref<Eigen::
         break;
       }
     }
-    if (row.elastic && row.kind == RowKind::kHalfSpace) value -= x[var(row.stage, row.vehicle) + kE];
-    if (row.elastic && row.kind == RowKind::kPairLink) value -= row.elastic_gain * x[var(row.stage, row.vehicle) + kE];
+    if (row.elastic && (row.kind == RowKind::kHalfSpace || row.kind == RowKind::kPairLink))
+      value -= x[var(row.stage, row.vehicle) + kE];
     g[static_cast<int>(r)] = value;
   }
   return g.allFinite();
@@ -161,7 +161,7 @@ bool FormationProblem::inequality_jacobian(const Eigen::VectorXd& x,
       }
     }
     for (int c = 0; c < 3; ++c) v[c] = d[c];
-    if (is_elastic(row)) v[3] = row.kind == RowKind::kPairLink ? -row.elastic_gain : -1;
+    if (is_elastic(row)) v[3] = -1;
   }
   return values.allFinite();
 }

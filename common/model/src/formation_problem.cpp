@@ -74,8 +74,7 @@ void FormationProblem::fit_elastic(Eigen::VectorXd& x, double margin) const {
     const InequalityRow& row = data_.rows[r];
     if (!is_elastic(row)) continue;
     double& e = x[var(row.stage, row.vehicle) + kE];
-    const double gain = row.kind == RowKind::kPairLink ? row.elastic_gain : 1.0;
-    e = std::max(e, g[static_cast<int>(r)] / gain + margin);
+    e = std::max(e, g[static_cast<int>(r)] + margin);
   }
 }
 

@@ -90,12 +90,6 @@ struct InequalityRow {
   Eigen::Vector3d axis = Eigen::Vector3d::UnitX();  // kLateral: the unit link direction; kAwayCone: toward the ball
   double cone_sin = 0;        // kAwayCone only: sin α
   double cone_smoothing = 0;  // kAwayCone only: ε [m]
-  // An elastic pair-link row is g <= elastic_gain · e. Its vehicle's e is
-  // shared with that stage's terrain and keep-out rows, so with a gain of 1
-  // a UAV already inside a radar's keep-out would stretch its links for
-  // free; a small gain makes a metre of stretch dearer than one of radar
-  // penetration (reference_mission.cpp says by how much). Other rows: 1.
-  double elastic_gain = 1;
 };
 
 // Missile exposure cost of vehicle i at stage k (docs/model.md, g3).
