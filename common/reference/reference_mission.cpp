@@ -46,8 +46,8 @@ void report_violations(model::FormationProblem& problem, const Eigen::VectorXd& 
 // keep-out rows by as much, relatively, and a UAV already inside a keep-out
 // may stretch its links as far at no cost (docs/model.md). A factor on the
 // link's e (tried: 0.01) prices the stretch higher but relaxes the other
-// rows a hundredfold more, and on the 24-UAV suite mission it gave the same
-// 89 m stretch.
+// rows a hundredfold more; on the 24-UAV suite mission it gave the same
+// 89 m stretch, and then failed itself from t = 141 s.
 std::unique_ptr<model::FormationProblem> with_elastic_links(const model::FormationProblem& problem) {
   model::FormationProblemData data = problem.data();
   bool any = false;
@@ -118,7 +118,7 @@ MissionLog run_reference_mission(const model::Scenario& s, const MissionOptions&
       // connectivity yields to feasibility. Where a link and the hard rows
       // (dynamics bounds, separation) cannot all be met the solve fails
       // with multipliers growing without bound; with the links elastic it
-      // finds the plan that stretches them least, which is flown rather
+      // finds a plan that weighs the stretch against the cost, flown rather
       // than the previous plan shifted.
       if (auto elastic = with_elastic_links(*problem)) {
         solver::PrimalDualPoint elastic_warm;
