@@ -101,8 +101,8 @@ bool FormationProblem::inequalities(const Eigen::VectorXd& x, Eigen::Ref<Eigen::
         break;
       }
     }
-    if (row.elastic && (row.kind == RowKind::kHalfSpace || row.kind == RowKind::kPairLink))
-      value -= x[var(row.stage, row.vehicle) + kE];
+    // Rows elastic by their flag; terrain and keep-out took their e above.
+    if (is_elastic(row) && !is_elastic(row.kind)) value -= x[var(row.stage, row.vehicle) + kE];
     g[static_cast<int>(r)] = value;
   }
   return g.allFinite();
