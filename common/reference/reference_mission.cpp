@@ -72,12 +72,9 @@ MissionLog run_reference_mission(const model::Scenario& s, const MissionOptions&
   const int n = static_cast<int>(s.uavs.size());
   const int steps = options.max_steps >= 0 ? std::min(options.max_steps, s.time.steps()) : s.time.steps();
   const double dt = s.time.dt;
-  std::vector<VehicleState> states;
-  std::vector<Plan> plans;
-  for (const auto& uav : s.uavs) {
-    states.push_back(model::initial_state(uav));
-    plans.push_back(model::extrapolate(states.back(), 0.0, s.time.horizon, dt));
-  }
+  model::WorldSnapshot initial = model::initial_world(s);
+  std::vector<VehicleState> states = std::move(initial.states);
+  std::vector<Plan> plans = std::move(initial.plans);
   solver::InteriorPointSolver solver(planning::joint_solver_settings_for(s));
   std::unique_ptr<model::FormationProblem> previous;
   solver::PrimalDualPoint previous_solution;

@@ -52,13 +52,7 @@ std::unique_ptr<solver::NlpProblem> joint_problem(int uavs, double comm_range) {
   options.comm_range = comm_range;
   options.duration = 40;
   const model::Scenario s = model::parse_scenario(model::generate_scenario_yaml(options), "generated");
-  std::vector<model::VehicleState> states;
-  std::vector<model::Plan> plans;
-  for (const auto& uav : s.uavs) {
-    states.push_back(model::initial_state(uav));
-    plans.push_back(model::extrapolate(states.back(), 0.0, s.time.horizon, s.time.dt));
-  }
-  const model::WorldSnapshot world{&s, 0.0, states, plans};
+  const model::WorldSnapshot world = model::initial_world(s);
   return std::make_unique<model::FormationProblem>(model::build_centralized(world, model::Policy::kFormation));
 }
 

@@ -18,15 +18,6 @@
 namespace formation::model {
 namespace {
 
-WorldSnapshot world_of(const Scenario& s) {
-  WorldSnapshot w{&s, 0.0, {}, {}};
-  for (const auto& uav : s.uavs) {
-    w.states.push_back(initial_state(uav));
-    w.plans.push_back(extrapolate(w.states.back(), 0.0, s.time.horizon, s.time.dt));
-  }
-  return w;
-}
-
 // A point off the rollout: perturbed so no row sits at a kink; the elastic
 // variables as given (0), or `e` where the test wants them inside.
 Eigen::VectorXd test_point(FormationProblem& problem, double e = 0.0) {
@@ -52,7 +43,7 @@ std::set<RowKind> kinds(const FormationProblem& p) {
 
 TEST(ModelDerivatives, CentralizedProblemMatchesFiniteDifferences) {
   const Scenario s = fixtures::near_threats();
-  FormationProblem problem(build_centralized(world_of(s), Policy::kFormation));
+  FormationProblem problem(build_centralized(initial_world(s), Policy::kFormation));
   const auto present = kinds(problem);
   for (RowKind k : {RowKind::kSpeedIncrease, RowKind::kSpeedDecrease, RowKind::kTerrain,
                     RowKind::kKeepOut, RowKind::kPairCollision, RowKind::kPairLink})
@@ -66,7 +57,7 @@ TEST(ModelDerivatives, CentralizedProblemMatchesFiniteDifferences) {
 // Jacobian with the vehicle's e between the two UAVs' positions.
 TEST(ModelDerivatives, ElasticLinkRowsMatchFiniteDifferences) {
   const Scenario s = fixtures::near_threats();
-  FormationProblemData data = build_centralized(world_of(s), Policy::kFormation);
+  FormationProblemData data = build_centralized(initial_world(s), Policy::kFormation);
   int links = 0;
   for (auto& row : data.rows) {
     if (row.kind != RowKind::kPairLink) continue;
@@ -99,7 +90,7 @@ TEST(ModelDerivatives, EnergyCostAndAblationsMatchFiniteDifferences) {
   for (Policy policy : {Policy::kFormation, Policy::kNoLinks, Policy::kNoJamming, Policy::kNaive}) {
    for (double e : {0.0, 2e-5}) {
     s.weights.energy = e;
-    FormationProblem problem(build_centralized(world_of(s), policy));
+    FormationProblem problem(build_centralized(initial_world(s), policy));
     const auto present = kinds(problem);
     EXPECT_EQ(present.count(RowKind::kPairLink) > 0, policy != Policy::kNoLinks && policy != Policy::kNaive);
     // A step of 1e-5: the no-jamming problem's objective is larger (the
@@ -115,12 +106,12 @@ TEST(ModelDerivatives, EnergyCostAndAblationsMatchFiniteDifferences) {
   }
   s.weights.energy = 2e-5;
   // The term is the energy model: at v = 30 m/s, (c1 v³ + c2 / v) dt.
-  FormationProblem one(build_centralized(world_of(s), Policy::kFormation));
+  FormationProblem one(build_centralized(initial_world(s), Policy::kFormation));
   Eigen::VectorXd x(one.dimensions().num_variables);
   one.initial_point(x);
   const double before = one.vehicle_objective(x, 0);
   s.weights.energy = 0;
-  FormationProblem none(build_centralized(world_of(s), Policy::kFormation));
+  FormationProblem none(build_centralized(initial_world(s), Policy::kFormation));
   double energy = 0;
   for (int k = 0; k < s.time.horizon; ++k) {
     const double v = x[one.var(k, 0) + FormationProblem::kV];
@@ -143,7 +134,7 @@ TEST(ModelDerivatives, EnergyCostAndAblationsMatchFiniteDifferences) {
 
 TEST(ModelDerivatives, LocalProblemMatchesFiniteDifferences) {
   const Scenario s = fixtures::near_threats();
-  const WorldSnapshot w = world_of(s);
+  const WorldSnapshot w = initial_world(s);
   FormationProblemData data = build_local(w, 0, {1, 2}, Policy::kFormation);
   // The planner's coupling rows and a price term (common/planning/), one of each per stage.
   for (int k = 0; k < data.horizon; ++k) {
@@ -177,7 +168,7 @@ TEST(ModelDerivatives, LocalProblemMatchesFiniteDifferences) {
 // is the exact cone's.
 TEST(ModelRows, AnAwayConeRowLiesInsideItsCone) {
   const Scenario s = fixtures::near_threats();
-  const WorldSnapshot w = world_of(s);
+  const WorldSnapshot w = initial_world(s);
   FormationProblemData data = build_local(w, 0, {}, Policy::kFormation);
   data.rows.clear();
   InequalityRow away;

@@ -83,11 +83,7 @@ TEST(ReferenceMission, TrajectoryFileRoundTripsToTheSameResults) {
 // stretched.
 TEST(ReferenceMission, TheLinkFallbackSolvesWhereALinkCannotBeKept) {
   const model::Scenario& s = runs().scenario;
-  model::WorldSnapshot world{&s, 0.0, {}, {}};
-  for (const auto& uav : s.uavs) {
-    world.states.push_back(model::initial_state(uav));
-    world.plans.push_back(model::extrapolate(world.states.back(), 0.0, s.time.horizon, s.time.dt));
-  }
+  const model::WorldSnapshot world = model::initial_world(s);
   model::FormationProblemData data = model::build_centralized(world, model::Policy::kFormation);
   const auto first_link = std::find_if(data.rows.begin(), data.rows.end(),
                                        [](const auto& r) { return r.kind == model::RowKind::kPairLink; });

@@ -45,11 +45,7 @@ TEST(StageCost, TheStagesOfAPlannedHorizonAddUpToThePlannersObjective) {
   Scenario s = fixtures::near_threats();
   s.weights.energy = 2e-5;
   s.weights.threat_violation = 0;
-  WorldSnapshot w{&s, 0.0, {}, {}};
-  for (const auto& uav : s.uavs) {
-    w.states.push_back(initial_state(uav));
-    w.plans.push_back(extrapolate(w.states.back(), 0.0, s.time.horizon, s.time.dt));
-  }
+  const WorldSnapshot w = initial_world(s);
   FormationProblem problem(build_centralized(w, Policy::kFormation));
   Eigen::VectorXd x(problem.dimensions().num_variables);
   problem.initial_point(x);

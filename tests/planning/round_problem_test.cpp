@@ -17,11 +17,7 @@ namespace {
 // split row and its lateral row at stage `k`.
 struct Fixture {
   Fixture() : s(fixtures::paper()) {
-    model::WorldSnapshot w{&s, 0.0, {}, {}};
-    for (const auto& uav : s.uavs) {
-      w.states.push_back(model::initial_state(uav));
-      w.plans.push_back(model::extrapolate(w.states.back(), 0, s.time.horizon, s.time.dt));
-    }
+    const model::WorldSnapshot w = model::initial_world(s);
     here = w.plans[0].positions[k];
     problem.data = model::build_local(w, 0, {1, 2}, model::Policy::kFormation);
     model::InequalityRow collision;

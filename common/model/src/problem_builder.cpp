@@ -187,6 +187,15 @@ Plan extrapolate(const VehicleState& state, double t0, int horizon, double dt) {
   return plan;
 }
 
+WorldSnapshot initial_world(const Scenario& scenario) {
+  WorldSnapshot world{&scenario, 0.0, {}, {}};
+  for (const auto& uav : scenario.uavs) {
+    world.states.push_back(initial_state(uav));
+    world.plans.push_back(extrapolate(world.states.back(), 0.0, scenario.time.horizon, scenario.time.dt));
+  }
+  return world;
+}
+
 Eigen::Vector3d planned_position(const Plan& plan, int k, const VehicleState& fallback, double dt) {
   if (plan.empty()) {
     const double psi = fallback.pose[3];

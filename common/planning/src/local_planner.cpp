@@ -75,8 +75,9 @@ LocalPlanner::LocalPlanner(const model::Scenario& scenario, int id, PlannerSetti
       solver_(settings_.solver),
       scope_(scenario.limits, scenario.time.dt, scenario.safety.comm_range) {
   if (self_ < 0) throw std::invalid_argument("no UAV with id " + std::to_string(id) + " in the scenario");
-  for (const auto& uav : s_.uavs) states_.push_back(model::initial_state(uav));
-  for (const auto& st : states_) plans_.push_back(model::extrapolate(st, 0, s_.time.horizon, s_.time.dt));
+  model::WorldSnapshot initial = model::initial_world(s_);
+  states_ = std::move(initial.states);
+  plans_ = std::move(initial.plans);
 }
 
 void LocalPlanner::set_threats(std::vector<model::Threat> threats) {

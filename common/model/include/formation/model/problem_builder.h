@@ -54,6 +54,10 @@ struct WorldSnapshot {
   std::vector<Plan> plans;
 };
 
+// The world before the first step: every UAV at its initial state, its plan
+// that state extrapolated over the horizon (t = 0).
+WorldSnapshot initial_world(const Scenario& scenario);
+
 // `linkable(id_a, id_b)`: whether a link in range may carry a backbone
 // edge (false for a cut link); every link may when not given.
 FormationProblemData build_centralized(const WorldSnapshot& world, Policy policy,
