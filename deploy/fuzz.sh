@@ -14,9 +14,9 @@ seconds="${1:-60}"
 "$root/deploy/install-web-deps.sh"
 build="$root/build-fuzz"
 # -O1 -g1: what sanitizer reports need (line tables), 15 % quicker to build
-# than RelWithDebInfo's -O2 -g.
+# than RelWithDebInfo's -O2 -g. A unity build, as deploy/build.sh's.
 CC=clang CXX=clang++ cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DFORMATION_BUILD_FUZZERS=ON \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DFORMATION_BUILD_FUZZERS=ON -DCMAKE_UNITY_BUILD=ON \
   -DFORMATION_SANITIZE=ON -DFORMATION_BUILD_BENCHMARKS=OFF >/dev/null
 targets=(scenario operator_command dds_sample)
 cmake --build "$build" -j "$(nproc)" --target make_dds_seeds fuzz_seeds "${targets[@]/%/_fuzzer}"

@@ -162,43 +162,47 @@ if(FORMATION_BUILD_TESTS)
 
   # Faults on real processes, in real time (docs/faults.md): label "faults"
   # (pauses, kills, rejoins), and "netns" for the namespace hosts, which
-  # need root and skip without it. Wall-clock runs: Release only.
-  add_executable(fault_tests faults/fault_mission_test.cpp)
-  target_include_directories(fault_tests PRIVATE distributed)
-  target_compile_definitions(fault_tests PRIVATE
-    FORMATION_BUILD_DIR="${PROJECT_BINARY_DIR}"
-    FORMATION_RUN_LOCAL="${PROJECT_SOURCE_DIR}/deploy/run-local.sh"
-    FORMATION_RUN_NETNS="${PROJECT_SOURCE_DIR}/deploy/run-netns.sh"
-    FORMATION_RUN_HOST="${PROJECT_SOURCE_DIR}/deploy/run-host.sh"
-    FORMATION_TEST_WORK_NAME="formation-fault-test"
-    FORMATION_PAPER_SCENARIO="${PROJECT_SOURCE_DIR}/deploy/scenarios/paper-six-uav.yaml")
-  target_link_libraries(fault_tests PRIVATE
-    formation::model nlohmann_json::nlohmann_json GTest::gtest_main formation::compiler_options)
-  add_dependencies(fault_tests uav_agent ground_station)
-  # A real-time mission spends most of its wall time waiting for the clock,
-  # so two of them may fly side by side, or beside one single-threaded unit
-  # test: each namespace rehearsal has its own namespaces, switch and
-  # domain, each local one its own mission id and work directory. Not
-  # more: with four at once (three local, one across namespaces) on two
-  # cores a restarted agent's reports came late enough to be judged lost
-  # again and again (12 epochs where 2 are flown). So each takes two of
-  # the suite's 2·nproc slots (COMPUTES). The lockstep run (CPU-bound) and
-  # the clock measurement (which a loaded machine would skew) run alone.
-  gtest_discover_tests(fault_tests DISCOVERY_TIMEOUT 60
-    TEST_FILTER "LockstepFaults.*:HostsFile.*:RealTimeFaults.AClockOffTheStationsIsMeasuredAndRefusedAboveTheLimit"
-    PROPERTIES LABELS "faults" RUN_SERIAL TRUE TIMEOUT 240)
-  gtest_discover_tests(fault_tests DISCOVERY_TIMEOUT 60
-    TEST_FILTER "RealTimeFaults.*-RealTimeFaults.AClockOffTheStationsIsMeasuredAndRefusedAboveTheLimit"
-    PROPERTIES LABELS "faults" ${COMPUTES} TIMEOUT 240)
-  gtest_discover_tests(fault_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "NetnsHosts.*" TEST_PREFIX "root:"
-    PROPERTIES LABELS "netns" ${COMPUTES} TIMEOUT 240)
-  # docs/deployment.md's multi-machine example, as the page writes it, on
-  # namespace hosts at its addresses.
-  add_test(NAME root:DocumentedMultiHostExampleFlies
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/launchers/documented_multi_host_test.sh ${PROJECT_SOURCE_DIR}
-                   ${PROJECT_BINARY_DIR})
-  set_tests_properties(root:DocumentedMultiHostExampleFlies PROPERTIES LABELS "netns" ${COMPUTES} TIMEOUT 240
-                       SKIP_RETURN_CODE 77)
+  # need root and skip without it. Wall-clock runs: Release only (a
+  # sanitizer build's pace would judge its agents late), so the sanitizer
+  # build does not compile them.
+  if(NOT FORMATION_SANITIZE)
+    add_executable(fault_tests faults/fault_mission_test.cpp)
+    target_include_directories(fault_tests PRIVATE distributed)
+    target_compile_definitions(fault_tests PRIVATE
+      FORMATION_BUILD_DIR="${PROJECT_BINARY_DIR}"
+      FORMATION_RUN_LOCAL="${PROJECT_SOURCE_DIR}/deploy/run-local.sh"
+      FORMATION_RUN_NETNS="${PROJECT_SOURCE_DIR}/deploy/run-netns.sh"
+      FORMATION_RUN_HOST="${PROJECT_SOURCE_DIR}/deploy/run-host.sh"
+      FORMATION_TEST_WORK_NAME="formation-fault-test"
+      FORMATION_PAPER_SCENARIO="${PROJECT_SOURCE_DIR}/deploy/scenarios/paper-six-uav.yaml")
+    target_link_libraries(fault_tests PRIVATE
+      formation::model nlohmann_json::nlohmann_json GTest::gtest_main formation::compiler_options)
+    add_dependencies(fault_tests uav_agent ground_station)
+    # A real-time mission spends most of its wall time waiting for the clock,
+    # so two of them may fly side by side, or beside one single-threaded unit
+    # test: each namespace rehearsal has its own namespaces, switch and
+    # domain, each local one its own mission id and work directory. Not
+    # more: with four at once (three local, one across namespaces) on two
+    # cores a restarted agent's reports came late enough to be judged lost
+    # again and again (12 epochs where 2 are flown). So each takes two of
+    # the suite's 2·nproc slots (COMPUTES). The lockstep run (CPU-bound) and
+    # the clock measurement (which a loaded machine would skew) run alone.
+    gtest_discover_tests(fault_tests DISCOVERY_TIMEOUT 60
+      TEST_FILTER "LockstepFaults.*:HostsFile.*:RealTimeFaults.AClockOffTheStationsIsMeasuredAndRefusedAboveTheLimit"
+      PROPERTIES LABELS "faults" RUN_SERIAL TRUE TIMEOUT 240)
+    gtest_discover_tests(fault_tests DISCOVERY_TIMEOUT 60
+      TEST_FILTER "RealTimeFaults.*-RealTimeFaults.AClockOffTheStationsIsMeasuredAndRefusedAboveTheLimit"
+      PROPERTIES LABELS "faults" ${COMPUTES} TIMEOUT 240)
+    gtest_discover_tests(fault_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "NetnsHosts.*" TEST_PREFIX "root:"
+      PROPERTIES LABELS "netns" ${COMPUTES} TIMEOUT 240)
+    # docs/deployment.md's multi-machine example, as the page writes it, on
+    # namespace hosts at its addresses.
+    add_test(NAME root:DocumentedMultiHostExampleFlies
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/launchers/documented_multi_host_test.sh ${PROJECT_SOURCE_DIR}
+                     ${PROJECT_BINARY_DIR})
+    set_tests_properties(root:DocumentedMultiHostExampleFlies PROPERTIES LABELS "netns" ${COMPUTES} TIMEOUT 240
+                         SKIP_RETURN_CODE 77)
+  endif()
 endif()
 
 if(FORMATION_BUILD_TESTS)
