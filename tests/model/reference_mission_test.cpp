@@ -31,10 +31,15 @@ struct Runs {
   reference::MissionLog log;
 };
 
+const model::Scenario& paper() {
+  static const model::Scenario s = model::load_scenario(FORMATION_PAPER_SCENARIO);
+  return s;
+}
+
 const Runs& runs() {
   static const Runs r = [] {
     Runs out;
-    out.scenario = model::load_scenario(FORMATION_PAPER_SCENARIO);
+    out.scenario = paper();
     reference::MissionOptions options;
     options.max_steps = kSteps;
     out.log = reference::run_reference_mission(out.scenario, options);
@@ -82,7 +87,7 @@ TEST(ReferenceMission, TrajectoryFileRoundTripsToTheSameResults) {
 // same problem solves, keeps separation, and says how far the link is
 // stretched.
 TEST(ReferenceMission, TheLinkFallbackSolvesWhereALinkCannotBeKept) {
-  const model::Scenario& s = runs().scenario;
+  const model::Scenario& s = paper();
   const model::WorldSnapshot world = model::initial_world(s);
   model::FormationProblemData data = model::build_centralized(world, model::Policy::kFormation);
   const auto first_link = std::find_if(data.rows.begin(), data.rows.end(),
@@ -118,8 +123,8 @@ TEST(ReferenceMission, TheLinkFallbackSolvesWhereALinkCannotBeKept) {
 TEST(ReferenceMission, RepeatedRunsAreIdentical) {
   reference::MissionOptions options;
   options.max_steps = 10;
-  const auto a = reference::run_reference_mission(runs().scenario, options);
-  const auto b = reference::run_reference_mission(runs().scenario, options);
+  const auto a = reference::run_reference_mission(paper(), options);
+  const auto b = reference::run_reference_mission(paper(), options);
   ASSERT_EQ(a.trajectory.size(), b.trajectory.size());
   for (size_t i = 0; i < a.trajectory.size(); ++i) {
     EXPECT_EQ(a.trajectory[i].p, b.trajectory[i].p);
