@@ -246,7 +246,7 @@ if(FORMATION_BUILD_TESTS)
   target_link_libraries(planning_tests PRIVATE formation::planning formation::sim GTest::gtest_main formation::compiler_options)
   gtest_discover_tests(planning_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit" ${COMPUTES})
   # The in-process simulation (common/sim/).
-  add_executable(sim_tests sim/swarm_test.cpp sim/memory_exchange_test.cpp)
+  add_executable(sim_tests sim/swarm_test.cpp sim/memory_exchange_test.cpp sim/round_study_test.cpp)
   target_compile_definitions(sim_tests PRIVATE FORMATION_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
   target_include_directories(sim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/planning)
   target_link_libraries(sim_tests PRIVATE formation::sim GTest::gtest_main formation::compiler_options)

@@ -1,4 +1,5 @@
-// formation_rounds --scenario FILE --steps 10,40,80 [--rounds 20] [--out FILE.csv]
+// formation_rounds --scenario FILE --steps 10,40,80 [--rounds 20 | --max-rounds 10]
+//                  [--closed-loop-rounds 3 | --closed-loop-max-rounds 10] [--out FILE.csv]
 // The coordination itself, open loop (docs/distributed.md, "Measured: the
 // rounds"): fly the in-process swarm to each step, then run exchange rounds
 // 1..R there from the same states, and after each round compare the joint
@@ -28,10 +29,33 @@ int main(int argc, char** argv) {
   app.add_option("--scenario", scenario_path, "scenario YAML file")->required();
   app.add_option("--steps", steps, "control steps to study (comma separated)")
       ->required()->delimiter(',')->check(CLI::NonNegativeNumber);
-  app.add_option("--rounds", rounds, "rounds to run at each studied step")->check(CLI::Range(1, 100));
-  app.add_option("--closed-loop-rounds", closed_loop_rounds, "rounds per step while flying to it")
-      ->check(CLI::Range(1, 50));
-  app.add_option("--out", out_path, "CSV file: scenario,step,round,objective,joint_objective,gap,max_violation_m,holds");
+  bool until_settled = false, flight_settles = false;
+  auto* fixed = app.add_option("--rounds", rounds, "exactly this many rounds at each studied step")
+                    ->check(CLI::Range(1, 100));
+  app.add_option_function<int>(
+         "--max-rounds",
+         [&](int m) {
+           rounds = m;
+           until_settled = true;
+         },
+         "rounds that stop on a residual at each studied step, at most this many (the study ends at the round "
+         "after which no UAV plans)")
+      ->check(CLI::Range(1, formation::planning::kMaxRounds))
+      ->excludes(fixed);
+  auto* flight = app.add_option("--closed-loop-rounds", closed_loop_rounds,
+                                "exactly this many rounds per step while flying to it")
+                     ->check(CLI::Range(1, 50));
+  app.add_option_function<int>(
+         "--closed-loop-max-rounds",
+         [&](int m) {
+           closed_loop_rounds = m;
+           flight_settles = true;
+         },
+         "rounds that stop on a residual, at most this many, while flying to the studied steps")
+      ->check(CLI::Range(1, formation::planning::kMaxRounds))
+      ->excludes(flight);
+  app.add_option("--out", out_path,
+                 "CSV file: scenario,step,round,objective,joint_objective,gap,max_violation_m,holds,planned");
   app.add_option("--price-weight", price_weight,
                  "β, the weight of the neighbours' prices in the local costs (0 = split update only)")
       ->check(CLI::Range(0.0, 2.0));
@@ -59,19 +83,25 @@ int main(int argc, char** argv) {
     }
   sim::SwarmOptions options;
   options.rounds = closed_loop_rounds;
+  options.until_settled = flight_settles;
   options.price_weight = price_weight;
+  const planning::RoundLimits studied =
+      until_settled ? planning::RoundLimits::settling(options.min_rounds, rounds) : planning::RoundLimits::fixed(rounds);
   std::ostringstream csv;
-  csv << "scenario,step,round,objective,joint_objective,gap,max_violation_m,holds\n";
+  csv << "scenario,step,round,objective,joint_objective,gap,max_violation_m,holds,planned\n";
   for (int step : steps) {
-    const sim::OpenLoopStudy st = sim::study_rounds(s, step, rounds, options);
+    const sim::OpenLoopStudy st = sim::study_rounds(s, step, studied, options);
     std::printf("%s step %d: joint objective %.6g (%s), pair rows %d collision (%d active) / %d link (%d active)\n",
                 s.name.c_str(), step, st.joint_objective, st.joint_converged ? "converged" : "NOT converged",
                 st.collision_rows, st.binding_collision, st.link_rows, st.binding_link);
-    std::printf("  round   gap [%%]   max violation [m]\n");
+    std::printf("  round   gap [%%]   max violation [m]   UAVs planning\n");
     for (const auto& r : st.rounds) {
-      std::printf("  %5d  %8.3f  %10.3g\n", r.round, 100.0 * r.gap, r.max_violation_m);
+      if (st.joint_converged)
+        std::printf("  %5d  %8.3f  %10.3g  %16d\n", r.round, 100.0 * r.gap, r.max_violation_m, r.planned);
+      else  // no joint solution to measure the gap against
+        std::printf("  %5d  %8s  %10.3g  %16d\n", r.round, "-", r.max_violation_m, r.planned);
       csv << s.name << "," << step << "," << r.round << "," << r.objective << "," << st.joint_objective << ","
-          << r.gap << "," << r.max_violation_m << "," << r.holds << "\n";
+          << r.gap << "," << r.max_violation_m << "," << r.holds << "," << r.planned << "\n";
     }
   }
   if (!out_path.empty()) {

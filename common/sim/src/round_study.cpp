@@ -103,13 +103,14 @@ double pair_excess(const model::FormationProblem& joint, const Eigen::VectorXd& 
 
 }  // namespace
 
-OpenLoopStudy study_rounds(const model::Scenario& s, int step, int rounds, const SwarmOptions& options) {
+OpenLoopStudy study_rounds(const model::Scenario& s, int step, planning::RoundLimits limits,
+                           const SwarmOptions& options) {
   OpenLoopStudy study;
   study.step = step;
   Swarm swarm(s, options);
   const model::WorldSnapshot world = fly_to(swarm, s, step, options);
   // Round 0 and the radio; every round after it goes out, to be judged.
-  swarm.start(step, planning::RoundLimits::fixed(rounds), true);
+  swarm.start(step, limits, true);
   swarm.advance();
   swarm.advance();
   model::FormationProblem joint(model::build_centralized(world, model::Policy::kFormation));
@@ -130,11 +131,13 @@ OpenLoopStudy study_rounds(const model::Scenario& s, int step, int rounds, const
       study.binding_link += pair_excess(joint, joint_result.solution.x, row) > -1.0;
     }
   }
-  for (int r = 1; r <= rounds; ++r) {
+  for (int r = 1; r <= limits.max; ++r) {
     swarm.advance();
     OpenLoopRound out;
     out.round = r;
-    out.holds = swarm.holds_in_last_round();
+    out.planned = swarm.planned_round(r);
+    if (out.planned == 0) break;  // every UAV settled at an earlier round: the step is planned
+    out.holds = swarm.holds_in_round(r);
     // The joint plan the rounds reached, from each planner's last solution.
     Eigen::VectorXd x = joint_of_planners(swarm, joint, joint_vehicle, joint_result.solution.x);
     joint.fit_elastic(x, 0.0);

@@ -173,10 +173,19 @@ class Swarm {
   }
 
   int alive() const { return static_cast<int>(live().size()); }
-  // Of the live UAVs, those whose last round planned kept its previous plan.
-  int holds_in_last_round() const {
+  // Of the live UAVs, those that planned round `round` (1..) of this step,
+  // and of them those that kept their previous plan there.
+  int planned_round(int round) const {
+    int n = 0;
+    for (const StepRunner* r : live()) n += static_cast<int>(r->report().rounds.size()) >= round;
+    return n;
+  }
+  int holds_in_round(int round) const {
     int holds = 0;
-    for (const StepRunner* r : live()) holds += !r->report().rounds.empty() && r->report().rounds.back().held;
+    for (const StepRunner* r : live()) {
+      const auto& rounds = r->report().rounds;
+      holds += static_cast<int>(rounds.size()) >= round && rounds[static_cast<size_t>(round) - 1].held;
+    }
     return holds;
   }
   std::vector<const LocalPlanner*> planners() const {
