@@ -1,11 +1,12 @@
 // formation_rounds --scenario FILE --steps 10,40,80 [--rounds 20 | --max-rounds 10]
 //                  [--closed-loop-rounds 3 | --closed-loop-max-rounds 10] [--out FILE.csv]
-// The coordination itself, open loop (docs/distributed.md, "Measured: the
-// rounds"): fly the in-process swarm to each step, then run exchange rounds
-// 1..R there from the same states, and after each round compare the joint
-// plan the local planners reached with the joint solve of the same
-// snapshot: objective gap and the largest violation of the true pair rows
-// (collision, backbone link). Exit codes: 0 done, 2 bad input.
+// The coordination itself, open loop (docs/results.md, "The rounds, open
+// loop"): fly the in-process swarm to each step, then run that step's rounds
+// there from the same states (R fixed, or until the residual stop), and
+// after each round compare the joint plan the local planners reached with
+// the joint solve of the same snapshot: objective gap, the largest
+// violation of the true pair rows (collision, backbone link), and how many
+// UAVs planned the round. Exit codes: 0 done, 2 bad input.
 
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>

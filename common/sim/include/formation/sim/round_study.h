@@ -1,7 +1,7 @@
 #pragma once
 // The exchange rounds open loop: the swarm flown closed loop up to a step,
 // then its rounds at that step compared round by round with the joint solve
-// of the same snapshot (docs/distributed.md, "Open loop").
+// of the same snapshot (docs/results.md, "The rounds, open loop").
 
 #include <vector>
 
