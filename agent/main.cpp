@@ -142,9 +142,8 @@ int fly(const formation::model::Scenario& scenario, const Options& opt) {
 int host(const formation::model::Scenario& scenario, const Options& base, const std::vector<int>& ids,
          const std::string& name) {
   std::vector<std::unique_ptr<UavAgent>> agents;
-  // Joined once every agent's endpoints exist (formation::dds::Start).
   auto node = std::make_unique<formation::dds::Node>(name, base.qos, base.domain, base.mission, base.transport,
-                                                     std::nullopt, base.naming, formation::dds::Start::kLater);
+                                                     std::nullopt, base.naming);
   // One state and one round reader per UAV for the whole process, not per
   // agent: endpoints and the samples taken fall by the agents it hosts.
   formation::agent::SharedInbox inbox(*node, scenario, ids);
@@ -155,7 +154,6 @@ int host(const formation::model::Scenario& scenario, const Options& base, const 
     agents.push_back(std::make_unique<UavAgent>(scenario, o, g_interrupted, *node, inbox));
   }
   inbox.open();
-  node->start();
   std::vector<int> codes(ids.size(), 0);
   std::vector<std::thread> threads;
   for (size_t i = 0; i < ids.size(); ++i)

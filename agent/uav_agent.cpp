@@ -16,7 +16,7 @@ UavAgent::UavAgent(const model::Scenario& scenario, const Options& options, cons
     : UavAgent(scenario, options, interrupted,
                std::make_unique<formation::dds::Node>("uav" + std::to_string(options.id), options.qos, options.domain,
                                                       options.mission, options.transport, options.security,
-                                                      options.naming, formation::dds::Start::kLater),
+                                                      options.naming),
                nullptr, nullptr) {}
 
 UavAgent::UavAgent(const model::Scenario& scenario, const Options& options, const std::atomic<bool>& interrupted,
@@ -46,9 +46,6 @@ UavAgent::UavAgent(const model::Scenario& scenario, const Options& options, cons
     mail_.put_command(c);
   });
   if (options.rejoin) track_reader_ = node_.reader(formation::dds::track_topic(), [this](const msg::UavState& m) { on_track(m); });
-  // Its own participant joins once its endpoints exist (formation::dds::Start);
-  // a shared one, once every hosted agent's do.
-  if (own_node_) own_node_->start();
 }
 
 void UavAgent::on_track(const msg::UavState& m) {

@@ -379,7 +379,7 @@ fdds::ContentFilteredTopic* Node::filtered(const std::string& name, const Conten
 }
 
 Node::Node(const std::string& name, const std::string& qos_file, int domain, MissionId mission, Transport transport,
-           const std::optional<Credentials>& security, Naming naming, Start start)
+           const std::optional<Credentials>& security, Naming naming)
     : transport_(transport), naming_(naming), secure_(security.has_value()), mission_(mission),
       joined_ms_(std::chrono::duration_cast<std::chrono::milliseconds>(
                      std::chrono::system_clock::now().time_since_epoch()).count()),
@@ -406,18 +406,11 @@ Node::Node(const std::string& name, const std::string& qos_file, int domain, Mis
     qos.transport().user_transports.push_back(udp);
   }
   if (security) enable_security(*security, qos);
-  refusal_ = "cannot create the DDS participant on domain " + std::to_string(domain) +
-             (security ? " with DDS Security (Fast DDS refused the credentials " + security->certificate + ")"
-                       : std::string());
-  // Participants are made disabled and joined by start() (Start); what is
-  // made in between (topics, publishers, writers, readers) is enabled then,
-  // before discovery begins.
-  fdds::DomainParticipantFactoryQos factory_qos;
-  factory->get_qos(factory_qos);
-  factory_qos.entity_factory().autoenable_created_entities = false;
-  factory->set_qos(factory_qos);
   participant_ = factory->create_participant(domain, qos, discovery_.get(), fdds::StatusMask::none());
-  if (!participant_) throw DdsError(refusal_);
+  if (!participant_)
+    throw DdsError("cannot create the DDS participant on domain " + std::to_string(domain) +
+                   (security ? " with DDS Security (Fast DDS refused the credentials " + security->certificate + ")"
+                             : std::string()));
   // Every process has the filters, so a writer filters for its readers.
   if (participant_->register_content_filter_factory(kRecipientsFilter, &g_recipients_filter) !=
       ReturnCode_t::RETCODE_OK)
@@ -425,23 +418,6 @@ Node::Node(const std::string& name, const std::string& qos_file, int domain, Mis
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (!publisher_ || !subscriber_) throw DdsError("cannot create the publisher or subscriber");
-  if (start == Start::kNow) {
-    try {
-      this->start();
-    } catch (const DdsError&) {
-      participant_->delete_contained_entities();
-      factory->delete_participant(participant_);
-      participant_ = nullptr;
-      throw;
-    }
-  }
-}
-
-void Node::start() {
-  std::lock_guard<std::recursive_mutex> lock(entities_mutex_);
-  if (started_) return;
-  if (participant_->enable() != ReturnCode_t::RETCODE_OK) throw DdsError(refusal_);
-  started_ = true;
 }
 
 // Leaving in two stages (docs/deployment.md, "Shutdown"): the endpoints

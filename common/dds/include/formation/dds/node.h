@@ -378,15 +378,6 @@ ContentFilter addressed_to(const std::set<int>& ids);
 // (deploy/netns.sh hosts, where a packet filter must be able to drop it).
 enum class Transport { kDefault, kUdp };
 
-// When a Node joins the domain: at once, or at Node::start(), once the
-// process has made its endpoints. Fast DDS 2.9.1 pairs a writer made while
-// remote readers are being discovered on two threads at once, and its
-// writer-side filter bookkeeping (ReaderFilterCollection, a std::map) is
-// changed on both without a lock; a process that makes many writers after
-// joining (agents that share a participant) can corrupt it. Endpoints made
-// before start() are enabled, and paired, before discovery begins.
-enum class Start { kNow, kLater };
-
 class Node {
  public:
   // Loads the QoS profiles from `qos_file` and joins `domain` as a
@@ -394,15 +385,10 @@ class Node {
   // Security when `security` is given (security.h; data sharing off then,
   // as every sample must pass the crypto plugin). Topics and types carry
   // `naming`'s names on the wire (naming.h); the code names topics as
-  // TopicSpec does either way. With Start::kLater nothing is sent or
-  // received until start().
+  // TopicSpec does either way.
   Node(const std::string& name, const std::string& qos_file, int domain, MissionId mission,
        Transport transport = Transport::kDefault, const std::optional<Credentials>& security = std::nullopt,
-       Naming naming = Naming::kFormation, Start start = Start::kNow);
-  // Joins the domain (once; later calls do nothing). Throws DdsError when
-  // Fast DDS cannot make the participant (with security: it refused the
-  // credentials).
-  void start();
+       Naming naming = Naming::kFormation);
   ~Node();
   Node(const Node&) = delete;
   Node& operator=(const Node&) = delete;
@@ -547,8 +533,6 @@ class Node {
   }
 
   fdds::DomainParticipant* participant_ = nullptr;
-  bool started_ = false;
-  std::string refusal_;  // what start() says when Fast DDS cannot make the participant
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;
   std::map<int, fdds::Publisher*> owner_publishers_;  // under DDS Security, by UAV
