@@ -156,20 +156,23 @@ std::map<int, planning::RoundInputs> DdsExchange::rounds(const std::set<int>& fr
 std::set<dds::ParticipantKey> DdsExchange::writers_of(int sender) const { return inbox_->writers_of(sender); }
 
 int DdsExchange::peers_matched() const {
+  return static_cast<int>(s_.uavs.size()) - 1 - static_cast<int>(peers_unmatched().size());
+}
+
+std::vector<int> DdsExchange::peers_unmatched() const {
   // By participant, not by count: the agents of one process share their
   // readers (SharedInbox), so a writer's count of matched readers is not
   // its count of peers.
   const auto state_readers = state_w_->reader_participants(), round_readers = round_w_->reader_participants();
-  int matched = 0;
+  std::vector<int> unmatched;
   for (const auto& uav : s_.uavs) {
     if (uav.id == self_) continue;
-    for (const auto& p : writers_of(uav.id))
-      if (state_readers.count(p) && round_readers.count(p)) {
-        ++matched;
-        break;
-      }
+    const auto writers = writers_of(uav.id);
+    if (std::none_of(writers.begin(), writers.end(),
+                     [&](const auto& p) { return state_readers.count(p) && round_readers.count(p); }))
+      unmatched.push_back(uav.id);
   }
-  return matched;
+  return unmatched;
 }
 
 bool DdsExchange::state_read_by(const std::set<dds::ParticipantKey>& participants) const {

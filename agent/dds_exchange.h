@@ -62,8 +62,9 @@ class DdsExchange final : public planning::Exchange {
   int send_reports_again(int first);
   // Discovery: the peers all of whose endpoints with this UAV matched both
   // ways: one participant writes the peer's state and rounds to this UAV's
-  // readers and reads this UAV's state and rounds.
+  // readers and reads this UAV's state and rounds. The others, by id.
   int peers_matched() const;
+  std::vector<int> peers_unmatched() const;
   // Whether one of `participants` (the ground station's) reads this UAV's state.
   bool state_read_by(const std::set<dds::ParticipantKey>& participants) const;
 

@@ -198,6 +198,25 @@ UavAgent::Clock::time_point UavAgent::step_start(int step) const {
   return Clock::now() + std::chrono::duration_cast<Clock::duration>(start - sys_now);
 }
 
+// What a join still waits for, for its timeout's warning: the peers not
+// matched both ways, and the ground station's side.
+std::string UavAgent::join_missing() const {
+  std::string out;
+  const std::vector<int> peers = exchange_->peers_unmatched();
+  if (!peers.empty()) {
+    out = "UAVs";
+    for (size_t i = 0; i < peers.size() && i < 12; ++i) out += (i ? ", " : " ") + std::to_string(peers[i]);
+    if (peers.size() > 12) out += " and " + std::to_string(peers.size() - 12) + " more";
+    out += " not matched both ways";
+  }
+  const auto station = [&out](const std::string& what) { out += (out.empty() ? "" : "; ") + what; };
+  if (command_reader_->matched() < 1) station("no ground station's commands matched");
+  else if (!exchange_->state_read_by(command_reader_->writer_participants()))
+    station("the ground station does not read this UAV's state yet");
+  if (threat_reader_->matched() < 1) station("no ground station's threats matched");
+  return out.empty() ? "every peer matched at the last check" : out;
+}
+
 UavAgent::Joined UavAgent::wait_for_peers() {
   const int n = static_cast<int>(s_.uavs.size());
   const auto deadline = Clock::now() + std::chrono::seconds(opt_.join_timeout_s);
@@ -235,7 +254,7 @@ UavAgent::Joined UavAgent::wait_for_peers() {
   while (peers_matched() < n) {
     say_participants();
     if (Clock::now() > deadline || interrupted_ || mail_.stopped()) {
-      spdlog::warn("peers not discovered within {} s (--join-timeout-s)", opt_.join_timeout_s);
+      spdlog::warn("peers not discovered within {} s (--join-timeout-s): {}", opt_.join_timeout_s, join_missing());
       return Joined::kFailed;
     }
     if (const auto why = formation::dds::unreachable_discovery_servers(

@@ -102,6 +102,7 @@ class UavAgent {
   // before anything is flown; kStalled says so to main().
   static constexpr auto kJoinPatience = std::chrono::seconds(8);
   Joined wait_for_peers();
+  std::string join_missing() const;
 
   // The step the mission is at: in lockstep the newest the ground station
   // opened, in real time the wall clock's. Steps in between are flown
