@@ -14,13 +14,16 @@ function fail(message) {
   process.exit(2);
 }
 
-function readCsv(file) {
-  let text;
+function readText(file) {
   try {
-    text = fs.readFileSync(file, 'utf8');
+    return fs.readFileSync(file, 'utf8');
   } catch (e) {
-    fail(`${file}: ${e.message}`);
+    return fail(`${file}: ${e.message}`);
   }
+}
+
+function readCsv(file) {
+  const text = readText(file);
   const lines = text.split('\n').filter((l) => l.length > 0);
   if (lines.length === 0) fail(`${file}: empty`);
   const header = lines[0].split(',');
@@ -37,12 +40,7 @@ function readCsv(file) {
 
 // "NAME step S: joint objective V (converged|NOT converged), pair rows A collision (B active) / C link (D active)"
 function readSummary(file) {
-  let text;
-  try {
-    text = fs.readFileSync(file, 'utf8');
-  } catch (e) {
-    fail(`${file}: ${e.message}`);
-  }
+  const text = readText(file);
   const out = new Map();
   const re = /^(\S+) step (\d+): joint objective \S+ \((converged|NOT converged)\), pair rows \d+ collision \((\d+) active\) \/ \d+ link \((\d+) active\)/;
   for (const line of text.split('\n')) {
@@ -105,8 +103,10 @@ function settlingTable(rows, summary) {
 }
 
 if (process.argv.length !== 5) fail('usage: node rounds-table.cjs ROUNDS.csv SETTLING.csv ROUNDS.txt');
+// Every input read before anything is written: a bad file leaves no half table.
 const summary = readSummary(process.argv[4]);
+const fixed = readCsv(process.argv[2]), settling = readCsv(process.argv[3]);
 process.stdout.write('Fixed rounds (gap to the joint solve of the same snapshot):\n\n');
-process.stdout.write(`${fixedTable(readCsv(process.argv[2]), summary)}\n\n`);
+process.stdout.write(`${fixedTable(fixed, summary)}\n\n`);
 process.stdout.write('Rounds that stop on a residual (at most 10; flown there the same way):\n\n');
-process.stdout.write(`${settlingTable(readCsv(process.argv[3]), summary)}\n`);
+process.stdout.write(`${settlingTable(settling, summary)}\n`);
