@@ -239,10 +239,12 @@ if(FORMATION_BUILD_TESTS)
     planning/messages_test.cpp
     planning/round_problem_test.cpp
     planning/round_residual_test.cpp
+    planning/shield_coupling_test.cpp
     planning/state_scope_test.cpp
     planning/step_runner_test.cpp)
   target_compile_definitions(planning_tests PRIVATE
     FORMATION_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
+  target_include_directories(planning_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/model)
   target_link_libraries(planning_tests PRIVATE formation::planning formation::sim GTest::gtest_main formation::compiler_options)
   gtest_discover_tests(planning_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit" ${COMPUTES})
   # The in-process simulation (common/sim/).

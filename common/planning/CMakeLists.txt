@@ -7,6 +7,7 @@ add_library(formation_planning STATIC
   src/messages.cpp
   src/round_problem.cpp
   src/round_residual.cpp
+  src/shield_coupling.cpp
   src/solve_outcome.cpp
   src/state_scope.cpp
   src/step_runner.cpp

@@ -132,6 +132,60 @@ TEST(ModelDerivatives, EnergyCostAndAblationsMatchFiniteDifferences) {
   }
 }
 
+// A shield coupled to the jammer's variable (model.shield: coupled): in the
+// joint problem each shielded exposure term couples the exposed UAV's and
+// the jammer's positions; in the jammer's local problem the exposed UAV is
+// data. Both match finite differences, and the coupled term's value is the
+// frozen term's with the shield at the jammer's position.
+TEST(ModelDerivatives, CoupledShieldMatchesFiniteDifferences) {
+  Scenario s = fixtures::near_threats();
+  s.shield = ShieldModel::kCoupled;
+  FormationProblem joint(build_centralized(initial_world(s), Policy::kFormation));
+  int coupled = 0;
+  for (const auto& term : joint.data().exposure) coupled += term.jammer_vehicle >= 0;
+  ASSERT_GT(coupled, 0);
+  const Eigen::VectorXd x = test_point(joint);
+  solver::DerivativeCheckOptions options;
+  options.step = 1e-5;
+  const auto report = solver::check_derivatives(joint, x, options);
+  EXPECT_TRUE(report.ok) << report.summary();
+
+  FormationProblemData frozen_data = joint.data();
+  for (auto& term : frozen_data.exposure)
+    if (term.jammer_vehicle >= 0) {
+      term.jammer = joint.position(x, term.stage, term.jammer_vehicle);
+      term.jammer_vehicle = -1;
+    }
+  FormationProblem frozen(std::move(frozen_data));
+  double f_joint = 0, f_frozen = 0;
+  ASSERT_TRUE(joint.objective(x, f_joint));
+  ASSERT_TRUE(frozen.objective(x, f_frozen));
+  EXPECT_NEAR(f_joint, f_frozen, 1e-12 * std::abs(f_frozen));
+
+  // The jammer's (UAV 3's) own problem with UAV 1's exposure in it, UAV 1
+  // at points around the shield's cone and the site.
+  const WorldSnapshot w = initial_world(s);
+  FormationProblemData data = build_local(w, 2, {0, 1}, Policy::kFormation);
+  const Threat& site = s.threats[1];
+  for (int k = 0; k < data.horizon; ++k) {
+    ExposureTerm term;
+    term.stage = k;
+    term.vehicle = -1;
+    term.exposed = site.position + Eigen::Vector3d(600 + 150 * k, 40.0 * (k - 3), 800);
+    term.weight = 0.4;
+    term.site = site.position;
+    term.range = site.range;
+    term.cos_aperture = std::cos(site.aperture_deg * M_PI / 180.0);
+    term.has_jammer = true;
+    term.jammer_uav = 2;
+    term.jammer_vehicle = 0;
+    data.exposure.push_back(term);
+  }
+  FormationProblem local(std::move(data));
+  const auto local_report = solver::check_derivatives(local, test_point(local), options);
+  EXPECT_TRUE(local_report.ok) << local_report.summary();
+}
+
 TEST(ModelDerivatives, LocalProblemMatchesFiniteDifferences) {
   const Scenario s = fixtures::near_threats();
   const WorldSnapshot w = initial_world(s);

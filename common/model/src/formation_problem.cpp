@@ -202,6 +202,42 @@ void FormationProblem::build_patterns() {
     }
     pair_slot_[r] = it->second;
   }
+  // A shield coupled to the jammer's variable: the exposure's cross block
+  // between the exposed UAV's and the jammer's positions at the stage.
+  exposure_slot_.assign(data_.exposure.size(), -1);
+  for (size_t t = 0; t < data_.exposure.size(); ++t) {
+    const ExposureTerm& term = data_.exposure[t];
+    if (term.vehicle < 0 || term.jammer_vehicle < 0) continue;
+    const int a = std::min(term.vehicle, term.jammer_vehicle), b = std::max(term.vehicle, term.jammer_vehicle);
+    const auto key = std::make_tuple(term.stage, a, b);
+    auto it = pair_blocks.find(key);
+    if (it == pair_blocks.end()) {
+      const int first = hess_.nonzeros();
+      for (int rr = 0; rr < 3; ++rr)
+        for (int cc = 0; cc < 3; ++cc) hess_.add(var(term.stage, b) + kPx + rr, var(term.stage, a) + kPx + cc);
+      it = pair_blocks.emplace(key, first).first;
+    }
+    exposure_slot_[t] = it->second;
+  }
+}
+
+namespace {
+// Whether the term is the frozen shield's (or no shield's): a function of
+// the exposed vehicle's position alone.
+bool frozen(const ExposureTerm& term) { return term.vehicle >= 0 && term.jammer_vehicle < 0; }
+}  // namespace
+
+Eigen::Vector3d FormationProblem::exposed_position(const Eigen::VectorXd& x, const ExposureTerm& term) const {
+  return term.vehicle >= 0 ? position(x, term.stage, term.vehicle) : term.exposed;
+}
+Eigen::Vector3d FormationProblem::shield_position(const Eigen::VectorXd& x, const ExposureTerm& term) const {
+  return term.jammer_vehicle >= 0 ? position(x, term.stage, term.jammer_vehicle) : term.jammer;
+}
+double FormationProblem::exposure_value(const Eigen::VectorXd& x, const ExposureTerm& term) const {
+  if (frozen(term)) return exposure<Derivatives::kValue>(term, position(x, term.stage, term.vehicle)).value;
+  ExposureTerm at = term;
+  at.jammer = shield_position(x, term);
+  return exposure<Derivatives::kValue>(at, exposed_position(x, term)).value;
 }
 
 // The energy model over one stage, E = (c1 v³ + c2 / v) Δt, and its
@@ -235,14 +271,15 @@ double FormationProblem::vehicle_objective(const Eigen::VectorXd& x, int i) cons
     if (w.energy > 0) f += w.energy * stage_energy(x[o + kV]);
   }
   for (const auto& term : data_.exposure)
-    if (term.vehicle == i)
-      f += w.missile_exposure * exposure<Derivatives::kValue>(term, x.segment<3>(var(term.stage, i) + kPx)).value;
+    if (term.vehicle == i) f += w.missile_exposure * exposure_value(x, term);
   return veh.weight * f;
 }
 
 bool FormationProblem::objective(const Eigen::VectorXd& x, double& value) {
   value = 0;
   for (int i = 0; i < n_; ++i) value += vehicle_objective(x, i);
+  for (const auto& term : data_.exposure)
+    if (term.vehicle < 0) value += term.weight * data_.weights.missile_exposure * exposure_value(x, term);
   for (const auto& term : data_.linear_costs)
     value += term.gradient.dot(x.segment<3>(var(term.stage, term.vehicle) + kPx));
   return std::isfinite(value);
@@ -265,9 +302,17 @@ bool FormationProblem::gradient(const Eigen::VectorXd& x, Eigen::Ref<Eigen::Vect
     }
   }
   for (const auto& term : data_.exposure) {
-    const int o = var(term.stage, term.vehicle);
-    const double scale = data_.vehicles[term.vehicle].weight * w.missile_exposure;
-    grad.segment<3>(o + kPx) += scale * exposure<Derivatives::kGradient>(term, x.segment<3>(o + kPx)).gradient;
+    if (frozen(term)) {
+      const int o = var(term.stage, term.vehicle);
+      const double scale = data_.vehicles[term.vehicle].weight * w.missile_exposure;
+      grad.segment<3>(o + kPx) += scale * exposure<Derivatives::kGradient>(term, x.segment<3>(o + kPx)).gradient;
+      continue;
+    }
+    const double scale = exposure_weight(term) * w.missile_exposure;
+    const Scalar6d e = shielded_exposure(term, exposed_position(x, term), shield_position(x, term));
+    if (term.vehicle >= 0) grad.segment<3>(var(term.stage, term.vehicle) + kPx) += scale * e.gradient.head<3>();
+    if (term.jammer_vehicle >= 0)
+      grad.segment<3>(var(term.stage, term.jammer_vehicle) + kPx) += scale * e.gradient.tail<3>();
   }
   for (const auto& term : data_.linear_costs) grad.segment<3>(var(term.stage, term.vehicle) + kPx) += term.gradient;
   return grad.allFinite();
@@ -302,10 +347,25 @@ bool FormationProblem::hessian(const Eigen::VectorXd& x, double objective_factor
         values[block_slot_[((k - 1) * n_ + i) * 11 + 9]] += wx * dt * v * c + wy * dt * v * sn;
       }
     }
-  for (const auto& term : data_.exposure) {
-    const double s = objective_factor * data_.vehicles[term.vehicle].weight * w.missile_exposure;
-    add_p(term.stage, term.vehicle,
-          s * exposure(term, x.segment<3>(var(term.stage, term.vehicle) + kPx)).hessian);
+  for (size_t t = 0; t < data_.exposure.size(); ++t) {
+    const ExposureTerm& term = data_.exposure[t];
+    if (frozen(term)) {
+      const double s = objective_factor * data_.vehicles[term.vehicle].weight * w.missile_exposure;
+      add_p(term.stage, term.vehicle, s * exposure(term, x.segment<3>(var(term.stage, term.vehicle) + kPx)).hessian);
+      continue;
+    }
+    const double s = objective_factor * exposure_weight(term) * w.missile_exposure;
+    const Scalar6d e = shielded_exposure(term, exposed_position(x, term), shield_position(x, term));
+    if (term.vehicle >= 0) add_p(term.stage, term.vehicle, s * e.hessian.topLeftCorner<3, 3>());
+    if (term.jammer_vehicle >= 0) add_p(term.stage, term.jammer_vehicle, s * e.hessian.bottomRightCorner<3, 3>());
+    if (exposure_slot_[t] >= 0) {
+      // Stored as (row of the larger vehicle index, column of the smaller).
+      const Eigen::Matrix3d cross = term.vehicle > term.jammer_vehicle
+                                        ? Eigen::Matrix3d(e.hessian.topRightCorner<3, 3>())
+                                        : Eigen::Matrix3d(e.hessian.bottomLeftCorner<3, 3>());
+      for (int rr = 0; rr < 3; ++rr)
+        for (int cc = 0; cc < 3; ++cc) values[exposure_slot_[t] + rr * 3 + cc] += s * cross(rr, cc);
+    }
   }
   for (size_t r = 0; r < data_.rows.size(); ++r) {
     const InequalityRow& row = data_.rows[r];

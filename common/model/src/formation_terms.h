@@ -119,4 +119,54 @@ inline Scalar3d exposure(const ExposureTerm& term, const Eigen::Vector3d& p) {
   return out;
 }
 
+// The shielded exposure as a function of both positions, the exposed UAV's
+// p and the shielding jammer's o (a shield coupled to the jammer's
+// variable: Scenario::shield). `term.has_jammer` must hold; term.jammer is
+// ignored. Gradient and Hessian are over (p, o), p first. With u = r/ρ,
+// r = p − p_m, e = a/L, a = o − p_m and f = u·e the cone's cosine:
+//   ∇_p f = (I − uuᵀ)e/ρ,  ∇_o f = (I − eeᵀ)u/L,
+//   ∇²_po f = (I − uuᵀ)(I − eeᵀ)/(ρL),
+//   ∇²_pp f = −(euᵀ + ueᵀ + f I − 3f uuᵀ)/ρ²  (and ∇²_oo f with p, o swapped),
+// and the distance shortfall (L − ρ)/ℓ is separable in p and o.
+struct Scalar6d {
+  double value = 0;
+  Eigen::Matrix<double, 6, 1> gradient = Eigen::Matrix<double, 6, 1>::Zero();
+  Eigen::Matrix<double, 6, 6> hessian = Eigen::Matrix<double, 6, 6>::Zero();
+};
+inline Scalar6d shielded_exposure(const ExposureTerm& term, const Eigen::Vector3d& p, const Eigen::Vector3d& o) {
+  using Vector6d = Eigen::Matrix<double, 6, 1>;
+  using Matrix6d = Eigen::Matrix<double, 6, 6>;
+  Scalar6d out;
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  const Eigen::Vector3d r = p - term.site, a = o - term.site;
+  const double rho = std::max(r.norm(), 1e-6), len = std::max(a.norm(), 1e-6);
+  const Eigen::Vector3d u = r / rho, e = a / len;
+  const Eigen::Matrix3d pu = I - u * u.transpose(), pe = I - e * e.transpose();
+  auto add = [&](double z, const Vector6d& dz, const Matrix6d& d2z) {
+    const Scalar3 phi = smooth_hinge(z);
+    out.value += phi.f;
+    out.gradient += phi.d1 * dz;
+    out.hessian += phi.d2 * dz * dz.transpose() + phi.d1 * d2z;
+  };
+  // Behind the jammer: (L − ρ)/ℓ.
+  Vector6d dz;
+  dz << -u / kExposureLength, e / kExposureLength;
+  Matrix6d d2z = Matrix6d::Zero();
+  d2z.topLeftCorner<3, 3>() = -pu / (rho * kExposureLength);
+  d2z.bottomRightCorner<3, 3>() = pe / (len * kExposureLength);
+  add((len - rho) / kExposureLength, dz, d2z);
+  // Inside the cone: (cos(aperture) − f)/width.
+  const double f = u.dot(e);
+  const double width = kConeWidth;
+  dz << -(pu * e) / (rho * width), -(pe * u) / (len * width);
+  d2z.topLeftCorner<3, 3>() =
+      (e * u.transpose() + u * e.transpose() + f * I - 3 * f * u * u.transpose()) / (rho * rho * width);
+  d2z.bottomRightCorner<3, 3>() =
+      (u * e.transpose() + e * u.transpose() + f * I - 3 * f * e * e.transpose()) / (len * len * width);
+  d2z.topRightCorner<3, 3>() = -pu * pe / (rho * len * width);
+  d2z.bottomLeftCorner<3, 3>() = d2z.topRightCorner<3, 3>().transpose();
+  add((term.cos_aperture - f) / width, dz, d2z);
+  return out;
+}
+
 }  // namespace formation::model::detail

@@ -115,11 +115,13 @@ void add_own_rows(FormationProblemData& data, const WorldSnapshot& w, int vehicl
         ExposureTerm term;
         term.stage = k;
         term.vehicle = vehicle;
+        term.weight = uav.weight;
         term.site = threat.position;
         term.range = threat.range;
         term.cos_aperture = std::cos(threat.aperture_deg * M_PI / 180.0);
         if (shield >= 0) {
           term.has_jammer = true;
+          term.jammer_uav = shield;
           term.jammer = planned_position(w.plans[shield], k, w.states[shield], dt);
         }
         data.exposure.push_back(term);
@@ -218,6 +220,11 @@ FormationProblemData build_centralized(const WorldSnapshot& w, Policy policy,
     if (w.states[u].alive) alive.push_back(static_cast<int>(u));
   for (int u : alive) data.vehicles.push_back(make_vehicle(w, u, policy));
   for (size_t i = 0; i < alive.size(); ++i) add_own_rows(data, w, static_cast<int>(i), alive[i], alive, policy);
+  // A coupled shield is the jammer's variable (every live UAV is a vehicle).
+  if (s.shield == ShieldModel::kCoupled)
+    for (ExposureTerm& term : data.exposure)
+      if (term.has_jammer)
+        term.jammer_vehicle = static_cast<int>(std::find(alive.begin(), alive.end(), term.jammer_uav) - alive.begin());
 
   const int K = s.time.horizon;
   const double dt = s.time.dt;

@@ -239,6 +239,17 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
       weight(r, s.weights.missile_exposure, "weights.missile_exposure", true);
     }
 
+    if (const YAML::Node model = root["model"]) {
+      r.expect_map(model, "model");
+      r.note_unknown(model, "model", "model");
+      if (model["shield"]) {
+        const std::string shield = r.text(model, "model", "shield");
+        if (shield == "frozen") s.shield = ShieldModel::kFrozen;
+        else if (shield == "coupled") s.shield = ShieldModel::kCoupled;
+        else r.fail("model.shield", "unknown value '" + shield + "' (frozen, coupled)");
+      }
+    }
+
     if (const YAML::Node origin = root["origin"]) {
       r.expect_map(origin, "origin");
       r.note_unknown(origin, "origin", "origin");

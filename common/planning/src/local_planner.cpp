@@ -7,6 +7,7 @@
 #include "formation/model/reach.h"
 #include "formation/planning/coupling.h"
 #include "formation/planning/round_problem.h"
+#include "formation/planning/shield_coupling.h"
 
 namespace formation::planning {
 
@@ -219,14 +220,19 @@ std::vector<int> LocalPlanner::begin_step(const std::map<int, StateMessage>& sta
 
 namespace {
 bool is_jammer(const model::UavSpec& uav) { return uav.role != model::Role::kReconnaissance; }
+bool is_missile_jammer(const model::UavSpec& uav) { return uav.role == model::Role::kMissileJammer; }
 }  // namespace
 
 void LocalPlanner::decide_delivery(const std::map<int, StateMessage>& states, const mission::Radio& radio) {
   awaited_.clear();
   recipients_.clear();
+  // A coupled shield: a missile jammer reads every UAV it hears (their
+  // exposure to its site is in its cost), and every UAV sends to it, as
+  // every UAV reads the jammers it hears and a jammer sends to everyone.
+  const bool shield_reader = shield_coupled() && is_missile_jammer(s_.uavs[self_]);
   for (int u : neighbours_) {
     const int id = s_.uavs[u].id;
-    if (is_jammer(s_.uavs[u]) || couplings_.count({id, CouplingKind::kCollision}) ||
+    if (shield_reader || is_jammer(s_.uavs[u]) || couplings_.count({id, CouplingKind::kCollision}) ||
         couplings_.count({id, CouplingKind::kLink}))
       awaited_.insert(id);
   }
@@ -252,7 +258,8 @@ void LocalPlanner::decide_delivery(const std::map<int, StateMessage>& states, co
     if (exact && !st->second.alive) continue;  // it reported itself lost
     const bool coupled =
         couplings_.count({uav.id, CouplingKind::kCollision}) || couplings_.count({uav.id, CouplingKind::kLink});
-    if (jammer || coupled || !exact || self_lost || lost_into(uav.id)) recipients_.push_back(uav.id);
+    const bool shield = shield_coupled() && is_missile_jammer(uav);
+    if (jammer || coupled || shield || !exact || self_lost || lost_into(uav.id)) recipients_.push_back(uav.id);
   }
 }
 
@@ -466,6 +473,7 @@ RoundReport LocalPlanner::plan_round(int round, const std::map<int, NeighbourRou
   }
   for (int u : guarded) add_guard_rows(u, problem.data);
   problem.guarded = !guarded.empty();
+  if (shield_coupled()) couple_shield(problem.data);
 
   const int shift = step_ - previous_step_;
   const WarmStart warm{previous_.get(), &previous_solution_, shift};
@@ -501,6 +509,19 @@ RoundReport LocalPlanner::plan_round(int round, const std::map<int, NeighbourRou
   plan_msg_.settled = report.settled;
   price_msg_ = make_price_message(round);
   return report;
+}
+
+void LocalPlanner::couple_shield(model::FormationProblemData& data) const {
+  // As a beneficiary: the shield at the jammer's round r − 1 plan.
+  shield_at_plans(data.exposure, plans_, states_, s_.time.dt);
+  if (!is_missile_jammer(s_.uavs[self_])) return;
+  // As a jammer: the exposure of every UAV it reads, at its round r − 1 plan.
+  for (int u : neighbours_) {
+    if (!awaited_.count(s_.uavs[u].id)) continue;
+    for (model::ExposureTerm& term :
+         beneficiary_terms(s_, self_, u, step_plans_[u], plans_[u], states_, step_ * s_.time.dt))
+      data.exposure.push_back(term);
+  }
 }
 
 model::Control LocalPlanner::fly() {

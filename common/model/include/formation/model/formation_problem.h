@@ -95,11 +95,18 @@ struct InequalityRow {
 // Missile exposure cost of vehicle i at stage k (docs/model.md, g3).
 struct ExposureTerm {
   int stage = 0;
+  // The exposed UAV: a vehicle of the problem, or −1 for a UAV outside it
+  // at `exposed`, weighted by `weight` (its ω): a beneficiary's exposure in
+  // its shielding jammer's problem (a shield coupled to the jammer).
   int vehicle = 0;
+  Eigen::Vector3d exposed = Eigen::Vector3d::Zero();
+  double weight = 0;
   Eigen::Vector3d site = Eigen::Vector3d::Zero();
   double range = 0;
   bool has_jammer = false;
   Eigen::Vector3d jammer = Eigen::Vector3d::Zero();  // its planned position at the stage
+  int jammer_uav = -1;      // the shielding jammer's scenario index (has_jammer)
+  int jammer_vehicle = -1;  // ≥ 0: the shield is at this vehicle's stage position, not at `jammer`
   double cos_aperture = 1;
 };
 
@@ -167,7 +174,8 @@ class FormationProblem final : public solver::NlpProblem {
                Eigen::Ref<Eigen::VectorXd> values) override;
 
   // The objective split per vehicle (tracking + effort + exposure, weighted),
-  // without the linear price terms: the formation's own cost.
+  // without the linear price terms and the exposure of UAVs outside the
+  // problem: the formation's own cost.
   double vehicle_objective(const Eigen::VectorXd& x, int vehicle) const;
 
  private:
@@ -175,6 +183,14 @@ class FormationProblem final : public solver::NlpProblem {
   double stage_energy(double v) const;  // weights.energy's term and its v-derivatives
   double stage_energy_dv(double v) const;
   double stage_energy_dv2(double v) const;
+  // An exposure term's two positions at x (each a variable or data), its
+  // value there, and the ω it is weighted by.
+  Eigen::Vector3d exposed_position(const Eigen::VectorXd& x, const ExposureTerm& term) const;
+  Eigen::Vector3d shield_position(const Eigen::VectorXd& x, const ExposureTerm& term) const;
+  double exposure_value(const Eigen::VectorXd& x, const ExposureTerm& term) const;
+  double exposure_weight(const ExposureTerm& term) const {
+    return term.vehicle >= 0 ? data_.vehicles[term.vehicle].weight : term.weight;
+  }
   double psi0(int vehicle) const { return data_.vehicles[vehicle].state0[3]; }
   // Hessian slot helpers.
   int slot_p(int stage, int vehicle, int a, int b) const;  // a, b in 0..2, any order
@@ -186,6 +202,7 @@ class FormationProblem final : public solver::NlpProblem {
   std::vector<int> ineq_offset_;   // first Jacobian value of each row
   std::vector<int> block_slot_;    // per (stage, vehicle): 11 slots, see build_patterns()
   std::vector<int> pair_slot_;     // per row: first of 9 cross slots (pair rows), else −1
+  std::vector<int> exposure_slot_;  // per exposure term: its 9 cross slots (both positions variable), else −1
 };
 
 }  // namespace formation::model

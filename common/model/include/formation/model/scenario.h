@@ -155,6 +155,15 @@ struct GeodeticOrigin {
   double altitude_m = 0;     // of z = 0 above the WGS 84 ellipsoid
 };
 
+// How a missile jammer's shield enters the problem (docs/model.md, g3;
+// docs/distributed.md, "Jamming and shielding"). kFrozen: the jammer's
+// position is data, taken from the step's shifted plans, in the joint
+// problem and in every round. kCoupled: it is the jammer's own variable, so
+// a beneficiary's exposure couples it to the jammer as a cost term; the
+// agents coordinate it by block Jacobi (each side the term with the other's
+// round r − 1 plan).
+enum class ShieldModel { kFrozen, kCoupled };
+
 struct Scenario {
   std::string name;
   std::string source;  // file it was read from
@@ -170,6 +179,7 @@ struct Scenario {
   std::vector<Fault> faults;
   LinkLoss links;
   std::optional<GeodeticOrigin> origin;
+  ShieldModel shield = ShieldModel::kFrozen;  // the file's model.shield
 
   int uav_index(int id) const;                   // −1 when unknown
   int threat_index(const std::string& id) const;  // −1 when unknown

@@ -166,6 +166,15 @@ class LocalPlanner {
   // The guard rows of neighbour `u` (scenario index) whose data is missing:
   // safe against whatever it can reach (coupling.h, guard_stage).
   void add_guard_rows(int u, model::FormationProblemData& data) const;
+  // A shield coupled to its jammer (Scenario::shield): a beneficiary's
+  // exposure terms take the jammer's round r − 1 plan, and a missile
+  // jammer's problem gets the exposure of the UAVs it shields at their
+  // round r − 1 plans (docs/distributed.md, "Jamming and shielding").
+  bool shield_coupled() const {
+    return s_.shield == model::ShieldModel::kCoupled && settings_.policy != model::Policy::kNaive &&
+           settings_.policy != model::Policy::kNoJamming;
+  }
+  void couple_shield(model::FormationProblemData& data) const;
   PriceMessage make_price_message(int round) const;
   void decide_delivery(const std::map<int, StateMessage>& states, const mission::Radio& radio);
   // The pair's share σ_lo for this round, from lo's and hi's round r − 1
