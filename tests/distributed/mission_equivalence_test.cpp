@@ -87,6 +87,18 @@ TEST(DistributedMission, DdsRunMatchesTheInProcessSwarmWithRoundsThatStopOnAResi
   EXPECT_EQ(d["rounds_per_step"]["agent_steps"], 6 * 20);
 }
 
+// A shield coupled to its jammer (model.shield: coupled): every UAV's
+// rounds also go to the missile jammers, which read them into their cost;
+// under loss both transports still read and write the same bytes.
+TEST(DistributedMission, DdsRunMatchesTheInProcessSwarmWithTheShieldCoupled) {
+  const fs::path file = scenario("paper-shield", 20, [](std::string t) {
+    return std::regex_replace(t, std::regex("faults: \\[\\]"),
+                              "faults: []\nlinks: {loss: 0.3, seed: 7}\nmodel: {shield: coupled}\n");
+  });
+  ASSERT_NE(file_text(file).find("shield: coupled"), std::string::npos);
+  expect_dds_run_matches_swarm(file, "--max-rounds 10");
+}
+
 TEST(DistributedMission, DdsRunMatchesTheInProcessSwarmWithTwelveUavs) {
   const fs::path generated = kWork / "generated-12.yaml";
   ASSERT_EQ(shell(std::string(FORMATION_BUILD_DIR) + "/tools/formation_scenario --uavs 12 --duration 10 --out " +

@@ -114,6 +114,10 @@ INSTANTIATE_TEST_SUITE_P(
                 "links\\.pairs\\[0\\]\\.uavs: unknown UAV id 7"},
         BadCase{"links_pair_self", "threats:\n", "links: {pairs: [{uavs: [1, 1], loss: 0.2}]}\nthreats:\n",
                 "links\\.pairs\\[0\\]\\.uavs: a link needs two different UAVs"},
+        BadCase{"unknown_shield", "threats:\n", "model: {shield: sometimes}\nthreats:\n",
+                "model\\.shield: unknown value 'sometimes' \\(frozen, coupled\\)"},
+        BadCase{"shield_not_a_string", "threats:\n", "model: {shield: [coupled]}\nthreats:\n",
+                "model\\.shield: expected a string"},
         // A key the schema does not have, at any depth: refused with its path
         // and the nearest known key (a typo must never fly on a default).
         BadCase{"typo_nested_limit", "yaw_rate_max_deg: 2}", "yaw_rate_max_deg: 2, climb_rate_mx: 10}",

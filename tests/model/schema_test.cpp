@@ -43,6 +43,7 @@ faults:
   - {at: 2, kind: set_loss, uavs: [1, 2], loss: 0.1}
 links: {loss: 0.05, seed: 3, pairs: [{uavs: [1, 3], loss: 0.2}]}
 origin: {latitude_deg: 47.3977, longitude_deg: 8.5456, altitude_m: 488}
+model: {shield: coupled}
 )";
 
 std::vector<std::string> documented_keys() {

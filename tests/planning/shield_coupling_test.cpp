@@ -26,7 +26,7 @@ namespace {
 
 // The beneficiary's (UAV 1's) optimal cost with every stage of its shield
 // moved by `offset` from the jammer's plan.
-double beneficiary_cost(const model::Scenario& s, const model::WorldSnapshot& w, const Eigen::Vector3d& offset,
+double beneficiary_cost(const model::WorldSnapshot& w, const Eigen::Vector3d& offset,
                         model::Plan* solution = nullptr) {
   model::FormationProblemData data = model::build_local(w, 0, {1, 2}, model::Policy::kFormation);
   for (auto& term : data.exposure)
@@ -49,7 +49,7 @@ TEST(ShieldCoupling, TheJammersTermIsTheSensitivityOfItsBeneficiarysOptimalCost)
   const int jammer = 2, beneficiary = 0;
   ASSERT_EQ(shielding_jammer(s, s.threats[1], w.states), jammer);
   model::Plan optimum;
-  beneficiary_cost(s, w, Eigen::Vector3d::Zero(), &optimum);
+  beneficiary_cost(w, Eigen::Vector3d::Zero(), &optimum);
 
   // The jammer's problem with the beneficiary's exposure at its optimum;
   // its gradient in the jammer's positions, less that of the same problem
@@ -70,13 +70,14 @@ TEST(ShieldCoupling, TheJammersTermIsTheSensitivityOfItsBeneficiarysOptimalCost)
   ASSERT_TRUE(p_with.gradient(x, g_with));
 
   const double h = 0.5;  // [m]
-  for (const Eigen::Vector3d& d : {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ()}) {
+  for (int axis = 0; axis < 3; ++axis) {
+    const Eigen::Vector3d d = Eigen::Vector3d::Unit(axis);
     double price = 0;  // the jammer's term's derivative along d, every stage moved alike
     for (int k = 0; k < s.time.horizon; ++k)
       price += (g_with - g_own).segment<3>(p_with.var(k, 0) + model::FormationProblem::kPx).dot(d);
-    const double fd = (beneficiary_cost(s, w, h * d) - beneficiary_cost(s, w, -h * d)) / (2 * h);
+    const double fd = (beneficiary_cost(w, h * d) - beneficiary_cost(w, -h * d)) / (2 * h);
     EXPECT_NEAR(price, fd, 1e-3 * std::abs(fd) + 1e-9) << "direction " << d.transpose();
-    if (d.y() == 1) EXPECT_GT(std::abs(fd), 1e-6) << "the shield must matter to the beneficiary here";
+    EXPECT_GT(std::abs(fd), 1e-4) << "the shield must matter to the beneficiary here";
   }
 }
 
@@ -114,8 +115,9 @@ TEST(ShieldCoupling, AMissileJammerHearsFromEveryUavThatHearsItAlsoUnderLoss) {
       previous = now;
       for (const auto& p : planners) {
         const bool missile_jammer = s.uavs[p->index()].role == model::Role::kMissileJammer;
-        for (const auto& [id, distance] : p->heard())
-          if (missile_jammer) EXPECT_TRUE(p->awaited().count(id)) << p->id() << " does not read " << id;
+        if (missile_jammer) {
+          for (const auto& [id, distance] : p->heard()) EXPECT_TRUE(p->awaited().count(id)) << p->id() << " does not read " << id;
+        }
         for (int j : p->awaited()) {
           const auto& r = planners[s.uav_index(j)]->recipients();
           EXPECT_TRUE(std::find(r.begin(), r.end(), p->id()) != r.end())
