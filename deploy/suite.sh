@@ -7,15 +7,17 @@
 # Prints one markdown table: cost.total and energy gaps to the reference,
 # P_r, P_m, separation, connectivity, rounds per step and wall time, all
 # from the runs' results.json (recomputable from their trajectory.csv).
-# Usage: deploy/suite.sh OUTDIR [--max-rounds M] [--only NAME]
+# --shield coupled flies every mission with `model: {shield: coupled}` (a
+# missile jammer's shield as its own variable: docs/distributed.md).
+# Usage: deploy/suite.sh OUTDIR [--max-rounds M] [--only NAME] [--shield frozen|coupled]
 set -euo pipefail
 # --help: this header, and nothing else is done.
 case "${1:-}" in -h|--help) sed -n '2,/^set -/{/^#/s/^# \{0,1\}//p}' "$0"; exit 0 ;; esac
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bin="${FORMATION_BIN_DIR:-$root/build}"
-[ $# -ge 1 ] || { echo "usage: $0 OUTDIR [--max-rounds M] [--only NAME]" >&2; exit 2; }
+[ $# -ge 1 ] || { echo "usage: $0 OUTDIR [--max-rounds M] [--only NAME] [--shield frozen|coupled]" >&2; exit 2; }
 out="$1"; shift
-max_rounds=10; only=""
+max_rounds=10; only=""; shield=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --max-rounds)
@@ -23,6 +25,10 @@ while [ $# -gt 0 ]; do
         { echo "error: --max-rounds needs an integer in [1, 50]" >&2; exit 2; }
       max_rounds="$2"; shift 2 ;;
     --only) [ $# -ge 2 ] || { echo "error: --only needs a mission name" >&2; exit 2; }; only="$2"; shift 2 ;;
+    --shield)
+      [[ $# -ge 2 && ( "$2" == frozen || "$2" == coupled ) ]] ||
+        { echo "error: --shield needs frozen or coupled" >&2; exit 2; }
+      shield="$2"; shift 2 ;;
     *) echo "error: unknown option $1" >&2; exit 2 ;;
   esac
 done
@@ -40,6 +46,12 @@ names=()
 for s in "${scenarios[@]}"; do
   name="$(basename "$s" .yaml)"
   [ -z "$only" ] || [ "$only" = "$name" ] || continue
+  if [ -n "$shield" ]; then
+    grep -q '^model:' "$s" && { echo "error: $s has a model: section already; --shield would override it" >&2; exit 2; }
+    variant="$out/scenarios/$name-shield-$shield.yaml"
+    { cat "$s"; printf '\nmodel: {shield: %s}\n' "$shield"; } > "$variant"
+    s="$variant"
+  fi
   names+=("$name")
   echo "suite: $name" >&2
   flown "$bin/tools/formation_reference" --scenario "$s" --policy formation --out "$out/$name/reference"
