@@ -518,9 +518,9 @@ void LocalPlanner::couple_shield(model::FormationProblemData& data) const {
   // As a jammer: the exposure of every UAV it reads, at its round r − 1 plan.
   for (int u : neighbours_) {
     if (!awaited_.count(s_.uavs[u].id)) continue;
-    for (model::ExposureTerm& term :
-         beneficiary_terms(s_, self_, u, step_plans_[u], plans_[u], states_, step_ * s_.time.dt))
-      data.exposure.push_back(term);
+    const std::vector<model::ExposureTerm> terms =
+        beneficiary_terms(s_, self_, u, step_plans_[u], plans_[u], states_, step_ * s_.time.dt);
+    data.exposure.insert(data.exposure.end(), terms.begin(), terms.end());
   }
 }
 
