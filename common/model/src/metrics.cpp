@@ -52,6 +52,7 @@ nlohmann::json per_uav_json(const PerUav& p) {
 nlohmann::json MissionResults::to_json() const {
   return {{"scenario", scenario},
           {"policy", policy},
+          {"shield", shield},
           {"steps", steps},
           {"sim_time_s", sim_time_s},
           {"wall_s", wall_s},
@@ -175,6 +176,7 @@ MissionResults compute_results(const ScenarioTimeline& timeline, const std::vect
   MissionResults res;
   res.scenario = s0.name;
   res.policy = policy;
+  res.shield = s0.shield == ShieldModel::kCoupled ? "coupled" : "frozen";
   res.wall_s = wall_s;
   res.solver = solver;
   res.rounds_per_step = rounds_per_step(rows);

@@ -42,6 +42,7 @@ struct PerUav {
 struct MissionResults {
   std::string scenario;
   std::string policy;
+  std::string shield = "frozen";  // the scenario's model.shield: which joint problem was flown
   int steps = 0;
   double sim_time_s = 0;
   double wall_s = 0;
