@@ -37,7 +37,9 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
 # of its 33 under ASan). The browser tests (web_*) check pages, not memory:
 # the dashboard's server code runs under ASan in its unit tests. Of the DDS
 # runs checked byte for byte against the in-process swarm, the paper
-# mission's stays (the other three took 145 s here); the install test checks
+# mission's stays (the other four took 216 s here; the coupled shield's
+# planner code runs under ASan in ShieldCoupling.* and
+# ModelDerivatives.CoupledShield...); the install test checks
 # files, not memory. Of the DDS Security tests, the two that fly whole
 # missions (the same trajectory with security on; outsiders during a
 # mission) run in the Release pass; the keystore checks and the permission
@@ -82,4 +84,4 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
 # share a process run under ASan in AgentsThatShareProcessesFlyWhatTheSwarmFlies).
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:new_delete_type_mismatch=0 \
   ctest --test-dir "$root/build-asan" --output-on-failure -j "$slots" -L integration \
-    -E 'WithinTwoPercentOfTheCentralizedReference|ShortRadioWithinTwoPercentOfTheReference|TwoLockstepRunsGiveIdenticalResults|^web_|DdsRunMatchesTheInProcessSwarm(ThroughTheFallbacks|WithTwelveUavs|UnderLossAndAKill)|^install_from_prefix$|Security.TheMissionFliesTheSameWithSecurityOn|Security.ParticipantsWithoutAnIdentityOfTheCaGetAndInjectNothing|TwoMissionsOnOneHostBothComplete|AForeignWriterDoesNotKeepADeadUavAlive|CompletesSafelyAndConnected|ThreatsAddedAndRemovedAllMissionLongNeverFillTheMap|AFullDiskNamesTheFileKeepsTheVerdictAndLeavesNoPartialFile|OfTwoLaunchesOnOneDomainTheFirstFliesAndTheSecondYields|AnotherMissionOnTheDomainIsRefusedAndNeverMixed|AKilledStationLeavesEveryStepItLoggedOnDisk|ALargeFormationIsToldBeforeTheWaitWhyItTakesLong|AnInjectedThreatIsAvoided|AUavBeyondCommRangeIsNeverUsed|ACutLinkIsNotUsedUntilRestored|^ros2_names_on_the_wire$|^mcap_recording$|^mcap_live_recording$|^foxglove_bridge_live$|EightAgentsAProcessFlyEveryRoundOnTime'
+    -E 'WithinTwoPercentOfTheCentralizedReference|ShortRadioWithinTwoPercentOfTheReference|TwoLockstepRunsGiveIdenticalResults|^web_|DdsRunMatchesTheInProcessSwarm(ThroughTheFallbacks|WithTwelveUavs|UnderLossAndAKill|WithTheShieldCoupled)|^install_from_prefix$|Security.TheMissionFliesTheSameWithSecurityOn|Security.ParticipantsWithoutAnIdentityOfTheCaGetAndInjectNothing|TwoMissionsOnOneHostBothComplete|AForeignWriterDoesNotKeepADeadUavAlive|CompletesSafelyAndConnected|ThreatsAddedAndRemovedAllMissionLongNeverFillTheMap|AFullDiskNamesTheFileKeepsTheVerdictAndLeavesNoPartialFile|OfTwoLaunchesOnOneDomainTheFirstFliesAndTheSecondYields|AnotherMissionOnTheDomainIsRefusedAndNeverMixed|AKilledStationLeavesEveryStepItLoggedOnDisk|ALargeFormationIsToldBeforeTheWaitWhyItTakesLong|AnInjectedThreatIsAvoided|AUavBeyondCommRangeIsNeverUsed|ACutLinkIsNotUsedUntilRestored|^ros2_names_on_the_wire$|^mcap_recording$|^mcap_live_recording$|^foxglove_bridge_live$|EightAgentsAProcessFlyEveryRoundOnTime'
