@@ -15,6 +15,7 @@
 #include "formation/model/scenario_generator.h"
 #include "formation/planning/local_planner.h"
 #include "formation/mission/radio.h"
+#include "planner_formation.h"
 
 namespace {
 
@@ -24,43 +25,7 @@ using planning::LocalPlanner;
 using mission::Radio;
 using planning::StateMessage;
 
-struct Formation {
-  model::Scenario s;
-  std::vector<std::unique_ptr<LocalPlanner>> planners;
-  explicit Formation(int n, double spacing) {
-    model::GeneratorOptions g;
-    g.uavs = n;
-    g.spacing = spacing;
-    s = model::parse_scenario(model::generate_scenario_yaml(g), "generated");
-    planning::PlannerSettings settings;
-    settings.solver = planning::solver_settings_for(s);
-    for (const auto& uav : s.uavs) planners.push_back(std::make_unique<LocalPlanner>(s, uav.id, settings));
-  }
-  // Round 0 of `step` and begin_step, with the radio losing round-0 states
-  // as the swarm and the agents lose them (a lost state: the receiver keeps
-  // the one of `step` − 1, here the round-0 state of the step before).
-  void open(int step, const Radio& radio, std::map<int, StateMessage>& previous) {
-    std::map<int, StateMessage> now;
-    for (auto& p : planners) now[p->id()] = p->open_step(step).state;
-    for (auto& p : planners) {
-      std::map<int, StateMessage> heard;
-      for (const auto& [id, st] : now) {
-        if (id == p->id()) continue;
-        if (!radio.drops(p->id(), id, Channel::kState, step, 0)) heard[id] = st;
-        else if (previous.count(id)) heard[id] = previous.at(id);
-      }
-      p->begin_step(heard, radio);
-    }
-    previous = now;
-  }
-  // Step 0 over a radio that loses nothing.
-  void open_first_step() {
-    const Radio radio(s.safety.comm_range);
-    std::map<int, StateMessage> previous;
-    open(0, radio, previous);
-  }
-  const LocalPlanner& of(int id) const { return *planners[s.uav_index(id)]; }
-};
+using Formation = test::PlannerFormation;
 
 bool sends(const LocalPlanner& from, int to) {
   const auto& r = from.recipients();

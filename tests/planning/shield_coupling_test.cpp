@@ -15,11 +15,11 @@
 #include "formation/model/formation_problem.h"
 #include "formation/model/problem_builder.h"
 #include "formation/model/scenario_file.h"
-#include "formation/model/scenario_generator.h"
 #include "formation/planning/local_planner.h"
 #include "formation/planning/shield_coupling.h"
 #include "formation/solver/interior_point_solver.h"
 #include "near_threats_scenario.h"
+#include "planner_formation.h"
 
 namespace formation::planning {
 namespace {
@@ -85,15 +85,8 @@ TEST(ShieldCoupling, TheJammersTermIsTheSensitivityOfItsBeneficiarysOptimalCost)
 // missile jammer waits for every UAV it hears: whoever a UAV waits for
 // still sends to it, also when round-0 states are lost.
 TEST(ShieldCoupling, AMissileJammerHearsFromEveryUavThatHearsItAlsoUnderLoss) {
-  model::GeneratorOptions g;
-  g.uavs = 12;
-  g.spacing = 400;
-  model::Scenario s = model::parse_scenario(model::generate_scenario_yaml(g), "generated");
-  s.shield = model::ShieldModel::kCoupled;
-  PlannerSettings settings;
-  settings.solver = solver_settings_for(s);
-  std::vector<std::unique_ptr<LocalPlanner>> planners;
-  for (const auto& uav : s.uavs) planners.push_back(std::make_unique<LocalPlanner>(s, uav.id, settings));
+  test::PlannerFormation f(12, 400, model::ShieldModel::kCoupled);
+  const model::Scenario& s = f.s;
   int missile_jammers = 0;
   for (const auto& uav : s.uavs) missile_jammers += uav.role == model::Role::kMissileJammer;
   ASSERT_GT(missile_jammers, 0);
@@ -101,25 +94,14 @@ TEST(ShieldCoupling, AMissileJammerHearsFromEveryUavThatHearsItAlsoUnderLoss) {
     const mission::Radio radio(s.safety.comm_range, loss, 11);
     std::map<int, StateMessage> previous;
     for (int step = 0; step < 4; ++step) {
-      std::map<int, StateMessage> now;
-      for (auto& p : planners) now[p->id()] = p->open_step(step).state;
-      for (auto& p : planners) {
-        std::map<int, StateMessage> heard;
-        for (const auto& [id, st] : now) {
-          if (id == p->id()) continue;
-          if (!radio.drops(p->id(), id, mission::Channel::kState, step, 0)) heard[id] = st;
-          else if (previous.count(id)) heard[id] = previous.at(id);
-        }
-        p->begin_step(heard, radio);
-      }
-      previous = now;
-      for (const auto& p : planners) {
+      f.open(step, radio, previous);
+      for (const auto& p : f.planners) {
         const bool missile_jammer = s.uavs[p->index()].role == model::Role::kMissileJammer;
         if (missile_jammer) {
           for (const auto& [id, distance] : p->heard()) EXPECT_TRUE(p->awaited().count(id)) << p->id() << " does not read " << id;
         }
         for (int j : p->awaited()) {
-          const auto& r = planners[s.uav_index(j)]->recipients();
+          const auto& r = f.of(j).recipients();
           EXPECT_TRUE(std::find(r.begin(), r.end(), p->id()) != r.end())
               << "loss " << loss << " step " << step << ": " << p->id() << " waits for " << j << ", which does not send";
         }

@@ -185,39 +185,29 @@ void FormationProblem::build_patterns() {
         hess_.add(o + kV, var(k - 1, i) + kPsi);
       }
     }
-  std::map<std::tuple<int, int, int>, int> pair_blocks;
+  // The 3 × 3 cross block between two vehicles' positions at a stage, stored
+  // once as (row of the larger index, column of the smaller): its first slot.
+  std::map<std::tuple<int, int, int>, int> cross_blocks;
+  const auto cross_block = [&](int stage, int i, int j) {
+    const int a = std::min(i, j), b = std::max(i, j);
+    const auto [it, added] = cross_blocks.try_emplace(std::make_tuple(stage, a, b), hess_.nonzeros());
+    if (added)
+      for (int rr = 0; rr < 3; ++rr)
+        for (int cc = 0; cc < 3; ++cc) hess_.add(var(stage, b) + kPx + rr, var(stage, a) + kPx + cc);
+    return it->second;
+  };
   pair_slot_.assign(data_.rows.size(), -1);
   for (size_t r = 0; r < data_.rows.size(); ++r) {
     const InequalityRow& row = data_.rows[r];
-    if (!is_pair(row.kind)) continue;
-    const int a = std::min(row.vehicle, row.other), b = std::max(row.vehicle, row.other);
-    const auto key = std::make_tuple(row.stage, a, b);
-    auto it = pair_blocks.find(key);
-    if (it == pair_blocks.end()) {
-      const int first = hess_.nonzeros();
-      for (int rr = 0; rr < 3; ++rr)
-        for (int cc = 0; cc < 3; ++cc)
-          hess_.add(var(row.stage, b) + kPx + rr, var(row.stage, a) + kPx + cc);
-      it = pair_blocks.emplace(key, first).first;
-    }
-    pair_slot_[r] = it->second;
+    if (is_pair(row.kind)) pair_slot_[r] = cross_block(row.stage, row.vehicle, row.other);
   }
   // A shield coupled to the jammer's variable: the exposure's cross block
   // between the exposed UAV's and the jammer's positions at the stage.
   exposure_slot_.assign(data_.exposure.size(), -1);
   for (size_t t = 0; t < data_.exposure.size(); ++t) {
     const ExposureTerm& term = data_.exposure[t];
-    if (term.vehicle < 0 || term.jammer_vehicle < 0) continue;
-    const int a = std::min(term.vehicle, term.jammer_vehicle), b = std::max(term.vehicle, term.jammer_vehicle);
-    const auto key = std::make_tuple(term.stage, a, b);
-    auto it = pair_blocks.find(key);
-    if (it == pair_blocks.end()) {
-      const int first = hess_.nonzeros();
-      for (int rr = 0; rr < 3; ++rr)
-        for (int cc = 0; cc < 3; ++cc) hess_.add(var(term.stage, b) + kPx + rr, var(term.stage, a) + kPx + cc);
-      it = pair_blocks.emplace(key, first).first;
-    }
-    exposure_slot_[t] = it->second;
+    if (term.vehicle >= 0 && term.jammer_vehicle >= 0)
+      exposure_slot_[t] = cross_block(term.stage, term.vehicle, term.jammer_vehicle);
   }
 }
 
