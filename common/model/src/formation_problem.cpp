@@ -217,6 +217,14 @@ namespace {
 bool frozen(const ExposureTerm& term) { return term.vehicle >= 0 && term.jammer_vehicle < 0; }
 }  // namespace
 
+ExposureTerm site_exposure_term(const Threat& site) {
+  ExposureTerm term;
+  term.site = site.position;
+  term.range = site.range;
+  term.cos_aperture = std::cos(site.aperture_deg * M_PI / 180.0);
+  return term;
+}
+
 Eigen::Vector3d FormationProblem::exposed_position(const Eigen::VectorXd& x, const ExposureTerm& term) const {
   return term.vehicle >= 0 ? position(x, term.stage, term.vehicle) : term.exposed;
 }

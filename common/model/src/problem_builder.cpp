@@ -112,13 +112,10 @@ void add_own_rows(FormationProblemData& data, const WorldSnapshot& w, int vehicl
         if (!threat.active_at(tk)) continue;
         const Eigen::Vector3d prev = planned_position(w.plans[u], k, w.states[u], dt);
         if ((prev - threat.position).norm() > threat.range + 1000.0) continue;
-        ExposureTerm term;
+        ExposureTerm term = site_exposure_term(threat);
         term.stage = k;
         term.vehicle = vehicle;
         term.weight = uav.weight;
-        term.site = threat.position;
-        term.range = threat.range;
-        term.cos_aperture = std::cos(threat.aperture_deg * M_PI / 180.0);
         if (shield >= 0) {
           term.has_jammer = true;
           term.jammer_uav = shield;

@@ -64,10 +64,7 @@ double exposure_sum(const Scenario& s, int u, const Eigen::Vector3d& p, double t
     if (threat.kind != ThreatKind::kMissile || !threat.active_at(t)) continue;
     if (uav.role == Role::kMissileJammer && works_against(uav, threat.id)) continue;
     if ((p - threat.position).norm() > threat.range + 1000.0) continue;
-    ExposureTerm term;
-    term.site = threat.position;
-    term.range = threat.range;
-    term.cos_aperture = std::cos(threat.aperture_deg * M_PI / 180.0);
+    ExposureTerm term = site_exposure_term(threat);
     // The first live jammer of this site in the scenario's order.
     for (const UavSpec& candidate : s.uavs) {
       if (candidate.role != Role::kMissileJammer || !works_against(candidate, threat.id)) continue;

@@ -1,7 +1,5 @@
 #include "formation/planning/shield_coupling.h"
 
-#include <cmath>
-
 #include "formation/model/threat_geometry.h"
 
 namespace formation::planning {
@@ -39,14 +37,11 @@ std::vector<model::ExposureTerm> beneficiary_terms(const model::Scenario& s, int
       // The beneficiary's own builder keeps a term within range + 1 km.
       const Eigen::Vector3d prev = model::planned_position(step_plan, k, states[u], dt);
       if ((prev - site.position).norm() > site.range + 1000.0) continue;
-      model::ExposureTerm term;
+      model::ExposureTerm term = model::site_exposure_term(site);
       term.stage = k;
       term.vehicle = -1;
       term.exposed = model::planned_position(plan, k, states[u], dt);
       term.weight = s.uavs[u].weight;
-      term.site = site.position;
-      term.range = site.range;
-      term.cos_aperture = std::cos(site.aperture_deg * M_PI / 180.0);
       term.has_jammer = true;
       term.jammer_uav = jammer;
       term.jammer_vehicle = 0;

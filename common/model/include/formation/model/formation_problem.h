@@ -110,6 +110,10 @@ struct ExposureTerm {
   double cos_aperture = 1;
 };
 
+// A missile site's exposure term, its geometry filled in (site, range,
+// aperture); stage, UAV and shield are the caller's.
+ExposureTerm site_exposure_term(const Threat& site);
+
 // A linear cost gradient·p on vehicle i's position at stage k: a
 // neighbour's price on a coupling, priced into a local problem
 // (common/planning/coupling.h). Already in cost units: not weighted by ω_i.
