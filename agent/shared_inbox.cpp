@@ -13,9 +13,9 @@ void SharedInbox::open() {
   // Every UAV's samples, a hosted agent's own among them for the others it
   // shares the process with (its own samples are never handed back to it).
   // The reader takes each only from a writer that speaks for its UAV.
-  states_ = node_.reader(dds::state_topic(), [this](const msg::UavState& m) { deliver_state(m); },
+  states_ = node_.reader(dds::peer_state_topic(), [this](const msg::UavState& m) { deliver_state(m); },
                          dds::addressed_to(hosted_));
-  rounds_ = node_.reader(dds::round_topic(), [this](const msg::RoundData& m) { deliver_round(m); },
+  rounds_ = node_.reader(dds::peer_round_topic(), [this](const msg::RoundData& m) { deliver_round(m); },
                          dds::addressed_to(hosted_));
 }
 

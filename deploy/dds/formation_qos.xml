@@ -84,6 +84,30 @@
       </qos>
     </data_reader>
 
+    <!-- The agents' readers of the same streams: no liveliness lease and no
+         deadline. Under a finite lease Fast DDS 2.9.1 re-asserts every
+         automatic writer's liveliness on each sample a reader takes and
+         re-arms the liveliness timer, and a deadline re-arms its own: two
+         to four wake-ups of the event thread per sample, which on two cores
+         cost the six-agent lockstep mission about 6 % of its wall time. An
+         agent judges a neighbour silent from its samples (agent/dds_exchange.h);
+         the ground station's reader keeps both (it follows each agent's
+         liveliness and counts deadline misses). -->
+    <data_reader profile_name="peer_stream_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>65536</max_samples>
+          <max_instances>1024</max_instances>
+          <max_samples_per_instance>64</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+
     <!-- Threats and commands: a late joiner gets the threat map and the
          commands so far (transient local). -->
     <data_writer profile_name="latched_writer">

@@ -47,7 +47,8 @@ void check_qos_profiles(const std::string& path) {
   const std::string xml = text.str();
   const std::string hint = " (this project's profiles: share/uav_formation/dds/formation_qos.xml; a "
                            "FASTRTPS_DEFAULT_PROFILES_FILE set for another project lacks them)";
-  for (const char* name : {"formation_participant", "stream_writer", "stream_reader", "latched_writer", "latched_reader"})
+  for (const char* name : {"formation_participant", "stream_writer", "stream_reader", "peer_stream_reader", "latched_writer",
+                           "latched_reader"})
     if (!std::regex_search(xml, std::regex(std::string("profile_name\\s*=\\s*\"") + name + "\"")))
       throw std::runtime_error(path + ": no QoS profile '" + name + "'" + hint);
 }

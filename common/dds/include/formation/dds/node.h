@@ -91,6 +91,12 @@ inline StateTopic state_topic(int owner = -1) { return {"uav/state", "stream_wri
 // for (neighbour-only delivery, docs/distributed.md), each reader filtered
 // at the writer to what names its UAV (addressed_to). round_topic(k): UAV k's writer.
 inline RoundTopic round_topic(int owner = -1) { return {"uav/round", "stream_writer", "stream_reader", true, owner}; }
+// The agents' readers of the two streams (profile peer_stream_reader): the
+// same topics, read without a liveliness lease or a deadline, which an agent
+// does not use and which cost the event thread wake-ups on every sample
+// (deploy/dds/formation_qos.xml).
+inline StateTopic peer_state_topic() { return {"uav/state", "stream_writer", "peer_stream_reader", true}; }
+inline RoundTopic peer_round_topic() { return {"uav/round", "stream_writer", "peer_stream_reader", true}; }
 inline ThreatTopic threat_topic() { return {"formation/threats", "latched_writer", "latched_reader"}; }
 inline CommandTopic command_topic() { return {"formation/commands", "latched_writer", "latched_reader"}; }
 // The ground station's last logged state of every UAV (keyed by id, kept
