@@ -1,7 +1,8 @@
 #pragma once
 // The agent's transport (planning/exchange.h) over Fast DDS: its state and
 // its rounds (plan and prices) on the UAVs' streams, written for this UAV,
-// each sample filtered at the writer to the UAVs it names; what arrives
+// each sample taken only by the UAVs it names (the readers' recipients filter,
+// applied on arrival: docs/distributed.md, "Who sends to whom"); what arrives
 // (SharedInbox) is checked by its one contract (dds/conversions.h), decoded
 // once and kept in the mailbox. A wait ends when every awaited UAV has sent or at the round's
 // deadline; a UAV that made a wait expire, or is silent, is late and is not

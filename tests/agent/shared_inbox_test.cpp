@@ -2,7 +2,7 @@
 // uav_agent --ids), on the real transport: a sample reaches the mailbox of
 // every hosted agent it names and of no other, never the sender's own,
 // with only the receiver's couplings' prices; a participant that hosts no
-// named agent is not sent it (the writer-side filter takes a list of ids);
+// named agent does not take it (the recipients filter takes a list of ids);
 // a sample is taken only from a writer that speaks for the UAV it names.
 #include "shared_inbox.h"
 

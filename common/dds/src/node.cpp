@@ -250,9 +250,10 @@ namespace {
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wnon-virtual-dtor"
 // The recipients filter (addressed_to): takes a state or round that names the reader's
-// UAV, or "*". Fast DDS runs it at the writer for each matched reader that
-// announced it (the writer's participant has the same factory), so a state
-// not for a reader is not sent to it. A sample that does not deserialize
+// UAV, or "*". Fast DDS 2.9.1 runs it on arrival, before the sample is
+// taken (a writer would run it for the readers that announced it only with
+// an infinite liveliness lease, and not for readers it reaches by data
+// sharing: docs/distributed.md, "Who sends to whom"). A sample that does not deserialize
 // passes: the reader's own checks refuse it and count it.
 // A round (RoundData) carries its recipients right after its mission and
 // key: only that prefix is read, not the plan and the prices.
@@ -411,7 +412,9 @@ Node::Node(const std::string& name, const std::string& qos_file, int domain, Mis
     throw DdsError("cannot create the DDS participant on domain " + std::to_string(domain) +
                    (security ? " with DDS Security (Fast DDS refused the credentials " + security->certificate + ")"
                              : std::string()));
-  // Every process has the filters, so a writer filters for its readers.
+  // Every process has the filter class its readers announce (a writer would
+  // evaluate it for them if its liveliness lease were infinite; the streams'
+  // is not, so the readers do, on arrival).
   if (participant_->register_content_filter_factory(kRecipientsFilter, &g_recipients_filter) !=
       ReturnCode_t::RETCODE_OK)
     throw DdsError("cannot register the content filter " + std::string(kRecipientsFilter));

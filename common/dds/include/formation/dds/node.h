@@ -84,12 +84,12 @@ using CommandTopic = TopicSpec<msg::Command, msg::CommandPubSubType>;
 using ConnectivityTopic = TopicSpec<msg::ConnectivityReport, msg::ConnectivityReportPubSubType>;
 
 // Every UAV's state, each sample naming its recipients (the station reads
-// them all; a UAV's readers are filtered at the writer to what names it).
+// them all; a UAV's readers take only what names it).
 // state_topic(k): UAV k's writer of it.
 inline StateTopic state_topic(int owner = -1) { return {"uav/state", "stream_writer", "stream_reader", true, owner}; }
 // Every UAV's plan and prices of a round, one sample for all the UAVs it is
 // for (neighbour-only delivery, docs/distributed.md), each reader filtered
-// at the writer to what names its UAV (addressed_to). round_topic(k): UAV k's writer.
+// to what names its UAV (addressed_to). round_topic(k): UAV k's writer.
 inline RoundTopic round_topic(int owner = -1) { return {"uav/round", "stream_writer", "stream_reader", true, owner}; }
 // The agents' readers of the two streams (profile peer_stream_reader): the
 // same topics, read without a liveliness lease or a deadline, which an agent
@@ -359,8 +359,11 @@ std::set<ParticipantKey> writers_of_both(const Reader<A>& a, const Reader<B>& b,
 }
 
 // A reader's content filter: a filter class registered by every Node and its
-// expression. Fast DDS evaluates it at the writer, so a
-// sample the reader would not take is not sent to it. (Fast DDS's own SQL
+// expression. Fast DDS 2.9.1 evaluates it on arrival: data sharing hands
+// every reader on the host the sample, and a writer with a finite liveliness
+// lease (the streams') filters nothing (docs/distributed.md, "Who sends to
+// whom"). A sample the reader would not take is dropped before it is
+// decoded. (Fast DDS's own SQL
 // filters need the types' TypeObject code, which Debian's fastddsgen 2.9.1
 // generates but its fastcdr headers do not compile against.)
 inline constexpr const char* kRecipientsFilter = "FORMATION_RECIPIENTS";
