@@ -180,13 +180,23 @@ KktSystem::FactorOutcome KktSystem::factorize(const SolverSettings& settings,
 }
 
 void KktSystem::multiply_unregularized(const Eigen::VectorXd& v, Eigen::VectorXd& out) const {
+  // The lower triangle alone (rows from the diagonal down, each column's rows
+  // ascending): entry (r, c) adds A_rc v_c to out[r] and, below the diagonal,
+  // A_rc v_r to out[c]. out[i] then sums A_ic v_c over c in ascending order,
+  // as a pass over both triangles would: the same sum, bit for bit, from half
+  // the entries read.
   const std::vector<double>& values = factorized();
   out.setZero(dim_);
   for (int c = 0; c < dim_; ++c) {
     const double vc = v[c];
-    for (int p = col_starts_[c]; p < col_starts_[c + 1]; ++p) {
-      out[row_indices_[p]] += values[p] * vc;
+    const int diagonal = diag_[static_cast<size_t>(c)];
+    double oc = out[c] + values[static_cast<size_t>(diagonal)] * vc;
+    for (int p = diagonal + 1; p < col_starts_[c + 1]; ++p) {
+      const int r = row_indices_[p];
+      out[r] += values[p] * vc;
+      oc += values[p] * v[r];
     }
+    out[c] = oc;
   }
   out -= removed_regularization_.cwiseProduct(v);
 }

@@ -16,8 +16,8 @@ string<=32 role
 bool alive
 LinkEntry[<=256] links
 # Whom this state is for (planning/state_scope.h): ",3,7," or "*" for
-# everyone; each agent's reader takes only what names it, filtered at the
-# writer (Node::reader's content filter). The ground station reads all.
+# everyone; each agent's reader takes only what names it (Node::reader's
+# content filter, applied on arrival). The ground station reads all.
 string<=2048 recipients
 # Messaging counters for the ground station's results.
 uint64 sent
