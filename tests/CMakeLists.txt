@@ -127,7 +127,8 @@ endif()
 if(FORMATION_BUILD_TESTS)
   add_executable(rogue_publisher distributed/rogue_publisher.cpp)
   target_link_libraries(rogue_publisher PRIVATE formation::dds CLI11::CLI11 formation::compiler_options)
-  add_executable(distributed_tests distributed/distributed_mission_test.cpp distributed/mission_equivalence_test.cpp)
+  add_executable(distributed_tests distributed/distributed_mission_test.cpp distributed/mission_equivalence_test.cpp
+  distributed/random_missions_test.cpp)
   target_compile_definitions(distributed_tests PRIVATE
     FORMATION_ROGUE_BIN="$<TARGET_FILE:rogue_publisher>"
     FORMATION_BUILD_DIR="${PROJECT_BINARY_DIR}"
