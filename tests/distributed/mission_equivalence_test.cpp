@@ -13,7 +13,7 @@
 #include <regex>
 #include <string>
 
-#include "mission_harness.h"
+#include "swarm_equivalence.h"
 
 namespace {
 using namespace formation::test;

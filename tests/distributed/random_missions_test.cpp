@@ -15,7 +15,7 @@
 #include <sstream>
 #include <string>
 
-#include "mission_harness.h"
+#include "swarm_equivalence.h"
 
 namespace {
 using namespace formation::test;
