@@ -2,8 +2,9 @@
 // The state and round readers of the agents one process hosts: one reader
 // of the UAVs' states and one of their rounds for the whole process
 // (uav_agent --ids, or one agent), filtered to what names any hosted agent
-// (Fast DDS applies the filter on arrival), each sample checked and decoded once and handed to the
-// mailbox of every hosted agent it names (its own couplings' prices only).
+// (Fast DDS applies the filter on arrival), each sample checked and decoded
+// once and handed to the mailbox of every hosted agent it names (its own
+// couplings' prices only).
 
 #include <map>
 #include <set>

@@ -253,8 +253,8 @@ namespace {
 // UAV, or "*". Fast DDS 2.9.1 runs it on arrival, before the sample is
 // taken (a writer would run it for the readers that announced it only with
 // an infinite liveliness lease, and not for readers it reaches by data
-// sharing: docs/distributed.md, "Who sends to whom"). A sample that does not deserialize
-// passes: the reader's own checks refuse it and count it.
+// sharing: docs/distributed.md, "Who sends to whom"). A sample that does not
+// deserialize passes: the reader's own checks refuse it and count it.
 // A round (RoundData) carries its recipients right after its mission and
 // key: only that prefix is read, not the plan and the prices.
 class RecipientsFilter final : public fdds::IContentFilter {
