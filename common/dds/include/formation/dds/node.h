@@ -359,10 +359,10 @@ std::set<ParticipantKey> writers_of_both(const Reader<A>& a, const Reader<B>& b,
 }
 
 // A reader's content filter: a filter class registered by every Node and its
-// expression. Fast DDS 2.9.1 evaluates it on arrival: data sharing hands
-// every reader on the host the sample, and a writer with a finite liveliness
-// lease (the streams') filters nothing (docs/distributed.md, "Who sends to
-// whom"). A sample the reader would not take is dropped before it is
+// expression. Fast DDS 2.9.1 evaluates it on arrival: a writer filters for
+// no reader it reaches by data sharing, and for the others only with an
+// infinite liveliness lease, which the streams' writers do not have
+// (docs/distributed.md, "Who sends to whom"). A sample the reader would not take is dropped before it is
 // decoded. (Fast DDS's own SQL
 // filters need the types' TypeObject code, which Debian's fastddsgen 2.9.1
 // generates but its fastcdr headers do not compile against.)
