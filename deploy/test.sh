@@ -82,9 +82,10 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
 # check that a shared participant never deadlocks, not memory; under ASan on
 # two cores their rounds miss the deadline by slowness alone (the agents that
 # share a process run under ASan in AgentsThatShareProcessesFlyWhatTheSwarmFlies).
-# Of the random missions, the first seed (a kill, fallbacks and a reported
-# violation) runs under ASan; the other three, which add loss, guards and
-# link fallbacks on paths the named tests above run under ASan, in Release only.
+# The random missions (tests/distributed/random_missions_test.cpp) run in
+# Release only: 32 s each under ASan, and their paths (kills, loss, guards,
+# fallbacks) run under ASan in the unit tests and in
+# AgentsThatShareProcessesFlyWhatTheSwarmFlies.
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:new_delete_type_mismatch=0 \
   ctest --test-dir "$root/build-asan" --output-on-failure -j "$slots" -L integration \
-    -E 'WithinTwoPercentOfTheCentralizedReference|ShortRadioWithinTwoPercentOfTheReference|TwoLockstepRunsGiveIdenticalResults|^web_|DdsRunMatchesTheInProcessSwarm(ThroughTheFallbacks|WithTwelveUavs|UnderLossAndAKill|WithTheShieldCoupled)|^install_from_prefix$|Security.TheMissionFliesTheSameWithSecurityOn|Security.ParticipantsWithoutAnIdentityOfTheCaGetAndInjectNothing|TwoMissionsOnOneHostBothComplete|AForeignWriterDoesNotKeepADeadUavAlive|CompletesSafelyAndConnected|ThreatsAddedAndRemovedAllMissionLongNeverFillTheMap|AFullDiskNamesTheFileKeepsTheVerdictAndLeavesNoPartialFile|OfTwoLaunchesOnOneDomainTheFirstFliesAndTheSecondYields|AnotherMissionOnTheDomainIsRefusedAndNeverMixed|AKilledStationLeavesEveryStepItLoggedOnDisk|ALargeFormationIsToldBeforeTheWaitWhyItTakesLong|AnInjectedThreatIsAvoided|AUavBeyondCommRangeIsNeverUsed|ACutLinkIsNotUsedUntilRestored|^ros2_names_on_the_wire$|^mcap_recording$|^mcap_live_recording$|^foxglove_bridge_live$|EightAgentsAProcessFlyEveryRoundOnTime|RandomMission\..*/(8|13|32)$'
+    -E 'WithinTwoPercentOfTheCentralizedReference|ShortRadioWithinTwoPercentOfTheReference|TwoLockstepRunsGiveIdenticalResults|^web_|DdsRunMatchesTheInProcessSwarm(ThroughTheFallbacks|WithTwelveUavs|UnderLossAndAKill|WithTheShieldCoupled)|^install_from_prefix$|Security.TheMissionFliesTheSameWithSecurityOn|Security.ParticipantsWithoutAnIdentityOfTheCaGetAndInjectNothing|TwoMissionsOnOneHostBothComplete|AForeignWriterDoesNotKeepADeadUavAlive|CompletesSafelyAndConnected|ThreatsAddedAndRemovedAllMissionLongNeverFillTheMap|AFullDiskNamesTheFileKeepsTheVerdictAndLeavesNoPartialFile|OfTwoLaunchesOnOneDomainTheFirstFliesAndTheSecondYields|AnotherMissionOnTheDomainIsRefusedAndNeverMixed|AKilledStationLeavesEveryStepItLoggedOnDisk|ALargeFormationIsToldBeforeTheWaitWhyItTakesLong|AnInjectedThreatIsAvoided|AUavBeyondCommRangeIsNeverUsed|ACutLinkIsNotUsedUntilRestored|^ros2_names_on_the_wire$|^mcap_recording$|^mcap_live_recording$|^foxglove_bridge_live$|EightAgentsAProcessFlyEveryRoundOnTime|RandomMission\.'
