@@ -10,7 +10,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <sstream>
 #include <string>
@@ -24,7 +26,11 @@ constexpr double kPi = 3.14159265358979323846;
 
 // A valid scenario drawn from `seed`: starts d_min apart (lifted where the
 // shuffle brings two closer), mountains low and away from the start.
-std::string random_mission(unsigned seed) {
+struct Mission {
+  std::string text;  // the scenario file
+  double d_min;
+};
+Mission random_mission(unsigned seed) {
   std::mt19937 rng(seed);
   const auto uniform = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
   const auto integer = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
@@ -126,7 +132,7 @@ std::string random_mission(unsigned seed) {
   if (!any_fault) y << "  []\n";
   if (integer(0, 2) == 0) y << "links: {loss: " << pick({0.05, 0.2, 0.5}) << ", seed: " << integer(0, 99) << "}\n";
   if (integer(0, 4) == 0) y << "model: {shield: coupled}\n";
-  return y.str();
+  return {y.str(), d_min};
 }
 
 // The smallest distance between two live UAVs at one time of trajectory.csv.
@@ -152,14 +158,13 @@ class RandomMission : public ::testing::TestWithParam<unsigned> {};
 
 TEST_P(RandomMission, FliesTheSwarmsTrajectoryOverDdsAndReportsItsOwnSeparation) {
   const unsigned seed = GetParam();
-  const std::string text = random_mission(seed);
+  const auto [text, d_min] = random_mission(seed);
   const fs::path file = kWork / ("random-" + std::to_string(seed) + ".yaml");
   std::ofstream(file) << text;
   SCOPED_TRACE("scenario:\n" + text);
   expect_dds_run_matches_swarm(file);
   const fs::path swarm = kWork / ("swarm-random-" + std::to_string(seed));
   const auto r = results(swarm);
-  const double d_min = std::stod(std::regex_replace(text, std::regex(R"([\s\S]*d_min: ([0-9.]+)[\s\S]*)"), "$1"));
   const double recomputed = min_separation(swarm / "trajectory.csv");
   // The file's positions have ten significant digits.
   EXPECT_NEAR(r["min_separation_m"].get<double>(), recomputed, 1e-3 * std::max(1.0, recomputed / 1000));
