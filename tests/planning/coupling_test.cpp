@@ -348,5 +348,35 @@ TEST(CouplingGuard, PinsOnlyAStageTheGuardCannotContain) {
   EXPECT_NEAR(away.sin_angle, 200.0 / 230, 1e-12);
 }
 
+// A guarded stage in conflict takes the whole repair (repair_stage): against
+// a neighbour that split from the same two plans, with any share, or that
+// repaired against them too, the pair ends at least the requirement apart.
+TEST(CouplingGuard, ARepairKeepsThePairApartWhateverTheNeighboursShare) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> share(kShareMin, kShareMax), sep(20.0, 300.0), u(0, 1);
+  for (int trial = 0; trial < 20000; ++trial) {
+    const double d = sep(rng);
+    const Eigen::Vector3d q = random_point(rng, 500);
+    // The two plans in conflict: nearer than the requirement.
+    const Eigen::Vector3d own = q + u(rng) * d * random_point(rng, 1).normalized();
+    const GuardRow repair = repair_stage(own, q, d);
+    ASSERT_EQ(repair.mode, GuardMode::kOutside);
+    EXPECT_TRUE(repair.normal.dot(own) < repair.bound) << "a conflict asks the stage to move";
+    const Eigen::Vector3d p = into_half_space(own + random_point(rng, 300), repair.normal, repair.bound, true);
+    // The neighbour split from (own, q), whichever of the two has the lower id.
+    const bool self_is_lo = trial % 2 == 0;
+    const CollisionSplit split =
+        self_is_lo ? split_collision(own, q, d, share(rng)) : split_collision(q, own, d, share(rng));
+    const Eigen::Vector3d moved = q + random_point(rng, 300);
+    const Eigen::Vector3d q_split = self_is_lo ? into_half_space(moved, split.normal, split.plane + split.separation, true)
+                                               : into_half_space(moved, split.normal, split.plane, false);
+    ASSERT_GE((p - q_split).norm(), d - 1e-9) << "trial " << trial;
+    // Or it repaired against this UAV's plan too.
+    const GuardRow theirs = repair_stage(q, own, d);
+    const Eigen::Vector3d q_repaired = into_half_space(moved, theirs.normal, theirs.bound, true);
+    ASSERT_GE((p - q_repaired).norm(), d - 1e-9) << "trial " << trial;
+  }
+}
+
 }  // namespace
 }  // namespace formation::planning

@@ -103,4 +103,13 @@ GuardRow guard_stage(CouplingKind kind, const Eigen::Vector3d& own_previous, con
   return g;
 }
 
+GuardRow repair_stage(const Eigen::Vector3d& own_previous, const Eigen::Vector3d& neighbour_known, double requirement) {
+  GuardRow g;
+  double distance = 0;
+  g.mode = GuardMode::kOutside;
+  g.normal = direction(neighbour_known, own_previous, distance);
+  g.bound = g.normal.dot(neighbour_known) + requirement;
+  return g;
+}
+
 }  // namespace formation::planning

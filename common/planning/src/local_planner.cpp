@@ -386,6 +386,43 @@ void LocalPlanner::add_split_rows(const CouplingKey& key, const Coupling& c, con
   }
 }
 
+void LocalPlanner::add_collision_guard(const GuardRow& guard, const Eigen::Vector3d& own_previous, int stage,
+                                       int other, model::FormationProblemData& data) const {
+  model::InequalityRow row;
+  row.stage = stage;
+  row.vehicle = 0;
+  switch (guard.mode) {
+    case GuardMode::kPin:
+      row.kind = model::RowKind::kBall;
+      row.point = own_previous;
+      row.bound = kPinRadius;
+      row.tag = model::row_tag(model::RowKind::kBall, id_, other);
+      break;
+    case GuardMode::kOutside:
+      row.kind = model::RowKind::kHalfSpace;
+      row.point = -guard.normal;
+      row.bound = -guard.bound;
+      row.scale = s_.safety.d_min;
+      row.tag = split_tag(CouplingKind::kCollision, id_, other);
+      break;
+    case GuardMode::kAway: {
+      row.kind = model::RowKind::kAwayCone;
+      row.point = own_previous + kPinRadius * guard.normal;
+      row.axis = guard.normal;
+      row.bound = kPinRadius;  // the row in units of the pin: −½ cos α at P_k, as well scaled as the pin
+      row.cone_sin = guard.sin_angle;
+      // ε < kPinRadius cot α keeps P_k strictly inside: the row is −½ cos α there.
+      const double cot = std::sqrt(1 - guard.sin_angle * guard.sin_angle) / guard.sin_angle;
+      row.cone_smoothing = std::min(kPinRadius, 0.5 * kPinRadius * cot);
+      row.tag = model::row_tag(model::RowKind::kAwayCone, id_, other);
+      break;
+    }
+    case GuardMode::kInside:
+      return;  // a link's mode
+  }
+  data.rows.push_back(row);
+}
+
 void LocalPlanner::add_guard_rows(int u, model::FormationProblemData& data) const {
   const int K = s_.time.horizon;
   const int other = s_.uavs[u].id;
@@ -398,43 +435,29 @@ void LocalPlanner::add_guard_rows(int u, model::FormationProblemData& data) cons
         collision ? guard_stage(CouplingKind::kCollision, q_self[k], reach, s_.safety.d_min) : GuardRow{};
     const GuardRow gl =
         link ? guard_stage(CouplingKind::kLink, q_self[k], reach, s_.safety.link_limit()) : GuardRow{};
-    model::InequalityRow row;
-    row.stage = k;
-    row.vehicle = 0;
-    if ((collision && gc.mode == GuardMode::kPin) || (link && gl.mode == GuardMode::kPin)) {
-      row.kind = model::RowKind::kBall;
-      row.point = q_self[k];
-      row.bound = kPinRadius;
-      row.tag = model::row_tag(model::RowKind::kBall, id_, other);
-      data.rows.push_back(row);
+    const bool link_pin = link && gl.mode == GuardMode::kPin;
+    if (collision && gc.mode == GuardMode::kPin && !link_pin) {
+      // In conflict with the neighbour's newest known plan: repair, not pin.
+      const Eigen::Vector3d& known = plans_[u].positions[k];
+      const double d = (q_self[k] - known).norm();
+      if (d < s_.safety.d_min) {
+        const double requirement = model::collision_requirement(s_, d, k) + kRepairMargin;
+        add_collision_guard(repair_stage(q_self[k], known, requirement), q_self[k], k, other, data);
+        continue;
+      }
+    }
+    if ((collision && gc.mode == GuardMode::kPin) || link_pin) {
+      add_collision_guard(GuardRow{}, q_self[k], k, other, data);  // a pin holds both couplings
       continue;
     }
-    if (collision && gc.mode == GuardMode::kOutside) {
-      row.kind = model::RowKind::kHalfSpace;
-      row.point = -gc.normal;
-      row.bound = -gc.bound;
-      row.scale = s_.safety.d_min;
-      row.tag = split_tag(CouplingKind::kCollision, id_, other);
-      data.rows.push_back(row);
-    }
-    if (collision && gc.mode == GuardMode::kAway) {
-      row.kind = model::RowKind::kAwayCone;
-      row.point = q_self[k] + kPinRadius * gc.normal;
-      row.axis = gc.normal;
-      row.bound = kPinRadius;  // the row in units of the pin: −½ cos α at P_k, as well scaled as the pin
-      row.cone_sin = gc.sin_angle;
-      // ε < kPinRadius cot α keeps P_k strictly inside: the row is −½ cos α there.
-      const double cot = std::sqrt(1 - gc.sin_angle * gc.sin_angle) / gc.sin_angle;
-      row.cone_smoothing = std::min(kPinRadius, 0.5 * kPinRadius * cot);
-      row.tag = model::row_tag(model::RowKind::kAwayCone, id_, other);
-      data.rows.push_back(row);
-    }
+    if (collision) add_collision_guard(gc, q_self[k], k, other, data);
     if (link) {
+      model::InequalityRow row;
+      row.stage = k;
+      row.vehicle = 0;
       row.kind = model::RowKind::kBall;
       row.point = reach.centre;
       row.bound = gl.bound;
-      row.axis = Eigen::Vector3d::UnitX();
-      row.cone_sin = row.cone_smoothing = 0;
       row.tag = model::row_tag(model::RowKind::kBall, id_, other);
       data.rows.push_back(row);
     }

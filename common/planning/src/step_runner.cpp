@@ -70,8 +70,12 @@ StateMessage StepRunner::hello() const {
 }
 
 Exchange::Keep StepRunner::kept_by_radio() const {
+  // The hello (step −1) is the handshake before the start, which a mission
+  // does not begin without: the radio's loss is the flight's. A UAV whose
+  // hello were lost to a neighbour would be unknown to it, uncoupled, and
+  // the two would plan their first steps as strangers (docs/faults.md).
   return [this](int sender, mission::Channel channel, Stamp at) {
-    return !radio_.drops(planner_.id(), sender, channel, at.step, at.round);
+    return at.step < 0 || !radio_.drops(planner_.id(), sender, channel, at.step, at.round);
   };
 }
 

@@ -165,6 +165,25 @@ struct GuardRow {
   double sin_angle = 0;  // kAway: sin α
 };
 GuardRow guard_stage(CouplingKind kind, const Eigen::Vector3d& own_previous, const Reach& reach, double requirement);
+// A guarded collision stage that guard_stage would pin while the pair is in
+// conflict there: the neighbour's newest plan known, Q_k, is nearer than
+// d_min to this UAV's P_k. The pin's argument needs room ≥ 0 (P_k in this
+// UAV's region of every split derived from P); in conflict no such region
+// holds P_k, and a pin on both sides keeps the conflict where it is while
+// the plans' tails bring it closer every step. So the stage takes the
+// whole repair itself, as a split with its share of the room 0 would ask:
+// kOutside, n·p ≥ n·Q_k + requirement, n from Q_k toward P_k (requirement:
+// model::collision_requirement, which relaxes it within the recovery bound).
+// A neighbour that split from P and Q moved away along the same line by its
+// own share; one that guarded holds or repairs too: either way the pair
+// ends at least the requirement apart (property-tested). Q_k may be older
+// than the plan the neighbour split from, so under loss this is a rule, not
+// a proof (docs/faults.md, "Safety under loss"). The planner asks
+// kRepairMargin more.
+GuardRow repair_stage(const Eigen::Vector3d& own_previous, const Eigen::Vector3d& neighbour_known, double requirement);
+// What a repair asks beyond the requirement [m]: a guarded neighbour may
+// still give up its pin's radius, or its cone's apex shift.
+constexpr double kRepairMargin = 2 * kPinRadius;
 
 // d c / d p_self of the coupling in metres, c ≤ 0 being d − ‖p_hi − p_lo‖
 // (collision) or ‖p_hi − p_lo‖ − r (link), at the previous plans. The

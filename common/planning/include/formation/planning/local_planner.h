@@ -29,6 +29,7 @@
 #include "formation/model/scenario.h"
 #include "formation/model/vehicle.h"
 #include "formation/mission/assignment.h"
+#include "formation/planning/coupling.h"
 #include "formation/planning/messages.h"
 #include "formation/mission/radio.h"
 #include "formation/planning/round_problem.h"
@@ -166,6 +167,9 @@ class LocalPlanner {
   // The guard rows of neighbour `u` (scenario index) whose data is missing:
   // safe against whatever it can reach (coupling.h, guard_stage).
   void add_guard_rows(int u, model::FormationProblemData& data) const;
+  // One guarded collision stage's row (coupling.h: guard_stage, repair_stage).
+  void add_collision_guard(const GuardRow& guard, const Eigen::Vector3d& own_previous, int stage, int other,
+                           model::FormationProblemData& data) const;
   // A shield coupled to its jammer (Scenario::shield): a beneficiary's
   // exposure terms take the jammer's round r − 1 plan, and a missile
   // jammer's problem gets the exposure of the UAVs it shields at their
