@@ -86,7 +86,10 @@ echo "ok: Cyclone DDS read $samples samples of UAV 1 of this mission from rt/uav
 "$src/deploy/keystore.sh" issue "$work/keys" observer > /dev/null || fail "keystore issue observer"
 rm -rf "$work/capture-secure"
 domain=$("$src/deploy/dds/random-domain.sh")
-"$capture_bin" --domain "$domain" --out "$work/capture-secure" --seconds 60 --security "$work/keys" \
+# The window is the test's whole budget, not a figure: the capture ends as
+# soon as it holds every type (about 25 s in), but a secure start on a
+# loaded machine has taken over 50 s before the mission's samples flowed.
+"$capture_bin" --domain "$domain" --out "$work/capture-secure" --seconds 150 --security "$work/keys" \
   > "$work/capture-secure.log" 2>&1 &
 capture=$!; pids+=("$capture")
 sleep 1
