@@ -26,7 +26,7 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # rounds in LocalPlanner's and ThirtyPercentLossOnEveryLink...).
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
   ctest --test-dir "$root/build-asan" --output-on-failure -j "$slots" -L unit \
-    -E 'Swarm.KillingAJammerReconfiguresAndBeatsTheAblation|Swarm.RandomConvergingMissionsUnderLossUpToHalfKeepDMin|ReferenceMission.RepeatedRunsAreIdentical|ReferenceMission.TrajectoryFileRoundTripsToTheSameResults|ReferenceMission.LowerRadarAndMissileExposureThanNaive' 
+    -E 'Swarm.KillingAJammerReconfiguresAndBeatsTheAblation|Swarm.RandomConvergingMissionsUnderLossKeepDMin|ReferenceMission.RepeatedRunsAreIdentical|ReferenceMission.TrajectoryFileRoundTripsToTheSameResults|ReferenceMission.LowerRadarAndMissileExposureThanNaive' 
 # The real processes (agents, ground station) too. Fast DDS 2.9.1 itself
 # deletes its StatisticsReaderImpl through a pointer of another size
 # (new-delete-type-mismatch inside libfastrtps at participant deletion),

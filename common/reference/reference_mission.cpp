@@ -52,7 +52,10 @@ std::unique_ptr<model::FormationProblem> with_elastic_links(const model::Formati
   model::FormationProblemData data = problem.data();
   bool any = false;
   for (auto& row : data.rows)
-    if (row.kind == model::RowKind::kPairLink) row.elastic = any = true;
+    if (row.kind == model::RowKind::kPairLink) {
+      row.elastic = model::Elastic::kOnThreatSlack;
+      any = true;
+    }
   return any ? std::make_unique<model::FormationProblem>(std::move(data)) : nullptr;
 }
 

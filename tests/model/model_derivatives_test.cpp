@@ -19,12 +19,18 @@ namespace formation::model {
 namespace {
 
 // A point off the rollout: perturbed so no row sits at a kink; the elastic
-// variables as given (0), or `e` where the test wants them inside.
+// variables (e and the fallback slacks) as given (0), or `e` where the test
+// wants them inside.
 Eigen::VectorXd test_point(FormationProblem& problem, double e = 0.0) {
   Eigen::VectorXd x(problem.dimensions().num_variables);
   problem.initial_point(x);
   Eigen::VectorXd noise = Eigen::VectorXd::Random(x.size());
+  const int stage_block = problem.horizon() * problem.num_vehicles() * FormationProblem::kVarsPerStage;
   for (int i = 0; i < x.size(); ++i) {
+    if (i >= stage_block) {  // the fallback slacks, as e
+      x[i] = e;
+      continue;
+    }
     const int field = i % FormationProblem::kVarsPerStage;
     const double scale = field == FormationProblem::kOmega ? 0.01 : field == FormationProblem::kPsi ? 0.05
                        : field == FormationProblem::kE     ? 0.0
@@ -61,7 +67,7 @@ TEST(ModelDerivatives, ElasticLinkRowsMatchFiniteDifferences) {
   int links = 0;
   for (auto& row : data.rows) {
     if (row.kind != RowKind::kPairLink) continue;
-    row.elastic = true;
+    row.elastic = Elastic::kOnThreatSlack;
     ++links;
   }
   ASSERT_GT(links, 0);
@@ -71,7 +77,7 @@ TEST(ModelDerivatives, ElasticLinkRowsMatchFiniteDifferences) {
   EXPECT_TRUE(report.ok) << report.summary();
   // e lowers each elastic link row by exactly its value.
   FormationProblemData rigid_data = problem.data();
-  for (auto& row : rigid_data.rows) row.elastic = false;
+  for (auto& row : rigid_data.rows) row.elastic = Elastic::kRigid;
   FormationProblem rigid(std::move(rigid_data));
   Eigen::VectorXd g(problem.dimensions().num_inequalities), g_rigid(g.size());
   problem.inequalities(x, g);
@@ -215,6 +221,38 @@ TEST(ModelDerivatives, LocalProblemMatchesFiniteDifferences) {
   EXPECT_TRUE(present.count(RowKind::kAwayCone));
   const auto report = solver::check_derivatives(problem, test_point(problem));
   EXPECT_TRUE(report.ok) << report.summary();
+
+  // The last fallback's rows (common/planning/round_problem.h): the guards
+  // elastic too, each divided by its scale.
+  FormationProblemData elastic_data = problem.data();
+  for (auto& row : elastic_data.rows) {
+    if (row.kind == RowKind::kBall) row.scale = 7.5;
+    if (row.kind == RowKind::kAwayCone) row.scale = 0.4;
+    // The half-spaces on e, the guards on the fallback slack.
+    row.elastic = row.kind == RowKind::kHalfSpace ? Elastic::kOnThreatSlack
+                  : row.kind == RowKind::kBall || row.kind == RowKind::kAwayCone ? Elastic::kOnFallbackSlack
+                                                                                   : Elastic::kRigid;
+  }
+  FormationProblem elastic(std::move(elastic_data));
+  ASSERT_TRUE(elastic.has_fallback_slack());
+  EXPECT_EQ(elastic.dimensions().num_variables, problem.dimensions().num_variables + elastic.horizon());
+  Eigen::VectorXd x = test_point(elastic, 1e-3);
+  for (int k = 0; k < elastic.horizon(); ++k) x[elastic.fallback_slack(k, 0)] = 2e-3;
+  const auto elastic_report = solver::check_derivatives(elastic, x);
+  EXPECT_TRUE(elastic_report.ok) << elastic_report.summary();
+  // The value is the rigid row's divided by its scale, less its slack: e
+  // (1e-3) for the half-spaces, the fallback slack (2e-3) for the guards.
+  Eigen::VectorXd g(elastic.dimensions().num_inequalities), g_rigid(g.size());
+  elastic.inequalities(x, g);
+  problem.inequalities(x, g_rigid);
+  for (size_t r = 0; r < elastic.data().rows.size(); ++r) {
+    const InequalityRow& row = elastic.data().rows[r];
+    if (row.elastic == Elastic::kRigid) continue;
+    const bool guard = row.kind != RowKind::kHalfSpace;
+    EXPECT_NEAR(g[static_cast<int>(r)], g_rigid[static_cast<int>(r)] / (guard ? row.scale : 1.0) - (guard ? 2e-3 : 1e-3),
+                1e-12)
+        << to_string(row.kind);
+  }
 }
 
 // The smoothed cone row never admits a point the exact cone (apex `point`,

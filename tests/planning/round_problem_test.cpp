@@ -70,16 +70,16 @@ TEST(FallbackLadder, EachRungMakesElasticWhatItSays) {
   for (int attempt : {0, 1}) {
     const auto d = attempt_rows(f.problem, attempt);
     EXPECT_EQ(d.rows.size(), f.problem.data.rows.size());
-    EXPECT_FALSE(collision_of(d).elastic);
-    EXPECT_FALSE(link_of(d).elastic);
+    EXPECT_EQ(collision_of(d).elastic, model::Elastic::kRigid);
+    EXPECT_EQ(link_of(d).elastic, model::Elastic::kRigid);
   }
   const auto two = attempt_rows(f.problem, 2);
-  EXPECT_FALSE(collision_of(two).elastic) << "safety before connectivity";
-  EXPECT_TRUE(link_of(two).elastic);
+  EXPECT_EQ(collision_of(two).elastic, model::Elastic::kRigid) << "safety before connectivity";
+  EXPECT_EQ(link_of(two).elastic, model::Elastic::kOnThreatSlack);
   EXPECT_GE(Fixture::first(two.rows, model::RowKind::kLateral, false), 0) << "the trust region stays";
   const auto three = attempt_rows(f.problem, 3);
-  EXPECT_TRUE(collision_of(three).elastic);
-  EXPECT_TRUE(link_of(three).elastic);
+  EXPECT_EQ(collision_of(three).elastic, model::Elastic::kOnFallbackSlack) << "a separation is not the threats' to relax";
+  EXPECT_EQ(link_of(three).elastic, model::Elastic::kOnThreatSlack);
   EXPECT_EQ(Fixture::first(three.rows, model::RowKind::kLateral, false), -1);
   EXPECT_EQ(three.rows.size(), f.problem.data.rows.size() - 1);
 }
@@ -99,6 +99,56 @@ TEST(FallbackLadder, ASplitThatCannotBeMetIsFlownElasticAndItsShortfallMeasured)
   EXPECT_NEAR(missed.collision_m, x_k - (f.here.x() - 5000), 1e-6);
   EXPECT_GT(missed.collision_m, 1000.0);
   EXPECT_DOUBLE_EQ(missed.link_m, 0.0) << "the link row is met";
+}
+
+// A guarded neighbour's pin at stage k and another neighbour's collision
+// split 3 m behind it: no hard solve exists. The last rung gives up both
+// on the stage's one fallback slack, both rows in units of d_min, so they
+// end at the same value: the split δ_s past, the pin δ_p past with
+// δ_p + δ_p²/(2·0.25 m) = δ_s (its row is quadratic; metre for metre at its
+// boundary), and δ_p + δ_s ≥ 2.75 m: δ_p ≥ 0.78 m (0.86 m here: the
+// keep-out pulls the stage sideways). With the pin in its own units
+// (0.25 m to the unit) it would hold to a few millimetres and the split
+// take all of it. UAV 0 starts inside a radar's range, so its threat slack
+// e is large: the separation is not relaxed by it.
+TEST(FallbackLadder, ThePinAndTheSplitYieldOnOneSlackInMetres) {
+  Fixture f;
+  const int c = Fixture::first(f.problem.data.rows, model::RowKind::kHalfSpace, false);
+  f.problem.data.rows[c].bound = f.here.x() - 3;
+  model::InequalityRow pin;
+  pin.kind = model::RowKind::kBall;
+  pin.stage = Fixture::k;
+  pin.point = f.here;
+  pin.bound = kPinRadius;
+  pin.tag = model::row_tag(model::RowKind::kBall, f.s.uavs[0].id, f.s.uavs[3].id);
+  f.problem.collision_guard_rows.insert(f.problem.data.rows.size());
+  f.problem.data.rows.push_back(pin);
+  f.problem.guarded = true;
+  f.problem.split_scale = f.s.safety.d_min;
+
+  const auto three = attempt_rows(f.problem, 3);
+  const model::InequalityRow& elastic_pin = three.rows.back();
+  EXPECT_EQ(elastic_pin.elastic, model::Elastic::kOnFallbackSlack);
+  EXPECT_DOUBLE_EQ(elastic_pin.scale, 2 * f.s.safety.d_min / kPinRadius);
+
+  solver::InteriorPointSolver solver(solver_settings_for(f.s));
+  RoundReport report;
+  LadderSolve solved = solve_with_fallbacks(solver, f.problem, nullptr, report);
+  ASSERT_TRUE(report.usable);
+  EXPECT_EQ(report.fallback, 3);
+  const model::FormationProblem& problem = *solved.problem;
+  const Eigen::VectorXd& x = solved.result.solution.x;
+  ASSERT_TRUE(problem.has_fallback_slack());
+  EXPECT_GT(x[problem.var(Fixture::k, 0) + model::FormationProblem::kE], 0.1) << "the keep-out's e, not the pin's";
+  const Eigen::Vector3d p_k = problem.position(x, Fixture::k, 0);
+  const double past_pin = (p_k - f.here).norm() - kPinRadius;
+  const double past_split = p_k.x() - (f.here.x() - 3);
+  EXPECT_GE(past_pin + past_split, 2.75 - 1e-6) << "the gap between them";
+  EXPECT_NEAR(past_pin + past_pin * past_pin / (2 * kPinRadius), past_split, 0.01) << "the same value of both rows";
+  EXPECT_GT(past_pin, 0.7);
+  EXPECT_NEAR(x[problem.fallback_slack(Fixture::k, 0)] * f.s.safety.d_min, past_split, 0.01);
+  const SplitShortfall missed = split_shortfall(*solved.problem, x);
+  EXPECT_NEAR(missed.collision_m, past_split, 1e-6);
 }
 
 TEST(FallbackLadder, AFeasibleRoundSolvesOnTheFirstRung) {

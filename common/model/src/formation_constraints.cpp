@@ -80,7 +80,7 @@ bool FormationProblem::inequalities(const Eigen::VectorXd& x, Eigen::Ref<Eigen::
         value = (row.point.dot(p) - row.bound) / row.scale;
         break;
       case RowKind::kBall:
-        value = (p - row.point).squaredNorm() / (row.bound * row.bound) - 1;
+        value = ((p - row.point).squaredNorm() / (row.bound * row.bound) - 1) / row.scale;
         break;
       case RowKind::kLateral:
         value = lateral(row, p).squaredNorm() / (row.bound * row.bound) - 1;
@@ -97,12 +97,12 @@ bool FormationProblem::inequalities(const Eigen::VectorXd& x, Eigen::Ref<Eigen::
       case RowKind::kAwayCone: {
         const ConeParts c = cone_parts(row, p);
         const double cos_a = std::sqrt(1 - row.cone_sin * row.cone_sin);
-        value = (row.cone_sin * c.norm + cos_a * row.axis.dot(p - row.point)) / row.bound;
+        value = (row.cone_sin * c.norm + cos_a * row.axis.dot(p - row.point)) / row.bound / row.scale;
         break;
       }
     }
     // Rows elastic by their flag; terrain and keep-out took their e above.
-    if (is_elastic(row) && !is_elastic(row.kind)) value -= x[var(row.stage, row.vehicle) + kE];
+    if (is_elastic(row) && !is_elastic(row.kind)) value -= x[slack_of(row)];
     g[static_cast<int>(r)] = value;
   }
   return g.allFinite();
@@ -137,7 +137,7 @@ bool FormationProblem::inequality_jacobian(const Eigen::VectorXd& x,
         d = row.point / row.scale;
         break;
       case RowKind::kBall:
-        d = 2 * (p - row.point) / (row.bound * row.bound);
+        d = 2 * (p - row.point) / (row.bound * row.bound) / row.scale;
         break;
       case RowKind::kLateral:
         d = 2 * lateral(row, p) / (row.bound * row.bound);  // (I − aaᵀ) is a projector
@@ -156,7 +156,7 @@ bool FormationProblem::inequality_jacobian(const Eigen::VectorXd& x,
       case RowKind::kAwayCone: {
         const ConeParts c = cone_parts(row, p);
         const double cos_a = std::sqrt(1 - row.cone_sin * row.cone_sin);
-        d = (row.cone_sin * c.across / c.norm + cos_a * row.axis) / row.bound;  // ∂s/∂p = u⊥ / s
+        d = (row.cone_sin * c.across / c.norm + cos_a * row.axis) / row.bound / row.scale;  // ∂s/∂p = u⊥ / s
         break;
       }
     }

@@ -29,14 +29,29 @@ using namespace detail;
 
 FormationProblem::FormationProblem(FormationProblemData data) : data_(std::move(data)) {
   n_ = num_vehicles();
+  for (const InequalityRow& row : data_.rows) has_fallback_slack_ = has_fallback_slack_ || gives_on_fallback_slack(row);
   footprints_.reserve(data_.mountains.size());
   for (const Threat& mountain : data_.mountains) footprints_.emplace_back(mountain, data_.terrain_buffer);
   build_patterns();
 }
 
 solver::ProblemDimensions FormationProblem::dimensions() const {
-  return {data_.horizon * n_ * kVarsPerStage, data_.horizon * n_ * kEqPerStage,
+  return {data_.horizon * n_ * (kVarsPerStage + (has_fallback_slack_ ? 1 : 0)), data_.horizon * n_ * kEqPerStage,
           static_cast<int>(data_.rows.size())};
+}
+
+int FormationProblem::slack_of(const InequalityRow& row) const {
+  if (!is_elastic(row)) return -1;
+  return gives_on_fallback_slack(row) ? fallback_slack(row.stage, row.vehicle) : var(row.stage, row.vehicle) + kE;
+}
+
+Eigen::VectorXd FormationProblem::without_slack(Eigen::VectorXd x) const {
+  for (int k = 0; k < data_.horizon; ++k)
+    for (int i = 0; i < n_; ++i) {
+      x[var(k, i) + kE] = 0;
+      if (has_fallback_slack_) x[fallback_slack(k, i)] = 0;
+    }
+  return x;
 }
 
 Eigen::Vector3d FormationProblem::position(const Eigen::VectorXd& x, int stage, int vehicle) const {
@@ -57,6 +72,7 @@ Eigen::VectorXd FormationProblem::rollout(const std::vector<double>& speeds) con
       x.segment<3>(o) << v, 0, 0;
       x.segment<4>(o + kPx) = s;
       x[o + kE] = 0;
+      if (has_fallback_slack_) x[fallback_slack(k, i)] = 0;
     }
   }
   fit_elastic(x);
@@ -64,17 +80,17 @@ Eigen::VectorXd FormationProblem::rollout(const std::vector<double>& speeds) con
 }
 
 void FormationProblem::fit_elastic(Eigen::VectorXd& x, double margin) const {
-  for (int k = 0; k < data_.horizon; ++k)
-    for (int i = 0; i < n_; ++i) x[var(k, i) + kE] = 0;
+  x = without_slack(std::move(x));
   Eigen::VectorXd g(data_.rows.size());
   const_cast<FormationProblem*>(this)->inequalities(x, g);
   for (int k = 0; k < data_.horizon; ++k)
-    for (int i = 0; i < n_; ++i) x[var(k, i) + kE] = margin;
+    for (int i = 0; i < n_; ++i) {
+      x[var(k, i) + kE] = margin;
+      if (has_fallback_slack_) x[fallback_slack(k, i)] = margin;
+    }
   for (size_t r = 0; r < data_.rows.size(); ++r) {
-    const InequalityRow& row = data_.rows[r];
-    if (!is_elastic(row)) continue;
-    double& e = x[var(row.stage, row.vehicle) + kE];
-    e = std::max(e, g[static_cast<int>(r)] + margin);
+    const int slack = slack_of(data_.rows[r]);
+    if (slack >= 0) x[slack] = std::max(x[slack], g[static_cast<int>(r)] + margin);
   }
 }
 
@@ -99,6 +115,7 @@ void FormationProblem::variable_bounds(Eigen::Ref<Eigen::VectorXd> lower,
       lower[o + kVz] = -L.climb_rate_max;
       upper[o + kVz] = L.climb_rate_max;
       lower[o + kE] = 0;
+      if (has_fallback_slack_) lower[fallback_slack(k, i)] = 0;
     }
 }
 
@@ -155,7 +172,7 @@ void FormationProblem::build_patterns() {
       jac_ineq_.add(static_cast<int>(r), var(row.stage - 1, row.vehicle) + kV);
     } else {
       for (int c = 0; c < 3; ++c) jac_ineq_.add(static_cast<int>(r), o + kPx + c);
-      if (is_elastic(row)) jac_ineq_.add(static_cast<int>(r), o + kE);
+      if (const int slack = slack_of(row); slack >= 0) jac_ineq_.add(static_cast<int>(r), slack);
       if (is_pair(row.kind))
         for (int c = 0; c < 3; ++c)
           jac_ineq_.add(static_cast<int>(r), var(row.stage, row.other) + kPx + c);
@@ -266,6 +283,7 @@ double FormationProblem::vehicle_objective(const Eigen::VectorXd& x, int i) cons
     f += w.tracking * e.squaredNorm() + w.speed * x[o + kV] * x[o + kV] +
          w.turn * x[o + kOmega] * x[o + kOmega] + w.climb * x[o + kVz] * x[o + kVz] +
          w.threat_violation * x[o + kE];
+    if (has_fallback_slack_) f += w.threat_violation * x[fallback_slack(k, i)];
     if (w.energy > 0) f += w.energy * stage_energy(x[o + kV]);
   }
   for (const auto& term : data_.exposure)
@@ -297,6 +315,7 @@ bool FormationProblem::gradient(const Eigen::VectorXd& x, Eigen::Ref<Eigen::Vect
       grad[o + kOmega] = 2 * veh.weight * w.turn * x[o + kOmega];
       grad[o + kVz] = 2 * veh.weight * w.climb * x[o + kVz];
       grad[o + kE] = veh.weight * w.threat_violation;
+      if (has_fallback_slack_) grad[fallback_slack(k, i)] = veh.weight * w.threat_violation;
     }
   }
   for (const auto& term : data_.exposure) {
@@ -387,7 +406,7 @@ bool FormationProblem::hessian(const Eigen::VectorXd& x, double objective_factor
         add_p(row.stage, row.vehicle, -2 * lam * inv_b2 * Eigen::Matrix3d::Identity());
         break;
       case RowKind::kBall:
-        add_p(row.stage, row.vehicle, 2 * lam * inv_b2 * Eigen::Matrix3d::Identity());
+        add_p(row.stage, row.vehicle, 2 * (lam / row.scale) * inv_b2 * Eigen::Matrix3d::Identity());
         break;
       case RowKind::kLateral:
         add_p(row.stage, row.vehicle,
@@ -407,7 +426,7 @@ bool FormationProblem::hessian(const Eigen::VectorXd& x, double objective_factor
         const ConeParts c = cone_parts(row, position(x, row.stage, row.vehicle));
         const Eigen::Matrix3d across = Eigen::Matrix3d::Identity() - row.axis * row.axis.transpose();
         add_p(row.stage, row.vehicle,
-              lam * row.cone_sin / (row.bound * c.norm) *
+              (lam / row.scale) * row.cone_sin / (row.bound * c.norm) *
                   (across - c.across * c.across.transpose() / (c.norm * c.norm)));
         break;
       }

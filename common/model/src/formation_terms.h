@@ -34,9 +34,18 @@ inline ConeParts cone_parts(const InequalityRow& row, const Eigen::Vector3d& p) 
   const Eigen::Vector3d across = lateral(row, p);
   return {across, std::sqrt(across.squaredNorm() + row.cone_smoothing * row.cone_smoothing)};
 }
+// Terrain and keep-out rows give way on the stage's e, always; split,
+// guard and pair-link rows on e or the fallback slack as flagged.
 inline bool is_elastic(RowKind kind) { return kind == RowKind::kTerrain || kind == RowKind::kKeepOut; }
+inline bool can_be_elastic(RowKind kind) {
+  return kind == RowKind::kHalfSpace || kind == RowKind::kPairLink || kind == RowKind::kBall ||
+         kind == RowKind::kAwayCone;
+}
+inline bool gives_on_fallback_slack(const InequalityRow& row) {
+  return row.elastic == Elastic::kOnFallbackSlack && can_be_elastic(row.kind);
+}
 inline bool is_elastic(const InequalityRow& row) {
-  return is_elastic(row.kind) || (row.elastic && (row.kind == RowKind::kHalfSpace || row.kind == RowKind::kPairLink));
+  return is_elastic(row.kind) || (row.elastic != Elastic::kRigid && can_be_elastic(row.kind));
 }
 inline bool is_speed(RowKind kind) {
   return kind == RowKind::kSpeedIncrease || kind == RowKind::kSpeedDecrease;

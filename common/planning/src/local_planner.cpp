@@ -387,7 +387,7 @@ void LocalPlanner::add_split_rows(const CouplingKey& key, const Coupling& c, con
 }
 
 void LocalPlanner::add_collision_guard(const GuardRow& guard, const Eigen::Vector3d& own_previous, int stage,
-                                       int other, model::FormationProblemData& data) const {
+                                       int other, RoundProblem& problem) const {
   model::InequalityRow row;
   row.stage = stage;
   row.vehicle = 0;
@@ -420,10 +420,12 @@ void LocalPlanner::add_collision_guard(const GuardRow& guard, const Eigen::Vecto
     case GuardMode::kInside:
       return;  // a link's mode
   }
-  data.rows.push_back(row);
+  if (row.kind != model::RowKind::kHalfSpace) problem.collision_guard_rows.insert(problem.data.rows.size());
+  problem.data.rows.push_back(row);
 }
 
-void LocalPlanner::add_guard_rows(int u, model::FormationProblemData& data) const {
+void LocalPlanner::add_guard_rows(int u, RoundProblem& problem) const {
+  model::FormationProblemData& data = problem.data;
   const int K = s_.time.horizon;
   const int other = s_.uavs[u].id;
   const std::vector<Eigen::Vector3d>& q_self = plan_msg_.positions;
@@ -442,15 +444,15 @@ void LocalPlanner::add_guard_rows(int u, model::FormationProblemData& data) cons
       const double d = (q_self[k] - known).norm();
       if (d < s_.safety.d_min) {
         const double requirement = model::collision_requirement(s_, d, k) + kRepairMargin;
-        add_collision_guard(repair_stage(q_self[k], known, requirement), q_self[k], k, other, data);
+        add_collision_guard(repair_stage(q_self[k], known, requirement), q_self[k], k, other, problem);
         continue;
       }
     }
     if ((collision && gc.mode == GuardMode::kPin) || link_pin) {
-      add_collision_guard(GuardRow{}, q_self[k], k, other, data);  // a pin holds both couplings
+      add_collision_guard(GuardRow{}, q_self[k], k, other, problem);  // a pin holds both couplings
       continue;
     }
-    if (collision) add_collision_guard(gc, q_self[k], k, other, data);
+    if (collision) add_collision_guard(gc, q_self[k], k, other, problem);
     if (link) {
       model::InequalityRow row;
       row.stage = k;
@@ -494,8 +496,9 @@ RoundReport LocalPlanner::plan_round(int round, const std::map<int, NeighbourRou
     if (guarded.count(c.neighbour)) new_shares[key] = shares_.at(key);  // kept until the pair hears each other again
     else add_split_rows(key, c, in.exact_prices.at(c.neighbour), problem, new_shares[key]);
   }
-  for (int u : guarded) add_guard_rows(u, problem.data);
+  for (int u : guarded) add_guard_rows(u, problem);
   problem.guarded = !guarded.empty();
+  problem.split_scale = s_.safety.d_min;
   if (shield_coupled()) couple_shield(problem.data);
 
   const int shift = step_ - previous_step_;

@@ -1,6 +1,7 @@
 #include "formation/planning/round_problem.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "formation/model/problem_builder.h"
 
@@ -17,7 +18,16 @@ model::FormationProblemData attempt_rows(const RoundProblem& problem, int attemp
   for (size_t r = 0; r < problem.data.rows.size(); ++r) {
     model::InequalityRow row = problem.data.rows[r];
     if (row.kind == model::RowKind::kLateral && attempt == 3) continue;
-    if (row.kind == model::RowKind::kHalfSpace) row.elastic = problem.link_rows.count(r) > 0 || attempt == 3;
+    const bool link = problem.link_rows.count(r) > 0;
+    if (row.kind == model::RowKind::kHalfSpace && link) row.elastic = model::Elastic::kOnThreatSlack;
+    if (attempt == 3 && row.kind == model::RowKind::kHalfSpace && !link)
+      row.elastic = model::Elastic::kOnFallbackSlack;
+    if (attempt == 3 && problem.collision_guard_rows.count(r)) {
+      // A pin or cone yields with the collision splits, on their slack and
+      // in their unit: split_scale metres past its boundary per unit.
+      row.elastic = model::Elastic::kOnFallbackSlack;
+      row.scale = (row.kind == model::RowKind::kBall ? 2.0 : 1.0) * problem.split_scale / row.bound;
+    }
     d.rows.push_back(row);
   }
   return d;
@@ -49,14 +59,28 @@ LadderSolve solve_with_fallbacks(solver::InteriorPointSolver& solver, const Roun
 SplitShortfall split_shortfall(model::FormationProblem& problem, const Eigen::VectorXd& solution) {
   SplitShortfall out;
   Eigen::VectorXd g(problem.dimensions().num_inequalities);
-  Eigen::VectorXd x = solution;
-  for (int k = 0; k < problem.horizon(); ++k) x[problem.var(k, 0) + model::FormationProblem::kE] = 0;
-  problem.inequalities(x, g);
+  problem.inequalities(problem.without_slack(solution), g);
   const auto& rows = problem.data().rows;
   for (size_t r = 0; r < rows.size(); ++r) {
-    if (rows[r].kind != model::RowKind::kHalfSpace) continue;
-    double& worst = is_link_split(rows[r]) ? out.link_m : out.collision_m;
-    worst = std::max(worst, g[static_cast<int>(r)] * rows[r].scale);
+    const model::InequalityRow& row = rows[r];
+    const double unscaled = g[static_cast<int>(r)] * row.scale;
+    switch (row.kind) {
+      case model::RowKind::kHalfSpace: {
+        double& worst = is_link_split(row) ? out.link_m : out.collision_m;
+        worst = std::max(worst, unscaled);
+        break;
+      }
+      case model::RowKind::kBall:  // elastic: a pin (a link's reach ball stays rigid)
+        // ‖p − P‖²/b² − 1 = unscaled: the distance past the pin.
+        if (row.elastic != model::Elastic::kRigid && unscaled > 0)
+          out.collision_m = std::max(out.collision_m, row.bound * (std::sqrt(unscaled + 1) - 1));
+        break;
+      case model::RowKind::kAwayCone:
+        if (row.elastic != model::Elastic::kRigid) out.collision_m = std::max(out.collision_m, unscaled * row.bound);
+        break;
+      default:
+        break;
+    }
   }
   return out;
 }

@@ -46,11 +46,11 @@ enum class RowKind : std::uint8_t {
   kTerrain,        // S(p_x, p_y) − p_z / bound − e            <= 0  (g1, bound = h + clearance)
   kKeepOut,        // 1 − ‖p − point‖² / bound² − e            <= 0  (g2)
   kHalfSpace,      // (point·p − bound) / scale                <= 0  (local split of g4)
-  kBall,           // ‖p − point‖² / bound² − 1                <= 0  (a ball; not used by the planner now)
+  kBall,           // (‖p − point‖² / bound² − 1) / scale      <= 0  (a guard's pin or reach ball)
   kLateral,        // ‖(I − a aᵀ)(p − point)‖² / bound² − 1    <= 0  (lateral trust region of a g5 split, a = axis)
   kPairCollision,  // 1 − ‖p_a − p_b‖² / bound²                <= 0  (g4)
   kPairLink,       // ‖p_a − p_b‖² / bound² − 1                <= 0  (g5)
-  // (sin α √(‖(I − a aᵀ)u‖² + ε²) + cos α a·u) / bound <= 0, u = p − point,
+  // (sin α √(‖(I − a aᵀ)u‖² + ε²) + cos α a·u) / (bound scale) <= 0, u = p − point,
   // a = axis, sin α = cone_sin, ε = cone_smoothing: p moves only away from
   // a ball seen from `point` within a half-angle α around a (the polar cone
   // of the directions toward it; a guarded stage, common/planning/coupling.h).
@@ -71,6 +71,13 @@ struct RowTag {
   auto operator<=>(const RowTag&) const = default;
 };
 
+// Which elastic variable a row gives way on (g <= e), if any.
+enum class Elastic : std::uint8_t {
+  kRigid,
+  kOnThreatSlack,    // the vehicle's e of the stage, with its terrain and keep-out rows
+  kOnFallbackSlack,  // its fallback slack of the stage (FormationProblem::fallback_slack)
+};
+
 struct InequalityRow {
   RowKind kind = RowKind::kKeepOut;
   int stage = 0;        // k: the row constrains x_{k+1} (or v_k)
@@ -78,15 +85,14 @@ struct InequalityRow {
   int other = -1;       // partner vehicle (pair rows)
   Eigen::Vector3d point = Eigen::Vector3d::Zero();
   double bound = 1;
-  double scale = 1;     // half-space only
+  double scale = 1;     // half-space, ball and away-cone rows: the row's value is divided by it
   int mountain = -1;    // index into FormationProblemData::mountains
   RowTag tag;  // the stage is kept separately
-  // A half-space or pair-link row made elastic (g <= e, as terrain and
-  // keep-out rows always are, with the vehicle's e of the stage): the
-  // planner's fallback when its split rows cannot all be met
-  // (common/planning/round_problem.h), and the joint reference's when its
-  // links cannot (common/reference/reference_mission.h).
-  bool elastic = false;
+  // A half-space, pair-link, ball or away-cone row made elastic (terrain
+  // and keep-out rows always are, on e): the planner's fallback when its
+  // split rows cannot all be met (common/planning/round_problem.h), and the
+  // joint reference's when its links cannot (common/reference/reference_mission.h).
+  Elastic elastic = Elastic::kRigid;
   Eigen::Vector3d axis = Eigen::Vector3d::UnitX();  // kLateral: the unit link direction; kAwayCone: toward the ball
   double cone_sin = 0;        // kAwayCone only: sin α
   double cone_smoothing = 0;  // kAwayCone only: ε [m]
@@ -148,6 +154,19 @@ class FormationProblem final : public solver::NlpProblem {
   static constexpr int kV = 0, kOmega = 1, kVz = 2, kPx = 3, kPy = 4, kPz = 5, kPsi = 6, kE = 7;
   static constexpr int kVarsPerStage = 8, kEqPerStage = 4;
   int var(int stage, int vehicle) const { return (stage * num_vehicles() + vehicle) * kVarsPerStage; }
+  // The fallback slack of a vehicle's stage: one more variable per stage and
+  // vehicle after the stage blocks, in problems with rows that give way on
+  // it (Elastic::kOnFallbackSlack) and only in them. It keeps a separation
+  // apart from e, which the threats' rows (terrain, keep-out) set: a UAV
+  // inside a radar's range does not get its separation relaxed for free,
+  // nor a separation it gives up relax the terrain. Penalised as e.
+  bool has_fallback_slack() const { return has_fallback_slack_; }
+  int fallback_slack(int stage, int vehicle) const {
+    return data_.horizon * num_vehicles() * kVarsPerStage + stage * num_vehicles() + vehicle;
+  }
+  // x with every elastic variable (e and the fallback slack) at 0: what the
+  // rows' own values are measured at.
+  Eigen::VectorXd without_slack(Eigen::VectorXd x) const;
   int eq(int stage, int vehicle) const { return (stage * num_vehicles() + vehicle) * kEqPerStage; }
 
   // The plan of a vehicle in a solution vector.
@@ -202,6 +221,9 @@ class FormationProblem final : public solver::NlpProblem {
   FormationProblemData data_;
   std::vector<MountainFootprint> footprints_;  // of data_.mountains, in its order
   int n_ = 0;
+  bool has_fallback_slack_ = false;
+  // The elastic variable a row gives way on: e, the fallback slack, or −1 (rigid).
+  int slack_of(const InequalityRow& row) const;
   solver::SparsityPattern jac_eq_, jac_ineq_, hess_;
   std::vector<int> ineq_offset_;   // first Jacobian value of each row
   std::vector<int> block_slot_;    // per (stage, vehicle): 11 slots, see build_patterns()

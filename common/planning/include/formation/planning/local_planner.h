@@ -166,10 +166,10 @@ class LocalPlanner {
                       std::vector<double>& own_share) const;
   // The guard rows of neighbour `u` (scenario index) whose data is missing:
   // safe against whatever it can reach (coupling.h, guard_stage).
-  void add_guard_rows(int u, model::FormationProblemData& data) const;
+  void add_guard_rows(int u, RoundProblem& problem) const;
   // One guarded collision stage's row (coupling.h: guard_stage, repair_stage).
   void add_collision_guard(const GuardRow& guard, const Eigen::Vector3d& own_previous, int stage, int other,
-                           model::FormationProblemData& data) const;
+                           RoundProblem& problem) const;
   // A shield coupled to its jammer (Scenario::shield): a beneficiary's
   // exposure terms take the jammer's round r − 1 plan, and a missile
   // jammer's problem gets the exposure of the UAVs it shields at their

@@ -30,6 +30,12 @@ struct RoundProblem {
   // attempts start from that plan too (a cold start, from the rollout, fails
   // to find them where a formation guards several neighbours at once).
   bool guarded = false;
+  // Indices into data.rows of the guards' pins and cones (coupling.h,
+  // guard_stage): the collision's. A guarded link's reach ball is not one.
+  std::set<size_t> collision_guard_rows;
+  // The collision split rows' scale, d_min [m]: a half-space row's value is
+  // its violation in units of it.
+  double split_scale = 1;
 };
 
 // Whether a half-space row is the link split's (its tag names the link's
@@ -37,15 +43,20 @@ struct RoundProblem {
 bool is_link_split(const model::InequalityRow& row);
 
 // The rows of attempt `attempt` of the ladder: 0 and 1 as built; 2 with the
-// link splits elastic (an exact ℓ1 penalty: connectivity yields to
-// feasibility, say a UAV in the middle of a chain whose two links both
-// need shortening, which only the chain's ends can do), their lateral trust
-// rows kept (without them a squeezed chain drifts sideways and its next
-// rounds start further out of range); 3 with every half-space row elastic
-// (a UAV that cannot meet its share of every separation, say two
-// neighbours converging on it from both sides, gives up as little of it as
-// it can rather than flying its old plan into them) and no lateral rows (at
-// a link's limit they pin hard).
+// link splits elastic on the threat slack e (an exact ℓ1 penalty:
+// connectivity yields to feasibility, say a UAV in the middle of a chain
+// whose two links both need shortening, which only the chain's ends can
+// do), their lateral trust rows kept (without them a squeezed chain drifts
+// sideways and its next rounds start further out of range); 3 with the
+// collision splits elastic too, on the fallback slack (a UAV that cannot
+// meet its share of every separation, say two neighbours converging on it
+// from both sides, gives up as little of it as it can rather than flying
+// its old plan into them; a separation is not the threats' to relax), the
+// guards' pins and cones with them, each scaled so that a unit of the slack
+// is split_scale metres past it as past a split (a repair another
+// neighbour's pin blocks trades with the pin metre for metre at its
+// boundary, not at the pin's 0.25 m to the unit), and no lateral rows (at a
+// link's limit they pin hard). A guarded link's reach ball stays rigid.
 model::FormationProblemData attempt_rows(const RoundProblem& problem, int attempt);
 
 // The previous round's (or step's) solve to start from, `shift` stages on.
@@ -66,9 +77,10 @@ struct LadderSolve {
 LadderSolve solve_with_fallbacks(solver::InteriorPointSolver& solver, const RoundProblem& problem,
                                  const WarmStart* warm, RoundReport& report);
 
-// How far the plan x of an elastic attempt falls short of its split rows
-// [m], collision and link apart (0: met); the elastic variables are not
-// counted, what is measured is the rows' own value.
+// How far the plan x of an elastic attempt falls short of its split and
+// guard rows [m], collision (the collision splits, pins and cones) and link
+// (the link splits) apart (0: met); the elastic variables are not counted,
+// what is measured is the rows' own distance.
 struct SplitShortfall {
   double collision_m = 0, link_m = 0;
 };
