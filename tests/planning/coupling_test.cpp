@@ -351,6 +351,48 @@ TEST(CouplingGuard, PinsOnlyAStageTheGuardCannotContain) {
 // A guarded stage in conflict takes the whole repair (repair_stage): against
 // a neighbour that split from the same two plans, with any share, or that
 // repaired against them too, the pair ends at least the requirement apart.
+// Two UAVs that guard each other round after round, each flying the point
+// of its guard row nearest the other (the apex of a cone, the edge of a pin
+// or a half-space), from d_min + R + 0.5 m apart (a cone's distance, R the
+// reach): with cones alone they close by 2 kPinRadius a round and pass
+// below d_min within a dozen rounds; with the repair near d_min
+// (repairs_instead) they never do.
+TEST(CouplingGuard, TwoSidesGuardingEachOtherRoundAfterRoundStayApart) {
+  const double d_min = 150, radius = 5;
+  const auto worst = [](const GuardRow& g, const Eigen::Vector3d& own, const Eigen::Vector3d& other) {
+    const Eigen::Vector3d toward = (other - own).normalized();
+    switch (g.mode) {
+      case GuardMode::kAway: return Eigen::Vector3d(own + kPinRadius * g.normal);
+      case GuardMode::kPin: return Eigen::Vector3d(own + kPinRadius * toward);
+      case GuardMode::kOutside: return Eigen::Vector3d(own + (g.bound - g.normal.dot(own)) * g.normal);
+      case GuardMode::kInside: break;
+    }
+    return own;
+  };
+  for (const bool repair : {false, true}) {
+    Eigen::Vector3d a(0, 0, 1500), b(d_min + radius + 0.5, 3, 1500);
+    double closest = (a - b).norm();
+    for (int round = 0; round < 40; ++round) {
+      const auto next = [&](const Eigen::Vector3d& own, const Eigen::Vector3d& other) {
+        GuardRow g = guard_stage(CouplingKind::kCollision, own, Reach{other, radius}, d_min);
+        const double d = (own - other).norm();
+        if (repair && repairs_instead(g.mode, d, d_min)) g = repair_stage(own, other, d_min + kRepairMargin);
+        return worst(g, own, other);
+      };
+      const Eigen::Vector3d a_next = next(a, b), b_next = next(b, a);
+      a = a_next;
+      b = b_next;
+      closest = std::min(closest, (a - b).norm());
+    }
+    if (repair)
+      EXPECT_GE(closest, d_min - 1e-9);
+    else
+      EXPECT_LT(closest, d_min - 1) << "the mechanism the repair closes";
+  }
+  EXPECT_FALSE(repairs_instead(GuardMode::kOutside, 10, d_min)) << "a row outside the reach holds as it is";
+  EXPECT_FALSE(repairs_instead(GuardMode::kAway, d_min + kRepairMargin, d_min));
+}
+
 TEST(CouplingGuard, ARepairKeepsThePairApartWhateverTheNeighboursShare) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> share(kShareMin, kShareMax), sep(20.0, 300.0), u(0, 1);

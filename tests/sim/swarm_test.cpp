@@ -154,11 +154,10 @@ TEST(Swarm, ThirtyPercentLossOnEveryLinkStaysSafeAndRepeats) {
   options.max_steps = 50;
   const SwarmLog log = run_swarm_mission(s, options);
   const auto r = results_of(s, log);
-  // What the guard promises (docs/faults.md, "Safety under loss"): a
-  // pinned stage keeps within kPinRadius of where the neighbour split
-  // from, so d_min − kPinRadius. (results.json counts every pair-step
-  // below d_min itself, 5 cm under included, and the verdict says so.)
-  EXPECT_GE(r.min_separation_m, s.safety.d_min - planning::kPinRadius);
+  // What the guard keeps (docs/faults.md, "Safety under loss"): d_min.
+  // (results.json counts every pair-step below d_min, 5 cm under
+  // included, and the verdict says so.)
+  EXPECT_GE(r.min_separation_m, s.safety.d_min);
   EXPECT_GT(log.planning.guarded, 0) << "the loss must have bitten";
   EXPECT_EQ(log.solver.failures, 0);
   const SwarmLog again = run_swarm_mission(s, options);
@@ -193,10 +192,9 @@ model::Scenario random_converging_mission(std::mt19937& rng) {
 }
 
 TEST(Swarm, RandomConvergingMissionsUnderLossKeepDMin) {
-  // What holds at 10-70 % loss on every link: within 2·kPinRadius of d_min
-  // (each side of a guarded pair may give up its pin's radius, or its away
-  // cone's apex shift). Not a proof: docs/faults.md, "Where the argument
-  // has a gap".
+  // What holds at 10-70 % loss on every link where the UAVs that can meet
+  // hear each other: d_min. Not a proof: docs/faults.md, "Where the
+  // argument has a gap".
   std::mt19937 rng(777);
   int guarded = 0;
   for (int trial = 0; trial < 12; ++trial) {
@@ -205,7 +203,7 @@ TEST(Swarm, RandomConvergingMissionsUnderLossKeepDMin) {
     s.links.seed = rng() % 1000 + 1;
     const SwarmLog log = run_swarm_mission(s, SwarmOptions{});
     const auto r = results_of(s, log);
-    EXPECT_GE(r.min_separation_m, s.safety.d_min - 2 * planning::kPinRadius)
+    EXPECT_GE(r.min_separation_m, s.safety.d_min)
         << "trial " << trial << ": " << s.uavs.size() << " UAVs, d_min " << s.safety.d_min << ", loss "
         << s.links.loss << ", seed " << s.links.seed;
     guarded += log.planning.guarded;

@@ -112,4 +112,8 @@ GuardRow repair_stage(const Eigen::Vector3d& own_previous, const Eigen::Vector3d
   return g;
 }
 
+bool repairs_instead(GuardMode mode, double known_distance, double d_min) {
+  return (mode == GuardMode::kPin || mode == GuardMode::kAway) && known_distance < d_min + kRepairMargin;
+}
+
 }  // namespace formation::planning

@@ -438,11 +438,12 @@ void LocalPlanner::add_guard_rows(int u, RoundProblem& problem) const {
     const GuardRow gl =
         link ? guard_stage(CouplingKind::kLink, q_self[k], reach, s_.safety.link_limit()) : GuardRow{};
     const bool link_pin = link && gl.mode == GuardMode::kPin;
-    if (collision && gc.mode == GuardMode::kPin && !link_pin) {
-      // In conflict with the neighbour's newest known plan: repair, not pin.
+    if (collision && !link_pin) {
+      // In or near conflict with the neighbour's newest known plan: repair,
+      // not pin or cone.
       const Eigen::Vector3d& known = plans_[u].positions[k];
       const double d = (q_self[k] - known).norm();
-      if (d < s_.safety.d_min) {
+      if (repairs_instead(gc.mode, d, s_.safety.d_min)) {
         const double requirement = model::collision_requirement(s_, d, k) + kRepairMargin;
         add_collision_guard(repair_stage(q_self[k], known, requirement), q_self[k], k, other, problem);
         continue;

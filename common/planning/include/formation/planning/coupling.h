@@ -184,6 +184,16 @@ GuardRow repair_stage(const Eigen::Vector3d& own_previous, const Eigen::Vector3d
 // What a repair asks beyond the requirement [m]: a guarded neighbour may
 // still give up its pin's radius, or its cone's apex shift.
 constexpr double kRepairMargin = 2 * kPinRadius;
+// Whether a guarded collision stage takes the repair (repair_stage) instead
+// of guard_stage's row: where that row would pin the stage or let it move
+// only away (kPin, kAway) and the neighbour's newest known plan is nearer
+// than d_min + kRepairMargin to P_k. In conflict (nearer than d_min) the
+// pin's argument fails (above); short of it, a pin lets the stage move
+// kPinRadius and a cone's apex sits kPinRadius toward the neighbour, so two
+// UAVs that guard each other round after round may close by 2 kPinRadius a
+// round, from round-r − 1 plans that were safe, to below d_min. The repair
+// takes such a pair back to d_min + kRepairMargin.
+bool repairs_instead(GuardMode mode, double known_distance, double d_min);
 
 // d c / d p_self of the coupling in metres, c ≤ 0 being d − ‖p_hi − p_lo‖
 // (collision) or ‖p_hi − p_lo‖ − r (link), at the previous plans. The
