@@ -71,6 +71,24 @@ struct Pair {
   }
 };
 
+// A neighbour's plan made at step 3, taken at step 5 and held to step 7
+// (its newer ones lost): at step 7 its stage k is the sent plan's k + 4,
+// the last stages extrapolated along the plan's last leg.
+TEST(LocalPlanner, AHeldPlanIsReadAtTheStepItIsUsedIn) {
+  PlanMessage m{2, 3, 1, 0, {}};
+  for (int k = 0; k < 10; ++k) m.positions.push_back(Eigen::Vector3d(40.0 * k, 5, 1500));
+  const double dt = 1;
+  const model::Plan taken = plan_as_of(m, 5, dt);
+  EXPECT_DOUBLE_EQ(taken.t0, 5.0);
+  EXPECT_EQ(taken.positions[0], m.positions[2]);
+  const model::VehicleState unused;
+  for (int k = 0; k < 10; ++k) {
+    EXPECT_EQ(held_position(taken, 5, k, dt, unused), taken.positions[k]);
+    const Eigen::Vector3d expected(40.0 * (k + 4), 5, 1500);
+    EXPECT_TRUE(held_position(taken, 7, k, dt, unused).isApprox(expected)) << "stage " << k;
+  }
+}
+
 TEST(LocalPlanner, ConvergingPairKeepsItsSeparationRoundAfterRound) {
   Pair p;
   for (int k = 0; k < 12; ++k) {

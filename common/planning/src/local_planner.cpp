@@ -29,19 +29,24 @@ solver::SolverSettings joint_solver_settings_for(const model::Scenario& scenario
   return settings;
 }
 
-namespace {
-
-// A neighbour's plan as of `step`: a plan made `lag` steps ago loses its
-// first `lag` stages and is extrapolated at the end.
 model::Plan plan_as_of(const PlanMessage& m, int step, double dt) {
   model::Plan received, plan;
   received.positions = m.positions;
+  plan.t0 = step * dt;  // the step it is aligned to
   const int lag = std::max(0, step - m.step);
   const model::VehicleState unused;
   for (size_t k = 0; k < received.positions.size(); ++k)
     plan.positions.push_back(model::planned_position(received, static_cast<int>(k) + lag, unused, dt));
   return plan;
 }
+
+Eigen::Vector3d held_position(const model::Plan& plan, int step, int k, double dt,
+                              const model::VehicleState& fallback) {
+  const int held = std::max(0, static_cast<int>(std::lround((step * dt - plan.t0) / dt)));
+  return model::planned_position(plan, k + held, fallback, dt);
+}
+
+namespace {
 
 bool is_round(int step, int round, int want_step, int want_round) { return step == want_step && round == want_round; }
 bool after(int step, int round, int want_step, int want_round) {
@@ -439,9 +444,10 @@ void LocalPlanner::add_guard_rows(int u, RoundProblem& problem) const {
         link ? guard_stage(CouplingKind::kLink, q_self[k], reach, s_.safety.link_limit()) : GuardRow{};
     const bool link_pin = link && gl.mode == GuardMode::kPin;
     if (collision && !link_pin) {
-      // In or near conflict with the neighbour's newest known plan: repair,
-      // not pin or cone.
-      const Eigen::Vector3d& known = plans_[u].positions[k];
+      // In or near conflict with the neighbour's newest known plan (moved
+      // on to this step: a plan held from an earlier step is its stages
+      // later): repair, not pin or cone.
+      const Eigen::Vector3d known = held_position(plans_[u], step_, k, s_.time.dt, states_[u]);
       const double d = (q_self[k] - known).norm();
       if (repairs_instead(gc.mode, d, s_.safety.d_min)) {
         const double requirement = model::collision_requirement(s_, d, k) + kRepairMargin;

@@ -42,6 +42,15 @@
 
 namespace formation::planning {
 
+// A neighbour's plan as of `step` (its t0 = step·dt): a plan made `lag`
+// steps ago loses its first `lag` stages and is extrapolated at the end.
+model::Plan plan_as_of(const PlanMessage& m, int step, double dt);
+// Where a held neighbour plan puts the neighbour at stage k of `step`: a
+// plan is held from the step it was aligned to (its t0) until a newer one
+// arrives, so a plan held for n steps is read n stages on.
+Eigen::Vector3d held_position(const model::Plan& plan, int step, int k, double dt,
+                              const model::VehicleState& fallback);
+
 struct PlannerSettings {
   solver::SolverSettings solver;
   model::Policy policy = model::Policy::kFormation;
