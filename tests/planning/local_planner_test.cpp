@@ -201,12 +201,23 @@ std::vector<double> keep_out_ranges(const model::FormationProblem& problem) {
   return out;
 }
 
+// A UAV and its radar jammer of kJammed, each with its planner.
+struct Jammed {
+  model::Scenario s = model::parse_scenario(kJammed, "jammed");
+  mission::Radio radio{s.safety.comm_range};
+  LocalPlanner uav{s, 1, settings(s)}, jammer{s, 2, settings(s)};
+  static PlannerSettings settings(const model::Scenario& s) {
+    PlannerSettings p;
+    p.solver = solver_settings_for(s);
+    return p;
+  }
+};
+
 TEST(LocalPlanner, EveryRoundOfAStepSeesTheJammersRoundZeroPlans) {
-  const model::Scenario s = model::parse_scenario(kJammed, "jammed");
-  PlannerSettings settings;
-  settings.solver = solver_settings_for(s);
-  const mission::Radio radio{s.safety.comm_range};
-  LocalPlanner uav(s, 1, settings), jammer(s, 2, settings);
+  Jammed j;
+  const model::Scenario& s = j.s;
+  const mission::Radio& radio = j.radio;
+  LocalPlanner &uav = j.uav, &jammer = j.jammer;
   const int K = s.time.horizon;
   const auto far_plan = [&](int step, int round) {
     PlanMessage m{2, step, round, 0, {}};
@@ -241,6 +252,34 @@ TEST(LocalPlanner, EveryRoundOfAStepSeesTheJammersRoundZeroPlans) {
   const auto [next1, next2] = rounds_of_step(1, far_plan(1, 0));
   ASSERT_FALSE(next1.empty());
   for (double r : next1) EXPECT_EQ(r, 5000.0) << "no jamming from 30 km";
+}
+
+// The jammer's plan of step 0 jams the radar for its first three stages and
+// leaves for 30 km from stage 3 on; every later sample of it is lost. At
+// step 3 the UAV still holds that plan, and reads it where it puts the
+// jammer now: three stages on, 30 km away, so the radar keeps its full
+// range at every stage (read at its own stages, it would still be jammed).
+TEST(LocalPlanner, AJammersHeldPlanSetsTheJammingWhereItPutsTheJammerNow) {
+  Jammed j;
+  const mission::Radio& radio = j.radio;
+  LocalPlanner &uav = j.uav, &jammer = j.jammer;
+  PlanMessage leaving = jammer.open_step(0).plan;
+  for (size_t k = 3; k < leaving.positions.size(); ++k) leaving.positions[k] = {40.0 * (k + 1), 30000.0, 1000.0};
+  const PriceMessage p0{2, 0, 0, 0, {}};
+  uav.open_step(0);
+  uav.begin_step({{2, jammer.open_step(0).state}}, radio);
+  uav.plan_round(1, {{2, {&leaving, &p0}}});
+  ASSERT_EQ(keep_out_ranges(*uav.last_problem()).front(), 1500.0) << "jammed at step 0";
+  for (int step = 1; step <= 3; ++step) {
+    uav.fly();
+    uav.open_step(step);
+    uav.begin_step({{2, jammer.open_step(step).state}}, radio);
+    const RoundReport r = uav.plan_round(1, {});
+    EXPECT_EQ(r.stale, 1) << "the jammer's samples are lost";
+  }
+  const std::vector<double> ranges = keep_out_ranges(*uav.last_problem());
+  ASSERT_FALSE(ranges.empty());
+  for (double range : ranges) EXPECT_EQ(range, 5000.0) << "the held plan puts the jammer 30 km away now";
 }
 
 TEST(LocalPlanner, InconsistentInputsAreRefusedNeverUsed) {

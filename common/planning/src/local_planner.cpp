@@ -46,6 +46,15 @@ Eigen::Vector3d held_position(const model::Plan& plan, int step, int k, double d
   return model::planned_position(plan, k + held, fallback, dt);
 }
 
+model::Plan plan_held_to(const model::Plan& plan, int step, double dt, const model::VehicleState& fallback) {
+  if (plan.empty() || std::lround((step * dt - plan.t0) / dt) <= 0) return plan;
+  model::Plan out;
+  out.t0 = step * dt;
+  for (size_t k = 0; k < plan.positions.size(); ++k)
+    out.positions.push_back(held_position(plan, step, static_cast<int>(k), dt, fallback));
+  return out;
+}
+
 namespace {
 
 bool is_round(int step, int round, int want_step, int want_round) { return step == want_step && round == want_round; }
@@ -477,6 +486,10 @@ RoundReport LocalPlanner::plan_round(int round, const std::map<int, NeighbourRou
   RoundReport report;
   const AcceptedRound in = accept_round(round, heard, report);
   for (const auto& [u, plan] : in.plans) plans_[u] = plan;
+  // A neighbour whose newer plans were lost is read where its held plan
+  // puts it now, by every row that reads it (the round-0 jamming geometry
+  // and the shield too, not only the guard).
+  for (int u : neighbours_) plans_[u] = plan_held_to(plans_[u], step_, s_.time.dt, states_[u]);
 
   // A coupled neighbour without its round r − 1 plan and prices: the pair's
   // split cannot be derived, so its stages are guarded instead, from the

@@ -50,6 +50,11 @@ model::Plan plan_as_of(const PlanMessage& m, int step, double dt);
 // arrives, so a plan held for n steps is read n stages on.
 Eigen::Vector3d held_position(const model::Plan& plan, int step, int k, double dt,
                               const model::VehicleState& fallback);
+// A held neighbour plan moved on to `step` (its t0 = step·dt, stage k at
+// held_position(plan, step, k)); a plan already aligned to it, or empty,
+// unchanged. Every reader of a neighbour's plan in a round (the jamming
+// geometry, the shield, the guard) then reads it at this step's stages.
+model::Plan plan_held_to(const model::Plan& plan, int step, double dt, const model::VehicleState& fallback);
 
 struct PlannerSettings {
   solver::SolverSettings solver;
