@@ -73,7 +73,8 @@ struct Pair {
 
 // A neighbour's plan made at step 3, taken at step 5 and held to step 7
 // (its newer ones lost): at step 7 its stage k is the sent plan's k + 4,
-// the last stages extrapolated along the plan's last leg.
+// the last stages extrapolated along the plan's last leg, whether read
+// through held_position or from the plan moved on (plan_held_to).
 TEST(LocalPlanner, AHeldPlanIsReadAtTheStepItIsUsedIn) {
   PlanMessage m{2, 3, 1, 0, {}};
   for (int k = 0; k < 10; ++k) m.positions.push_back(Eigen::Vector3d(40.0 * k, 5, 1500));
@@ -87,6 +88,13 @@ TEST(LocalPlanner, AHeldPlanIsReadAtTheStepItIsUsedIn) {
     const Eigen::Vector3d expected(40.0 * (k + 4), 5, 1500);
     EXPECT_TRUE(held_position(taken, 7, k, dt, unused).isApprox(expected)) << "stage " << k;
   }
+  // Moved on to step 7, the plan reads the same at its own stages.
+  const model::Plan moved = plan_held_to(taken, 7, dt, unused);
+  EXPECT_DOUBLE_EQ(moved.t0, 7.0);
+  ASSERT_EQ(moved.positions.size(), taken.positions.size());
+  for (int k = 0; k < 10; ++k) EXPECT_EQ(moved.positions[k], held_position(taken, 7, k, dt, unused)) << "stage " << k;
+  for (int k = 0; k < 10; ++k) EXPECT_EQ(held_position(moved, 7, k, dt, unused), moved.positions[k]);
+  EXPECT_EQ(plan_held_to(taken, 5, dt, unused).positions, taken.positions) << "already aligned";
 }
 
 TEST(LocalPlanner, ConvergingPairKeepsItsSeparationRoundAfterRound) {
