@@ -142,6 +142,12 @@ TEST(SharedInbox, EachHostedAgentGetsWhatNamesItAndNeverItsOwn) {
     ASSERT_TRUE(from1->write(bad));
     ASSERT_TRUE(eventually([&] { return box2.refused_samples() == 1 && box3.refused_samples() == 1; }));
     EXPECT_FALSE(held(box2, 1, 0, 3).plan);
+    // Every check is done. Three participants of one process leaving at
+    // once can meet Fast DDS 2.9.1's teardown deadlock (about one run in
+    // ten under a loaded ctest -j4; docs/deployment.md, "Shutdown"), whose
+    // watchdog ends the process: then with this test's verdict, not a
+    // failure of its own. The binary holds this one test.
+    dds::exit_code_if_leaving_hangs(::testing::Test::HasFailure() ? 1 : 0);
   }  // the nodes go before the mailboxes, whose callbacks they call
 }
 
